@@ -1,0 +1,40 @@
+# SPDX-License-Identifier: MIT
+# airdock: one CMake tree for the gate firmware, the onboard stack, the bench and the protocol.
+# The preset picks the target (AIRDOCK_TARGET): host (everything, with tests), gate-mcu (common +
+# firmware for the Cortex-M4), onboard-armhf (common + the onboard libraries for 32-bit ARM Linux).
+cmake_minimum_required(VERSION 3.25)
+project(airdock VERSION 0.1.0 LANGUAGES C CXX)
+
+set(AIRDOCK_TARGET "host" CACHE STRING "host | gate-mcu | onboard-armhf")
+set_property(CACHE AIRDOCK_TARGET PROPERTY STRINGS host gate-mcu onboard-armhf)
+# AIRDOCK_PARTS limits the build to some parts (a developer working on one part); "all" by default.
+set(AIRDOCK_PARTS "all" CACHE STRING "parts to build: all, or a list of common;gate;core;perception;io;gatelink;app;world;camera;bench;vm;fuzz")
+option(AIRDOCK_TESTS "build the tests" ON)
+option(AIRDOCK_BENCHMARKS "build the Google Benchmarks" ON)
+option(AIRDOCK_FUZZ "build the libFuzzer harnesses (needs clang)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(Airdock)
+
+if(AIRDOCK_TESTS)
+  enable_testing()
+  airdock_setup_gtest()
+endif()
+
+add_subdirectory(common)
+add_subdirectory(firmware_gate)
+if(NOT AIRDOCK_TARGET STREQUAL "gate-mcu")
+  add_subdirectory(onboard)
+endif()
+if(AIRDOCK_TARGET STREQUAL "host")
+  add_subdirectory(hil_tests)
+endif()
+
+airdock_write_benchmark_list()
