@@ -1,0 +1,26 @@
+#!/bin/sh
+# SPDX-License-Identifier: MIT
+# The test batch run inside the VM as /run.sh (one boot for every `vm` test). Each case prints
+# "AIRDOCK_CASE <name> PASS|FAIL"; GoogleTest programs print their own "[       OK ] <name>"
+# lines, which vm_case.sh reads the same way. Exit status: 0 when every case passed.
+rc=0
+case_result() { # name status
+  if [ "$2" = 0 ]; then echo "AIRDOCK_CASE $1 PASS"; else echo "AIRDOCK_CASE $1 FAIL"; rc=1; fi
+}
+
+# Kernel CAN stack smoke: a frame sent by cansend on vcan0 is seen by candump.
+candump -L -n 1 vcan0 >/tmp/smoke.log 2>&1 &
+dump=$!
+sleep 0.3
+cansend vcan0 123#DEADBEEF
+wait $dump
+grep -q 'vcan0 123#DEADBEEF' /tmp/smoke.log
+case_result VmSmoke.CansendCandump $?
+
+# The GoogleTest programs built for the VM (each gets vcan0 and the other binaries in /bin).
+for t in /bin/*_vm_tests; do
+  [ -x "$t" ] || continue
+  echo "AIRDOCK_VM running $t"
+  "$t" --gtest_color=no --gtest_brief=0 || rc=1
+done
+exit $rc
