@@ -1,0 +1,135 @@
+// SPDX-License-Identifier: MIT
+// TagDetector: AprilTag detection (Debian's apriltag 3.3) on grayscale frames, pose by IPPE-square
+// with ambiguity resolution (tag_pose.hpp), and the tag and bar positions in the world frame:
+//   D^W = p_F(t_c) + R_W_F(t_c) (t_F_C + R_F_C D^C),   bar^C = D^C + R_C_T bar_offset_T,
+// with the vehicle pose (p_F, R_W_F) AT THE IMAGE'S CAPTURE TIME t_c (the caller interpolates its
+// pose history; latency is not this module's business).
+// Corners are reported in OpenCV's pixel convention (apriltag's are +0.5 px off: fixed here).
+// Tracking: after a detection the next frame is searched only in a region of interest around the
+// tag's predicted position (last world position re-projected with the new vehicle pose), at a
+// decimation that keeps the tag about `roi_target_side_px` wide; a decimated full frame is searched
+// only when the tag is lost (or the ROI search failed in the same frame, if full_frame_fallback).
+// Rejections (counted per frame): unaccepted ID, hamming > max_hamming, decision margin below the
+// bound, tag side below min_side_px, pose failure.
+// Threads: apriltag's worker pool has exactly `threads` threads (1 in the bench: deterministic).
+// Ownership: the detector owns its apriltag objects; images are borrowed views, not kept.
+// Not thread-safe: one detector per camera stream. Errors: Expected, never an exception.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "airdock/expected.hpp"
+#include "airdock/perception/calibration.hpp"
+#include "airdock/perception/tag_pose.hpp"
+#include "airdock/time.hpp"
+
+namespace airdock::perception {
+
+// Non-owning 8-bit grayscale image: row r starts at data + r * stride_bytes.
+struct ImageView {
+  const std::uint8_t* data = nullptr;
+  int width = 0;
+  int height = 0;
+  int stride_bytes = 0;
+};
+
+struct DetectorConfig {
+  std::string family = "tag36h11";  // tag36h11 | tag25h9 | tag16h5 | tagStandard41h12
+  std::vector<int> accepted_ids{0};
+  double tag_size_m = 0.24;  // edge of the black border square (the library's "tag size")
+  // Bar centre in the tag frame (x right, y down the printed tag, z into it). Default: the tag
+  // hangs upright 0.2 m above the bar centre (DESIGN.md section 1), see docs/perception.md.
+  Eigen::Vector3d bar_offset_T{0.0, 0.2, 0.0};
+  Eigen::Vector3d down_T{0.0, 1.0, 0.0};  // tag axis that points down when the platform hangs
+  int threads = 1;
+  double full_frame_decimate = 2.0;  // apriltag quad_decimate for the full-frame search
+  float quad_sigma = 0.0F;
+  bool refine_edges = true;
+  double decode_sharpening = 0.25;
+  int max_hamming = 1;
+  double min_decision_margin = 25.0;
+  double min_side_px = 10.0;  // shortest tag edge in pixels
+  bool tracking = true;
+  double roi_margin = 0.75;  // ROI half-size = (0.5 + margin) * tag side + roi_pad_px
+  int roi_pad_px = 16;
+  double roi_target_side_px = 64.0;     // ROI decimation aims at this tag side (1 <= decimate <= 4)
+  micros_t track_timeout_us = 500'000;  // no detection for this long: lost (full frame)
+  bool full_frame_fallback = true;      // ROI miss: search the full frame in the same call
+  micros_t prior_timeout_us = 1'000'000;  // previous normal usable as a prior for this long
+  double corner_sigma_px = 0.2;           // corner noise for the covariance
+  double ambiguity_ratio = 4.0;           // reprojection ratio that decides by itself
+};
+
+enum class DetectorConfigError {
+  kUnknownFamily,
+  kBadTagSize,
+  kBadThreads,
+  kBadDecimate,
+  kNoAcceptedIds,
+  kBadCalibration,
+  kBadParameter,
+  kLibraryFailure,
+};
+const char* to_string(DetectorConfigError e);
+
+enum class DetectError { kNullImage, kSizeMismatch, kBadStride, kBadPose };
+const char* to_string(DetectError e);
+
+struct TagDetection {
+  int id = -1;
+  int hamming = 0;
+  double decision_margin = 0.0;
+  std::array<Eigen::Vector2d, 4> corners_px{};  // distorted image, OpenCV convention, tag order
+  Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();
+  TagPose pose;                                         // camera frame (pose.chosen.t_C_T = D^C)
+  Eigen::Vector3d p_W_tag = Eigen::Vector3d::Zero();    // tag centre in the world, m (NED)
+  Eigen::Vector3d p_W_bar = Eigen::Vector3d::Zero();    // bar centre in the world, m (NED)
+  Eigen::Matrix3d cov_W = Eigen::Matrix3d::Zero();      // of p_W_tag and p_W_bar (camera part), m^2
+  Eigen::Matrix3d R_W_T = Eigen::Matrix3d::Identity();  // tag orientation in the world
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitX();  // tag normal z_T in the world
+  micros_t t_capture_us = 0;
+};
+
+enum class SearchMode { kFullFrame, kRoi, kRoiThenFullFrame };
+
+struct FrameResult {
+  std::vector<TagDetection> detections;  // accepted ones only, by id
+  SearchMode mode = SearchMode::kFullFrame;
+  int roi_x = 0, roi_y = 0, roi_w = 0, roi_h = 0;  // last searched ROI (full frame: the image)
+  int rejected_id = 0;
+  int rejected_hamming = 0;
+  int rejected_margin = 0;
+  int rejected_small = 0;
+  int rejected_pose = 0;
+};
+
+class TagDetector {
+ public:
+  static Expected<std::unique_ptr<TagDetector>, DetectorConfigError> create(
+      const DetectorConfig& config, const CameraCalibration& calibration);
+  ~TagDetector();
+  TagDetector(const TagDetector&) = delete;
+  TagDetector& operator=(const TagDetector&) = delete;
+
+  // One frame: image captured at t_capture_us, vehicle (body F) pose in the world at that time.
+  Expected<FrameResult, DetectError> detect(const ImageView& image, micros_t t_capture_us,
+                                            const RigidPose& vehicle_W_F);
+  // Forget the track (next frame is a full-frame search).
+  void reset();
+  [[nodiscard]] bool tracking() const;
+  [[nodiscard]] const DetectorConfig& config() const;
+  [[nodiscard]] const CameraCalibration& calibration() const;
+
+ private:
+  struct Impl;
+  explicit TagDetector(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace airdock::perception
