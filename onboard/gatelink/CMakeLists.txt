@@ -1,0 +1,15 @@
+# SPDX-License-Identifier: MIT
+# onboard/gatelink: the companion computer's link to the gate MCU (SocketCAN or UDP transport,
+# E2E-checked frames via common/, heartbeat, parameters, clock offset, silence) and the
+# dock_gate CLI. Linux only.
+add_library(airdock_gatelink
+  src/transport.cpp src/socketcan.cpp src/udp.cpp)
+target_include_directories(airdock_gatelink PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(airdock_gatelink PUBLIC airdock_common)
+airdock_warnings(airdock_gatelink)
+
+if(AIRDOCK_TESTS)
+  airdock_gtest(gatelink_transport_test LABEL gatelink SOURCES test/transport_test.cpp
+                LIBS airdock_gatelink)
+endif()

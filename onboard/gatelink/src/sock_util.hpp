@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+// Private helpers shared by the socket transports: bounded waits and kernel receive times.
+#pragma once
+
+#include <sys/socket.h>
+#include <sys/types.h>
+
+#include <cstddef>
+
+#include "airdock/time.hpp"
+
+namespace airdock::gatelink::detail {
+
+// poll() for readability, at most timeout_us; true when readable. EINTR restarts with the rest.
+bool wait_readable(int fd, micros_t timeout_us);
+
+// recvmsg() of one datagram/frame into buf with its SO_TIMESTAMP, mapped onto CLOCK_MONOTONIC.
+// Returns the byte count, or -1 (errno set). Without a timestamp cmsg, the monotonic time now.
+ssize_t recv_stamped(int fd, void* buf, std::size_t len, micros_t& rx_time_us);
+
+// Turns SO_TIMESTAMP on (realtime clock, microseconds).
+bool enable_timestamps(int fd);
+
+}  // namespace airdock::gatelink::detail
