@@ -1,6 +1,36 @@
 # SPDX-License-Identifier: MIT
-# Gate firmware: see firmware_gate/README.md (written with the firmware).
+# Gate firmware (docs/gate.md). Libraries:
+#   airdock_gate_logic   the pure gate logic (+ node glue to common/'s protocol); host and MCU
+#   airdock_gate_drivers header-only STM32F405 register drivers, templated on a register bus
+#   airdock_gate_host    the host HAL (simulated clock, load cell, servo model, CAN port) and
+#                        GateHost, the documented way to run the gate on a PC (host only)
+# On AIRDOCK_TARGET=gate-mcu: the flight, bench and QEMU test images (stm32f405/, qemu/).
 airdock_want(gate want)
 if(NOT want)
   return()
+endif()
+
+add_library(airdock_gate_logic STATIC logic/src/force_filter.cpp logic/src/logic.cpp)
+target_include_directories(airdock_gate_logic PUBLIC logic/include hal/include)
+target_link_libraries(airdock_gate_logic PUBLIC airdock_common)
+airdock_embedded_flags(airdock_gate_logic)
+
+# The logic test vectors: one table, run by gtest on the host and by the QEMU image on the M4.
+add_library(airdock_gate_vectors STATIC tests/vectors/logic_vectors.cpp)
+target_include_directories(airdock_gate_vectors PUBLIC tests)
+target_link_libraries(airdock_gate_vectors PUBLIC airdock_gate_logic)
+airdock_embedded_flags(airdock_gate_vectors)
+
+if(AIRDOCK_TARGET STREQUAL "gate-mcu")
+  add_subdirectory(stm32f405)
+  add_subdirectory(qemu)
+  return()
+endif()
+
+if(AIRDOCK_TESTS)
+  airdock_gtest(gate_logic_test LABEL gate SOURCES tests/logic_test.cpp LIBS airdock_gate_vectors)
+endif()
+
+if(AIRDOCK_TARGET STREQUAL "host" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/emulator/CMakeLists.txt)
+  add_subdirectory(emulator)
 endif()

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+// ForceFilter: turns calibrated strain-gauge force samples into a contact signal.
+// Input: one force sample per call (N, already calibrated and tared), the sample period dt_s.
+// Output: the "contact force" in N = median-of-3(x) - baseline.
+//  - The median of the last three samples removes single-sample spikes (propeller vibration that
+//    aliases into isolated outliers, HX711 bit-slip glitches) and delays a step by exactly one
+//    sample period, which is the whole delay budget of the filter (DESIGN §5).
+//  - The baseline follows slow manoeuvre loads (the arm's inertia under acceleration): a first-
+//    order low-pass with time constant baseline_tau_s, its rate limited to baseline_slew_nps so a
+//    contact step is not absorbed before the debounce completes, and frozen while the contact
+//    signal is above the threshold (a bar pressing on the arm is not a manoeuvre load).
+// No allocation, no I/O, deterministic; float only (the Cortex-M4F FPU is single precision).
+#pragma once
+
+#include <cstdint>
+
+namespace airdock::gate {
+
+struct ForceFilterConfig {
+  float baseline_tau_s = 0.10f;     // low-pass time constant of the manoeuvre-load baseline
+  float baseline_slew_nps = 30.0f;  // max baseline rate, N/s
+  float freeze_above_n = 2.0f;      // baseline frozen while |contact signal| >= this (threshold)
+};
+
+class ForceFilter {
+ public:
+  // Called at tare: the force is zero by definition, so the median window and the baseline
+  // restart at 0 N (a contact that begins right after ARM is not absorbed into the baseline).
+  void reset();
+  // Feeds one sample; returns the contact signal (N). dt_s > 0 is the time since the last sample.
+  float update(float force_n, float dt_s, const ForceFilterConfig& cfg);
+  [[nodiscard]] float baseline_n() const { return baseline_n_; }
+  [[nodiscard]] float median_n() const { return median_n_; }
+
+ private:
+  float window_[3] = {0.0f, 0.0f, 0.0f};
+  std::uint8_t count_ = 0;
+  float baseline_n_ = 0.0f;
+  float median_n_ = 0.0f;
+};
+
+// Median of three without branches on the data order beyond three compares.
+constexpr float median3(float a, float b, float c) {
+  if (a > b) {
+    const float t = a;
+    a = b;
+    b = t;
+  }
+  // now a <= b
+  if (c <= a) return a;
+  if (c >= b) return b;
+  return c;
+}
+
+}  // namespace airdock::gate

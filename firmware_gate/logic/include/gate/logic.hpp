@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: MIT
+// The gate's decision logic as one pure step function (DESIGN §5, issue 4):
+//   step(config, state, inputs) -> outputs, with state updated in place.
+// "Pure": no clock reads, no globals, no I/O; time comes in as inputs.now_us (airdock::micros_t,
+// already extended from the MCU's 32-bit timer by the caller). The caller (gate/node.hpp) turns
+// CAN frames into Inputs::command / heartbeat and Outputs into frames, servo pulses, backup
+// register and flash writes. The same source builds for the host and the Cortex-M4.
+//
+// States: BOOT -> SELF_TEST -> OPEN -> ARMED -> CLOSING -> CLOSED (latched), and FAULT.
+//  - BOOT: if the backup-register latch says CLOSED (inputs.boot_latched_closed) the gate resumes
+//    CLOSED with the closed pulse in the very first step; otherwise it starts SELF_TEST.
+//  - SELF_TEST: counts load-cell samples over self_test_window_us; fewer than min_sample_rate_hz
+//    (a 10 Hz HX711) is kTooSlow, none is kDisconnected; with servo feedback fitted, the feedback
+//    must read the open position. Passes to OPEN, fails to FAULT.
+//  - OPEN: ARM quotes the configuration hash and tares (mean of the last kTareSamples samples);
+//    refused on a hash mismatch, an active sensor fault or too few samples. Calibrate (known
+//    mass) and parameter writes happen only here (Outputs::store_calibration, config_writable()).
+//  - ARMED: force = scale * (counts - tare); ForceFilter; contact when the filtered force is >=
+//    threshold for debounce_samples consecutive samples. The servo is commanded closed in the
+//    same step and a CONTACT event carries the gate timestamp.
+//  - CLOSING: CLOSED after the travel time (travel_deg / 60 * servo_s_per_60deg plus one PWM
+//    period), or earlier when servo feedback reads the closed position; feedback that has not
+//    arrived by twice the travel time + 50 ms is kServoPosition (FAULT, servo stays closed).
+//  - CLOSED: latched (Outputs::latch_closed is written to backup registers by the caller). Only a
+//    release command with the right confirmation code, while a fresh heartbeat reports a mission
+//    phase in release_phase_mask, opens it. Heartbeat loss, bad frames, sensor faults never do.
+//  - FAULT: servo holds its last command (closed stays closed). SELF_TEST re-runs from FAULT.
+// Faults are bit flags (Fault); heartbeat loss and CAN bus-off are reported flags that never
+// change the state or move the servo. Every command gets exactly one ACK or REJECT event.
+// Cost: O(1), no allocation; at most kMaxEvents events per step.
+#pragma once
+
+#include <cstdint>
+
+#include "airdock/time.hpp"
+#include "gate/force_filter.hpp"
+
+namespace airdock::gate {
+
+enum class State : std::uint8_t {
+  kBoot,
+  kSelfTest,
+  kOpen,
+  kArmed,
+  kClosing,
+  kClosed,
+  kFault,
+  kCount
+};
+const char* to_string(State s);
+
+// Fault and warning flags (a bit set; reported in status frames).
+namespace fault {
+constexpr std::uint16_t kLoadCellStuck = 1u << 0;
+constexpr std::uint16_t kLoadCellDisconnected = 1u << 1;  // no sample within disconnect timeout
+constexpr std::uint16_t kLoadCellSaturated = 1u << 2;
+constexpr std::uint16_t kLoadCellTooSlow = 1u << 3;  // data-ready rate below min_sample_rate_hz
+constexpr std::uint16_t kServoPosition = 1u << 4;    // feedback never reached the commanded end
+constexpr std::uint16_t kCanBusOff = 1u << 5;        // warning: bxCAN went bus-off (recovering)
+constexpr std::uint16_t kHeartbeatLost = 1u << 6;    // warning: onboard heartbeat timed out
+constexpr std::uint16_t kDriver = 1u << 7;           // a driver poll timed out (see counters)
+constexpr std::uint16_t kFlash = 1u << 8;            // calibration sector erase/write failed
+constexpr std::uint16_t kSensorMask =
+    kLoadCellStuck | kLoadCellDisconnected | kLoadCellSaturated | kLoadCellTooSlow;
+constexpr std::uint16_t kStateChanging = kSensorMask | kServoPosition;
+}  // namespace fault
+
+enum class CommandType : std::uint8_t {
+  kNone,
+  kArm,  // arg_u32: configuration hash quoted by the onboard side
+  kDisarm,
+  kTare,
+  kManualClose,
+  kRelease,  // arg_u32: confirmation code
+  kSelfTest,
+  kCalibrate,  // arg_u32: known mass in grams
+  kCount
+};
+
+enum class RejectReason : std::uint8_t {
+  kNone,
+  kWrongState,
+  kHashMismatch,
+  kSensorFault,
+  kNotEnoughSamples,
+  kBadConfirmation,
+  kPhaseNotAllowed,  // heartbeat missing or phase not in release_phase_mask
+  kBadArgument,
+  kCount
+};
+
+struct Command {
+  CommandType type = CommandType::kNone;
+  std::uint32_t arg_u32 = 0;
+};
+
+struct Config {
+  // Calibration (stored in flash): force_n = scale_n_per_count * (counts - tare_counts).
+  float scale_n_per_count = 1.0e-4f;
+  std::int32_t offset_counts = 0;  // zero-load reading from the last calibration
+  float threshold_n = 2.0f;
+  std::uint8_t debounce_samples = 2;  // consecutive samples >= threshold
+  ForceFilterConfig filter{};
+  std::uint16_t servo_open_us = 1000;
+  std::uint16_t servo_closed_us = 2000;
+  std::uint16_t servo_period_us = 20000;  // 20000 (50 Hz analog) or 3003 (333 Hz digital)
+  float travel_deg = 60.0f;
+  float servo_s_per_60deg = 0.08f;
+  float feedback_tolerance_deg = 5.0f;
+  std::uint32_t heartbeat_timeout_us = 500'000;
+  std::uint32_t release_code = 0x5AFE;   // confirmation code a release must carry
+  std::uint32_t release_phase_mask = 0;  // bit p set: mission phase p allows release
+  // Sensor supervision.
+  float min_sample_rate_hz = 40.0f;  // 10 Hz HX711 fails, 80 Hz passes
+  std::uint32_t self_test_window_us = 250'000;
+  std::uint32_t disconnect_timeout_us = 200'000;
+  std::uint32_t stuck_time_us = 500'000;  // identical raw counts for this long = stuck
+  std::int32_t counts_min = -0x800000;    // HX711 24-bit two's complement rails
+  std::int32_t counts_max = 0x7FFFFF;
+  std::uint32_t config_hash = 0;  // CRC-32 of the parameter table, computed by the caller
+};
+
+[[nodiscard]] micros_t travel_time_us(const Config& c);
+
+constexpr std::uint8_t kTareSamples = 16;
+
+struct Inputs {
+  micros_t now_us = 0;
+  bool boot_latched_closed = false;  // backup-register latch read at boot (BOOT state only)
+  bool has_sample = false;           // a new load-cell sample this step
+  std::int32_t sample_counts = 0;
+  bool has_feedback = false;  // servo position tap fitted and read
+  float feedback_deg = 0.0f;  // 0 = open, travel_deg = closed
+  bool has_latch_switch = false;
+  bool latch_switch_closed = false;
+  bool heartbeat = false;  // a valid onboard heartbeat arrived this step
+  std::uint8_t mission_phase = 0;
+  bool can_bus_off = false;   // bxCAN error state right now
+  bool driver_fault = false;  // a driver poll timed out this step
+  Command command{};
+};
+
+enum class EventType : std::uint8_t {
+  kNone,
+  kContact,         // t_us = detection time, value = filtered force (mN)
+  kClosed,          // value = contact-to-closed latency (us)
+  kLatchConfirmed,  // t_us = switch time
+  kFault,           // value = new fault/warning bits
+  kCmdAck,          // cmd = command
+  kCmdReject,       // cmd = command, reason
+  kStateChange,     // value = new state
+  kCount
+};
+
+struct Event {
+  EventType type = EventType::kNone;
+  micros_t t_us = 0;
+  std::int32_t value = 0;
+  CommandType cmd = CommandType::kNone;
+  RejectReason reason = RejectReason::kNone;
+};
+
+constexpr std::uint8_t kMaxEvents = 6;
+
+struct Outputs {
+  std::uint16_t servo_pulse_us = 0;  // 0 = no pulse (BOOT before the decision)
+  bool latch_closed = false;         // desired backup-register latch
+  bool store_calibration = false;    // Config scale/offset changed: write the flash sector
+  float new_scale_n_per_count = 0.0f;
+  std::int32_t new_offset_counts = 0;
+  Event events[kMaxEvents]{};
+  std::uint8_t n_events = 0;
+  void push(const Event& e);
+};
+
+struct GateState {
+  State state = State::kBoot;
+  std::uint16_t faults = 0;   // active fault + warning flags
+  micros_t entered_us = 0;    // time the current state was entered
+  bool servo_closed = false;  // current servo command
+  std::uint16_t servo_pulse_us = 0;
+  // Load cell bookkeeping.
+  std::int32_t ring[kTareSamples]{};
+  std::uint8_t ring_head = 0;
+  std::uint8_t ring_count = 0;
+  std::int32_t tare_counts = 0;
+  bool have_sample = false;
+  micros_t last_sample_us = 0;
+  std::int32_t last_counts = 0;
+  micros_t unchanged_since_us = 0;
+  std::uint32_t self_test_samples = 0;
+  ForceFilter filter{};
+  float force_n = 0.0f;     // calibrated, tared
+  float filtered_n = 0.0f;  // filter output
+  std::uint8_t over_count = 0;
+  // Closing / closed.
+  micros_t contact_us = 0;
+  micros_t closed_us = 0;
+  bool latch_confirmed = false;
+  std::uint32_t last_latency_us = 0;
+  // Heartbeat.
+  bool heartbeat_seen = false;
+  micros_t last_heartbeat_us = 0;
+  std::uint8_t mission_phase = 0;
+  // Counters (saturating).
+  std::uint16_t contacts = 0;
+  std::uint16_t bus_off_count = 0;
+  std::uint16_t heartbeat_losses = 0;
+  std::uint16_t rejected_commands = 0;
+};
+
+// One control-loop iteration. `cfg` is read only; updates `s`; returns what to do.
+Outputs step(const Config& cfg, GateState& s, const Inputs& in);
+
+// Parameter writes and flash writes are allowed only while OPEN (or FAULT outside a latch).
+[[nodiscard]] bool config_writable(const GateState& s);
+
+}  // namespace airdock::gate

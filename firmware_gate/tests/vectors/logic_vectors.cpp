@@ -1,0 +1,600 @@
+// SPDX-License-Identifier: MIT
+// Scenarios over gate::step with a 1 kHz control loop and a load cell at 80 Hz (HX711) or 1 kHz
+// (fast ADC). Forces are turned into counts with the configured calibration, so the vectors
+// exercise the calibration path too.
+#include "logic_vectors.hpp"
+
+#include <cmath>
+#include <cstdint>
+
+#include "gate/logic.hpp"
+
+namespace airdock::gate::vectors {
+namespace {
+
+#define GV_CHECK(cond)                  \
+  do {                                  \
+    ++ctx.checks;                       \
+    if (!(cond)) {                      \
+      if (ctx.failed_expr == nullptr) { \
+        ctx.failed_expr = #cond;        \
+        ctx.failed_line = __LINE__;     \
+      }                                 \
+      return;                           \
+    }                                   \
+  } while (0)
+
+constexpr std::uint32_t kHash = 0xC0FFEE11u;
+constexpr std::int32_t kZeroCounts = 81'234;
+
+struct EventLog {
+  Event e[48]{};
+  std::uint8_t n = 0;
+  void add(const Outputs& o) {
+    for (std::uint8_t i = 0; i < o.n_events; ++i) {
+      if (n < 48) e[n++] = o.events[i];
+    }
+  }
+  [[nodiscard]] int count(EventType t) const {
+    int c = 0;
+    for (std::uint8_t i = 0; i < n; ++i) c += e[i].type == t ? 1 : 0;
+    return c;
+  }
+  [[nodiscard]] const Event* find(EventType t) const {
+    for (std::uint8_t i = 0; i < n; ++i) {
+      if (e[i].type == t) return &e[i];
+    }
+    return nullptr;
+  }
+  [[nodiscard]] const Event* last(EventType t) const {
+    for (int i = n - 1; i >= 0; --i) {
+      if (e[i].type == t) return &e[i];
+    }
+    return nullptr;
+  }
+  void clear() { n = 0; }
+};
+
+// A 1 kHz control loop around gate::step with a scripted load cell and heartbeat.
+struct Bench {
+  explicit Bench(VectorCtx& c, micros_t sample_period_us = 12'500)
+      : ctx(c), period_us(sample_period_us) {
+    cfg.config_hash = kHash;
+    cfg.offset_counts = kZeroCounts;
+    cfg.release_phase_mask = 1u << 5;
+    next_sample_us = now_us;
+  }
+  VectorCtx& ctx;
+  Config cfg{};
+  GateState s{};
+  micros_t now_us = 1'000;
+  micros_t period_us;
+  micros_t next_sample_us;
+  float force_n = 0.0f;
+  bool sensor_connected = true;
+  bool stuck = false;
+  std::int32_t forced_counts = 0;
+  bool use_forced_counts = false;
+  bool heartbeat_on = true;
+  std::uint8_t phase = 5;
+  micros_t next_hb_us = 0;
+  bool boot_latched = false;
+  bool has_feedback = false;
+  float feedback_deg = 0.0f;
+  bool has_latch = false;
+  bool latch_closed = false;
+  bool bus_off = false;
+  Outputs out{};
+  EventLog log{};
+  bool sampled = false;
+
+  [[nodiscard]] std::int32_t counts_for(float f) const {
+    return kZeroCounts + static_cast<std::int32_t>(std::lround(f / cfg.scale_n_per_count));
+  }
+
+  const Outputs& tick(Command cmd = {}) {
+    Inputs in{};
+    in.now_us = now_us;
+    in.boot_latched_closed = boot_latched;
+    sampled = false;
+    if (now_us >= next_sample_us) {
+      next_sample_us += period_us;
+      if (sensor_connected) {
+        in.has_sample = true;
+        in.sample_counts = use_forced_counts ? forced_counts
+                           : stuck
+                               ? kZeroCounts
+                               : counts_for(force_n) + static_cast<std::int32_t>(now_us / 1000 % 7);
+        sampled = true;
+      }
+    }
+    if (heartbeat_on && now_us >= next_hb_us) {
+      next_hb_us = now_us + 100'000;
+      in.heartbeat = true;
+      in.mission_phase = phase;
+    }
+    in.has_feedback = has_feedback;
+    in.feedback_deg = feedback_deg;
+    in.has_latch_switch = has_latch;
+    in.latch_switch_closed = latch_closed;
+    in.can_bus_off = bus_off;
+    in.command = cmd;
+    if (ctx.before_step != nullptr) ctx.before_step();
+    out = step(cfg, s, in);
+    if (ctx.after_step != nullptr) ctx.after_step();
+    log.add(out);
+    now_us += 1'000;
+    return out;
+  }
+  void run_ms(int ms) {
+    for (int i = 0; i < ms; ++i) tick();
+  }
+  // Boots, passes self-test, and arms with the right hash.
+  bool to_armed() {
+    run_ms(300);
+    if (s.state != State::kOpen) return false;
+    tick(Command{CommandType::kArm, kHash});
+    return s.state == State::kArmed;
+  }
+};
+
+void boot_self_test_open(VectorCtx& ctx) {
+  Bench b(ctx);
+  b.tick();
+  GV_CHECK(b.s.state == State::kSelfTest);
+  GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_open_us);
+  b.run_ms(300);
+  GV_CHECK(b.s.state == State::kOpen);
+  GV_CHECK(b.s.faults == 0);
+  GV_CHECK(!b.out.latch_closed);
+}
+
+void self_test_10hz_is_too_slow(VectorCtx& ctx) {
+  Bench b(ctx, 100'000);
+  b.run_ms(300);
+  GV_CHECK(b.s.state == State::kFault);
+  GV_CHECK((b.s.faults & fault::kLoadCellTooSlow) != 0);
+  GV_CHECK(b.log.count(EventType::kFault) == 1);
+}
+
+void self_test_no_data_ready_is_disconnected(VectorCtx& ctx) {
+  Bench b(ctx);
+  b.sensor_connected = false;
+  b.run_ms(300);
+  GV_CHECK(b.s.state == State::kFault);
+  GV_CHECK((b.s.faults & fault::kLoadCellDisconnected) != 0);
+}
+
+void self_test_servo_feedback_checked(VectorCtx& ctx) {
+  Bench b(ctx);
+  b.has_feedback = true;
+  b.feedback_deg = 30.0f;  // stuck half way
+  b.run_ms(300);
+  GV_CHECK(b.s.state == State::kFault);
+  GV_CHECK((b.s.faults & fault::kServoPosition) != 0);
+  // The fault clears by a self-test once the servo reads open.
+  b.feedback_deg = 1.0f;
+  b.tick(Command{CommandType::kSelfTest, 0});
+  GV_CHECK(b.s.state == State::kSelfTest);
+  b.run_ms(300);
+  GV_CHECK(b.s.state == State::kOpen);
+}
+
+void boot_latched_resumes_closed(VectorCtx& ctx) {
+  Bench b(ctx);
+  b.boot_latched = true;
+  b.tick();
+  GV_CHECK(b.s.state == State::kClosed);
+  GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_closed_us);
+  GV_CHECK(b.out.latch_closed);
+  b.heartbeat_on = false;
+  b.run_ms(2'000);
+  GV_CHECK(b.s.state == State::kClosed);
+  GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_closed_us);
+}
+
+void arm_quotes_hash_and_tares(VectorCtx& ctx) {
+  Bench b(ctx);
+  b.run_ms(300);
+  b.force_n = 0.7f;  // a steady preload: tare must remove it
+  b.run_ms(300);
+  b.tick(Command{CommandType::kArm, kHash ^ 1u});
+  GV_CHECK(b.s.state == State::kOpen);
+  const Event* r = b.log.last(EventType::kCmdReject);
+  GV_CHECK(r != nullptr && r->reason == RejectReason::kHashMismatch && r->cmd == CommandType::kArm);
+  b.tick(Command{CommandType::kArm, kHash});
+  GV_CHECK(b.s.state == State::kArmed);
+  GV_CHECK(b.log.last(EventType::kCmdAck)->cmd == CommandType::kArm);
+  b.run_ms(100);
+  GV_CHECK(std::fabs(b.s.force_n) < 0.05f);
+  // ARM again while armed: wrong state.
+  b.tick(Command{CommandType::kArm, kHash});
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kWrongState);
+  b.tick(Command{CommandType::kDisarm, 0});
+  GV_CHECK(b.s.state == State::kOpen);
+  b.tick(Command{CommandType::kDisarm, 0});
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kWrongState);
+}
+
+void arm_refused_on_sensor_fault(VectorCtx& ctx) {
+  Bench b(ctx, 100'000);  // too slow -> FAULT
+  b.run_ms(300);
+  b.tick(Command{CommandType::kArm, kHash});
+  GV_CHECK(b.s.state == State::kFault);
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kWrongState);
+}
+
+void contact_closes_in_same_iteration(VectorCtx& ctx) {
+  Bench b(ctx);
+  GV_CHECK(b.to_armed());
+  b.run_ms(200);
+  b.force_n = 5.0f;
+  int iterations = 0;
+  while (b.s.state == State::kArmed && iterations < 200) {
+    b.tick();
+    ++iterations;
+  }
+  GV_CHECK(b.s.state == State::kClosing);
+  // The step that detected contact already carries the closed pulse and the latch.
+  GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_closed_us);
+  GV_CHECK(b.out.latch_closed);
+  const Event* c = b.log.find(EventType::kContact);
+  GV_CHECK(c != nullptr);
+  GV_CHECK(c->value > 2000);
+  // Median delay 1 sample + debounce 2 samples: detection on the 3rd sample after the step.
+  GV_CHECK(iterations <= 3 * 13);
+  const micros_t contact_us = c->t_us;
+  b.run_ms(150);
+  GV_CHECK(b.s.state == State::kClosed);
+  const Event* cl = b.log.find(EventType::kClosed);
+  GV_CHECK(cl != nullptr);
+  GV_CHECK(cl->value == static_cast<std::int32_t>(travel_time_us(b.cfg)));
+  GV_CHECK(cl->t_us - contact_us == travel_time_us(b.cfg));
+  GV_CHECK(b.s.contacts == 1);
+}
+
+void single_spike_does_not_close(VectorCtx& ctx) {
+  Bench b(ctx, 1'000);
+  b.cfg.debounce_samples = 3;
+  GV_CHECK(b.to_armed());
+  b.run_ms(100);
+  for (int k = 0; k < 20; ++k) {
+    b.force_n = 50.0f;  // one-sample spike (1 kHz): the median removes it
+    b.tick();
+    b.force_n = 0.0f;
+    b.run_ms(20);
+  }
+  for (int k = 0; k < 20; ++k) {
+    b.force_n = 50.0f;  // two-sample pulses pass the median but not a 3-sample debounce
+    b.tick();
+    b.tick();
+    b.force_n = 0.0f;
+    b.run_ms(20);
+  }
+  GV_CHECK(b.s.state == State::kArmed);
+  GV_CHECK(b.log.count(EventType::kContact) == 0);
+}
+
+void heartbeat_loss_reported_never_moves_servo(VectorCtx& ctx) {
+  Bench b(ctx);
+  GV_CHECK(b.to_armed());
+  b.heartbeat_on = false;
+  b.run_ms(700);
+  GV_CHECK((b.s.faults & fault::kHeartbeatLost) != 0);
+  GV_CHECK(b.s.state == State::kArmed);
+  GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_open_us);
+  GV_CHECK(b.s.heartbeat_losses == 1);
+  b.heartbeat_on = true;
+  b.run_ms(2);
+  GV_CHECK((b.s.faults & fault::kHeartbeatLost) == 0);
+  b.tick(Command{CommandType::kManualClose, 0});
+  b.run_ms(200);
+  GV_CHECK(b.s.state == State::kClosed);
+  b.heartbeat_on = false;
+  b.run_ms(2'000);
+  GV_CHECK(b.s.state == State::kClosed);
+  GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_closed_us);
+  GV_CHECK(b.s.heartbeat_losses == 2);
+}
+
+void release_needs_code_and_phase(VectorCtx& ctx) {
+  Bench b(ctx);
+  GV_CHECK(b.to_armed());
+  b.tick(Command{CommandType::kRelease, b.cfg.release_code});
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kWrongState);
+  b.force_n = 6.0f;
+  b.run_ms(200);
+  GV_CHECK(b.s.state == State::kClosed);
+  b.tick(Command{CommandType::kRelease, b.cfg.release_code + 1u});
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kBadConfirmation);
+  b.phase = 2;  // a phase that does not allow release
+  b.run_ms(150);
+  b.tick(Command{CommandType::kRelease, b.cfg.release_code});
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kPhaseNotAllowed);
+  b.heartbeat_on = false;  // allowed phase but stale heartbeat
+  b.phase = 5;
+  b.run_ms(700);
+  b.tick(Command{CommandType::kRelease, b.cfg.release_code});
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kPhaseNotAllowed);
+  GV_CHECK(b.s.state == State::kClosed);
+  GV_CHECK(b.s.rejected_commands == 4);
+  b.heartbeat_on = true;
+  b.run_ms(2);
+  b.tick(Command{CommandType::kRelease, b.cfg.release_code});
+  GV_CHECK(b.s.state == State::kOpen);
+  GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_open_us);
+  GV_CHECK(!b.out.latch_closed);
+}
+
+void sensor_stuck_saturated_disconnected(VectorCtx& ctx) {
+  {
+    Bench b(ctx);
+    GV_CHECK(b.to_armed());
+    b.stuck = true;
+    b.run_ms(700);
+    GV_CHECK(b.s.state == State::kFault);
+    GV_CHECK((b.s.faults & fault::kLoadCellStuck) != 0);
+    GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_open_us);
+  }
+  {
+    Bench b(ctx);
+    GV_CHECK(b.to_armed());
+    b.use_forced_counts = true;
+    b.forced_counts = b.cfg.counts_max;
+    b.run_ms(20);
+    GV_CHECK(b.s.state == State::kFault);
+    GV_CHECK((b.s.faults & fault::kLoadCellSaturated) != 0);
+  }
+  {
+    Bench b(ctx);
+    GV_CHECK(b.to_armed());
+    b.sensor_connected = false;
+    b.run_ms(250);
+    GV_CHECK(b.s.state == State::kFault);
+    GV_CHECK((b.s.faults & fault::kLoadCellDisconnected) != 0);
+    // Recovers through a self-test once samples flow again.
+    b.sensor_connected = true;
+    b.tick(Command{CommandType::kSelfTest, 0});
+    b.run_ms(300);
+    GV_CHECK(b.s.state == State::kOpen);
+  }
+  {
+    // A sensor fault after closing does not open the gate.
+    Bench b(ctx);
+    GV_CHECK(b.to_armed());
+    b.tick(Command{CommandType::kManualClose, 0});
+    b.run_ms(200);
+    b.sensor_connected = false;
+    b.run_ms(500);
+    GV_CHECK(b.s.state == State::kClosed);
+    GV_CHECK((b.s.faults & fault::kLoadCellDisconnected) != 0);
+    GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_closed_us);
+  }
+}
+
+void servo_feedback_and_position_fault(VectorCtx& ctx) {
+  {
+    Bench b(ctx);
+    b.has_feedback = true;
+    GV_CHECK(b.to_armed());
+    b.tick(Command{CommandType::kManualClose, 0});
+    b.run_ms(30);
+    b.feedback_deg = b.cfg.travel_deg - 1.0f;  // feedback arrives before the nominal travel time
+    b.tick();
+    GV_CHECK(b.s.state == State::kClosed);
+    GV_CHECK(b.log.find(EventType::kClosed)->value < travel_time_us(b.cfg));
+  }
+  {
+    Bench b(ctx);
+    b.has_feedback = true;
+    GV_CHECK(b.to_armed());
+    b.tick(Command{CommandType::kManualClose, 0});
+    b.feedback_deg = 20.0f;  // jammed
+    b.run_ms(400);
+    GV_CHECK(b.s.state == State::kFault);
+    GV_CHECK((b.s.faults & fault::kServoPosition) != 0);
+    GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_closed_us);
+    GV_CHECK(b.out.latch_closed);
+    // A self-test may not run while the servo holds closed.
+    b.tick(Command{CommandType::kSelfTest, 0});
+    GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kWrongState);
+  }
+}
+
+void latch_switch_confirms(VectorCtx& ctx) {
+  Bench b(ctx);
+  b.has_latch = true;
+  GV_CHECK(b.to_armed());
+  b.tick(Command{CommandType::kManualClose, 0});
+  b.run_ms(150);
+  GV_CHECK(b.s.state == State::kClosed);
+  GV_CHECK(b.log.count(EventType::kLatchConfirmed) == 0);
+  b.latch_closed = true;
+  b.run_ms(10);
+  GV_CHECK(b.log.count(EventType::kLatchConfirmed) == 1);
+}
+
+void bus_off_counted_never_moves(VectorCtx& ctx) {
+  Bench b(ctx);
+  GV_CHECK(b.to_armed());
+  for (int k = 0; k < 3; ++k) {
+    b.bus_off = true;
+    b.run_ms(5);
+    GV_CHECK((b.s.faults & fault::kCanBusOff) != 0);
+    GV_CHECK(b.s.state == State::kArmed);
+    b.bus_off = false;
+    b.run_ms(5);
+    GV_CHECK((b.s.faults & fault::kCanBusOff) == 0);
+  }
+  GV_CHECK(b.s.bus_off_count == 3);
+  GV_CHECK(b.log.count(EventType::kFault) == 3);
+}
+
+void calibrate_with_known_mass(VectorCtx& ctx) {
+  Bench b(ctx);
+  b.run_ms(300);
+  b.tick(Command{CommandType::kTare, 0});
+  GV_CHECK(b.log.last(EventType::kCmdAck)->cmd == CommandType::kTare);
+  // 500 g hanging: true scale is the Bench's 1e-4 N/count.
+  b.force_n = 0.5f * 9.80665f;
+  b.run_ms(300);
+  const Outputs& o = b.tick(Command{CommandType::kCalibrate, 500});
+  GV_CHECK(o.store_calibration);
+  GV_CHECK(std::fabs(o.new_scale_n_per_count - 1.0e-4f) < 2.0e-6f);
+  GV_CHECK(std::abs(o.new_offset_counts - kZeroCounts) < 8);
+  b.tick(Command{CommandType::kCalibrate, 0});
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kBadArgument);
+  b.force_n = 0.0f;
+  b.run_ms(300);
+  b.tick(Command{CommandType::kCalibrate, 500});  // nothing hanging
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kBadArgument);
+  GV_CHECK(config_writable(b.s));
+  b.tick(Command{CommandType::kArm, kHash});
+  GV_CHECK(!config_writable(b.s));
+  b.tick(Command{CommandType::kCalibrate, 500});
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kWrongState);
+}
+
+void manual_close_and_wrong_states(VectorCtx& ctx) {
+  Bench b(ctx);
+  b.tick(Command{CommandType::kManualClose, 0});  // SELF_TEST
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kWrongState);
+  b.run_ms(300);
+  b.tick(Command{CommandType::kManualClose, 0});
+  GV_CHECK(b.s.state == State::kClosing);
+  GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_closed_us);
+  b.tick(Command{CommandType::kTare, 0});
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kWrongState);
+  b.run_ms(150);
+  GV_CHECK(b.s.state == State::kClosed);
+  // Every command was answered exactly once.
+  GV_CHECK(b.log.count(EventType::kCmdAck) + b.log.count(EventType::kCmdReject) == 3);
+}
+
+void time_beyond_32_bits(VectorCtx& ctx) {
+  // The logic runs on 64-bit time: a gate that has been up past the 32-bit wrap (71.6 min)
+  // behaves the same.
+  Bench b(ctx);
+  b.now_us = (micros_t{1} << 32) - 150'000;
+  b.next_sample_us = b.now_us;
+  b.next_hb_us = b.now_us;
+  GV_CHECK(b.to_armed());
+  b.force_n = 5.0f;
+  b.run_ms(200);
+  GV_CHECK(b.s.state == State::kClosed);
+  GV_CHECK(b.log.find(EventType::kClosed)->value ==
+           static_cast<std::int32_t>(travel_time_us(b.cfg)));
+  GV_CHECK((b.s.faults & fault::kHeartbeatLost) == 0);
+}
+
+// Deterministic generator for the vibration and manoeuvre traces.
+struct XorShift {
+  std::uint32_t x;
+  float uniform() {  // [-1, 1)
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    return static_cast<float>(x >> 8) * (2.0f / 16777216.0f) - 1.0f;
+  }
+};
+
+// Hover vibration (blade-pass 120-180 Hz, 0.6 N, drifting) + manoeuvre loads (two slow
+// raised-cosine loads from the tared hover up to ~4 N, the arm's inertial load under climbs and
+// turns, at most ~7.5 N/s) + noise. Starts at 0 N with zero slope: the gate is tared in hover.
+struct Trace {
+  explicit Trace(std::uint32_t seed) : rng{seed} {
+    vib_hz = 150.0f + 30.0f * rng.uniform();
+    a1 = 1.5f * (0.8f + 0.2f * rng.uniform());
+    a2 = 0.8f * (0.8f + 0.2f * rng.uniform());
+    f1 = 0.3f * (0.9f + 0.1f * rng.uniform());
+    f2 = 0.9f * (0.9f + 0.1f * rng.uniform());
+  }
+  XorShift rng;
+  float vib_hz, a1, a2, f1, f2;
+  float at(micros_t t_us) {
+    const float t = static_cast<float>(t_us % 100'000'000) * 1.0e-6f;
+    constexpr float kTwoPi = 6.2831853f;
+    const float vib =
+        0.6f * std::sin(kTwoPi * vib_hz * t) * (0.8f + 0.2f * std::sin(kTwoPi * 0.7f * t));
+    const float man =
+        a1 * (1.0f - std::cos(kTwoPi * f1 * t)) + a2 * (1.0f - std::cos(kTwoPi * f2 * t));
+    const float noise = 0.03f * (rng.uniform() + rng.uniform() + rng.uniform());
+    return vib + man + noise;
+  }
+};
+
+void no_false_close(VectorCtx& ctx, micros_t period_us, std::uint32_t seed, int seconds) {
+  Bench b(ctx, period_us);
+  b.cfg.debounce_samples = period_us <= 1'000 ? 3 : 2;
+  GV_CHECK(b.to_armed());
+  Trace tr(seed);
+  int raw_over = 0;
+  int raw_over_max = 0;
+  const micros_t t0 = b.now_us;
+  while (b.now_us - t0 < static_cast<micros_t>(seconds) * 1'000'000) {
+    b.force_n = tr.at(b.now_us - t0);
+    b.tick();
+    if (b.sampled) {
+      // What a bare threshold on the tared force would do.
+      raw_over = b.s.force_n >= b.cfg.threshold_n ? raw_over + 1 : 0;
+      if (raw_over > raw_over_max) raw_over_max = raw_over;
+    }
+  }
+  GV_CHECK(b.s.state == State::kArmed);
+  GV_CHECK(b.log.count(EventType::kContact) == 0);
+  // The trace is hard: an unfiltered threshold with the same debounce would have closed.
+  GV_CHECK(raw_over_max >= b.cfg.debounce_samples);
+  // And a real contact on top of the same loads is still caught quickly.
+  const micros_t contact_at = b.now_us;
+  int it = 0;
+  while (b.s.state == State::kArmed && it < 500) {
+    b.force_n = tr.at(b.now_us - t0) + 6.0f;
+    b.tick();
+    ++it;
+  }
+  GV_CHECK(b.s.state == State::kClosing);
+  GV_CHECK(b.log.find(EventType::kContact)->t_us - contact_at <=
+           (b.cfg.debounce_samples + 2) * period_us);
+}
+
+void no_false_close_hx711(VectorCtx& ctx) {
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    no_false_close(ctx, 12'500, seed * 7919u, 20);
+    if (ctx.failed_expr != nullptr) return;
+  }
+}
+
+void no_false_close_fast_adc(VectorCtx& ctx) {
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    no_false_close(ctx, 1'000, seed * 104729u, 20);
+    if (ctx.failed_expr != nullptr) return;
+  }
+}
+
+}  // namespace
+
+const Vector kVectors[] = {
+    {"boot_self_test_open", boot_self_test_open},
+    {"self_test_10hz_is_too_slow", self_test_10hz_is_too_slow},
+    {"self_test_no_data_ready_is_disconnected", self_test_no_data_ready_is_disconnected},
+    {"self_test_servo_feedback_checked", self_test_servo_feedback_checked},
+    {"boot_latched_resumes_closed", boot_latched_resumes_closed},
+    {"arm_quotes_hash_and_tares", arm_quotes_hash_and_tares},
+    {"arm_refused_on_sensor_fault", arm_refused_on_sensor_fault},
+    {"contact_closes_in_same_iteration", contact_closes_in_same_iteration},
+    {"single_spike_does_not_close", single_spike_does_not_close},
+    {"heartbeat_loss_reported_never_moves_servo", heartbeat_loss_reported_never_moves_servo},
+    {"release_needs_code_and_phase", release_needs_code_and_phase},
+    {"sensor_stuck_saturated_disconnected", sensor_stuck_saturated_disconnected},
+    {"servo_feedback_and_position_fault", servo_feedback_and_position_fault},
+    {"latch_switch_confirms", latch_switch_confirms},
+    {"bus_off_counted_never_moves", bus_off_counted_never_moves},
+    {"calibrate_with_known_mass", calibrate_with_known_mass},
+    {"manual_close_and_wrong_states", manual_close_and_wrong_states},
+    {"time_beyond_32_bits", time_beyond_32_bits},
+    {"no_false_close_hx711", no_false_close_hx711},
+    {"no_false_close_fast_adc", no_false_close_fast_adc},
+};
+const std::size_t kNumVectors = sizeof(kVectors) / sizeof(kVectors[0]);
+
+}  // namespace airdock::gate::vectors
