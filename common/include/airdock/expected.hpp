@@ -24,8 +24,8 @@ constexpr Unexpected<E> unexpected(E e) {
 template <typename T, typename E>
 class Expected {
  public:
-  constexpr Expected(const T& v) : value_(v), ok_(true) {}              // NOLINT: implicit by design
-  constexpr Expected(T&& v) : value_(std::move(v)), ok_(true) {}        // NOLINT
+  constexpr Expected(const T& v) : value_(v), ok_(true) {}        // NOLINT: implicit by design
+  constexpr Expected(T&& v) : value_(std::move(v)), ok_(true) {}  // NOLINT
   constexpr Expected(Unexpected<E> u) : error_(u.error), ok_(false) {}  // NOLINT
 
   [[nodiscard]] constexpr bool has_value() const { return ok_; }

@@ -13,7 +13,9 @@ using micros_t = std::int64_t;
 
 constexpr micros_t kMicrosPerSecond = 1'000'000;
 
-constexpr double to_seconds(micros_t t_us) { return static_cast<double>(t_us) * 1e-6; }
+constexpr double to_seconds(micros_t t_us) {
+  return static_cast<double>(t_us) * 1e-6;
+}
 constexpr micros_t from_seconds(double t_s) {
   return static_cast<micros_t>(t_s * 1e6 + (t_s >= 0.0 ? 0.5 : -0.5));
 }
