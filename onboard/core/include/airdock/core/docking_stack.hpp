@@ -1,0 +1,164 @@
+// SPDX-License-Identifier: MIT
+// DockingStack: the whole onboard flight core behind one object, for the vehicle's real-time
+// loop and for the bench's simulated missions. Feed it timestamped measurements as they
+// arrive, call step(now_us) at the control rate (e.g. 100 Hz), send the returned attitude +
+// thrust setpoint and gate command. Everything is SI, world local NED, body FRD, time
+// micros_t of one monotonic clock (the bench: simulated time).
+//
+//   leader GNSS fix / camera tag position -> LeaderFilter (ours) or PaperLeaderEstimator
+//   follower IMU / GNSS                    -> FollowerEkf (+ disturbance estimate)
+//   mission_step() decides; Planner (horizon search, approach, replan, escape); LqrController;
+//   g_kin -> AttitudeSetpoint.
+//
+// Inputs are never trusted: non-finite values are rejected with a status; measurement
+// timestamps are capture times (latency compensated inside). Outputs are always within the
+// configured limits (thrust in [thrust_min, thrust_max], tilt <= tilt_max); when the mission
+// says kIdle the setpoint is flagged not to be sent. step() allocates nothing in the steady
+// state (the planner's vectors are sized at construction). Not thread-safe: one owner.
+#pragma once
+
+#include <cstdint>
+
+#include "airdock/core/attitude.hpp"
+#include "airdock/core/follower_ekf.hpp"
+#include "airdock/core/leader_filter.hpp"
+#include "airdock/core/leader_ls.hpp"
+#include "airdock/core/lqr.hpp"
+#include "airdock/core/mission.hpp"
+#include "airdock/core/planner.hpp"
+
+namespace airdock::core {
+
+struct DockingStackConfig {
+  LeaderFilterConfig leader{};
+  bool use_paper_leader = false;  // baseline: the seed paper's estimator instead
+  PaperLeaderConfig paper{};
+  FollowerEkfConfig ekf{};
+  PlannerConfig planner{};
+  LqrConfig lqr{};
+  AttitudeConfig attitude{};
+  MissionConfig mission{};
+  double bar_yaw_rad = 0.0;  // heading of the bar axis (platform frame x)
+  airdock::micros_t replan_period_us = 100'000;
+  airdock::micros_t search_period_us = 200'000;
+  bool estimate_hover_thrust = true;  // HoverThrustEstimator while holding
+  double descent_slip_mps = 0.3;      // kRampDown: faster descent = load not on the bar
+};
+
+enum class StackError : std::uint8_t { kLqrDesign = 0, kBadConfig };
+const char* to_string(StackError e);
+
+struct GateInput {
+  airdock::micros_t t_us = 0;  // receive time on the onboard clock
+  GateState state = GateState::kUnknown;
+  std::uint8_t events = 0;  // GateEventBits carried by this frame (accumulated)
+  bool self_test_ok = false;
+  bool config_hash_ok = false;
+};
+
+struct VehicleStatus {
+  airdock::micros_t t_us = 0;
+  bool offboard_active = false;
+  bool armed = false;
+};
+
+struct StackDiagnostics {
+  MissionPhase phase = MissionPhase::kPreflight;
+  AbortCause cause = AbortCause::kNone;
+  int attempt = 0;
+  // Leader.
+  bool leader_ok = false;
+  bool have_prediction = false;
+  LeaderPrediction bar_now{};  // the bar's estimate at now
+  LeaderPrediction bar_tf{};   // predicted D(T_f) of the current plan
+  FusionReport last_leader_fusion{};
+  // Plan / reference.
+  bool have_plan = false;
+  bool plan_valid = false;
+  Plan plan{};
+  RefState ref{};
+  ReplanStatus last_replan = ReplanStatus::kNoPlan;
+  PlanError last_plan_error = PlanError::kNoPlan;
+  double last_search_T_s = 0.0;
+  // Follower.
+  Vec3 p_hat_m = Vec3::Zero();
+  Vec3 v_hat_mps = Vec3::Zero();
+  double yaw_hat_rad = 0.0;
+  Vec3 d_hat_mps2 = Vec3::Zero();
+  double hover_thrust = 0.5;
+  Vec3 gate_point_m = Vec3::Zero();  // p_hat + R_W_B r_gate
+  LqrOutput lqr{};
+};
+
+struct StackOutput {
+  bool send_setpoint = false;  // false in kIdle: leave the autopilot alone
+  AttitudeSetpoint setpoint{};
+  ControlMode control = ControlMode::kIdle;
+  GateCommand gate_command = GateCommand::kNone;
+  bool request_disarm = false;  // kDocked: forced disarm (PX4 needs the force code)
+  MissionPhase phase = MissionPhase::kPreflight;
+  StackDiagnostics diag{};
+};
+
+class DockingStack {
+ public:
+  static Expected<DockingStack, StackError> create(const DockingStackConfig& cfg);
+
+  // Leader measurements (capture time, position NED, per-axis sigma, receive time now_us).
+  FusionStatus on_leader_gnss(airdock::micros_t t_capture_us, const Vec3& p_antenna_m,
+                              const Vec3& sigma_m, airdock::micros_t now_us);
+  FusionStatus on_leader_tag(airdock::micros_t t_capture_us, const Vec3& p_tag_m,
+                             const Vec3& sigma_m, airdock::micros_t now_us);
+  void on_imu(const ImuSample& imu);
+  EkfUpdate on_follower_gnss(const GnssFix& fix, airdock::micros_t now_us);
+  EkfUpdate on_follower_heading(airdock::micros_t t_capture_us, double yaw_rad, double sigma_rad,
+                                airdock::micros_t now_us);
+  void on_gate(const GateInput& g);
+  void on_vehicle(const VehicleStatus& v);
+
+  StackOutput step(airdock::micros_t now_us);
+
+  const LeaderPredictor& leader() const;
+  const LeaderFilter& leader_filter() const { return leader_; }
+  const FollowerEkf& ekf() const { return ekf_; }
+  const Planner& planner() const { return planner_; }
+  const MissionState& mission() const { return mission_; }
+
+ private:
+  explicit DockingStack(const DockingStackConfig& cfg);
+  RefState hold_ref() const;
+  bool geofence_breach() const;
+
+  DockingStackConfig cfg_;
+  LeaderFilter leader_;
+  PaperLeaderEstimator paper_;
+  FollowerEkf ekf_;
+  Planner planner_;
+  LqrController lqr_;
+  HoverThrustEstimator hover_;
+  MissionState mission_{};
+  // Latest inputs.
+  GateInput gate_{};
+  std::uint8_t gate_events_ = 0;
+  airdock::micros_t gate_last_us_ = INT64_MIN;
+  VehicleStatus vehicle_{};
+  airdock::micros_t tag_last_us_ = INT64_MIN;
+  airdock::micros_t own_fix_last_us_ = INT64_MIN;
+  bool rtk_fixed_ = false;
+  airdock::micros_t leader_last_us_ = INT64_MIN;
+  // Control state.
+  bool have_hold_ = false;
+  RefState hold_{};
+  airdock::micros_t last_replan_us_ = INT64_MIN;
+  airdock::micros_t last_search_us_ = INT64_MIN;
+  bool have_search_ = false;
+  HorizonChoice search_{};
+  bool have_escape_ = false;
+  AttitudeSetpoint last_sp_{};
+  airdock::micros_t last_step_us_ = INT64_MIN;
+  double ramp_scale_ = 1.0;
+  double ramp_d0_m_ = 0.0;
+  StackDiagnostics diag_{};
+};
+
+}  // namespace airdock::core

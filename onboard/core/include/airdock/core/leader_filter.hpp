@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: MIT
+// LeaderFilter: our estimator of the docking bar's motion (better than the paper's on the same
+// data). World frame local NED, SI units, time micros_t.
+//
+// Model (per NED axis, the axes are decoupled; measurement noise is per axis):
+//   bar position p, velocity v, [acceleration a], and b = GNSS-minus-vision bias.
+//   CV: x = [p v b], white acceleration noise of spectral density q_acc (m^2/s^3);
+//   CA: x = [p v a b], white jerk noise q_jerk (m^2/s^5); the bias is a random walk q_bias
+//   (m^2/s). Continuous-time noise discretised exactly, so tuning does not depend on the rate.
+//   Both models run side by side on every axis; each axis reports the model with the higher
+//   exponentially-weighted innovation log-likelihood ("model choice by residuals").
+// Measurements (both 3-D positions with per-axis sigma):
+//   GNSS antenna: z = p + R_W_P r_antenna_P + b      (R_W_P: platform yaw, set_platform_yaw)
+//   vision (tag): z = p + R_W_P r_marker_P
+//   The vision frame is the reference because the follower flies in it (its camera measures the
+//   bar relative to itself); when the tag is out of view the filter coasts on GNSS, corrected by
+//   the last bias estimate (vision_age_us() tells how long).
+// Fusion at capture time: the filter state lives at the newest fused capture time. A sample
+// newer than that is fused directly (kFusedCurrent); an older one (out of sequence, within
+// max_delay_us and within the history) is fused by restoring the snapshot before it and
+// re-fusing the later buffered samples (kFusedOosm, exact). Stamped later than now_us + max
+// future skew: kRejectTooNew; older than now_us - max_delay_us or than the history:
+// kRejectTooOld. Chi-square gate on the 3-dof normalised innovation squared: kRejectNis, with
+// per-source counters and a consecutive-reject count (after max_consecutive_rejects the filter
+// re-initialises on the next sample and flags diverged()).
+// Prediction: predict(t) propagates the chosen model of each axis to t and returns the bar's
+// position, velocity, acceleration and their covariance (the bias is excluded: vision frame).
+// Cost: an in-order update is ~1 us (six tiny KFs); an OOSM update re-fuses up to kHistory
+// samples. No allocation after construction (fixed-size ring buffers).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "airdock/core/leader_prediction.hpp"
+
+namespace airdock::core {
+
+enum class FusionStatus : std::uint8_t {
+  kFusedCurrent = 0,
+  kFusedOosm,
+  kFusedInit,       // first sample (or after reset / divergence): initialised the filter
+  kRejectNis,       // failed the chi-square gate
+  kRejectCov,       // innovation covariance not positive / not finite
+  kRejectTooOld,    // older than max_delay or than the history buffer
+  kRejectTooNew,    // stamped in the future
+  kRejectBadInput,  // non-finite value or sigma <= 0
+  kCount
+};
+const char* to_string(FusionStatus s);
+constexpr bool is_fused(FusionStatus s) {
+  return s == FusionStatus::kFusedCurrent || s == FusionStatus::kFusedOosm ||
+         s == FusionStatus::kFusedInit;
+}
+
+enum class LeaderSource : std::uint8_t { kGnss = 0, kVision = 1, kCount };
+enum class MotionModel : std::uint8_t { kConstantVelocity = 0, kConstantAcceleration = 1 };
+
+struct LeaderFilterConfig {
+  double q_acc_m2ps3 = 0.05;                    // CV model: white-acceleration spectral density
+  double q_jerk_m2ps5 = 0.05;                   // CA model: white-jerk spectral density
+  double q_bias_m2ps = 1e-5;                    // GNSS-vision bias random walk
+  double init_sigma_v_mps = 2.0;                // prior on velocity at initialisation
+  double init_sigma_a_mps2 = 1.0;               // prior on acceleration (CA)
+  double init_sigma_bias_m = 0.3;               // prior on the GNSS-vision bias
+  double nis_gate = 16.27;                      // chi-square 3 dof, 99.9 %
+  int max_consecutive_rejects = 10;             // then re-initialise (diverged)
+  airdock::micros_t max_delay_us = 500'000;     // older captures are rejected (PX4 VTE: 500 ms)
+  airdock::micros_t max_future_us = 5'000;      // allowed clock skew into the future
+  airdock::micros_t max_ahead_us = 30'000'000;  // predict() refuses further than this
+  double model_forget = 0.97;                   // EW factor of the per-model log-likelihood
+  bool use_ca_model = true;                     // false: CV only
+  Vec3 r_antenna_P_m = Vec3::Zero();            // GNSS antenna relative to the bar, platform frame
+  Vec3 r_marker_P_m = Vec3(0.0, 0.0, -0.2);     // tag relative to the bar (tag 0.2 m above)
+};
+
+struct FusionCounters {
+  std::array<std::array<std::uint32_t, static_cast<int>(FusionStatus::kCount)>,
+             static_cast<int>(LeaderSource::kCount)>
+      n{};
+  std::uint32_t count(LeaderSource s, FusionStatus f) const {
+    return n[static_cast<int>(s)][static_cast<int>(f)];
+  }
+};
+
+// Diagnostics of the last fusion attempt (as PX4 VTE logs them).
+struct FusionReport {
+  FusionStatus status = FusionStatus::kRejectBadInput;
+  LeaderSource source = LeaderSource::kGnss;
+  Vec3 innovation_m = Vec3::Zero();
+  Vec3 innovation_var_m2 = Vec3::Zero();
+  double nis = 0.0;         // sum over axes of innovation^2 / variance
+  double test_ratio = 0.0;  // nis / nis_gate
+};
+
+class LeaderFilter final : public LeaderPredictor {
+ public:
+  static constexpr int kHistory = 48;  // buffered fused samples for OOSM
+
+  explicit LeaderFilter(const LeaderFilterConfig& cfg = {});
+  void reset();
+  // Heading of the platform frame P (bar axis = P's x), used to rotate the lever arms.
+  void set_platform_yaw(double yaw_rad);
+
+  // sigma: per-axis standard deviation (m) of the measurement. now_us: the receive time.
+  FusionStatus fuse_gnss(airdock::micros_t t_capture_us, const Vec3& p_antenna_m,
+                         const Vec3& sigma_m, airdock::micros_t now_us);
+  FusionStatus fuse_vision(airdock::micros_t t_capture_us, const Vec3& p_tag_m, const Vec3& sigma_m,
+                           airdock::micros_t now_us);
+
+  bool initialised() const { return init_; }
+  // True once after re-initialisation caused by consecutive rejects (cleared by reset()).
+  bool diverged() const { return diverged_; }
+  int consecutive_rejects() const { return consecutive_rejects_; }
+  airdock::micros_t state_time_us() const { return t_us_; }
+  // Time of the newest fused sample of a source (INT64_MIN when none).
+  airdock::micros_t last_fused_us(LeaderSource s) const {
+    return last_fused_us_[static_cast<int>(s)];
+  }
+  const FusionCounters& counters() const { return counters_; }
+  const FusionReport& last_report() const { return report_; }
+  MotionModel model(int axis) const;
+  Vec3 bias_m() const;  // GNSS minus vision
+  Vec3 bias_sigma_m() const;
+
+  Expected<LeaderPrediction, PredictError> predict(airdock::micros_t t_us) const override;
+
+  // Per-axis filter state, exposed for tests and logs.
+  struct AxisCv {
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();  // p v b
+    Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+  };
+  struct AxisCa {
+    Eigen::Vector4d x = Eigen::Vector4d::Zero();  // p v a b
+    Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+  };
+  struct State {
+    std::array<AxisCv, 3> cv{};
+    std::array<AxisCa, 3> ca{};
+    std::array<double, 3> ll_cv{};  // EW log-likelihood
+    std::array<double, 3> ll_ca{};
+  };
+  const State& state() const { return s_; }
+
+ private:
+  struct Sample {
+    airdock::micros_t t_us = 0;
+    LeaderSource src = LeaderSource::kGnss;
+    Vec3 z = Vec3::Zero();
+    Vec3 r = Vec3::Zero();  // variances
+  };
+  struct Slot {  // a fused sample and the filter state just before it was fused
+    Sample s;
+    State before;
+    airdock::micros_t t_before_us = 0;
+  };
+  FusionStatus fuse(const Sample& s, airdock::micros_t now_us);
+  FusionStatus fuse_now(State& st, airdock::micros_t& t_st, const Sample& s, bool gate);
+  void initialise(const Sample& s);
+  void propagate(State& st, double dt_s) const;
+  Vec3 lever(LeaderSource src) const;
+
+  LeaderFilterConfig cfg_;
+  double yaw_rad_ = 0.0;
+  Mat3 R_W_P_ = Mat3::Identity();
+  bool init_ = false;
+  bool diverged_ = false;
+  int consecutive_rejects_ = 0;
+  airdock::micros_t t_us_ = 0;
+  State s_{};
+  std::array<Slot, kHistory> hist_{};
+  int hist_head_ = 0;  // next write position
+  int hist_n_ = 0;
+  std::array<airdock::micros_t, 2> last_fused_us_{};
+  FusionCounters counters_{};
+  FusionReport report_{};
+};
+
+}  // namespace airdock::core

@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: MIT
+// Planner: interception of the bar with closed-form minimum-jerk primitives (world NED, SI,
+// time micros_t). Plans the follower's centre of mass (CoM) so that the gate's capture point
+// p + R_W_B r_gate reaches the bar's predicted point D(T_f) at T_f, moving with the bar's
+// predicted velocity plus v_eps (free terminal acceleration, paper of Mueller et al. Eq. 24).
+// R_W_B at T_f follows from the terminal acceleration (thrust direction) and the yaw reference,
+// so the target is refined by a fixed-point iteration (two passes).
+// Yaw reference: the bar's heading + gate_yaw_offset, taken modulo pi (the bar is symmetric)
+// nearest to the current yaw, reached by a 1-D full min-jerk yaw primitive over yaw_time_s.
+//
+// - search_horizon(): candidates T = T_min .. T_max (n_candidates, ascending); returns the
+//   shortest T whose predicted covariance meets the bounds (across the bar, along it,
+//   vertical) AND whose primitive passes the input and position checks. Observation ends when it
+//   succeeds (the seed paper's future work).
+// - start_approach(): first plan from a reference state to T_f.
+// - replan(): fixed T_f, from the current plan's reference at now (not from the estimate, so the
+//   reference stays continuous). Frozen in the last freeze_s (no change); in the blend_s before
+//   that, the correction of the aim point is weighted down linearly to zero at the freeze. A
+//   replan that fails its checks keeps the last valid plan (ReplanStatus::kKeptLast).
+// - Validity: a plan is valid until valid_until_us = last successful (re)plan + validity_us; a
+//   plan that enters the freeze window is valid until tf + coast_us. Plan::valid(now) says if
+//   it may be followed; nothing in airdock follows an expired plan.
+// - plan_escape(): go-around after a miss: from the reference state to a point escape_drop_m
+//   lower and escape_back_m away from the bar's path (horizontally, on the follower's side),
+//   with zero terminal velocity and acceleration; checked against the input limits, the ground,
+//   the geofence and a plane escape_clearance_m below the bar's lowest predicted height (the CoM
+//   stays under the path: never over the bar). Durations escape_T_s are tried in order.
+// Position constraints of approach plans: the ground (ground_d_m - ground_clearance_m), the
+// geofence planes (including the zipline's poles and string, given by the caller), and the
+// keep-out above the bar's path (the gate point may not rise above the bar's highest predicted
+// point minus overflight_tol_m: cannot pass over the bar).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "airdock/core/feasibility.hpp"
+#include "airdock/core/leader_prediction.hpp"
+#include "airdock/core/min_jerk.hpp"
+
+namespace airdock::core {
+
+enum class PlanError : std::uint8_t {
+  kNoPrediction = 0,    // the leader predictor failed
+  kBadInput,            // non-finite state, T_f in the past or shorter than min_T_s
+  kInputInfeasible,     // thrust / rate limits (incl. indeterminable)
+  kPositionInfeasible,  // a half-plane (incl. indeterminable)
+  kCovarianceTooLarge,  // no candidate met the prediction-covariance bound
+  kNoFeasibleHorizon,   // candidates met the bound but none was feasible
+  kNoPlan,              // replan() without a current plan
+  kCount
+};
+const char* to_string(PlanError e);
+
+enum class ReplanStatus : std::uint8_t {
+  kReplanned = 0,  // new plan adopted
+  kBlended,        // new plan adopted with a down-weighted correction
+  kFrozen,         // in the freeze window: plan unchanged
+  kKeptLast,       // the new plan failed a check: last valid plan kept
+  kNoPlan,
+  kCount
+};
+const char* to_string(ReplanStatus s);
+
+struct GateGeometry {
+  Vec3 r_gate_B_m = Vec3(0.0, 0.0, -0.15);  // capture point from the CoM, body FRD (above)
+  double gate_yaw_offset_rad = 0.0;         // body yaw minus bar heading when aligned
+};
+
+struct PlannerConfig {
+  InputLimits limits{3.0, 18.0, 4.0, 0.02, 0.1};
+  GateGeometry gate{};
+  Vec3 v_eps_mps = Vec3(0.0, 0.0, -0.1);  // relative velocity at contact (NED): rise into bar
+  // Horizon search.
+  double T_min_s = 2.0;
+  double T_max_s = 12.0;
+  int n_candidates = 100;
+  double sigma_across_max_m = 0.03;  // prediction std across the bar (horizontal)
+  double sigma_along_max_m = 0.10;   // along the bar
+  double sigma_vert_max_m = 0.03;    // vertical
+  // Replanning.
+  double min_T_s = 0.05;  // shortest remaining time a plan may be built for
+  double freeze_s = 0.3;
+  double blend_s = 0.7;
+  airdock::micros_t validity_us = 500'000;
+  airdock::micros_t coast_us = 1'000'000;  // frozen plan validity beyond tf
+  double yaw_time_s = 2.0;
+  // Position constraints.
+  double ground_d_m = 0.0;  // NED d of the ground
+  double ground_clearance_m = 0.5;
+  double overflight_tol_m = 0.02;
+  std::vector<HalfPlane> geofence;  // world half-planes, active over the whole plan
+  // Go-around.
+  double escape_drop_m = 1.0;
+  double escape_back_m = 2.0;
+  double escape_clearance_m = 0.1;  // CoM this far below the bar's highest predicted point
+  std::vector<double> escape_T_s{2.0, 3.0, 4.0, 6.0};
+};
+
+struct Plan {
+  std::uint32_t id = 0;
+  bool escape = false;
+  bool frozen = false;
+  Primitive3 prim{};  // CoM, primitive time 0 at t0_us
+  MinJerkAxis yaw{};  // yaw (rad) over [0, yaw.T], then held
+  airdock::micros_t t0_us = 0;
+  airdock::micros_t tf_us = 0;  // end of the primitive (= T_f for approaches)
+  airdock::micros_t valid_until_us = 0;
+  LeaderPrediction aim{};          // the bar's predicted state at tf (approaches)
+  Vec3 p_gate_f_m = Vec3::Zero();  // where the capture point is planned to be at tf
+  double yaw_ref_rad = 0.0;
+  InputFeasibility input = InputFeasibility::kIndeterminable;
+  PositionFeasibility position = PositionFeasibility::kIndeterminable;
+
+  bool valid(airdock::micros_t now_us) const { return now_us <= valid_until_us; }
+  // Reference at time t: the primitive (clamped); after tf the terminal velocity is held with
+  // zero acceleration for approaches (moving with the bar) and the end point for escapes.
+  RefState sample(airdock::micros_t t_us) const;
+};
+
+struct HorizonChoice {
+  double T_s = 0.0;
+  airdock::micros_t tf_us = 0;
+  int index = -1;     // candidate index
+  int n_cov_ok = 0;   // candidates that met the covariance bound
+  int n_checked = 0;  // candidates fully checked
+  Plan plan{};        // the plan for that horizon (not yet adopted)
+};
+
+class Planner {
+ public:
+  explicit Planner(const PlannerConfig& cfg = {});
+  const PlannerConfig& config() const { return cfg_; }
+  // Heading of the bar's axis (rad); sets the yaw reference.
+  void set_bar_yaw(double bar_yaw_rad) { bar_yaw_rad_ = bar_yaw_rad; }
+  double bar_yaw() const { return bar_yaw_rad_; }
+
+  // Pure: builds and checks a plan to the bar at tf, without adopting it.
+  Expected<Plan, PlanError> build_approach(airdock::micros_t now_us, airdock::micros_t tf_us,
+                                           const RefState& from,
+                                           const LeaderPredictor& leader) const;
+  Expected<HorizonChoice, PlanError> search_horizon(airdock::micros_t now_us, const RefState& from,
+                                                    const LeaderPredictor& leader) const;
+  // Adopt a plan (from build_approach / search_horizon) as the current one.
+  void adopt(const Plan& p);
+  Expected<Plan, PlanError> start_approach(airdock::micros_t now_us, airdock::micros_t tf_us,
+                                           const RefState& from, const LeaderPredictor& leader);
+  ReplanStatus replan(airdock::micros_t now_us, const LeaderPredictor& leader);
+  Expected<Plan, PlanError> plan_escape(airdock::micros_t now_us, const RefState& from,
+                                        const LeaderPredictor& leader);
+  // A hover plan at a point (used after an abort / when no approach exists).
+  Plan hold_plan(airdock::micros_t now_us, const RefState& from) const;
+
+  bool has_plan() const { return has_plan_; }
+  const Plan& current() const { return plan_; }
+  void clear() { has_plan_ = false; }
+  PlanError last_error() const { return last_error_; }
+  std::uint32_t failed_replans() const { return failed_replans_; }
+  std::uint32_t consecutive_failed_replans() const { return consecutive_failed_; }
+
+ private:
+  Expected<Plan, PlanError> build_to(airdock::micros_t now_us, airdock::micros_t tf_us,
+                                     const RefState& from, const LeaderPrediction& aim,
+                                     double top_bar_d_m) const;
+  double yaw_reference(double current_yaw_rad) const;
+  double highest_bar_d(airdock::micros_t now_us, airdock::micros_t tf_us,
+                       const LeaderPredictor& leader) const;
+
+  PlannerConfig cfg_;
+  double bar_yaw_rad_ = 0.0;
+  bool has_plan_ = false;
+  Plan plan_{};
+  std::uint32_t next_id_ = 1;
+  PlanError last_error_ = PlanError::kNoPlan;
+  std::uint32_t failed_replans_ = 0;
+  std::uint32_t consecutive_failed_ = 0;
+};
+
+}  // namespace airdock::core
