@@ -89,7 +89,7 @@ void round_trip(Gen gen, std::mt19937& rng) {
     auto d = decode<M>(f);
     ASSERT_TRUE(d.has_value()) << to_string(d.error());
     const CanFrame again = encode(*d, counter);
-    EXPECT_EQ(std::memcmp(&again, &f, sizeof f), 0);
+    EXPECT_TRUE(again == f);
   }
 }
 template <typename E>

@@ -27,6 +27,14 @@ struct CanFrame {
   std::uint8_t data[8] = {};
 };
 
+// Same ID, DLC and the first DLC data bytes (never memcmp frames: the struct has padding).
+inline bool operator==(const CanFrame& a, const CanFrame& b) {
+  if (a.id != b.id || a.dlc != b.dlc) return false;
+  for (std::uint8_t i = 0; i < a.dlc && i < 8; ++i)
+    if (a.data[i] != b.data[i]) return false;
+  return true;
+}
+
 // CRC-8 SAE J1850 over `len` bytes, starting from `crc` (pass 0xFF for a fresh CRC) and WITHOUT
 // the final xor; crc8_j1850() below applies it. Check value over ASCII "123456789": 0x4B.
 std::uint8_t crc8_j1850_update(std::uint8_t crc, const std::uint8_t* bytes, std::size_t len);
