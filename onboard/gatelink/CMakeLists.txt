@@ -3,7 +3,7 @@
 # E2E-checked frames via common/, heartbeat, parameters, clock offset, silence) and the
 # dock_gate CLI. Linux only.
 add_library(airdock_gatelink
-  src/transport.cpp src/socketcan.cpp src/udp.cpp)
+  src/transport.cpp src/socketcan.cpp src/udp.cpp src/link.cpp src/node.cpp)
 target_include_directories(airdock_gatelink PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(airdock_gatelink PUBLIC airdock_common)
@@ -12,4 +12,5 @@ airdock_warnings(airdock_gatelink)
 if(AIRDOCK_TESTS)
   airdock_gtest(gatelink_transport_test LABEL gatelink SOURCES test/transport_test.cpp
                 LIBS airdock_gatelink)
+  airdock_gtest(gatelink_link_test LABEL gatelink SOURCES test/link_test.cpp LIBS airdock_gatelink)
 endif()

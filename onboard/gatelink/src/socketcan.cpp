@@ -13,12 +13,13 @@
 #include <cerrno>
 #include <cstring>
 
+#include "gatecan/messages.hpp"
 #include "sock_util.hpp"
 
 namespace airdock::gatelink {
 
 Expected<std::unique_ptr<SocketCanTransport>, TransportError> SocketCanTransport::open(
-    const std::string& ifname) {
+    const std::string& ifname, Side side) {
   if (ifname.empty() || ifname.size() >= IFNAMSIZ)
     return unexpected(TransportError::NoSuchInterface);
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
@@ -34,12 +35,27 @@ Expected<std::unique_ptr<SocketCanTransport>, TransportError> SocketCanTransport
   const unsigned idx = if_nametoindex(ifname.c_str());
   if (idx == 0) return fail(TransportError::NoSuchInterface);
 
-  // One mask filter for the gatecan block 0x000..0x1FF, standard data frames only: the EFF and
-  // RTR bits are in the mask and must be zero.
-  can_filter filter{};
-  filter.can_id = 0x000;
-  filter.can_mask = 0x600u | CAN_EFF_FLAG | CAN_RTR_FLAG;
-  if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, &filter, sizeof filter) != 0) {
+  // Filter 0: the gatecan block 0x000..0x1FF, standard data frames only (the EFF and RTR bits
+  // are in the mask and must be zero). Then one inverted exact filter per ID of our own
+  // direction; joined, a frame must pass every filter.
+  can_filter filters[1 + gatecan::kMessageCount]{};
+  std::size_t nf = 0;
+  filters[nf].can_id = 0x000;
+  filters[nf++].can_mask = 0x600u | CAN_EFF_FLAG | CAN_RTR_FLAG;
+  if (side != Side::Monitor) {
+    const auto own = side == Side::Onboard ? gatecan::Direction::OnboardToGate
+                                           : gatecan::Direction::GateToOnboard;
+    const gatecan::MessageInfo* table = gatecan::message_table();
+    for (std::size_t i = 0; i < gatecan::kMessageCount; ++i) {
+      if (table[i].direction != own) continue;
+      filters[nf].can_id = static_cast<canid_t>(table[i].id) | CAN_INV_FILTER;
+      filters[nf++].can_mask = CAN_SFF_MASK;
+    }
+  }
+  const int join = 1;
+  if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_JOIN_FILTERS, &join, sizeof join) != 0 ||
+      ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters,
+                   static_cast<socklen_t>(nf * sizeof(can_filter))) != 0) {
     return fail(TransportError::SocketFailed);
   }
   const can_err_mask_t err_mask = CAN_ERR_TX_TIMEOUT | CAN_ERR_LOSTARB | CAN_ERR_CRTL |

@@ -51,7 +51,8 @@ namespace {
 bool parse_port(const std::string& s, std::uint16_t& out, bool allow_zero = false) {
   unsigned v = 0;
   auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc{} || p != s.data() + s.size() || (v == 0 && !allow_zero) || v > 65535) return false;
+  if (ec != std::errc{} || p != s.data() + s.size() || (v == 0 && !allow_zero) || v > 65535)
+    return false;
   out = static_cast<std::uint16_t>(v);
   return true;
 }
@@ -61,7 +62,7 @@ std::unique_ptr<Transport> open_transport(const std::string& spec, Side side, Tr
   TransportError dummy{};
   TransportError& e = err ? *err : dummy;
   if (spec.rfind("can:", 0) == 0 && spec.size() > 4) {
-    auto t = SocketCanTransport::open(spec.substr(4));
+    auto t = SocketCanTransport::open(spec.substr(4), side);
     if (!t) {
       e = t.error();
       return nullptr;

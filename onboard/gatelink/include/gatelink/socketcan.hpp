@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 // SocketCAN transport: a CAN_RAW socket bound to one named interface (can0 on the vehicle,
 // vcan0 in the test VM).
-// - Kernel acceptance filter: standard data frames with IDs 0x000..0x1FF (the gatecan block, one
-//   mask filter), so other nodes' traffic on a shared vehicle bus never wakes us. Unknown IDs
-//   inside the block still reach the Receiver, which counts them (DESIGN.md §4).
+// - Kernel acceptance filters (CAN_RAW_JOIN_FILTERS: a frame must pass all of them): standard
+//   data frames with IDs 0x000..0x1FF (the gatecan block), minus every ID that travels in our own
+//   direction (from common's message table), so other nodes' traffic on a shared vehicle bus and
+//   the other onboard senders never wake us. Unknown IDs inside the block still reach the
+//   Receiver, which counts them (DESIGN.md §4). Side::Monitor keeps the whole block.
 // - Error frames: CAN_RAW_ERR_FILTER = bus-off, controller problems, protocol violations,
 //   transceiver, ACK/no-ACK and restart; reported as RxItem::Kind::BusError/BusOff/Restarted.
 // - SO_TIMESTAMP: the kernel's reception time of every frame.
@@ -21,7 +23,7 @@ namespace airdock::gatelink {
 class SocketCanTransport final : public Transport {
  public:
   static Expected<std::unique_ptr<SocketCanTransport>, TransportError> open(
-      const std::string& ifname);
+      const std::string& ifname, Side side = Side::Onboard);
   ~SocketCanTransport() override;
   SocketCanTransport(const SocketCanTransport&) = delete;
   SocketCanTransport& operator=(const SocketCanTransport&) = delete;

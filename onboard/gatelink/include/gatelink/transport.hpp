@@ -62,8 +62,8 @@ class Transport {
 };
 
 // Which side of the link a transport serves: it selects the IDs the kernel filter passes
-// (SocketCAN) and the default UDP ports.
-enum class Side : std::uint8_t { Onboard, Gate };
+// (SocketCAN) and the default UDP ports. Monitor sees the whole gatecan block (tools).
+enum class Side : std::uint8_t { Onboard, Gate, Monitor };
 
 // Opens a transport from a spec:
 //   "can:IFACE"                  SocketCAN raw socket on IFACE (can0, vcan0)

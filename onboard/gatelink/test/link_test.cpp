@@ -1,0 +1,318 @@
+// SPDX-License-Identifier: MIT
+// GateLink (pure) against hand-made gate frames on simulated time: heartbeat rate, rejection of
+// every bad-frame class, parameter retries and acks, silence, clock offset across the u32 wrap,
+// configuration hash, command answers, gate reboot.
+#include "gatelink/link.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace airdock::gatelink {
+namespace {
+namespace gc = airdock::gatecan;
+
+RxItem rx(const gc::CanFrame& f, micros_t t) {
+  RxItem r;
+  r.frame = f;
+  r.rx_time_us = t;
+  return r;
+}
+
+std::vector<gc::CanFrame> poll_all(GateLink& l, micros_t now) {
+  gc::CanFrame out[16];
+  const std::size_t n = l.poll(now, out, 16);
+  return {out, out + n};
+}
+
+gc::GateStatus status(gc::GateState s) {
+  gc::GateStatus m;
+  m.state = s;
+  m.force_cN = 123;
+  return m;
+}
+
+TEST(GateLink, HeartbeatAt10HzWithPhaseAndFreshCounters) {
+  GateLink l;
+  l.set_phase(gc::MissionPhase::Approach, 1);
+  int beats = 0;
+  int last_counter = -1;
+  for (micros_t t = 0; t < 1'000'000; t += 1'000) {
+    for (const auto& f : poll_all(l, t)) {
+      auto hb = gc::decode<gc::OnboardHeartbeat>(f);
+      ASSERT_TRUE(hb.has_value());
+      EXPECT_EQ(hb->phase, gc::MissionPhase::Approach);
+      EXPECT_EQ(hb->onboard_time_ms, static_cast<std::uint32_t>(t / 1000));
+      const int c = gc::frame_counter(f);
+      if (last_counter >= 0) {
+        EXPECT_EQ(c, (last_counter + 1) % 16);
+      }
+      last_counter = c;
+      ++beats;
+    }
+  }
+  EXPECT_EQ(beats, 10);
+}
+
+TEST(GateLink, ListenOnlySendsNoHeartbeat) {
+  LinkConfig cfg;
+  cfg.send_heartbeat = false;
+  GateLink l(cfg);
+  for (micros_t t = 0; t < 1'000'000; t += 10'000) EXPECT_TRUE(poll_all(l, t).empty());
+}
+
+TEST(GateLink, EveryBadFrameClassIsRejectedAndCounted) {
+  GateLink l;
+  gc::Sender s;
+  micros_t t = 1000;
+  const gc::CanFrame good = s.make(status(gc::GateState::Open));
+  l.on_rx(rx(good, t += 1000));
+  ASSERT_TRUE(l.have_status());
+  EXPECT_EQ(l.rx_counters().accepted, 1u);
+
+  gc::CanFrame bad_crc = s.make(status(gc::GateState::Armed));
+  bad_crc.data[0] ^= 0x5A;
+  l.on_rx(rx(bad_crc, t += 1000));
+  gc::CanFrame wrong_dlc = s.make(status(gc::GateState::Armed));
+  wrong_dlc.dlc = 5;
+  l.on_rx(rx(wrong_dlc, t += 1000));
+  gc::CanFrame unknown = good;
+  unknown.id = 0x1F3;
+  l.on_rx(rx(unknown, t += 1000));
+  l.on_rx(rx(good, t += 1000));  // replayed: same alive counter as the last accepted
+  gc::CanFrame bad_version = s.make(status(gc::GateState::Armed));
+  bad_version.data[1] = static_cast<std::uint8_t>((bad_version.data[1] & 0x0F) | 0x70);
+  gc::protect(bad_version, gc::find_message(0x100)->data_id, gc::frame_counter(bad_version));
+  bad_version.data[1] = static_cast<std::uint8_t>((bad_version.data[1] & 0x0F) | 0x70);
+  l.on_rx(rx(bad_version, t += 1000));
+
+  const auto& c = l.rx_counters();
+  EXPECT_EQ(c.accepted, 1u);
+  EXPECT_EQ(c.bad_crc, 1u);
+  EXPECT_EQ(c.wrong_dlc, 1u);
+  EXPECT_EQ(c.unknown_id, 1u);
+  EXPECT_EQ(c.repeated_counter, 1u);
+  EXPECT_EQ(c.bad_version, 1u);
+  EXPECT_EQ(l.status().state, gc::GateState::Open);  // nothing rejected changed the view
+}
+
+TEST(GateLink, OwnDirectionFramesAreSkippedNotCountedAsBad) {
+  GateLink l;
+  gc::Sender s;
+  gc::OnboardHeartbeat hb;
+  l.on_rx(rx(s.make(hb), 10));
+  EXPECT_EQ(l.counters().other_direction, 1u);
+  EXPECT_EQ(l.rx_counters().unknown_id, 0u);
+}
+
+TEST(GateLink, ParamGetRetriesThenTimesOut) {
+  LinkConfig cfg;
+  cfg.param_retry_us = 100'000;
+  cfg.param_retries = 3;
+  cfg.send_heartbeat = false;
+  GateLink l(cfg);
+  ASSERT_TRUE(l.request_param_get(static_cast<std::uint8_t>(gc::ParamIndex::DebounceSamples), 0)
+                  .has_value());
+  EXPECT_EQ(l.request_param_get(0, 0).error(), LinkError::Busy);
+  int sends = 0;
+  for (micros_t t = 0; t <= 1'000'000; t += 10'000) {
+    for (const auto& f : poll_all(l, t)) {
+      auto g = gc::decode<gc::ParamGet>(f);
+      ASSERT_TRUE(g.has_value());
+      EXPECT_EQ(g->index, 1);
+      ++sends;
+    }
+  }
+  EXPECT_EQ(sends, 4);  // first send + 3 retries
+  EXPECT_EQ(l.param_result().state, ParamResult::State::Failed);
+  EXPECT_EQ(l.param_result().error, LinkError::Timeout);
+  EXPECT_EQ(l.counters().param_resends, 3u);
+  EXPECT_EQ(l.counters().param_timeouts, 1u);
+}
+
+TEST(GateLink, ParamSetAckMatchesIndexAndSequence) {
+  LinkConfig cfg;
+  cfg.send_heartbeat = false;
+  GateLink l(cfg);
+  gc::Sender gate;
+  const auto idx = static_cast<std::uint8_t>(gc::ParamIndex::ContactThreshold_mN);
+  EXPECT_EQ(l.request_param_set(idx, 1, 0).error(), LinkError::OutOfRange);
+  EXPECT_EQ(l.request_param_set(200, 1, 0).error(), LinkError::UnknownParam);
+  ASSERT_TRUE(l.request_param_set(idx, 4500, 0).has_value());
+  auto frames = poll_all(l, 0);
+  ASSERT_EQ(frames.size(), 1u);
+  auto req = gc::decode<gc::ParamSet>(frames[0]);
+  ASSERT_TRUE(req.has_value());
+  EXPECT_EQ(req->value, 4500);
+
+  gc::ParamAck stale;
+  stale.index = idx;
+  stale.sequence = static_cast<std::uint8_t>((req->sequence + 1) & 0x0F);
+  stale.value = 1;
+  l.on_rx(rx(gate.make(stale), 1000));
+  EXPECT_EQ(l.param_result().state, ParamResult::State::Pending);  // not our answer
+
+  gc::ParamAck ack;
+  ack.index = idx;
+  ack.sequence = static_cast<std::uint8_t>(req->sequence & 0x0F);
+  ack.value = 4500;
+  l.on_rx(rx(gate.make(ack), 2000));
+  EXPECT_EQ(l.param_result().state, ParamResult::State::Done);
+  EXPECT_EQ(l.param_result().value, 4500);
+  // The expected configuration follows what the gate confirmed, so ARM quotes the new hash.
+  gc::ParamValues p = gc::default_params();
+  p.set(gc::ParamIndex::ContactThreshold_mN, 4500);
+  EXPECT_EQ(l.expected_hash(), gc::config_hash(p));
+
+  ASSERT_TRUE(l.request_param_set(idx, 5000, 3000).has_value());
+  frames = poll_all(l, 3000);
+  req = gc::decode<gc::ParamSet>(frames.at(0));
+  ack.sequence = static_cast<std::uint8_t>(req->sequence & 0x0F);
+  ack.status = gc::ParamStatus::NotWhileArmed;
+  l.on_rx(rx(gate.make(ack), 4000));
+  EXPECT_EQ(l.param_result().state, ParamResult::State::Failed);
+  EXPECT_EQ(l.param_result().error, LinkError::Rejected);
+  EXPECT_EQ(l.param_result().status, gc::ParamStatus::NotWhileArmed);
+}
+
+TEST(GateLink, SilenceDetectedWithinTimeoutAndEnds) {
+  LinkConfig cfg;
+  cfg.silence_timeout_us = 500'000;
+  GateLink l(cfg);
+  gc::Sender gate;
+  micros_t t = 0;
+  for (; t < 1'000'000; t += 20'000) {
+    l.on_rx(rx(gate.make(status(gc::GateState::Open)), t));
+    poll_all(l, t);
+  }
+  EXPECT_FALSE(l.gate_silent());
+  const micros_t last = t - 20'000;
+  micros_t detected = -1;
+  for (; t < 2'000'000; t += 1'000) {
+    poll_all(l, t);
+    if (l.gate_silent()) {
+      detected = t;
+      break;
+    }
+  }
+  ASSERT_GE(detected, 0);
+  EXPECT_LE(detected - last, cfg.silence_timeout_us + 1'000);
+  EXPECT_GE(detected - last, cfg.silence_timeout_us);
+  LinkEvent e;
+  bool saw_start = false;
+  while (l.pop_event(e)) saw_start |= e.kind == LinkEvent::Kind::SilenceStarted;
+  EXPECT_TRUE(saw_start);
+  l.on_rx(rx(gate.make(status(gc::GateState::Open)), t + 5000));
+  EXPECT_FALSE(l.gate_silent());
+  ASSERT_TRUE(l.pop_event(e));
+  EXPECT_EQ(e.kind, LinkEvent::Kind::SilenceEnded);
+  EXPECT_EQ(l.counters().silences, 1u);
+}
+
+TEST(GateLink, ContactTimePlacedOnLocalClockAcrossGateClockWrap) {
+  GateLink l;
+  gc::Sender gate;
+  // The gate's clock is 2^32 - 0.3 s at local time 10 s: it wraps during the run.
+  const std::int64_t offset = -10'000'000 + 4'294'967'296LL - 300'000;
+  auto gate_time = [&](micros_t local) { return static_cast<std::uint32_t>(local + offset); };
+  std::uint32_t seed = 12345;
+  for (micros_t t = 10'000'000; t < 11'000'000; t += 20'000) {
+    seed = seed * 1103515245u + 12345u;
+    const micros_t delay = 150 + static_cast<micros_t>((seed >> 16) % 800);  // bus + stack delay
+    gc::GateTime m;
+    m.gate_time_us = gate_time(t);
+    l.on_rx(rx(gate.make(m), t + delay));
+  }
+  const micros_t contact_local = 11'003'210;
+  gc::GateEvent ev;
+  ev.event = gc::Event::Contact;
+  ev.value = gate_time(contact_local);
+  l.on_rx(rx(gate.make(ev), contact_local + 900));
+  LinkEvent e;
+  ASSERT_TRUE(l.pop_event(e));
+  ASSERT_EQ(e.kind, LinkEvent::Kind::Gate);
+  ASSERT_TRUE(e.has_local_time);
+  EXPECT_NEAR(static_cast<double>(e.local_time_us), static_cast<double>(contact_local), 1000.0);
+}
+
+TEST(GateLink, ConfigHashComparedWithGateInfo) {
+  GateLink l;
+  gc::Sender gate;
+  EXPECT_EQ(l.config_hash_ok().error(), LinkError::NoAnswer);
+  gc::GateInfo info;
+  info.page = gc::InfoPage::ConfigHash;
+  info.value = l.expected_hash();
+  l.on_rx(rx(gate.make(info), 10));
+  EXPECT_TRUE(l.config_hash_ok().value());
+  info.value ^= 1;
+  l.on_rx(rx(gate.make(info), 20));
+  EXPECT_FALSE(l.config_hash_ok().value());
+}
+
+TEST(GateLink, CommandsCarryHashAndConfirmationAndGetAnswers) {
+  LinkConfig cfg;
+  cfg.send_heartbeat = false;
+  GateLink l(cfg);
+  gc::Sender gate;
+  l.arm(0);
+  auto frames = poll_all(l, 0);
+  ASSERT_EQ(frames.size(), 1u);
+  auto cmd = gc::decode<gc::GateCommand>(frames[0]);
+  ASSERT_TRUE(cmd.has_value());
+  EXPECT_EQ(cmd->command, gc::Command::Arm);
+  EXPECT_EQ(cmd->arg, gc::config_hash(gc::default_params()));
+  EXPECT_EQ(l.command_result().state, CommandResult::State::Pending);
+  gc::GateEvent ack;
+  ack.event = gc::Event::CommandAck;
+  ack.detail = static_cast<std::uint8_t>(gc::Command::Arm);
+  l.on_rx(rx(gate.make(ack), 100));
+  EXPECT_EQ(l.command_result().state, CommandResult::State::Acked);
+
+  l.release(200);
+  frames = poll_all(l, 200);
+  cmd = gc::decode<gc::GateCommand>(frames.at(0));
+  EXPECT_EQ(cmd->arg, gc::release_code(l.expected_hash()));
+  gc::GateEvent rej;
+  rej.event = gc::Event::CommandReject;
+  rej.detail = static_cast<std::uint8_t>(gc::Command::Release);
+  rej.value = static_cast<std::uint32_t>(gc::RejectReason::PhaseForbids);
+  l.on_rx(rx(gate.make(rej), 300));
+  EXPECT_EQ(l.command_result().state, CommandResult::State::Rejected);
+  EXPECT_EQ(l.command_result().reason, gc::RejectReason::PhaseForbids);
+}
+
+TEST(GateLink, GateRebootRestartsCounterTracking) {
+  GateLink l;
+  gc::Sender gate;
+  for (int i = 0; i < 5; ++i) l.on_rx(rx(gate.make(status(gc::GateState::Open)), 1000 * i));
+  gc::Sender rebooted;  // counters start at 0 again
+  gc::GateEvent boot;
+  boot.event = gc::Event::Boot;
+  l.on_rx(rx(rebooted.make(boot), 10'000));
+  for (int i = 0; i < 3; ++i) l.on_rx(rx(rebooted.make(status(gc::GateState::Open)), 11'000 + i));
+  EXPECT_EQ(l.rx_counters().stale_counter, 0u);
+  EXPECT_EQ(l.counters().gate_reboots, 1u);
+}
+
+TEST(GateLink, BusReportsCountedAndQueued) {
+  GateLink l;
+  RxItem off;
+  off.kind = RxItem::Kind::BusOff;
+  off.rx_time_us = 5;
+  l.on_rx(off);
+  RxItem err;
+  err.kind = RxItem::Kind::BusError;
+  err.error_class = 0x4;
+  l.on_rx(err);
+  EXPECT_EQ(l.counters().bus_off, 1u);
+  EXPECT_EQ(l.counters().bus_errors, 1u);
+  LinkEvent e;
+  ASSERT_TRUE(l.pop_event(e));
+  EXPECT_EQ(e.kind, LinkEvent::Kind::BusOff);
+  ASSERT_TRUE(l.pop_event(e));
+  EXPECT_EQ(e.kind, LinkEvent::Kind::BusError);
+  EXPECT_EQ(e.error_class, 0x4u);
+}
+
+}  // namespace
+}  // namespace airdock::gatelink
