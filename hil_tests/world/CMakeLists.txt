@@ -1,0 +1,22 @@
+# SPDX-License-Identifier: MIT
+# airdock_world: the simulated world of the bench (zipline leader, multirotor, wind, gate/bar
+# contact, sensors). Pure library: time and randomness are passed in; see docs/bench.md.
+find_package(Eigen3 REQUIRED NO_MODULE)
+add_library(airdock_world
+  src/rng.cpp
+  src/wind.cpp
+  src/zipline.cpp
+  src/multirotor.cpp
+  src/gate_contact.cpp
+  src/sensors.cpp
+  src/world.cpp)
+target_include_directories(airdock_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(airdock_world PUBLIC airdock_common Eigen3::Eigen)
+airdock_warnings(airdock_world)
+
+if(AIRDOCK_TESTS)
+  airdock_gtest(world_test LABEL bench
+    SOURCES test/rng_test.cpp test/wind_test.cpp test/zipline_test.cpp test/multirotor_test.cpp
+            test/gate_contact_test.cpp test/sensors_test.cpp test/world_test.cpp
+    LIBS airdock_world)
+endif()

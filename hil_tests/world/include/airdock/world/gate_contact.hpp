@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+// airdock::world::GateContact: the contact between the follower's gate and the platform's bar
+// (DESIGN.md §1, §7). The gate is a U channel on top of the follower, open upwards, its axis along
+// body x; its floor (the strain-gauge arm) is at the capture point r_gate_b. The bar (20 mm
+// square, 0.4 m of usable length) enters from above. Inside the channel the floor pushes back with
+// a spring-damper (gauge arm + bar compliance); outside it the bar lands on the channel's rims
+// (a rim strike: force, but the gauge arm feels nothing). When the servo has closed the gate
+// (closed_frac >= 1) with the bar inside and below the rim, the bar is captured: from then on it
+// is confined to the closed channel by penalty springs, so a follower that cuts thrust hangs from
+// the bar. A bar that reaches the rotor disc without being in the gate is a prop strike.
+//
+// Gate frame G = body axes at r_gate_b: x along the channel, y across, z down. The reported
+// errors are the bar's crossing point relative to the capture point, in G: across (y), along
+// (the gate's position along the bar from its centre), vertical (z of the bar centre above the
+// seated position, positive = bar above the seat). Units SI. Pure: the state is only `captured`.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace airdock::world {
+
+struct GateGeometry {
+  double opening_m = 0.115;                   // DESIGN.md §1: gate opening ~0.115 m
+  double bar_width_m = 0.020;                 // DESIGN.md §1: 20 mm square bar
+  double contact_length_m = 0.40;             // DESIGN.md §1: 0.4 m of usable contact surface
+  double bar_length_m = 0.50;                 // DESIGN.md §1
+  double channel_depth_m = 0.06;              // floor to rim; assumed from the gate's arm length
+  double rim_width_m = 0.015;                 // channel wall thickness; assumed (3D-printed part)
+  Eigen::Vector3d r_gate_b{0.0, 0.0, -0.14};  // capture point above the CoM; assumed layout
+  double floor_stiffness_npm = 3000.0;        // gauge arm + bar + frame compliance; assumed
+  double floor_damping_nspm = 20.0;           // assumed (well damped contact)
+  double capture_stiffness_npm = 4000.0;      // closed gate confines the bar; assumed
+  double capture_damping_nspm = 40.0;
+  double rotor_plane_z_b = -0.04;  // rotor plane above the CoM; assumed layout
+  double rotor_radius_m = 0.35;    // arm 0.225 + 10-inch prop radius 0.127
+  double rotor_half_thickness_m = 0.03;
+  // Across margin of the paper's geometry: (opening - bar) / 2 = 47.5 mm.
+  [[nodiscard]] double across_margin_m() const { return 0.5 * (opening_m - bar_width_m); }
+};
+
+struct ContactInput {
+  Eigen::Vector3d p_ned;  // follower CoM
+  Eigen::Vector3d v_ned;
+  Eigen::Quaterniond q_W_B;
+  Eigen::Vector3d w_b;
+  Eigen::Vector3d bar_ned;  // bar centre
+  Eigen::Vector3d bar_vel_ned;
+  Eigen::Vector3d bar_axis_ned;
+  double gate_closed_frac;  // 0 open .. 1 closed (servo position)
+};
+
+struct ContactResult {
+  Eigen::Vector3d force_on_follower_ned{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d force_on_bar_ned{Eigen::Vector3d::Zero()};
+  double gauge_force_n = 0.0;  // bar pushing the floor down (+) / gate hanging from bar (-)
+  double across_m = 0.0, along_m = 0.0, vertical_m = 0.0;
+  bool crossing_valid = false;  // the bar crosses the gate's cross-section (not ~perpendicular)
+  bool in_channel = false;      // within the across/along margins and below the rims
+  bool floor_contact = false;
+  bool rim_strike = false;
+  bool prop_strike = false;
+  bool captured = false;
+  bool closed_empty = false;  // the gate finished closing without the bar inside
+};
+
+class GateContact {
+ public:
+  explicit GateContact(const GateGeometry& g) : g_(g) {}
+  ContactResult update(const ContactInput& in);
+  [[nodiscard]] bool captured() const { return captured_; }
+  [[nodiscard]] const GateGeometry& geometry() const { return g_; }
+  // The gate capture point in the world for a follower pose.
+  [[nodiscard]] Eigen::Vector3d capture_point_ned(const Eigen::Vector3d& p_ned,
+                                                  const Eigen::Quaterniond& q_W_B) const;
+
+ private:
+  GateGeometry g_;
+  bool captured_ = false;
+};
+
+}  // namespace airdock::world

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+#include "airdock/world/gate_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace airdock::world {
+
+Eigen::Vector3d GateContact::capture_point_ned(const Eigen::Vector3d& p_ned,
+                                               const Eigen::Quaterniond& q_W_B) const {
+  return p_ned + q_W_B * g_.r_gate_b;
+}
+
+ContactResult GateContact::update(const ContactInput& in) {
+  ContactResult r;
+  const Eigen::Matrix3d R = in.q_W_B.toRotationMatrix();
+  const Eigen::Vector3d g_ned = in.p_ned + R * g_.r_gate_b;
+  const Eigen::Vector3d v_gate = in.v_ned + R * in.w_b.cross(g_.r_gate_b);
+  const Eigen::Vector3d d = R.transpose() * (in.bar_ned - g_ned);        // bar centre in G
+  const Eigen::Vector3d b = R.transpose() * in.bar_axis_ned;             // bar axis in G
+  const Eigen::Vector3d vr = R.transpose() * (in.bar_vel_ned - v_gate);  // bar rel. velocity in G
+  const double half_w = 0.5 * g_.bar_width_m;
+  const double margin = g_.across_margin_m();
+
+  // Where the bar line crosses the gate's cross-section x_G = 0.
+  Eigen::Vector3d f_bar_g = Eigen::Vector3d::Zero();  // force on the bar, in G
+  if (std::abs(b.x()) > 0.3) {                        // within ~72 deg of the channel axis
+    const double t = -d.x() / b.x();
+    const Eigen::Vector3d q = d + t * b;
+    r.crossing_valid = true;
+    r.across_m = q.y();
+    r.along_m = t;
+    r.vertical_m = q.z() + half_w;  // 0 when the bar sits on the floor; < 0 above it (z down)
+    r.vertical_m = -r.vertical_m;   // report positive = above the seat
+    const bool within_length = std::abs(t) <= 0.5 * g_.contact_length_m;
+    const bool within_across = std::abs(q.y()) <= margin;
+    const double bottom = q.z() + half_w;  // bar bottom face, G z (down); floor at 0
+    const double rim_top = -g_.channel_depth_m;
+    r.in_channel = within_length && within_across && bottom > rim_top;
+
+    if (captured_) {
+      // Closed gate: the bar is confined to |y| <= margin, z in [rim_top + half_w, -half_w].
+      const double k = g_.capture_stiffness_npm, c = g_.capture_damping_nspm;
+      if (q.y() > margin) f_bar_g.y() -= k * (q.y() - margin) + c * vr.y();
+      if (q.y() < -margin) f_bar_g.y() -= k * (q.y() + margin) + c * vr.y();
+      const double zlo = rim_top + half_w, zhi = -half_w;
+      if (q.z() > zhi) f_bar_g.z() -= k * (q.z() - zhi) + c * vr.z();
+      if (q.z() < zlo) f_bar_g.z() -= k * (q.z() - zlo) + c * vr.z();
+      // Along the bar the closed gate slides with friction-like damping only.
+      f_bar_g -= 2.0 * (b.dot(vr)) * b;
+      r.in_channel = true;
+      r.floor_contact = q.z() > zhi;
+    } else if (within_length && within_across) {
+      const double pen = bottom;  // > 0: pressed into the floor
+      if (pen > 0.0) {
+        const double fz =
+            std::max(0.0, g_.floor_stiffness_npm * pen + g_.floor_damping_nspm * vr.z());
+        f_bar_g.z() = -fz;
+        r.floor_contact = fz > 0.0;
+      }
+    } else if (within_length && std::abs(q.y()) <= margin + g_.rim_width_m + half_w) {
+      const double pen = bottom - rim_top;
+      if (pen > 0.0) {
+        const double fz =
+            std::max(0.0, g_.floor_stiffness_npm * pen + g_.floor_damping_nspm * vr.z());
+        f_bar_g.z() = -fz;
+        r.rim_strike = fz > 0.0;
+      }
+    }
+
+    if (!captured_ && in.gate_closed_frac >= 1.0) {
+      if (r.in_channel) {
+        captured_ = true;
+      } else {
+        r.closed_empty = true;
+      }
+    }
+  }
+  r.captured = captured_;
+  // Strain gauge: the vertical force between bar and the gauge arm (floor or closed gate; the
+  // bar pushing down is positive). A rim strike loads the frame, not the gauge arm.
+  r.gauge_force_n = r.rim_strike ? 0.0 : -f_bar_g.z();
+
+  // Prop strike: any point of the bar inside the rotor disc (not possible while captured, the
+  // channel holds it above the props).
+  if (!captured_) {
+    const Eigen::Vector3d d_cm = R.transpose() * (in.bar_ned - in.p_ned);
+    for (int i = -5; i <= 5; ++i) {
+      const Eigen::Vector3d pt = d_cm + (0.1 * i * 0.5 * g_.bar_length_m) * b;
+      if (std::abs(pt.z() - g_.rotor_plane_z_b) < g_.rotor_half_thickness_m + half_w &&
+          pt.head<2>().norm() < g_.rotor_radius_m) {
+        r.prop_strike = true;
+        break;
+      }
+    }
+  }
+
+  r.force_on_bar_ned = R * f_bar_g;
+  r.force_on_follower_ned = -r.force_on_bar_ned;
+  return r;
+}
+
+}  // namespace airdock::world

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+#include "airdock/world/gate_contact.hpp"
+
+#include <gtest/gtest.h>
+
+namespace airdock::world {
+namespace {
+
+// Follower level at the origin heading north; bar along north placed relative to the gate.
+ContactInput at(const GateGeometry& g, double across, double along, double bottom_below_floor,
+                double closed = 0.0) {
+  ContactInput in{};
+  in.p_ned = Eigen::Vector3d::Zero();
+  in.v_ned = Eigen::Vector3d::Zero();
+  in.q_W_B = Eigen::Quaterniond::Identity();
+  in.w_b = Eigen::Vector3d::Zero();
+  in.bar_axis_ned = Eigen::Vector3d::UnitX();
+  in.bar_vel_ned = Eigen::Vector3d::Zero();
+  // Bar centre: the gate is at `along` from the bar centre, so the centre is at -along.
+  in.bar_ned =
+      g.r_gate_b + Eigen::Vector3d(-along, across, bottom_below_floor - 0.5 * g.bar_width_m);
+  in.gate_closed_frac = closed;
+  return in;
+}
+
+TEST(GateContact, MarginIsPaperGeometry) {
+  EXPECT_NEAR(GateGeometry{}.across_margin_m(), 0.0475, 1e-12);
+}
+
+TEST(GateContact, PressInsideChannelLoadsTheGauge) {
+  GateGeometry g;
+  GateContact c(g);
+  const ContactResult r = c.update(at(g, 0.02, 0.1, 0.002));
+  EXPECT_TRUE(r.in_channel);
+  EXPECT_TRUE(r.floor_contact);
+  EXPECT_NEAR(r.gauge_force_n, 3000.0 * 0.002, 1e-9);
+  EXPECT_NEAR(r.across_m, 0.02, 1e-12);
+  EXPECT_NEAR(r.along_m, 0.1, 1e-12);
+  EXPECT_NEAR(r.vertical_m, -0.002, 1e-12);
+  // The floor pushes the bar up (-z) and the follower down (+z).
+  EXPECT_LT(r.force_on_bar_ned.z(), 0.0);
+  EXPECT_NEAR((r.force_on_bar_ned + r.force_on_follower_ned).norm(), 0.0, 1e-12);
+}
+
+TEST(GateContact, AcrossMissLandsOnRimWithoutGaugeLoad) {
+  GateGeometry g;
+  GateContact c(g);
+  // 55 mm across: outside the 47.5 mm margin; bar bottom 1 mm below the rim top.
+  const ContactResult r = c.update(at(g, 0.055, 0.0, -g.channel_depth_m + 0.001));
+  EXPECT_FALSE(r.in_channel);
+  EXPECT_TRUE(r.rim_strike);
+  EXPECT_EQ(r.gauge_force_n, 0.0);
+  EXPECT_GT(r.force_on_follower_ned.z(), 0.0);
+}
+
+TEST(GateContact, ClosingWithBarInsideCapturesAndHolds) {
+  GateGeometry g;
+  GateContact c(g);
+  EXPECT_FALSE(c.update(at(g, 0.0, 0.0, -0.01, 0.5)).captured);
+  const ContactResult r = c.update(at(g, 0.0, 0.0, -0.01, 1.0));
+  EXPECT_TRUE(r.captured);
+  // Pull the bar up out of the channel: the closed gate holds it (force pulls the bar down).
+  const ContactResult h = c.update(at(g, 0.0, 0.0, -g.channel_depth_m - 0.01, 1.0));
+  EXPECT_TRUE(h.captured);
+  EXPECT_GT(h.force_on_bar_ned.z(), 0.0);
+  EXPECT_LT(h.gauge_force_n, 0.0);  // the follower hangs from the bar
+}
+
+TEST(GateContact, ClosingEmptyIsReported) {
+  GateGeometry g;
+  GateContact c(g);
+  const ContactResult r = c.update(at(g, 0.1, 0.0, -0.01, 1.0));
+  EXPECT_FALSE(r.captured);
+  EXPECT_TRUE(r.closed_empty);
+}
+
+TEST(GateContact, BarInRotorDiscIsPropStrike) {
+  GateGeometry g;
+  GateContact c(g);
+  ContactInput in = at(g, 0.0, 0.0, 0.0);
+  in.bar_ned = Eigen::Vector3d(0.0, 0.25, g.rotor_plane_z_b);
+  EXPECT_TRUE(c.update(in).prop_strike);
+}
+
+}  // namespace
+}  // namespace airdock::world

@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: MIT
+#include "airdock/world/zipline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace airdock::world {
+namespace {
+
+ZiplineParams calm(double speed) {
+  ZiplineParams p;
+  p.speed_mps = speed;
+  p.bob_amp_m = 0.0;
+  p.speed_ripple_frac = 0.0;
+  return p;
+}
+
+TEST(Zipline, HangsBelowPivotAtRest) {
+  Zipline z(calm(0.0), Rng(1));
+  for (int i = 0; i < 2000; ++i) z.step(0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  const LeaderTruth& t = z.truth();
+  EXPECT_NEAR((t.bar_ned - t.pivot_ned - Eigen::Vector3d(0, 0, 0.5)).norm(), 0.0, 1e-6);
+  EXPECT_NEAR((t.marker_ned - t.bar_ned).norm(), 0.2, 1e-9);
+  EXPECT_NEAR(t.antenna_ned.z(), t.pivot_ned.z() - 0.15, 1e-9);
+  // The tag faces down: its z axis (into the tag) points up.
+  EXPECT_NEAR(t.R_W_Tag.col(2).z(), -1.0, 1e-9);
+}
+
+TEST(Zipline, SagIsParabolaDeepestMidSpan) {
+  Zipline z(calm(0.0), Rng(1));
+  const double mid = z.line_point(8.5).z(), end = z.line_point(0.0).z();
+  EXPECT_NEAR(mid - end, 0.35, 1e-12);
+  EXPECT_NEAR(z.line_point(17.0).z(), end, 1e-12);
+}
+
+TEST(Zipline, RampsToCruiseAndStopsBeforePulley) {
+  Zipline z(calm(0.65), Rng(1));
+  double vmax = 0.0;
+  for (int i = 0; i < 10000; ++i) {
+    z.step(0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    vmax = std::max(vmax, z.truth().speed_mps);
+  }
+  EXPECT_NEAR(z.truth().speed_mps, 0.65, 1e-9);
+  EXPECT_LE(vmax, 0.65 + 1e-9);
+  // 60 s is enough to cross the whole line: it must stop at s = 16 m.
+  for (int i = 0; i < 50000; ++i) z.step(0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_NEAR(z.truth().s_m, 16.0, 1e-3);
+  EXPECT_NEAR(z.truth().speed_mps, 0.0, 1e-3);
+}
+
+TEST(Zipline, AccelerationSwingsFrameBackwardsSoMarkerAndAntennaDiffer) {
+  Zipline z(calm(0.65), Rng(1));
+  double min_swing = 0.0;
+  for (int i = 0; i < 3000; ++i) {
+    z.step(0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    min_swing = std::min(min_swing, z.truth().swing_along_rad);
+  }
+  // a = 0.3 m/s^2 -> equilibrium lag atan(a/g) = 1.75 deg, overshoot to about twice that.
+  EXPECT_LT(min_swing, -0.02);
+  EXPECT_GT(min_swing, -0.08);
+}
+
+TEST(Zipline, WindSwingsAcrossAndPushYields) {
+  ZiplineParams p = calm(0.0);
+  Zipline z(p, Rng(1));
+  // 5 m/s from the west (air moving east = across a north-going line).
+  for (int i = 0; i < 20000; ++i) z.step(0.001, Eigen::Vector3d(0, 5, 0), Eigen::Vector3d::Zero());
+  const double f = 0.5 * 1.225 * 0.05 * 25.0;
+  const double expected = std::atan(f / (0.8 * 9.80665));
+  EXPECT_NEAR(z.truth().swing_across_rad, expected, 0.01);
+  // A 3 N push up on the bar deflects the string by about F/k.
+  Zipline y(calm(0.0), Rng(1));
+  for (int i = 0; i < 20000; ++i) y.step(0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, -3));
+  EXPECT_NEAR(y.truth().pivot_ned.z() - y.line_point(2.0).z(), -3.0 / 350.0, 1e-3);
+}
+
+}  // namespace
+}  // namespace airdock::world
