@@ -32,8 +32,7 @@ void Outputs::push(const Event& e) {
 micros_t travel_time_us(const Config& c) {
   // Servo travel (datasheet speed is quoted per 60 deg) plus one PWM period: the new pulse width
   // takes effect only at the next period start (DESIGN §5 timing budget).
-  const float travel_s = c.travel_deg / 60.0f * c.servo_s_per_60deg;
-  return static_cast<micros_t>(travel_s * 1.0e6f) + c.servo_period_us;
+  return static_cast<micros_t>(c.travel_time_us) + c.servo_period_us;
 }
 
 bool config_writable(const GateState& s) {
@@ -75,6 +74,10 @@ class Stepper {
   }
 
  private:
+  void push(EventType t, std::int32_t v) {
+    o_.push(Event{t, in_.now_us, v, CommandType::kNone, RejectReason::kNone});
+  }
+
   void enter(State n) {
     s_.state = n;
     s_.entered_us = in_.now_us;
@@ -116,7 +119,10 @@ class Stepper {
       s_.heartbeat_seen = true;
       s_.last_heartbeat_us = in_.now_us;
       s_.mission_phase = in_.mission_phase;
-      s_.faults = static_cast<std::uint16_t>(s_.faults & ~fault::kHeartbeatLost);
+      if ((s_.faults & fault::kHeartbeatLost) != 0) {
+        s_.faults = static_cast<std::uint16_t>(s_.faults & ~fault::kHeartbeatLost);
+        push(EventType::kHeartbeatRestored, 0);
+      }
       return;
     }
     const bool lost = in_.now_us - s_.last_heartbeat_us > cfg_.heartbeat_timeout_us;
@@ -124,6 +130,7 @@ class Stepper {
       // Reported only; the servo and the state are deliberately left alone (DESIGN §5).
       s_.faults |= fault::kHeartbeatLost;
       sat_inc(s_.heartbeat_losses);
+      push(EventType::kHeartbeatLost, 0);
     }
   }
 
@@ -238,12 +245,18 @@ class Stepper {
         if (c.arg_u32 != cfg_.release_code) return reject(c.type, RejectReason::kBadConfirmation);
         if (!release_phase_ok()) return reject(c.type, RejectReason::kPhaseNotAllowed);
         command_servo(false);
+        push(EventType::kReleased, 0);
         if (st == State::kClosed) enter(State::kOpen);
         return ack(c.type);
       case CommandType::kSelfTest:
         if (st != State::kOpen && !(st == State::kFault && !s_.servo_closed)) {
           return reject(c.type, RejectReason::kWrongState);
         }
+        start_self_test();
+        return ack(c.type);
+      case CommandType::kClearFault:
+        if (st != State::kFault || s_.servo_closed)
+          return reject(c.type, RejectReason::kWrongState);
         start_self_test();
         return ack(c.type);
       case CommandType::kCalibrate: {
@@ -256,7 +269,7 @@ class Stepper {
         // mass, then CALIBRATE); a span under 1000 counts means no mass is hanging.
         const std::int32_t delta = ring_mean(s_) - s_.tare_counts;
         if (delta > -1000 && delta < 1000) return reject(c.type, RejectReason::kBadArgument);
-        const float weight_n = static_cast<float>(c.arg_u32) * 1.0e-3f * 9.80665f;
+        const float weight_n = static_cast<float>(c.arg_u32) * 1.0e-6f * 9.80665f;
         o_.store_calibration = true;
         o_.new_scale_n_per_count = weight_n / static_cast<float>(delta);
         o_.new_offset_counts = s_.tare_counts;

@@ -174,10 +174,12 @@ void self_test_servo_feedback_checked(VectorCtx& ctx) {
   GV_CHECK((b.s.faults & fault::kServoPosition) != 0);
   // The fault clears by a self-test once the servo reads open.
   b.feedback_deg = 1.0f;
-  b.tick(Command{CommandType::kSelfTest, 0});
+  b.tick(Command{CommandType::kClearFault, 0});
   GV_CHECK(b.s.state == State::kSelfTest);
   b.run_ms(300);
   GV_CHECK(b.s.state == State::kOpen);
+  b.tick(Command{CommandType::kClearFault, 0});
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kWrongState);
 }
 
 void boot_latched_resumes_closed(VectorCtx& ctx) {
@@ -284,9 +286,11 @@ void heartbeat_loss_reported_never_moves_servo(VectorCtx& ctx) {
   GV_CHECK(b.s.state == State::kArmed);
   GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_open_us);
   GV_CHECK(b.s.heartbeat_losses == 1);
+  GV_CHECK(b.log.count(EventType::kHeartbeatLost) == 1);
   b.heartbeat_on = true;
   b.run_ms(2);
   GV_CHECK((b.s.faults & fault::kHeartbeatLost) == 0);
+  GV_CHECK(b.log.count(EventType::kHeartbeatRestored) == 1);
   b.tick(Command{CommandType::kManualClose, 0});
   b.run_ms(200);
   GV_CHECK(b.s.state == State::kClosed);
@@ -324,6 +328,7 @@ void release_needs_code_and_phase(VectorCtx& ctx) {
   GV_CHECK(b.s.state == State::kOpen);
   GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_open_us);
   GV_CHECK(!b.out.latch_closed);
+  GV_CHECK(b.log.count(EventType::kReleased) == 1);
 }
 
 void sensor_stuck_saturated_disconnected(VectorCtx& ctx) {
@@ -438,7 +443,7 @@ void calibrate_with_known_mass(VectorCtx& ctx) {
   // 500 g hanging: true scale is the Bench's 1e-4 N/count.
   b.force_n = 0.5f * 9.80665f;
   b.run_ms(300);
-  const Outputs& o = b.tick(Command{CommandType::kCalibrate, 500});
+  const Outputs& o = b.tick(Command{CommandType::kCalibrate, 500'000});
   GV_CHECK(o.store_calibration);
   GV_CHECK(std::fabs(o.new_scale_n_per_count - 1.0e-4f) < 2.0e-6f);
   GV_CHECK(std::abs(o.new_offset_counts - kZeroCounts) < 8);
@@ -446,12 +451,12 @@ void calibrate_with_known_mass(VectorCtx& ctx) {
   GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kBadArgument);
   b.force_n = 0.0f;
   b.run_ms(300);
-  b.tick(Command{CommandType::kCalibrate, 500});  // nothing hanging
+  b.tick(Command{CommandType::kCalibrate, 500'000});  // nothing hanging
   GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kBadArgument);
   GV_CHECK(config_writable(b.s));
   b.tick(Command{CommandType::kArm, kHash});
   GV_CHECK(!config_writable(b.s));
-  b.tick(Command{CommandType::kCalibrate, 500});
+  b.tick(Command{CommandType::kCalibrate, 500'000});
   GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kWrongState);
 }
 

@@ -18,9 +18,10 @@
 //  - ARMED: force = scale * (counts - tare); ForceFilter; contact when the filtered force is >=
 //    threshold for debounce_samples consecutive samples. The servo is commanded closed in the
 //    same step and a CONTACT event carries the gate timestamp.
-//  - CLOSING: CLOSED after the travel time (travel_deg / 60 * servo_s_per_60deg plus one PWM
-//    period), or earlier when servo feedback reads the closed position; feedback that has not
-//    arrived by twice the travel time + 50 ms is kServoPosition (FAULT, servo stays closed).
+//  - CLOSING: CLOSED after the travel time (travel_time_us plus one PWM period, the time the
+//    new pulse width needs to take effect), or earlier when servo feedback reads the closed
+//    position; feedback that has not arrived by twice the travel time + 50 ms is kServoPosition
+//    (FAULT, servo stays closed).
 //  - CLOSED: latched (Outputs::latch_closed is written to backup registers by the caller). Only a
 //    release command with the right confirmation code, while a fresh heartbeat reports a mission
 //    phase in release_phase_mask, opens it. Heartbeat loss, bad frames, sensor faults never do.
@@ -57,9 +58,11 @@ constexpr std::uint16_t kLoadCellSaturated = 1u << 2;
 constexpr std::uint16_t kLoadCellTooSlow = 1u << 3;  // data-ready rate below min_sample_rate_hz
 constexpr std::uint16_t kServoPosition = 1u << 4;    // feedback never reached the commanded end
 constexpr std::uint16_t kCanBusOff = 1u << 5;        // warning: bxCAN went bus-off (recovering)
-constexpr std::uint16_t kHeartbeatLost = 1u << 6;    // warning: onboard heartbeat timed out
-constexpr std::uint16_t kDriver = 1u << 7;           // a driver poll timed out (see counters)
-constexpr std::uint16_t kFlash = 1u << 8;            // calibration sector erase/write failed
+constexpr std::uint16_t kFlash = 1u << 6;            // calibration sector erase/write failed
+constexpr std::uint16_t kConfigInvalid = 1u << 7;    // flash copy of the parameters rejected
+// Bits 0..7 are gatecan::FaultBit on the wire; the two below are reported otherwise.
+constexpr std::uint16_t kHeartbeatLost = 1u << 8;  // warning: onboard heartbeat timed out
+constexpr std::uint16_t kDriver = 1u << 9;         // a driver poll timed out (see counters)
 constexpr std::uint16_t kSensorMask =
     kLoadCellStuck | kLoadCellDisconnected | kLoadCellSaturated | kLoadCellTooSlow;
 constexpr std::uint16_t kStateChanging = kSensorMask | kServoPosition;
@@ -73,7 +76,8 @@ enum class CommandType : std::uint8_t {
   kManualClose,
   kRelease,  // arg_u32: confirmation code
   kSelfTest,
-  kCalibrate,  // arg_u32: known mass in grams
+  kCalibrate,   // arg_u32: known mass in milligrams
+  kClearFault,  // FAULT (servo open) -> SELF_TEST
   kCount
 };
 
@@ -105,10 +109,11 @@ struct Config {
   std::uint16_t servo_closed_us = 2000;
   std::uint16_t servo_period_us = 20000;  // 20000 (50 Hz analog) or 3003 (333 Hz digital)
   float travel_deg = 60.0f;
-  float servo_s_per_60deg = 0.08f;
+  std::uint32_t travel_time_us = 80'000;  // 60 deg at 0.08 s/60 deg (no feedback fitted)
   float feedback_tolerance_deg = 5.0f;
   std::uint32_t heartbeat_timeout_us = 500'000;
-  std::uint32_t release_code = 0x5AFE;   // confirmation code a release must carry
+  std::uint32_t release_code = 0x5AFE;   // a release must carry it (the node sets
+                                         // gatecan::release_code(config_hash))
   std::uint32_t release_phase_mask = 0;  // bit p set: mission phase p allows release
   // Sensor supervision.
   float min_sample_rate_hz = 40.0f;  // 10 Hz HX711 fails, 80 Hz passes
@@ -149,6 +154,9 @@ enum class EventType : std::uint8_t {
   kCmdAck,          // cmd = command
   kCmdReject,       // cmd = command, reason
   kStateChange,     // value = new state
+  kHeartbeatLost,
+  kHeartbeatRestored,
+  kReleased,
   kCount
 };
 
@@ -160,7 +168,7 @@ struct Event {
   RejectReason reason = RejectReason::kNone;
 };
 
-constexpr std::uint8_t kMaxEvents = 6;
+constexpr std::uint8_t kMaxEvents = 8;
 
 struct Outputs {
   std::uint16_t servo_pulse_us = 0;  // 0 = no pulse (BOOT before the decision)
