@@ -1,0 +1,50 @@
+# SPDX-License-Identifier: MIT
+# onboard/perception: AprilTag detection, IPPE-square pose, calibration (library
+# airdock_perception), the dock_calibrate tool, tests (label perception) and benchmarks.
+# OpenCV: its CMake config ships only in Debian's libopencv-dev meta package (which pulls every
+# module, contrib included), so fall back to the per-module -dev packages' headers and libraries.
+find_package(OpenCV QUIET COMPONENTS core imgproc calib3d imgcodecs)
+if(NOT TARGET airdock_perception_opencv)
+  add_library(airdock_perception_opencv INTERFACE)
+  if(OpenCV_FOUND)
+    target_include_directories(airdock_perception_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+    target_link_libraries(airdock_perception_opencv INTERFACE
+      opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs)
+  else()
+    find_path(AIRDOCK_OPENCV_INCLUDE opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+    set(_cv_libs "")
+    foreach(m core imgproc calib3d imgcodecs)
+      find_library(AIRDOCK_OPENCV_${m} opencv_${m} REQUIRED)
+      list(APPEND _cv_libs ${AIRDOCK_OPENCV_${m}})
+    endforeach()
+    target_include_directories(airdock_perception_opencv SYSTEM INTERFACE ${AIRDOCK_OPENCV_INCLUDE})
+    target_link_libraries(airdock_perception_opencv INTERFACE ${_cv_libs})
+    message(STATUS "perception: OpenCV from ${AIRDOCK_OPENCV_INCLUDE} (no OpenCVConfig.cmake)")
+  endif()
+endif()
+find_package(apriltag REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+add_library(airdock_perception
+  src/calibration.cpp
+  src/tag_family.cpp
+  src/tag_pose.cpp
+  src/tag_detector.cpp
+  src/calibrate.cpp)
+target_include_directories(airdock_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# image_u8_destroy (for apriltag_to_image's bitmap) lives in libapriltag-utils.
+target_link_libraries(airdock_perception
+  PUBLIC airdock_common Eigen3::Eigen airdock_perception_opencv
+  PRIVATE apriltag::apriltag apriltag::apriltag-utils)
+airdock_warnings(airdock_perception)
+
+add_executable(dock_calibrate tools/dock_calibrate.cpp)
+target_link_libraries(dock_calibrate PRIVATE airdock_perception)
+airdock_warnings(dock_calibrate)
+
+if(AIRDOCK_TESTS AND NOT CMAKE_CROSSCOMPILING)
+  airdock_gtest(perception_calibration_test LABEL perception
+    SOURCES tests/calibration_test.cpp LIBS airdock_perception)
+  airdock_gtest(perception_tag_pose_test LABEL perception
+    SOURCES tests/tag_pose_test.cpp LIBS airdock_perception)
+endif()

@@ -1,0 +1,330 @@
+// SPDX-License-Identifier: MIT
+#include "airdock/perception/tag_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Dense>
+
+#include "tag_family_internal.hpp"
+
+namespace airdock::perception {
+
+struct TagDetector::Impl {
+  DetectorConfig cfg;
+  CameraCalibration calib;
+  detail::FamilyFns fns;
+  apriltag_family_t* fam = nullptr;
+  apriltag_detector_t* td = nullptr;
+
+  // Track of the primary tag (the lowest accepted id seen last frame).
+  bool have_track = false;
+  int track_id = -1;
+  micros_t track_t_us = 0;
+  Eigen::Vector3d track_p_W = Eigen::Vector3d::Zero();
+  double track_side_px = 0.0;
+  double track_range_m = 1.0;
+  // Last world normal per id, the ambiguity prior.
+  struct NormalPrior {
+    micros_t t_us = 0;
+    Eigen::Vector3d normal_W = Eigen::Vector3d::UnitX();
+  };
+  std::map<int, NormalPrior> normals;
+
+  ~Impl() {
+    if (td != nullptr) apriltag_detector_destroy(td);
+    if (fam != nullptr) fns.destroy(fam);
+  }
+
+  struct Roi {
+    int x = 0, y = 0, w = 0, h = 0;
+    double decimate = 1.0;
+  };
+
+  // Runs apriltag on a sub-rectangle of the image (a view, no copy) and appends accepted
+  // detections. Returns the number accepted.
+  int search(const ImageView& img, const Roi& roi, micros_t t_us, const RigidPose& cam_W_C,
+             FrameResult& out);
+  TagDetection make_detection(const apriltag_detection_t& det, const Roi& roi, micros_t t_us,
+                              const RigidPose& cam_W_C, FrameResult& out, bool& ok);
+};
+
+const char* to_string(DetectorConfigError e) {
+  switch (e) {
+    case DetectorConfigError::kUnknownFamily:
+      return "unknown tag family";
+    case DetectorConfigError::kBadTagSize:
+      return "tag size must be > 0";
+    case DetectorConfigError::kBadThreads:
+      return "threads must be 1..16";
+    case DetectorConfigError::kBadDecimate:
+      return "full_frame_decimate must be 1..8";
+    case DetectorConfigError::kNoAcceptedIds:
+      return "no accepted ids (or id out of family)";
+    case DetectorConfigError::kBadCalibration:
+      return "invalid camera calibration";
+    case DetectorConfigError::kBadParameter:
+      return "detector parameter out of range";
+    case DetectorConfigError::kLibraryFailure:
+      return "apriltag library failure";
+  }
+  return "unknown detector configuration error";
+}
+
+const char* to_string(DetectError e) {
+  switch (e) {
+    case DetectError::kNullImage:
+      return "null or empty image";
+    case DetectError::kSizeMismatch:
+      return "image size differs from the calibration";
+    case DetectError::kBadStride:
+      return "image stride smaller than its width";
+    case DetectError::kBadPose:
+      return "vehicle pose not finite or not a rotation";
+  }
+  return "unknown detect error";
+}
+
+Expected<std::unique_ptr<TagDetector>, DetectorConfigError> TagDetector::create(
+    const DetectorConfig& config, const CameraCalibration& calibration) {
+  if (!validate(calibration)) return unexpected(DetectorConfigError::kBadCalibration);
+  const detail::FamilyFns fns = detail::family_fns(config.family);
+  if (fns.create == nullptr) return unexpected(DetectorConfigError::kUnknownFamily);
+  if (!(config.tag_size_m > 0.0) || !std::isfinite(config.tag_size_m)) {
+    return unexpected(DetectorConfigError::kBadTagSize);
+  }
+  if (config.threads < 1 || config.threads > 16)
+    return unexpected(DetectorConfigError::kBadThreads);
+  if (!(config.full_frame_decimate >= 1.0 && config.full_frame_decimate <= 8.0)) {
+    return unexpected(DetectorConfigError::kBadDecimate);
+  }
+  if (config.max_hamming < 0 || config.max_hamming > 3 || !(config.min_side_px >= 0.0) ||
+      !(config.roi_margin >= 0.0) || config.roi_pad_px < 0 || !(config.roi_target_side_px > 8.0) ||
+      !(config.corner_sigma_px > 0.0) || !(config.ambiguity_ratio > 1.0) ||
+      !config.bar_offset_T.allFinite() || !(config.down_T.norm() > 0.5) ||
+      config.track_timeout_us < 0 || config.prior_timeout_us < 0) {
+    return unexpected(DetectorConfigError::kBadParameter);
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->cfg = config;
+  impl->cfg.down_T.normalize();
+  impl->calib = calibration;
+  impl->fns = fns;
+  impl->fam = fns.create();
+  if (impl->fam == nullptr) return unexpected(DetectorConfigError::kLibraryFailure);
+  if (config.accepted_ids.empty()) return unexpected(DetectorConfigError::kNoAcceptedIds);
+  for (int id : config.accepted_ids) {
+    if (id < 0 || static_cast<std::uint32_t>(id) >= impl->fam->ncodes) {
+      return unexpected(DetectorConfigError::kNoAcceptedIds);
+    }
+  }
+  impl->td = apriltag_detector_create();
+  if (impl->td == nullptr) return unexpected(DetectorConfigError::kLibraryFailure);
+  // The quick-decode table only corrects max_hamming bits: fewer bits, fewer false decodes.
+  apriltag_detector_add_family_bits(impl->td, impl->fam, config.max_hamming);
+  impl->td->nthreads = config.threads;
+  impl->td->quad_sigma = config.quad_sigma;
+  impl->td->refine_edges = config.refine_edges;
+  impl->td->decode_sharpening = config.decode_sharpening;
+  impl->td->debug = false;
+  return std::unique_ptr<TagDetector>(new TagDetector(std::move(impl)));
+}
+
+TagDetector::TagDetector(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+TagDetector::~TagDetector() = default;
+
+void TagDetector::reset() {
+  impl_->have_track = false;
+  impl_->normals.clear();
+}
+bool TagDetector::tracking() const {
+  return impl_->have_track;
+}
+const DetectorConfig& TagDetector::config() const {
+  return impl_->cfg;
+}
+const CameraCalibration& TagDetector::calibration() const {
+  return impl_->calib;
+}
+
+TagDetection TagDetector::Impl::make_detection(const apriltag_detection_t& det, const Roi& roi,
+                                               micros_t t_us, const RigidPose& cam_W_C,
+                                               FrameResult& out, bool& ok) {
+  ok = false;
+  TagDetection d;
+  d.id = det.id;
+  d.hamming = det.hamming;
+  d.decision_margin = static_cast<double>(det.decision_margin);
+  d.t_capture_us = t_us;
+  // apriltag's corners are +0.5 px from OpenCV's convention (measured-baselines.md section 3,
+  // AprilRobotics/apriltag#121); the ROI offset takes them back to full-image pixels.
+  for (std::size_t i = 0; i < 4; ++i) {
+    d.corners_px[i] = Eigen::Vector2d(det.p[i][0] - 0.5 + roi.x, det.p[i][1] - 0.5 + roi.y);
+  }
+  d.centre_px = Eigen::Vector2d(det.c[0] - 0.5 + roi.x, det.c[1] - 0.5 + roi.y);
+  double side = 1e9;
+  for (std::size_t i = 0; i < 4; ++i)
+    side = std::min(side, (d.corners_px[(i + 1) % 4] - d.corners_px[i]).norm());
+  if (side < cfg.min_side_px) {
+    ++out.rejected_small;
+    return d;
+  }
+  std::array<Eigen::Vector2d, 4> xn;
+  for (std::size_t i = 0; i < 4; ++i) xn[i] = undistort_to_normalized(calib, d.corners_px[i]);
+
+  PosePrior prior;
+  prior.has_down = true;
+  prior.gravity_C = cam_W_C.R.transpose() * Eigen::Vector3d::UnitZ();  // NED: gravity is +z
+  prior.down_T = cfg.down_T;
+  const auto it = normals.find(det.id);
+  if (it != normals.end() && t_us - it->second.t_us <= cfg.prior_timeout_us &&
+      t_us >= it->second.t_us) {
+    prior.has_normal = true;
+    prior.normal_C = cam_W_C.R.transpose() * it->second.normal_W;
+  }
+  TagPoseParams pp;
+  pp.tag_size_m = cfg.tag_size_m;
+  pp.focal_px = 0.5 * (calib.fx_px + calib.fy_px);
+  pp.corner_sigma_px = cfg.corner_sigma_px;
+  pp.ratio_threshold = cfg.ambiguity_ratio;
+  const auto pose = estimate_tag_pose(xn, pp, prior);
+  if (!pose) {
+    ++out.rejected_pose;
+    return d;
+  }
+  d.pose = *pose;
+  const Eigen::Matrix3d& R_C_T = d.pose.chosen.R_C_T;
+  const Eigen::Vector3d& t_C_T = d.pose.chosen.t_C_T;
+  // D^W = p_F + R_W_F (t_F_C + R_F_C D^C) = p_W_C + R_W_C D^C (DESIGN.md section 6).
+  d.p_W_tag = cam_W_C.p + cam_W_C.R * t_C_T;
+  d.p_W_bar = cam_W_C.p + cam_W_C.R * (t_C_T + R_C_T * cfg.bar_offset_T);
+  d.cov_W = cam_W_C.R * d.pose.cov_t_C * cam_W_C.R.transpose();
+  d.R_W_T = cam_W_C.R * R_C_T;
+  d.normal_W = d.R_W_T.col(2);
+  ok = true;
+  return d;
+}
+
+int TagDetector::Impl::search(const ImageView& img, const Roi& roi, micros_t t_us,
+                              const RigidPose& cam_W_C, FrameResult& out) {
+  image_u8_t view{roi.w, roi.h, img.stride_bytes,
+                  const_cast<std::uint8_t*>(
+                      img.data + static_cast<std::ptrdiff_t>(roi.y) * img.stride_bytes + roi.x)};
+  td->quad_decimate = static_cast<float>(roi.decimate);
+  zarray_t* dets = apriltag_detector_detect(td, &view);
+  out.roi_x = roi.x;
+  out.roi_y = roi.y;
+  out.roi_w = roi.w;
+  out.roi_h = roi.h;
+  int accepted = 0;
+  for (int i = 0; i < zarray_size(dets); ++i) {
+    apriltag_detection_t* det = nullptr;
+    zarray_get(dets, i, &det);
+    if (det->hamming > cfg.max_hamming) {
+      ++out.rejected_hamming;
+      continue;
+    }
+    if (std::find(cfg.accepted_ids.begin(), cfg.accepted_ids.end(), det->id) ==
+        cfg.accepted_ids.end()) {
+      ++out.rejected_id;
+      continue;
+    }
+    if (static_cast<double>(det->decision_margin) < cfg.min_decision_margin) {
+      ++out.rejected_margin;
+      continue;
+    }
+    bool ok = false;
+    TagDetection d = make_detection(*det, roi, t_us, cam_W_C, out, ok);
+    if (!ok) continue;
+    // One detection per id: keep the stronger if a tag is somehow reported twice.
+    auto same = std::find_if(out.detections.begin(), out.detections.end(),
+                             [&](const TagDetection& o) { return o.id == d.id; });
+    if (same != out.detections.end()) {
+      if (same->decision_margin < d.decision_margin) *same = d;
+      continue;
+    }
+    out.detections.push_back(d);
+    ++accepted;
+  }
+  apriltag_detections_destroy(dets);
+  return accepted;
+}
+
+Expected<FrameResult, DetectError> TagDetector::detect(const ImageView& image,
+                                                       micros_t t_capture_us,
+                                                       const RigidPose& vehicle_W_F) {
+  Impl& s = *impl_;
+  if (image.data == nullptr || image.width <= 0 || image.height <= 0) {
+    return unexpected(DetectError::kNullImage);
+  }
+  if (image.width != s.calib.width_px || image.height != s.calib.height_px) {
+    return unexpected(DetectError::kSizeMismatch);
+  }
+  if (image.stride_bytes < image.width) return unexpected(DetectError::kBadStride);
+  const double ortho =
+      (vehicle_W_F.R.transpose() * vehicle_W_F.R - Eigen::Matrix3d::Identity()).norm();
+  if (!vehicle_W_F.R.allFinite() || !vehicle_W_F.p.allFinite() || !(ortho < 1e-3)) {
+    return unexpected(DetectError::kBadPose);
+  }
+  const RigidPose cam = camera_pose_in_world(vehicle_W_F, s.calib);
+  FrameResult out;
+  const Impl::Roi full{0, 0, image.width, image.height, s.cfg.full_frame_decimate};
+
+  if (s.have_track &&
+      (t_capture_us - s.track_t_us > s.cfg.track_timeout_us || t_capture_us < s.track_t_us)) {
+    s.have_track = false;
+  }
+  bool searched_roi = false;
+  int found = 0;
+  if (s.cfg.tracking && s.have_track) {
+    // Predicted position: the last world position seen from the current camera pose. This is
+    // what keeps the ROI on the tag while the vehicle rotates fast (1 rad/s moves the image by
+    // ~30 px per 33 ms frame at f = 900 px).
+    const Eigen::Vector3d p_C = cam.R.transpose() * (s.track_p_W - cam.p);
+    const Eigen::Vector2d c = project(s.calib, p_C);
+    if (p_C.z() > 0.05 && c.allFinite()) {
+      const double side = s.track_side_px * s.track_range_m / p_C.norm();
+      const double half = (0.5 + s.cfg.roi_margin) * side + s.cfg.roi_pad_px;
+      const int x0 = std::max(0, static_cast<int>(std::floor(c.x() - half)));
+      const int y0 = std::max(0, static_cast<int>(std::floor(c.y() - half)));
+      const int x1 = std::min(image.width, static_cast<int>(std::ceil(c.x() + half)) + 1);
+      const int y1 = std::min(image.height, static_cast<int>(std::ceil(c.y() + half)) + 1);
+      if (x1 - x0 >= 24 && y1 - y0 >= 24) {
+        const double dec = std::clamp(std::floor(side / s.cfg.roi_target_side_px), 1.0, 4.0);
+        const Impl::Roi roi{x0, y0, x1 - x0, y1 - y0, dec};
+        searched_roi = true;
+        out.mode = SearchMode::kRoi;
+        found = s.search(image, roi, t_capture_us, cam, out);
+      }
+    }
+  }
+  if (found == 0 && (!searched_roi || s.cfg.full_frame_fallback)) {
+    out.mode = searched_roi ? SearchMode::kRoiThenFullFrame : SearchMode::kFullFrame;
+    found = s.search(image, full, t_capture_us, cam, out);
+  }
+  std::sort(out.detections.begin(), out.detections.end(),
+            [](const TagDetection& a, const TagDetection& b) { return a.id < b.id; });
+  for (const TagDetection& d : out.detections) {
+    s.normals[d.id] = Impl::NormalPrior{t_capture_us, d.normal_W};
+  }
+  if (!out.detections.empty()) {
+    const TagDetection& d = out.detections.front();
+    double side = 0.0;
+    for (std::size_t i = 0; i < 4; ++i)
+      side += (d.corners_px[(i + 1) % 4] - d.corners_px[i]).norm();
+    s.have_track = true;
+    s.track_id = d.id;
+    s.track_t_us = t_capture_us;
+    s.track_p_W = d.p_W_tag;
+    s.track_side_px = 0.25 * side;
+    s.track_range_m = std::max(0.05, d.pose.range_m);
+  } else if (out.mode == SearchMode::kRoiThenFullFrame) {
+    // Not in the ROI and not in the full frame: the tag is gone, stop paying for the ROI.
+    // (Without the fallback the track is kept until track_timeout_us: the ROI is tried again.)
+    s.have_track = false;
+  }
+  return out;
+}
+
+}  // namespace airdock::perception
