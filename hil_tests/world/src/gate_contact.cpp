@@ -13,9 +13,11 @@ Eigen::Vector3d GateContact::capture_point_ned(const Eigen::Vector3d& p_ned,
 
 ContactResult GateContact::update(const ContactInput& in) {
   ContactResult r;
-  const Eigen::Matrix3d R = in.q_W_B.toRotationMatrix();
-  const Eigen::Vector3d g_ned = in.p_ned + R * g_.r_gate_b;
-  const Eigen::Vector3d v_gate = in.v_ned + R * in.w_b.cross(g_.r_gate_b);
+  const Eigen::Matrix3d R_W_B = in.q_W_B.toRotationMatrix();
+  const Eigen::Vector3d g_ned = in.p_ned + R_W_B * g_.r_gate_b;
+  const Eigen::Vector3d v_gate = in.v_ned + R_W_B * in.w_b.cross(g_.r_gate_b);
+  const Eigen::Matrix3d R =
+      R_W_B * Eigen::AngleAxisd(g_.channel_yaw_b_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d d = R.transpose() * (in.bar_ned - g_ned);        // bar centre in G
   const Eigen::Vector3d b = R.transpose() * in.bar_axis_ned;             // bar axis in G
   const Eigen::Vector3d vr = R.transpose() * (in.bar_vel_ned - v_gate);  // bar rel. velocity in G
@@ -84,9 +86,10 @@ ContactResult GateContact::update(const ContactInput& in) {
   // Prop strike: any point of the bar inside the rotor disc (not possible while captured, the
   // channel holds it above the props).
   if (!captured_) {
-    const Eigen::Vector3d d_cm = R.transpose() * (in.bar_ned - in.p_ned);
+    const Eigen::Vector3d d_cm = R_W_B.transpose() * (in.bar_ned - in.p_ned);
+    const Eigen::Vector3d b_b = R_W_B.transpose() * in.bar_axis_ned;
     for (int i = -5; i <= 5; ++i) {
-      const Eigen::Vector3d pt = d_cm + (0.1 * i * 0.5 * g_.bar_length_m) * b;
+      const Eigen::Vector3d pt = d_cm + (0.1 * i * 0.5 * g_.bar_length_m) * b_b;
       if (std::abs(pt.z() - g_.rotor_plane_z_b) < g_.rotor_half_thickness_m + half_w &&
           pt.head<2>().norm() < g_.rotor_radius_m) {
         r.prop_strike = true;

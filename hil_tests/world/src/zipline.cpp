@@ -122,11 +122,11 @@ void Zipline::update_truth(const Eigen::Vector3d& pivot_vel) {
   o.R_W_P = R_swing * R_yaw;
   o.bar_axis_ned = o.R_W_P.col(0);
   o.marker_ned = o.bar_ned + o.R_W_P * p_.marker_offset_p;
-  // The tag faces down: its z (into the tag) is the platform's up (-z_P); its x along the bar.
+  // Vertical tag: x_T along the bar, y_T down, z_T = x_T x y_T = -y_P (into the tag).
   Eigen::Matrix3d R_P_Tag;
   R_P_Tag.col(0) = Eigen::Vector3d::UnitX();
-  R_P_Tag.col(2) = -Eigen::Vector3d::UnitZ();
-  R_P_Tag.col(1) = R_P_Tag.col(2).cross(R_P_Tag.col(0));
+  R_P_Tag.col(1) = Eigen::Vector3d::UnitZ();
+  R_P_Tag.col(2) = -Eigen::Vector3d::UnitY();
   o.R_W_Tag = o.R_W_P * R_P_Tag;
   o.swing_along_rad = th_a_;
   o.swing_across_rad = th_c_;

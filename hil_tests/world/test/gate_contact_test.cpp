@@ -6,7 +6,8 @@
 namespace airdock::world {
 namespace {
 
-// Follower level at the origin heading north; bar along north placed relative to the gate.
+// Follower level at the origin heading north; channel along body y (east); bar along east
+// placed relative to the gate (across = north offset, along = east).
 ContactInput at(const GateGeometry& g, double across, double along, double bottom_below_floor,
                 double closed = 0.0) {
   ContactInput in{};
@@ -14,11 +15,12 @@ ContactInput at(const GateGeometry& g, double across, double along, double botto
   in.v_ned = Eigen::Vector3d::Zero();
   in.q_W_B = Eigen::Quaterniond::Identity();
   in.w_b = Eigen::Vector3d::Zero();
-  in.bar_axis_ned = Eigen::Vector3d::UnitX();
+  in.bar_axis_ned = Eigen::Vector3d::UnitY();
   in.bar_vel_ned = Eigen::Vector3d::Zero();
   // Bar centre: the gate is at `along` from the bar centre, so the centre is at -along.
+  // Gate frame: x_G = east, y_G = -north (x_G = y_B, y_G = -x_B).
   in.bar_ned =
-      g.r_gate_b + Eigen::Vector3d(-along, across, bottom_below_floor - 0.5 * g.bar_width_m);
+      g.r_gate_b + Eigen::Vector3d(-across, -along, bottom_below_floor - 0.5 * g.bar_width_m);
   in.gate_closed_frac = closed;
   return in;
 }
@@ -78,7 +80,7 @@ TEST(GateContact, BarInRotorDiscIsPropStrike) {
   GateGeometry g;
   GateContact c(g);
   ContactInput in = at(g, 0.0, 0.0, 0.0);
-  in.bar_ned = Eigen::Vector3d(0.0, 0.25, g.rotor_plane_z_b);
+  in.bar_ned = Eigen::Vector3d(0.25, 0.0, g.rotor_plane_z_b);
   EXPECT_TRUE(c.update(in).prop_strike);
 }
 

@@ -18,9 +18,12 @@ TEST(World, RiseIntoBarPressCloseAndHang) {
   const Eigen::Vector3d bar = w.truth().leader.bar_ned;
   // Gate capture point 5 cm below the bar's seat.
   const Eigen::Vector3d start = bar - p.gate.r_gate_b + Eigen::Vector3d(0, 0, 0.01 + 0.05);
-  w.reset_follower(start, 0.0);
+  // Bar along north (the line); the channel is along body y, so the nose points east or west.
+  w.reset_follower(start, -1.5707963267948966);
   const double hover = w.follower().hover_thrust_norm();
-  AttitudeTarget sp{Eigen::Quaterniond::Identity(), hover * 1.08};  // gentle climb
+  AttitudeTarget sp{
+      Eigen::Quaterniond(Eigen::AngleAxisd(-1.5707963267948966, Eigen::Vector3d::UnitZ())),
+      hover * 1.08};  // gentle climb, nose west
   double max_gauge = 0.0;
   int t_contact = -1;
   for (int i = 0; i < 3000; ++i) {

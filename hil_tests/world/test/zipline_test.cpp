@@ -23,8 +23,11 @@ TEST(Zipline, HangsBelowPivotAtRest) {
   EXPECT_NEAR((t.bar_ned - t.pivot_ned - Eigen::Vector3d(0, 0, 0.5)).norm(), 0.0, 1e-6);
   EXPECT_NEAR((t.marker_ned - t.bar_ned).norm(), 0.2, 1e-9);
   EXPECT_NEAR(t.antenna_ned.z(), t.pivot_ned.z() - 0.15, 1e-9);
-  // The tag faces down: its z axis (into the tag) points up.
-  EXPECT_NEAR(t.R_W_Tag.col(2).z(), -1.0, 1e-9);
+  // Vertical tag above the bar; the bar is at (0, 0.2, 0) in the tag frame (y_T down).
+  EXPECT_NEAR(t.marker_ned.z(), t.bar_ned.z() - 0.2, 1e-9);
+  const Eigen::Vector3d bar_T = t.R_W_Tag.transpose() * (t.bar_ned - t.marker_ned);
+  EXPECT_NEAR((bar_T - Eigen::Vector3d(0, 0.2, 0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(t.R_W_Tag.determinant(), 1.0, 1e-12);
 }
 
 TEST(Zipline, SagIsParabolaDeepestMidSpan) {

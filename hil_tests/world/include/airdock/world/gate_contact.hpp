@@ -9,7 +9,8 @@
 // is confined to the closed channel by penalty springs, so a follower that cuts thrust hangs from
 // the bar. A bar that reaches the rotor disc without being in the gate is a prop strike.
 //
-// Gate frame G = body axes at r_gate_b: x along the channel, y across, z down. The reported
+// Gate frame G = body axes turned by channel_yaw_b_rad about z_B, at r_gate_b: x along the
+// channel, y across, z down. The reported
 // errors are the bar's crossing point relative to the capture point, in G: across (y), along
 // (the gate's position along the bar from its centre), vertical (z of the bar centre above the
 // seated position, positive = bar above the seat). Units SI. Pure: the state is only `captured`.
@@ -28,9 +29,10 @@ struct GateGeometry {
   double channel_depth_m = 0.06;              // floor to rim; assumed from the gate's arm length
   double rim_width_m = 0.015;                 // channel wall thickness; assumed (3D-printed part)
   Eigen::Vector3d r_gate_b{0.0, 0.0, -0.14};  // capture point above the CoM; assumed layout
-  double floor_stiffness_npm = 3000.0;        // gauge arm + bar + frame compliance; assumed
-  double floor_damping_nspm = 20.0;           // assumed (well damped contact)
-  double capture_stiffness_npm = 4000.0;      // closed gate confines the bar; assumed
+  double channel_yaw_b_rad = 1.5707963267948966;  // channel along body y (nose across the bar)
+  double floor_stiffness_npm = 3000.0;            // gauge arm + bar + frame compliance; assumed
+  double floor_damping_nspm = 20.0;               // assumed (well damped contact)
+  double capture_stiffness_npm = 4000.0;          // closed gate confines the bar; assumed
   double capture_damping_nspm = 40.0;
   double rotor_plane_z_b = -0.04;  // rotor plane above the CoM; assumed layout
   double rotor_radius_m = 0.35;    // arm 0.225 + 10-inch prop radius 0.127

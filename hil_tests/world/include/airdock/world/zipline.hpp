@@ -13,8 +13,10 @@
 // string is a spring, k ~ 4T/L at mid-span). Small-angle-decoupled pendulum, valid below ~20 deg.
 //
 // Frames: world NED. Platform frame P: x along the bar, y across it, z down (level when hanging).
-// Tag frame (AprilTag / OpenCV pose convention): x right and y down on the printed tag as seen by
-// the camera, z pointing INTO the tag (away from a camera that sees it); the tag faces down.
+// Tag frame (AprilTag / OpenCV pose convention, as airdock_camera and airdock_perception use it):
+// x right and y down on the printed tag, z INTO the tag. The tag is a vertical plate 0.2 m above
+// the bar (bar centre at (0, 0.2, 0) in the tag frame), x_T along the bar, y_T down, so it faces
+// the +y_P side: the follower approaches from +y_P, looking along -y_P.
 // Units SI. Errors: none (parameters are validated by the scenario loader).
 #pragma once
 
@@ -48,8 +50,8 @@ struct ZiplineParams {
   double line_stiffness_npm = 350.0;   // k = 4T/L with T ~ 1.5 kN, L = 17 m; assumed tension
   double line_damping_ratio = 0.2;     // assumed
   double bar_yaw_rel_line_rad = 0.0;   // bar along the line: along-bar error is the generous one
-  Eigen::Vector3d marker_offset_p{0.0, 0.2, 0.0};  // DESIGN.md §1: tag 0.2 m from the bar
-  double air_density_kgpm3 = 1.225;                // ISA sea level
+  Eigen::Vector3d marker_offset_p{0.0, 0.0, -0.2};  // DESIGN.md §1: tag 0.2 m from (above) the bar
+  double air_density_kgpm3 = 1.225;                 // ISA sea level
 };
 
 struct LeaderTruth {
