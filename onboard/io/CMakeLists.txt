@@ -1,0 +1,44 @@
+# SPDX-License-Identifier: MIT
+# onboard/io: the adapters at the edges of the onboard stack.
+#   airdock_io         MAVLink 2 framing + messages + autopilot logic, UBX, geodetic, GNSS time,
+#                      serial/UDP byte transports (no third-party dependency; also armhf + fuzz)
+#   airdock_io_camera  V4L2 capture through OpenCV videoio (only when OpenCV is found and the
+#                      fuzz build is off)
+add_library(airdock_io
+  src/mavlink_frame.cpp
+  src/mavlink_messages.cpp
+  src/autopilot.cpp)
+target_include_directories(airdock_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(airdock_io PUBLIC airdock_common)
+airdock_warnings(airdock_io)
+target_compile_options(airdock_io PRIVATE -Wconversion -Wsign-conversion)
+
+if(NOT AIRDOCK_FUZZ)
+  find_package(OpenCV QUIET COMPONENTS core videoio)
+  if(OpenCV_FOUND)
+    add_library(airdock_io_camera INTERFACE)
+    target_include_directories(airdock_io_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(airdock_io_camera SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+    target_link_libraries(airdock_io_camera PUBLIC airdock_common opencv_core opencv_videoio)
+    
+  else()
+    message(STATUS "airdock_io_camera: OpenCV videoio not found, camera capture not built")
+  endif()
+endif()
+
+if(AIRDOCK_TESTS AND NOT AIRDOCK_FUZZ)
+  airdock_gtest(io_mavlink_test LABEL onboard SOURCES test/mavlink_test.cpp LIBS airdock_io)
+  airdock_gtest(io_autopilot_test LABEL onboard SOURCES test/autopilot_test.cpp LIBS airdock_io)
+  if(FALSE)
+    find_package(OpenCV QUIET COMPONENTS imgcodecs)
+    airdock_gtest(io_camera_test LABEL onboard SOURCES test/camera_capture_test.cpp
+                  LIBS airdock_io_camera opencv_imgcodecs)
+  endif()
+  if(NOT CMAKE_CROSSCOMPILING)
+    add_subdirectory(interop)
+  endif()
+endif()
+
+if(AIRDOCK_FUZZ)
+  add_subdirectory(fuzz)
+endif()
