@@ -9,6 +9,14 @@ target_include_directories(airdock_gatelink PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(airdock_gatelink PUBLIC airdock_common)
 airdock_warnings(airdock_gatelink)
 
+find_package(CLI11 CONFIG QUIET)
+add_executable(dock_gate tools/dock_gate.cpp)
+target_link_libraries(dock_gate PRIVATE airdock_gatelink)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(dock_gate PRIVATE CLI11::CLI11)
+endif()
+airdock_warnings(dock_gate)
+
 if(AIRDOCK_TESTS)
   airdock_gtest(gatelink_transport_test LABEL gatelink SOURCES test/transport_test.cpp
                 LIBS airdock_gatelink)
