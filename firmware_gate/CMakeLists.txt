@@ -15,6 +15,12 @@ target_include_directories(airdock_gate_logic PUBLIC logic/include hal/include)
 target_link_libraries(airdock_gate_logic PUBLIC airdock_common)
 airdock_embedded_flags(airdock_gate_logic)
 
+# STM32F405 register-level drivers (RM0090), header-only templates over a register bus.
+add_library(airdock_gate_drivers STATIC stm32f405/src/drivers.cpp)
+target_include_directories(airdock_gate_drivers PUBLIC stm32f405/include)
+target_link_libraries(airdock_gate_drivers PUBLIC airdock_common)
+airdock_embedded_flags(airdock_gate_drivers)
+
 # The logic test vectors: one table, run by gtest on the host and by the QEMU image on the M4.
 add_library(airdock_gate_vectors STATIC tests/vectors/logic_vectors.cpp)
 target_include_directories(airdock_gate_vectors PUBLIC tests)
@@ -32,6 +38,9 @@ endif()
 
 if(AIRDOCK_TESTS)
   airdock_gtest(gate_logic_test LABEL gate SOURCES tests/logic_test.cpp LIBS airdock_gate_vectors)
+  airdock_gtest(gate_drivers_test LABEL gate SOURCES tests/drivers_test.cpp
+                LIBS airdock_gate_drivers)
+  target_include_directories(gate_drivers_test PRIVATE tests)
 endif()
 
 if(AIRDOCK_TARGET STREQUAL "host" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/emulator/CMakeLists.txt)

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+#include "gate/stm32/bus.hpp"
+
+namespace airdock::gate::stm32 {
+
+const char* to_string(DriverError e) {
+  switch (e) {
+    case DriverError::kNone:
+      return "none";
+    case DriverError::kHseTimeout:
+      return "HSE not ready";
+    case DriverError::kVosTimeout:
+      return "VOS not ready";
+    case DriverError::kPllTimeout:
+      return "PLL not locked";
+    case DriverError::kSwitchTimeout:
+      return "SYSCLK switch to PLL timed out";
+    case DriverError::kFlashLatency:
+      return "flash latency not applied";
+    case DriverError::kCanInitTimeout:
+      return "bxCAN did not enter init";
+    case DriverError::kCanSyncTimeout:
+      return "bxCAN did not synchronise to the bus";
+    case DriverError::kCanSleepTimeout:
+      return "bxCAN did not leave sleep";
+    case DriverError::kLsiTimeout:
+      return "LSI not ready";
+    case DriverError::kIwdgTimeout:
+      return "IWDG registers not updated";
+    case DriverError::kFlashBusy:
+      return "flash busy timeout";
+    case DriverError::kFlashLocked:
+      return "flash stayed locked";
+    case DriverError::kFlashProgram:
+      return "flash erase/program error";
+    case DriverError::kFlashVerify:
+      return "flash read-back mismatch";
+    case DriverError::kAdcTimeout:
+      return "ADC conversion timeout";
+    case DriverError::kCount:
+      break;
+  }
+  return "?";
+}
+
+}  // namespace airdock::gate::stm32
