@@ -4,7 +4,7 @@
 // from the TRUE camera pose and the TRUE tag pose in the world, so that the real detector runs on
 // real pixels. The same CameraCalibration (same file) describes the synthetic and the real camera.
 // Image model, in order: ray casting through the calibrated lens (plumb-bob distortion, OpenCV
-// pixel convention) with 4x4 supersampling on every pixel that an edge crosses (exact area
+// pixel convention) with 16 N-rooks sub-samples on every pixel that an edge crosses (area
 // coverage of the piecewise-constant tag cells to ~1/16 px), optional motion blur (average of
 // sub-frames over the exposure, from the given velocities), Gaussian optical blur, exposure
 // (gain * radiance + offset, gain may drift with time), Gaussian sensor noise, quantisation.
@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,11 @@
 
 namespace airdock::camera {
 
+namespace detail {
+struct Scene;
+}
+struct SyntheticCameraState;
+
 using perception::CameraCalibration;
 using perception::RigidPose;
 
@@ -39,7 +45,7 @@ using perception::RigidPose;
 struct PlatformGeometry {
   std::string family = "tag36h11";
   int tag_id = 0;
-  double tag_size_m = 0.24;    // black border edge (8 cells of tag36h11), detector tag_size_m
+  double tag_size_m = 0.30;    // black border edge (8 cells of tag36h11), detector tag_size_m
   int extra_margin_cells = 1;  // white plate beyond the family bitmap's own white ring
   Eigen::Vector3d bar_centre_T{0.0, 0.2, 0.0};  // detector bar_offset_T
   Eigen::Vector3d bar_axis_T{1.0, 0.0, 0.0};    // along the bar
@@ -49,7 +55,7 @@ struct PlatformGeometry {
   bool draw_a_frame = true;       // two legs from the bar ends up to a hanger point
   double a_frame_height_m = 0.6;  // hanger above the bar (along -y_T)
   double a_frame_leg_width_m = 0.015;
-  double plate_offset_m = 0.005;  // plate sits this far behind the bar (along +z_T)
+  double a_frame_depth_m = 0.03;  // legs run this far behind the plate (+z_T): no occlusion
 };
 
 struct ImageEffects {
@@ -112,24 +118,33 @@ class SyntheticCamera {
   [[nodiscard]] const CameraCalibration& calibration() const { return calib_; }
   [[nodiscard]] const PlatformGeometry& geometry() const { return geom_; }
   [[nodiscard]] const ImageEffects& effects() const { return fx_; }
+  // Mutable for gain, noise, exposure and motion blur; blur_sigma_px and the background
+  // (clutter, sky) are fixed at create().
   ImageEffects& effects() { return fx_; }
 
  private:
+  [[nodiscard]] detail::Scene scene(const RigidPose& camera_W_C, const RigidPose& tag_W_T) const;
+  [[nodiscard]] cv::Mat radiance(const RigidPose& camera_W_C, const RigidPose& tag_W_T) const;
+  [[nodiscard]] cv::Mat finish(const cv::Mat& radiance_img, micros_t t_us) const;
+
   CameraCalibration calib_;
   PlatformGeometry geom_;
   ImageEffects fx_;
   std::vector<std::uint8_t> cells_;  // plate bitmap, row-major (1 = white), plate_cells^2
   int plate_cells_ = 0;
-  cv::Mat ray_map_;  // CV_32FC2, (H+1)x(W+1): undistorted normalised ray at pixel corners
+  double cell_m_ = 0.0;
+  // Rays through the lens and the background, immutable, shared by copies of the camera.
+  std::shared_ptr<const SyntheticCameraState> state_;
 };
 
 // Non-owning view of a CV_8UC1 matrix for the detector.
 perception::ImageView view_of(const cv::Mat& gray);
 
 // Documented defaults (docs/perception.md): the follower's camera and mount.
-// 1280x720, fx = fy = 900 px (HFOV 70.8 deg, VFOV 43.6 deg), no distortion, mounted 0.12 m ahead
-// of the body origin and pitched up 30 deg, so that an upright tag 0.2 m above the bar stays fully
-// in view until the gate is within 0.5 m of the bar (tested in synthetic_camera_test).
+// 1280x720, fx = fy = 640 px (HFOV 90 deg, VFOV 58.7 deg), mild barrel distortion, mounted 0.12 m
+// ahead of the body origin and pitched up 24 deg, so that an upright 0.30 m tag 0.2 m above the
+// bar stays fully in view from 8 m until the gate is within 0.5 m of the bar in a level approach
+// (asserted in synthetic_camera_test; the gate is assumed 0.15 m above the body origin).
 CameraCalibration default_calibration();
 PlatformGeometry default_geometry();
 // The detector configuration that matches a platform geometry.

@@ -42,7 +42,7 @@ struct ImageView {
 struct DetectorConfig {
   std::string family = "tag36h11";  // tag36h11 | tag25h9 | tag16h5 | tagStandard41h12
   std::vector<int> accepted_ids{0};
-  double tag_size_m = 0.24;  // edge of the black border square (the library's "tag size")
+  double tag_size_m = 0.30;  // edge of the black border square (the library's "tag size")
   // Bar centre in the tag frame (x right, y down the printed tag, z into it). Default: the tag
   // hangs upright 0.2 m above the bar centre (DESIGN.md section 1), see docs/perception.md.
   Eigen::Vector3d bar_offset_T{0.0, 0.2, 0.0};

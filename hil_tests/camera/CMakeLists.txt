@@ -1,0 +1,17 @@
+# SPDX-License-Identifier: MIT
+# hil_tests/camera: the synthetic camera (library airdock_camera) and the golden-image tests of the
+# perception pipeline that need rendered frames (label perception), and its benchmark.
+if(NOT TARGET airdock_perception)
+  message(FATAL_ERROR "camera needs the perception part: AIRDOCK_PARTS must list perception too")
+endif()
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+add_library(airdock_camera src/synthetic_camera.cpp src/raycast.cpp src/chessboard.cpp)
+target_include_directories(airdock_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(airdock_camera PUBLIC airdock_perception airdock_common Eigen3::Eigen)
+airdock_warnings(airdock_camera)
+
+if(AIRDOCK_TESTS)
+  airdock_gtest(camera_synthetic_camera_test LABEL perception
+    SOURCES tests/synthetic_camera_test.cpp LIBS airdock_camera)
+endif()
