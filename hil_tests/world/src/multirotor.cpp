@@ -9,6 +9,22 @@ namespace {
 constexpr double kG = 9.80665;
 }
 
+AttitudeTarget autopilot_hold(const MultirotorParams& p, const Eigen::Vector3d& p_hold,
+                              double yaw_rad, const Eigen::Vector3d& p_est,
+                              const Eigen::Vector3d& v_est) {
+  const Eigen::Vector3d a = 1.0 * (p_hold - p_est) - 2.0 * v_est;
+  Eigen::Vector3d f = a - Eigen::Vector3d(0, 0, kG);  // specific force, NED
+  if (f.z() > -0.3 * kG) f.z() = -0.3 * kG;
+  const Eigen::Vector3d zb = -f.normalized();
+  const Eigen::Vector3d xc(std::cos(yaw_rad), std::sin(yaw_rad), 0.0);
+  const Eigen::Vector3d yb = zb.cross(xc).normalized();
+  const Eigen::Vector3d xb = yb.cross(zb);
+  Eigen::Matrix3d R;
+  R << xb, yb, zb;
+  const double t_max = p.thrust_to_weight * p.mass_kg * kG;  // nominal: it does not know the scale
+  return AttitudeTarget{Eigen::Quaterniond(R), std::clamp(p.mass_kg * f.norm() / t_max, 0.0, 1.0)};
+}
+
 Multirotor::Multirotor(const MultirotorParams& p) : p_(p) {
   reset_hover(Eigen::Vector3d(0, 0, -2), 0);
 }

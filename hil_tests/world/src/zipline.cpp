@@ -33,10 +33,12 @@ const LeaderTruth& Zipline::step(double dt_s, const Eigen::Vector3d& wind_ned,
   // Trolley speed: ramp to the (rippled) cruise speed after start, ramp down to stop before B.
   const double s_end = p_.span_m - p_.end_margin_m;
   double v_target = 0.0;
-  if (t_ >= p_.start_time_s && p_.speed_mps > 0.0) {
+  const double cruise =
+      (p_.speed2_time_s >= 0.0 && t_ >= p_.speed2_time_s) ? p_.speed2_mps : p_.speed_mps;
+  if (t_ >= p_.start_time_s && cruise > 0.0) {
     v_target =
-        p_.speed_mps * (1.0 + p_.speed_ripple_frac *
-                                  std::sin(kTwoPi * t_ / p_.speed_ripple_period_s + ripple_phase_));
+        cruise * (1.0 + p_.speed_ripple_frac *
+                            std::sin(kTwoPi * t_ / p_.speed_ripple_period_s + ripple_phase_));
     const double brake = std::sqrt(std::max(0.0, 2.0 * p_.accel_mps2 * (s_end - s_)));
     v_target = std::min(v_target, brake);
   }

@@ -59,6 +59,18 @@ TEST(Multirotor, WindPushesHoveringVehicleDownwind) {
   EXPECT_GT(m.state().v_ned.y(), 1.0);
 }
 
+TEST(Multirotor, AutopilotHoldReturnsToHoldPoint) {
+  MultirotorParams p;
+  Multirotor m(p);
+  m.reset_hover(Eigen::Vector3d(1, -1, -2.5), 0.0);
+  const Eigen::Vector3d hold(0, 0, -3);
+  for (int i = 0; i < 15000; ++i) {
+    const AttitudeTarget sp = autopilot_hold(p, hold, 0.5, m.state().p_ned, m.state().v_ned);
+    m.step(0.001, sp, kZero, kZero, kZero);
+  }
+  EXPECT_LT((m.state().p_ned - hold).norm(), 0.05);
+}
+
 TEST(Multirotor, GroundStopsDescent) {
   Multirotor m(MultirotorParams{});
   m.reset_hover(Eigen::Vector3d(0, 0, -0.2), 0.0);

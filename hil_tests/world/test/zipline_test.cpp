@@ -52,6 +52,17 @@ TEST(Zipline, RampsToCruiseAndStopsBeforePulley) {
   EXPECT_NEAR(z.truth().speed_mps, 0.0, 1e-3);
 }
 
+TEST(Zipline, OperatorSpeedChange) {
+  ZiplineParams p = calm(0.3);
+  p.speed2_mps = 0.6;
+  p.speed2_time_s = 5.0;
+  Zipline z(p, Rng(1));
+  for (int i = 0; i < 4000; ++i) z.step(0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_NEAR(z.truth().speed_mps, 0.3, 1e-9);
+  for (int i = 0; i < 4000; ++i) z.step(0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_NEAR(z.truth().speed_mps, 0.6, 1e-9);
+}
+
 TEST(Zipline, AccelerationSwingsFrameBackwardsSoMarkerAndAntennaDiffer) {
   Zipline z(calm(0.65), Rng(1));
   double min_swing = 0.0;

@@ -52,6 +52,15 @@ struct MultirotorState {
   bool ground_contact = false;
 };
 
+// The autopilot's own position hold (PX4 POSCTL / ArduPilot LOITER), flown before the pilot
+// hands over to offboard and whenever the companion sends no setpoints: PD on the autopilot's
+// own position estimate (here the truth plus its error, given by the caller), attitude and thrust
+// from the acceleration command. Gains: ~1 rad/s position bandwidth, well damped (PX4 MPC_XY_P
+// 0.95).
+AttitudeTarget autopilot_hold(const MultirotorParams& p, const Eigen::Vector3d& p_hold,
+                              double yaw_rad, const Eigen::Vector3d& p_est,
+                              const Eigen::Vector3d& v_est);
+
 class Multirotor {
  public:
   explicit Multirotor(const MultirotorParams& p);

@@ -39,6 +39,8 @@ struct ZiplineParams {
   double speed_ripple_period_s = 4.0;  // assumed
   double s0_m = 2.0;                   // start position along the line; scenario
   double start_time_s = 0.0;           // trolley starts moving; scenario
+  double speed2_mps = 0.0;             // scenario: the operator changes the speed to this ...
+  double speed2_time_s = -1.0;         // ... at this time (< 0: never)
   double end_margin_m = 1.0;           // stops this far before pulley B; assumed safety margin
   double bob_amp_m = 0.02;             // vertical bob amplitude; assumed (string wave, a few cm)
   double bob_freq_hz = 0.7;            // assumed: first string mode of a 17 m light line
