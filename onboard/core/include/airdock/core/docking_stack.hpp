@@ -102,7 +102,12 @@ struct StackOutput {
 
 class DockingStack {
  public:
+  // Validates the configuration and designs the LQR gains; prefer this to the constructor.
   static Expected<DockingStack, StackError> create(const DockingStackConfig& cfg);
+  // Direct construction: if the configuration is bad, ok() is false and step() never sends a
+  // setpoint.
+  explicit DockingStack(const DockingStackConfig& cfg = {});
+  bool ok() const { return ok_; }
 
   // Leader measurements (capture time, position NED, per-axis sigma, receive time now_us).
   FusionStatus on_leader_gnss(airdock::micros_t t_capture_us, const Vec3& p_antenna_m,
@@ -125,11 +130,11 @@ class DockingStack {
   const MissionState& mission() const { return mission_; }
 
  private:
-  explicit DockingStack(const DockingStackConfig& cfg);
   RefState hold_ref() const;
   bool geofence_breach() const;
 
   DockingStackConfig cfg_;
+  bool ok_ = false;
   LeaderFilter leader_;
   PaperLeaderEstimator paper_;
   FollowerEkf ekf_;
@@ -158,6 +163,12 @@ class DockingStack {
   airdock::micros_t last_step_us_ = INT64_MIN;
   double ramp_scale_ = 1.0;
   double ramp_d0_m_ = 0.0;
+  std::uint32_t leader_reinits_seen_ = 0;
+  bool leader_diverged_event_ = false;
+  bool controlling_ = false;  // the last step sent a setpoint
+  std::uint32_t imu_count_ = 0;
+  Plan hold_plan_{};
+  MissionPhase prev_phase_ = MissionPhase::kPreflight;
   StackDiagnostics diag_{};
 };
 

@@ -111,6 +111,8 @@ class LeaderFilter final : public LeaderPredictor {
   bool initialised() const { return init_; }
   // True once after re-initialisation caused by consecutive rejects (cleared by reset()).
   bool diverged() const { return diverged_; }
+  // Re-initialisations caused by consecutive rejects since reset() (a divergence counter).
+  std::uint32_t reinit_count() const { return reinits_; }
   int consecutive_rejects() const { return consecutive_rejects_; }
   airdock::micros_t state_time_us() const { return t_us_; }
   // Time of the newest fused sample of a source (INT64_MIN when none).
@@ -165,6 +167,7 @@ class LeaderFilter final : public LeaderPredictor {
   Mat3 R_W_P_ = Mat3::Identity();
   bool init_ = false;
   bool diverged_ = false;
+  std::uint32_t reinits_ = 0;
   int consecutive_rejects_ = 0;
   airdock::micros_t t_us_ = 0;
   State s_{};

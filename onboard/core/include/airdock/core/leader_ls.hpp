@@ -73,8 +73,9 @@ class PaperLeaderEstimator final : public LeaderPredictor {
   bool add_camera(airdock::micros_t t_us, const Vec3& p_m);
   std::size_t sample_count() const { return samples_.size(); }
   const std::vector<TimedPosition>& samples() const { return samples_; }
-  // Fit over the stored samples with the per-axis model choice, reference time = last sample.
-  Expected<LsFit, LsError> fit() const;
+  // Fit over the stored samples with the per-axis model choice, reference time = last sample
+  // (recomputed after every add, O(window)).
+  const Expected<LsFit, LsError>& fit() const { return fit_; }
   Expected<LeaderPrediction, PredictError> predict(airdock::micros_t t_us) const override;
 
  private:
@@ -85,6 +86,7 @@ class PaperLeaderEstimator final : public LeaderPredictor {
   Vec3 x_ = Vec3::Zero();
   Vec3 P_ = Vec3::Zero();  // per-axis variance (the paper's filter is diagonal)
   std::vector<TimedPosition> samples_;
+  Expected<LsFit, LsError> fit_{unexpected(LsError::kTooFewSamples)};  // refreshed on each add
 };
 
 }  // namespace airdock::core

@@ -115,8 +115,10 @@ struct MissionConfig {
   airdock::micros_t gate_timeout_us = 500'000;  // gate status silence (status at 50 Hz)
   airdock::micros_t leader_timeout_us = 1'500'000;
   airdock::micros_t own_fix_timeout_us = 1'000'000;
-  airdock::micros_t tag_recent_us = 1'000'000;  // preflight: tag seen this recently
-  double ramp_end_scale = 0.2;                  // thrust scale at the end of the ramp
+  airdock::micros_t tag_recent_us = 1'000'000;     // preflight: tag seen this recently
+  double ramp_end_scale = 0.2;                     // thrust scale at the end of the ramp
+  bool latch_switch_fitted = true;                 // false: CLOSED counts as latch confirmed
+  airdock::micros_t gate_cmd_repeat_us = 500'000;  // ARM / DISARM repeated until acknowledged
 };
 
 struct MissionInputs {
@@ -157,6 +159,7 @@ struct MissionState {
   bool gate_closed = false;                  // sticky: CLOSED seen (never released here)
   bool latch_confirmed = false;
   bool contact = false;
+  airdock::micros_t last_gate_cmd_us = INT64_MIN;
 };
 
 struct MissionOutput {

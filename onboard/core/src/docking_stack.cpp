@@ -1,0 +1,320 @@
+// SPDX-License-Identifier: MIT
+// DockingStack: wires the core modules into one step function for the vehicle and the bench.
+#include "airdock/core/docking_stack.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace airdock::core {
+
+const char* to_string(StackError e) {
+  switch (e) {
+    case StackError::kLqrDesign:
+      return "lqr_design";
+    case StackError::kBadConfig:
+      return "bad_config";
+  }
+  return "?";
+}
+
+DockingStack::DockingStack(const DockingStackConfig& cfg)
+    : cfg_(cfg),
+      leader_(cfg.leader),
+      paper_(cfg.paper),
+      ekf_(cfg.ekf),
+      planner_(cfg.planner),
+      hover_(cfg.attitude.hover_thrust) {
+  leader_.set_platform_yaw(cfg.bar_yaw_rad);
+  planner_.set_bar_yaw(cfg.bar_yaw_rad);
+  diag_.hover_thrust = cfg.attitude.hover_thrust;
+  auto lqr = LqrController::create(cfg.lqr);
+  ok_ = static_cast<bool>(lqr) && cfg.attitude.hover_thrust > 0.0 &&
+        cfg.attitude.hover_thrust < 1.0 && cfg.attitude.thrust_max > cfg.attitude.thrust_min &&
+        cfg.replan_period_us > 0 && cfg.search_period_us > 0 && std::isfinite(cfg.bar_yaw_rad);
+  if (lqr) lqr_ = *lqr;
+}
+
+Expected<DockingStack, StackError> DockingStack::create(const DockingStackConfig& cfg) {
+  if (!(cfg.attitude.hover_thrust > 0.0 && cfg.attitude.hover_thrust < 1.0) ||
+      !(cfg.attitude.thrust_max > cfg.attitude.thrust_min) || cfg.replan_period_us <= 0 ||
+      cfg.search_period_us <= 0 || !std::isfinite(cfg.bar_yaw_rad)) {
+    return unexpected(StackError::kBadConfig);
+  }
+  if (!LqrController::create(cfg.lqr)) return unexpected(StackError::kLqrDesign);
+  return DockingStack(cfg);
+}
+
+const LeaderPredictor& DockingStack::leader() const {
+  if (cfg_.use_paper_leader) return paper_;
+  return leader_;
+}
+
+FusionStatus DockingStack::on_leader_gnss(airdock::micros_t t_capture_us, const Vec3& p_antenna_m,
+                                          const Vec3& sigma_m, airdock::micros_t now_us) {
+  if (cfg_.use_paper_leader) {
+    if (!paper_.add_gps(t_capture_us, p_antenna_m)) return FusionStatus::kRejectBadInput;
+    leader_last_us_ = std::max(leader_last_us_, now_us);
+    return FusionStatus::kFusedCurrent;
+  }
+  const FusionStatus s = leader_.fuse_gnss(t_capture_us, p_antenna_m, sigma_m, now_us);
+  if (is_fused(s)) leader_last_us_ = std::max(leader_last_us_, now_us);
+  return s;
+}
+
+FusionStatus DockingStack::on_leader_tag(airdock::micros_t t_capture_us, const Vec3& p_tag_m,
+                                         const Vec3& sigma_m, airdock::micros_t now_us) {
+  if (p_tag_m.allFinite()) tag_last_us_ = std::max(tag_last_us_, t_capture_us);
+  if (cfg_.use_paper_leader) {
+    if (!paper_.add_camera(t_capture_us, p_tag_m)) return FusionStatus::kRejectBadInput;
+    leader_last_us_ = std::max(leader_last_us_, now_us);
+    return FusionStatus::kFusedCurrent;
+  }
+  const FusionStatus s = leader_.fuse_vision(t_capture_us, p_tag_m, sigma_m, now_us);
+  if (is_fused(s)) leader_last_us_ = std::max(leader_last_us_, now_us);
+  return s;
+}
+
+void DockingStack::on_imu(const ImuSample& imu) {
+  ekf_.predict(imu);
+  if (!ekf_.initialised()) return;
+  ++imu_count_;
+  // The autopilot's heading as a low-rate yaw measurement keeps psi from drifting.
+  if (imu_count_ % 10 == 0 && imu.q_W_B.coeffs().allFinite() && imu.q_W_B.norm() > 0.5) {
+    ekf_.update_heading(imu.t_us, yaw_of(imu.q_W_B.normalized().toRotationMatrix()), 0.05,
+                        imu.t_us);
+  }
+  if (controlling_ && mission_.phase != MissionPhase::kRampDown &&
+      mission_.phase != MissionPhase::kDocked) {
+    // Specific force the commanded thrust gives at the actual attitude; the residual is the
+    // disturbance (wind, thrust map). The thrust map uses the current hover-thrust estimate.
+    const Vec3 f_model =
+        thrust_to_specific_force(ekf_.R_W_B(), last_sp_.thrust_norm, hover_.hover_thrust());
+    ekf_.update_disturbance(imu.t_us, f_model);
+    const bool pre_mission =
+        mission_.phase == MissionPhase::kPreflight || mission_.phase == MissionPhase::kArmGate;
+    if (cfg_.estimate_hover_thrust && pre_mission && ekf_.v_mps().norm() < 0.5) {
+      hover_.update(0.005, last_sp_.thrust_norm, ekf_.last_f_W_mps2().z());
+    }
+  } else {
+    ekf_.reset_disturbance();
+  }
+}
+
+EkfUpdate DockingStack::on_follower_gnss(const GnssFix& fix, airdock::micros_t now_us) {
+  rtk_fixed_ = fix.rtk_fixed;
+  if (!ekf_.initialised()) {
+    if (!fix.p_m.allFinite() || !fix.v_mps.allFinite()) return EkfUpdate::kRejectBadInput;
+    ekf_.initialise(fix.t_capture_us, fix.p_m, fix.has_velocity ? fix.v_mps : Vec3::Zero(),
+                    yaw_of(ekf_.R_W_B()));
+    own_fix_last_us_ = now_us;
+    return EkfUpdate::kFused;
+  }
+  const EkfUpdate u = ekf_.update_gnss(fix, now_us);
+  if (u == EkfUpdate::kFused) own_fix_last_us_ = std::max(own_fix_last_us_, now_us);
+  return u;
+}
+
+EkfUpdate DockingStack::on_follower_heading(airdock::micros_t t_capture_us, double yaw_rad,
+                                            double sigma_rad, airdock::micros_t now_us) {
+  return ekf_.update_heading(t_capture_us, yaw_rad, sigma_rad, now_us);
+}
+
+void DockingStack::on_gate(const GateInput& g) {
+  gate_.state = g.state;
+  gate_.self_test_ok = g.self_test_ok;
+  gate_.config_hash_ok = g.config_hash_ok;
+  gate_.t_us = g.t_us;
+  gate_events_ |= g.events;
+  gate_last_us_ = std::max(gate_last_us_, g.t_us);
+}
+
+void DockingStack::on_vehicle(const VehicleStatus& v) {
+  vehicle_ = v;
+}
+
+bool DockingStack::geofence_breach() const {
+  if (!ekf_.initialised()) return false;
+  const Vec3 p = ekf_.p_m();
+  for (const HalfPlane& pl : cfg_.planner.geofence) {
+    const double n = pl.normal.norm();
+    if (n > 0.0 && pl.normal.dot(p - pl.point_m) / n < 0.0) return true;
+  }
+  return false;
+}
+
+RefState DockingStack::hold_ref() const {
+  RefState r;
+  r.p_m = ekf_.p_m();
+  r.v_mps = ekf_.v_mps();
+  r.yaw_rad = ekf_.yaw_rad();
+  return r;
+}
+
+StackOutput DockingStack::step(airdock::micros_t now_us) {
+  StackOutput out;
+  const LeaderPredictor& lead = leader();
+
+  // Divergence of the leader estimate is an event (a re-initialisation since the last step).
+  if (leader_.reinit_count() != leader_reinits_seen_) {
+    leader_reinits_seen_ = leader_.reinit_count();
+    leader_diverged_event_ = true;
+  } else {
+    leader_diverged_event_ = false;
+  }
+  const bool have_plan = planner_.has_plan();
+  const Plan& cur = planner_.current();
+
+  MissionInputs in;
+  in.now_us = now_us;
+  in.offboard_active = vehicle_.offboard_active;
+  in.armed = vehicle_.armed;
+  in.rtk_fixed = rtk_fixed_ && ekf_.initialised();
+  in.own_fix_last_us = own_fix_last_us_;
+  in.geofence_breach = geofence_breach();
+  in.tag_last_seen_us = tag_last_us_;
+  in.leader_initialised =
+      cfg_.use_paper_leader ? static_cast<bool>(paper_.fit()) : leader_.initialised();
+  in.leader_diverged = leader_diverged_event_;
+  in.leader_last_update_us = leader_last_us_;
+  in.horizon_found =
+      have_search_ && now_us - last_search_us_ <= cfg_.search_period_us && search_.tf_us > now_us;
+  in.plan_valid = have_plan && !cur.escape && cur.valid(now_us);
+  in.plan_tf_us = have_plan ? cur.tf_us : 0;
+  in.escape_plan_ok = have_plan && cur.escape && cur.valid(now_us);
+  in.gate_state = gate_.state;
+  in.gate_events = gate_events_;
+  gate_events_ = 0;
+  in.gate_last_heard_us = gate_last_us_;
+  in.gate_self_test_ok = gate_.self_test_ok;
+  in.gate_config_hash_ok = gate_.config_hash_ok;
+  if (mission_.phase == MissionPhase::kRampDown) {
+    // The bar carries the weight if the follower does not sink while its thrust goes down.
+    const auto bar = lead.predict(now_us);
+    const double v_rel = ekf_.v_mps().z() - (bar ? bar->v_mps.z() : 0.0);
+    in.load_slipping = v_rel > cfg_.descent_slip_mps || ekf_.p_m().z() - ramp_d0_m_ > 0.15;
+    in.load_on_bar = !in.load_slipping;
+  }
+
+  const MissionStep ms = mission_step(mission_, in, cfg_.mission);
+  mission_ = ms.state;
+  const MissionOutput& mo = ms.out;
+  if (ms.state.phase == MissionPhase::kRampDown && prev_phase_ != MissionPhase::kRampDown) {
+    ramp_d0_m_ = ekf_.p_m().z();
+  }
+
+  // The reference the vehicle is following now (for continuity of the next plan).
+  auto current_ref = [&]() -> RefState {
+    if (planner_.has_plan() && planner_.current().valid(now_us) &&
+        (prev_phase_ == MissionPhase::kApproach || prev_phase_ == MissionPhase::kGoAround ||
+         prev_phase_ == MissionPhase::kCaptured || prev_phase_ == MissionPhase::kMissed)) {
+      return planner_.current().sample(now_us);
+    }
+    if (have_hold_) return hold_plan_.sample(now_us);
+    return hold_ref();
+  };
+
+  // Planner actions requested by the mission.
+  if (mo.run_horizon_search && ekf_.initialised() &&
+      (last_search_us_ == INT64_MIN || now_us - last_search_us_ >= cfg_.search_period_us)) {
+    last_search_us_ = now_us;
+    auto hc = planner_.search_horizon(now_us, current_ref(), lead);
+    have_search_ = static_cast<bool>(hc);
+    if (hc) {
+      search_ = *hc;
+      diag_.last_search_T_s = hc->T_s;
+    } else {
+      diag_.last_plan_error = hc.error();
+    }
+  }
+  if (mo.start_approach) {
+    const RefState from = current_ref();
+    auto p = have_search_ ? planner_.start_approach(now_us, search_.tf_us, from, lead)
+                          : Expected<Plan, PlanError>(unexpected(PlanError::kNoPlan));
+    if (!p && have_search_ && search_.plan.valid(now_us)) planner_.adopt(search_.plan);
+    if (!p) diag_.last_plan_error = p.error();
+    have_search_ = false;
+    last_replan_us_ = now_us;
+  } else if (mo.replan && now_us - last_replan_us_ >= cfg_.replan_period_us) {
+    last_replan_us_ = now_us;
+    diag_.last_replan = planner_.replan(now_us, lead);
+    if (diag_.last_replan == ReplanStatus::kKeptLast) diag_.last_plan_error = planner_.last_error();
+  }
+  if (mo.plan_escape) {
+    auto e = planner_.plan_escape(now_us, current_ref(), lead);
+    if (!e) {
+      diag_.last_plan_error = e.error();
+      planner_.clear();
+    }
+  }
+
+  // Reference and control.
+  RefState ref = hold_ref();
+  const Plan& plan = planner_.current();
+  const bool plan_ok = planner_.has_plan() && plan.valid(now_us);
+  ControlMode mode = mo.control;
+  if ((mode == ControlMode::kTrack && !(plan_ok && !plan.escape)) ||
+      (mode == ControlMode::kEscape && !(plan_ok && plan.escape))) {
+    mode = ControlMode::kHold;  // never follow an expired plan
+  }
+  if (mode == ControlMode::kHold) {
+    if (!have_hold_) {
+      hold_plan_ = planner_.hold_plan(now_us, current_ref());
+      have_hold_ = true;
+    }
+    ref = hold_plan_.sample(now_us);
+  } else {
+    have_hold_ = false;
+    if (mode == ControlMode::kTrack || mode == ControlMode::kEscape) ref = plan.sample(now_us);
+  }
+
+  const double th = hover_.hover_thrust();
+  AttitudeSetpoint sp;
+  if (mode == ControlMode::kHold || mode == ControlMode::kTrack || mode == ControlMode::kEscape) {
+    diag_.lqr = lqr_.compute(ekf_.p_m(), ekf_.v_mps(), ref, ekf_.disturbance_mps2());
+    sp = g_kin(diag_.lqr.u_mps2, ref.yaw_rad, th, cfg_.attitude);
+  } else if (mode == ControlMode::kRampDown || mode == ControlMode::kDisarm) {
+    // Level attitude at the current heading, thrust ramped from hover towards the minimum.
+    sp = g_kin(Vec3::Zero(), ekf_.yaw_rad(), th, cfg_.attitude);
+    sp.thrust_norm =
+        std::clamp(th * mo.thrust_scale, cfg_.attitude.thrust_min, cfg_.attitude.thrust_max);
+    if (mode == ControlMode::kDisarm) sp.thrust_norm = cfg_.attitude.thrust_min;
+  }
+  out.send_setpoint = ok_ && mode != ControlMode::kIdle && ekf_.initialised();
+  controlling_ = out.send_setpoint && (mode == ControlMode::kHold || mode == ControlMode::kTrack ||
+                                       mode == ControlMode::kEscape);
+  if (out.send_setpoint) last_sp_ = sp;
+  out.setpoint = sp;
+  out.control = mode;
+  out.gate_command = mo.gate == GateCommand::kRelease ? GateCommand::kNone : mo.gate;
+  out.request_disarm = mode == ControlMode::kDisarm;
+  out.phase = mission_.phase;
+  prev_phase_ = mission_.phase;
+
+  // Diagnostics.
+  diag_.phase = mission_.phase;
+  diag_.cause = mission_.cause;
+  diag_.attempt = mission_.attempt;
+  diag_.leader_ok = in.leader_initialised;
+  auto now_pred = lead.predict(now_us);
+  diag_.have_prediction = static_cast<bool>(now_pred);
+  if (now_pred) diag_.bar_now = *now_pred;
+  diag_.last_leader_fusion = leader_.last_report();
+  diag_.have_plan = planner_.has_plan();
+  diag_.plan_valid = plan_ok;
+  if (planner_.has_plan()) {
+    diag_.plan = plan;
+    if (!plan.escape) diag_.bar_tf = plan.aim;
+  }
+  diag_.ref = ref;
+  diag_.p_hat_m = ekf_.p_m();
+  diag_.v_hat_mps = ekf_.v_mps();
+  diag_.yaw_hat_rad = ekf_.yaw_rad();
+  diag_.d_hat_mps2 = ekf_.disturbance_mps2();
+  diag_.hover_thrust = th;
+  diag_.gate_point_m = ekf_.p_m() + ekf_.R_W_B() * cfg_.planner.gate.r_gate_B_m;
+  out.diag = diag_;
+  last_step_us_ = now_us;
+  return out;
+}
+
+}  // namespace airdock::core

@@ -1,0 +1,272 @@
+// SPDX-License-Identifier: MIT
+// FollowerEkf: IMU-driven double integrator + yaw (seed paper Eq. 5), latency-compensated RTK.
+#include "airdock/core/follower_ekf.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace airdock::core {
+
+const char* to_string(EkfUpdate u) {
+  switch (u) {
+    case EkfUpdate::kFused:
+      return "fused";
+    case EkfUpdate::kRejectNis:
+      return "reject_nis";
+    case EkfUpdate::kRejectTooOld:
+      return "reject_too_old";
+    case EkfUpdate::kRejectTooNew:
+      return "reject_too_new";
+    case EkfUpdate::kRejectBadInput:
+      return "reject_bad_input";
+    case EkfUpdate::kNotInitialised:
+      return "not_initialised";
+    case EkfUpdate::kCount:
+      break;
+  }
+  return "?";
+}
+
+namespace {
+
+// R_W_B with the autopilot's roll and pitch and the given yaw (ZYX Euler).
+Mat3 attitude_with_yaw(const Quat& q_W_B, double yaw_rad, double& roll, double& pitch) {
+  const Mat3 R = q_W_B.normalized().toRotationMatrix();
+  pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  roll = std::atan2(R(2, 1), R(2, 2));
+  const double cr = std::cos(roll), sr = std::sin(roll);
+  const double cp = std::cos(pitch), sp = std::sin(pitch);
+  Mat3 Rx;
+  Rx << 1, 0, 0, 0, cr, -sr, 0, sr, cr;
+  Mat3 Ry;
+  Ry << cp, 0, sp, 0, 1, 0, -sp, 0, cp;
+  return rot_z(yaw_rad) * Ry * Rx;
+}
+
+}  // namespace
+
+FollowerEkf::FollowerEkf(const FollowerEkfConfig& cfg) : cfg_(cfg) {}
+
+void FollowerEkf::initialise(airdock::micros_t t_us, const Vec3& p_m, const Vec3& v_mps,
+                             double yaw_rad) {
+  x_.head<3>() = p_m;
+  x_.segment<3>(3) = v_mps;
+  x_(6) = wrap_pi(yaw_rad);
+  P_.setZero();
+  P_.diagonal() << Vec3::Constant(cfg_.init_sigma_p_m * cfg_.init_sigma_p_m),
+      Vec3::Constant(cfg_.init_sigma_v_mps * cfg_.init_sigma_v_mps),
+      cfg_.init_sigma_psi_rad * cfg_.init_sigma_psi_rad;
+  t_us_ = t_us;
+  have_imu_time_ = true;
+  init_ = true;
+  hist_n_ = 0;
+  hist_head_ = 0;
+  hist_[0] = Snap{t_us, x_};
+  hist_head_ = 1;
+  hist_n_ = 1;
+}
+
+void FollowerEkf::predict(const ImuSample& imu) {
+  if (!imu.f_B_mps2.allFinite() || !imu.omega_B_rps.allFinite() ||
+      !imu.q_W_B.coeffs().allFinite() || imu.q_W_B.norm() < 0.5) {
+    return;
+  }
+  if (!init_) {
+    t_us_ = imu.t_us;
+    have_imu_time_ = true;
+    double r = 0.0, p = 0.0;
+    R_W_B_ = attitude_with_yaw(imu.q_W_B, yaw_of(imu.q_W_B.normalized().toRotationMatrix()), r, p);
+    f_W_ = R_W_B_ * imu.f_B_mps2;
+    return;
+  }
+  const airdock::micros_t dt_us = imu.t_us - t_us_;
+  if (dt_us <= 0 || dt_us > cfg_.max_imu_gap_us) {
+    if (dt_us != 0) {
+      ++imu_gaps_;
+      if (dt_us > 0) t_us_ = imu.t_us;
+    }
+    return;
+  }
+  const double dt = airdock::to_seconds(dt_us);
+  double roll = 0.0;
+  double pitch = 0.0;
+  R_W_B_ = attitude_with_yaw(imu.q_W_B, x_(6), roll, pitch);
+  f_W_ = R_W_B_ * imu.f_B_mps2;
+  const Vec3 a = f_W_ + gravity_ned();
+  // Euler yaw rate from body rates: psi_dot = (q sin(roll) + r cos(roll)) / cos(pitch).
+  const double cp = std::max(std::cos(pitch), 0.1);
+  const double psi_dot =
+      (imu.omega_B_rps.y() * std::sin(roll) + imu.omega_B_rps.z() * std::cos(roll)) / cp;
+
+  x_.head<3>() += x_.segment<3>(3) * dt + 0.5 * a * dt * dt;
+  x_.segment<3>(3) += a * dt;
+  x_(6) = wrap_pi(x_(6) + psi_dot * dt);
+
+  // F = d x+ / d x: double integrator, plus the yaw dependence of the rotated acceleration.
+  StateMat F = StateMat::Identity();
+  F.block<3, 3>(0, 3) = Mat3::Identity() * dt;
+  const Vec3 dadpsi(-f_W_.y(), f_W_.x(), 0.0);  // d(Rz(psi) f)/dpsi = e_z x (R f)
+  F.block<3, 1>(0, 6) = 0.5 * dadpsi * dt * dt;
+  F.block<3, 1>(3, 6) = dadpsi * dt;
+  // Continuous white acceleration / yaw-rate noise: Q = G Qc G^T dt (first order in dt, plus
+  // the exact p-v coupling of a white acceleration).
+  const double qa = cfg_.acc_noise_mps2_rthz * cfg_.acc_noise_mps2_rthz;
+  const double qg = cfg_.gyro_noise_rps_rthz * cfg_.gyro_noise_rps_rthz;
+  StateMat Q = StateMat::Zero();
+  Q.block<3, 3>(0, 0) = Mat3::Identity() * qa * dt * dt * dt / 3.0;
+  Q.block<3, 3>(0, 3) = Mat3::Identity() * qa * dt * dt / 2.0;
+  Q.block<3, 3>(3, 0) = Mat3::Identity() * qa * dt * dt / 2.0;
+  Q.block<3, 3>(3, 3) = Mat3::Identity() * qa * dt;
+  Q(6, 6) = qg * dt;
+  P_ = F * P_ * F.transpose() + Q;
+  t_us_ = imu.t_us;
+
+  hist_[static_cast<std::size_t>(hist_head_)] = Snap{t_us_, x_};
+  hist_head_ = (hist_head_ + 1) % kHistory;
+  hist_n_ = std::min(hist_n_ + 1, kHistory);
+}
+
+EkfUpdate FollowerEkf::check_time(airdock::micros_t t_c, airdock::micros_t now_us) const {
+  if (!init_) return EkfUpdate::kNotInitialised;
+  if (t_c > now_us + cfg_.max_future_us) return EkfUpdate::kRejectTooNew;
+  if (t_c < now_us - cfg_.max_delay_us || t_c < t_us_ - cfg_.max_delay_us) {
+    return EkfUpdate::kRejectTooOld;
+  }
+  if (hist_n_ > 0) {
+    const Snap& oldest =
+        hist_[static_cast<std::size_t>((hist_head_ - hist_n_ + kHistory) % kHistory)];
+    if (t_c < oldest.t_us) return EkfUpdate::kRejectTooOld;
+  }
+  return EkfUpdate::kFused;
+}
+
+FollowerEkf::StateVec FollowerEkf::state_at(airdock::micros_t t_c_us) const {
+  if (t_c_us >= t_us_ || hist_n_ == 0) {
+    // Capture time at or after the state time: extrapolate with the current velocity.
+    StateVec x = x_;
+    x.head<3>() += x_.segment<3>(3) * airdock::to_seconds(t_c_us - t_us_);
+    return x;
+  }
+  // Newest snapshot at or before t_c, then interpolate towards the next one.
+  for (int k = 0; k < hist_n_; ++k) {
+    const int idx = (hist_head_ - 1 - k + 2 * kHistory) % kHistory;
+    const Snap& s = hist_[static_cast<std::size_t>(idx)];
+    if (s.t_us <= t_c_us) {
+      StateVec x = s.x;
+      x.head<3>() += s.x.segment<3>(3) * airdock::to_seconds(t_c_us - s.t_us);
+      return x;
+    }
+  }
+  return hist_[static_cast<std::size_t>((hist_head_ - hist_n_ + kHistory) % kHistory)].x;
+}
+
+void FollowerEkf::apply_correction(const StateVec& dx) {
+  x_ += dx;
+  x_(6) = wrap_pi(x_(6));
+  // Keep the history consistent: the correction dx at now corresponds to Phi(t_i -> now)^-1 dx
+  // at t_i (dv and dpsi unchanged, dp reduced by dv (now - t_i)).
+  for (int k = 0; k < hist_n_; ++k) {
+    Snap& s = hist_[static_cast<std::size_t>(k)];
+    const double back = airdock::to_seconds(t_us_ - s.t_us);
+    s.x.head<3>() += dx.head<3>() - dx.segment<3>(3) * back;
+    s.x.segment<3>(3) += dx.segment<3>(3);
+    s.x(6) = wrap_pi(s.x(6) + dx(6));
+  }
+}
+
+EkfUpdate FollowerEkf::update_gnss(const GnssFix& fix, airdock::micros_t now_us) {
+  if (!fix.p_m.allFinite() || !fix.sigma_p_m.allFinite() || !(fix.sigma_p_m.minCoeff() > 0.0) ||
+      (fix.has_velocity && (!fix.v_mps.allFinite() || !fix.sigma_v_mps.allFinite() ||
+                            !(fix.sigma_v_mps.minCoeff() > 0.0)))) {
+    return EkfUpdate::kRejectBadInput;
+  }
+  if (!init_) return EkfUpdate::kNotInitialised;
+  const EkfUpdate tc = check_time(fix.t_capture_us, now_us);
+  if (tc != EkfUpdate::kFused) return tc;
+  const StateVec xc = state_at(fix.t_capture_us);
+  const double back = airdock::to_seconds(t_us_ - fix.t_capture_us);
+  const int m = fix.has_velocity ? 6 : 3;
+  // Measurement of the state at t_c: z = H_c x_c; x_c = Phi^-1 x_now, Phi^-1 = [[I, -back I],
+  // [0, I]] on (p, v), so H = H_c Phi^-1.
+  const Vec3 lever = R_W_B_ * cfg_.r_antenna_B_m;
+  Eigen::Matrix<double, 6, kN> H = Eigen::Matrix<double, 6, kN>::Zero();
+  Eigen::Matrix<double, 6, 1> nu = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> r = Eigen::Matrix<double, 6, 1>::Ones();
+  H.block<3, 3>(0, 0) = Mat3::Identity();
+  H.block<3, 3>(0, 3) = -Mat3::Identity() * back;
+  H.block<3, 1>(0, 6) = Vec3(-lever.y(), lever.x(), 0.0);
+  nu.head<3>() = fix.p_m - (xc.head<3>() + lever);
+  r.head<3>() = fix.sigma_p_m.cwiseAbs2();
+  if (fix.has_velocity) {
+    H.block<3, 3>(3, 3) = Mat3::Identity();
+    nu.tail<3>() = fix.v_mps - xc.segment<3>(3);
+    r.tail<3>() = fix.sigma_v_mps.cwiseAbs2();
+  }
+  const Eigen::MatrixXd Hm = H.topRows(m);
+  Eigen::MatrixXd S = Hm * P_ * Hm.transpose();
+  S.diagonal() += r.head(m);
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+  if (ldlt.info() != Eigen::Success) return EkfUpdate::kRejectBadInput;
+  const Eigen::VectorXd nuv = nu.head(m);
+  last_nis_ = nuv.dot(ldlt.solve(nuv));
+  const double gate = cfg_.nis_gate_3dof * (m == 6 ? 22.46 / 16.27 : 1.0);  // 6 dof, 99.9 %
+  if (!(last_nis_ <= gate)) return EkfUpdate::kRejectNis;
+  const Eigen::MatrixXd PHt = P_ * Hm.transpose();
+  const Eigen::MatrixXd K = ldlt.solve(PHt.transpose()).transpose();
+  const StateVec dx = K * nuv;
+  // Joseph form keeps P symmetric positive.
+  const StateMat IKH = StateMat::Identity() - K * Hm;
+  Eigen::MatrixXd Rm = r.head(m).asDiagonal();
+  P_ = IKH * P_ * IKH.transpose() + K * Rm * K.transpose();
+  apply_correction(dx);
+  return EkfUpdate::kFused;
+}
+
+EkfUpdate FollowerEkf::update_heading(airdock::micros_t t_capture_us, double yaw_rad,
+                                      double sigma_rad, airdock::micros_t now_us) {
+  if (!std::isfinite(yaw_rad) || !(sigma_rad > 0.0) || !std::isfinite(sigma_rad)) {
+    return EkfUpdate::kRejectBadInput;
+  }
+  if (!init_) return EkfUpdate::kNotInitialised;
+  const EkfUpdate tc = check_time(t_capture_us, now_us);
+  if (tc != EkfUpdate::kFused) return tc;
+  const StateVec xc = state_at(t_capture_us);
+  const double nu = wrap_pi(yaw_rad - xc(6));
+  const double S = P_(6, 6) + sigma_rad * sigma_rad;
+  last_nis_ = nu * nu / S;
+  if (!(last_nis_ <= cfg_.nis_gate_1dof)) return EkfUpdate::kRejectNis;
+  const StateVec K = P_.col(6) / S;
+  const StateVec dx = K * nu;
+  P_ -= K * P_.row(6);
+  P_ = 0.5 * (P_ + P_.transpose());
+  apply_correction(dx);
+  return EkfUpdate::kFused;
+}
+
+void FollowerEkf::update_disturbance(airdock::micros_t t_us, const Vec3& f_model_W_mps2) {
+  if (!f_model_W_mps2.allFinite()) return;
+  const Vec3 z = f_W_ - f_model_W_mps2;  // acceleration the thrust model does not explain
+  if (!d_init_) {
+    d_t_us_ = t_us;
+    d_init_ = true;
+  }
+  const double dt = std::clamp(airdock::to_seconds(t_us - d_t_us_), 0.0, 1.0);
+  d_t_us_ = std::max(d_t_us_, t_us);
+  const double q = cfg_.dist_q_mps2_rts * cfg_.dist_q_mps2_rts * dt;
+  const double r = cfg_.dist_r_mps2 * cfg_.dist_r_mps2;
+  for (int i = 0; i < 3; ++i) {
+    const double p = d_var_[i] + q;
+    const double k = p / (p + r);
+    d_[i] = std::clamp(d_[i] + k * (z[i] - d_[i]), -cfg_.dist_max_mps2, cfg_.dist_max_mps2);
+    d_var_[i] = (1.0 - k) * p;
+  }
+}
+
+void FollowerEkf::reset_disturbance() {
+  d_.setZero();
+  d_var_.setConstant(1.0);
+  d_init_ = false;
+}
+
+}  // namespace airdock::core

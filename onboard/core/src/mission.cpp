@@ -1,0 +1,362 @@
+// SPDX-License-Identifier: MIT
+// Mission state machine: a pure step function (see mission.hpp for phases and invariants).
+#include "airdock/core/mission.hpp"
+
+#include <algorithm>
+
+namespace airdock::core {
+
+const char* to_string(MissionPhase p) {
+  switch (p) {
+    case MissionPhase::kPreflight:
+      return "preflight";
+    case MissionPhase::kArmGate:
+      return "arm_gate";
+    case MissionPhase::kObserve:
+      return "observe";
+    case MissionPhase::kApproach:
+      return "approach";
+    case MissionPhase::kCaptured:
+      return "captured";
+    case MissionPhase::kRampDown:
+      return "ramp_down";
+    case MissionPhase::kDocked:
+      return "docked";
+    case MissionPhase::kMissed:
+      return "missed";
+    case MissionPhase::kGoAround:
+      return "go_around";
+    case MissionPhase::kAbort:
+      return "abort";
+    case MissionPhase::kCount:
+      break;
+  }
+  return "?";
+}
+
+const char* to_string(AbortCause c) {
+  switch (c) {
+    case AbortCause::kNone:
+      return "none";
+    case AbortCause::kLeaderLost:
+      return "leader_lost";
+    case AbortCause::kLeaderDiverged:
+      return "leader_diverged";
+    case AbortCause::kNoFeasiblePlan:
+      return "no_feasible_plan";
+    case AbortCause::kPlanExpired:
+      return "plan_expired";
+    case AbortCause::kGateFault:
+      return "gate_fault";
+    case AbortCause::kGateSilent:
+      return "gate_silent";
+    case AbortCause::kOwnFixLost:
+      return "own_fix_lost";
+    case AbortCause::kGeofence:
+      return "geofence";
+    case AbortCause::kPilotTakeover:
+      return "pilot_takeover";
+    case AbortCause::kArmRejected:
+      return "arm_rejected";
+    case AbortCause::kArmTimeout:
+      return "arm_timeout";
+    case AbortCause::kRetriesExhausted:
+      return "retries_exhausted";
+    case AbortCause::kPreflightTimeout:
+      return "preflight_timeout";
+    case AbortCause::kLatchTimeout:
+      return "latch_timeout";
+    case AbortCause::kLoadNotOnBar:
+      return "load_not_on_bar";
+    case AbortCause::kCount:
+      break;
+  }
+  return "?";
+}
+
+const char* to_string(GateState g) {
+  switch (g) {
+    case GateState::kUnknown:
+      return "unknown";
+    case GateState::kBoot:
+      return "boot";
+    case GateState::kSelfTest:
+      return "self_test";
+    case GateState::kOpen:
+      return "open";
+    case GateState::kArmed:
+      return "armed";
+    case GateState::kClosing:
+      return "closing";
+    case GateState::kClosed:
+      return "closed";
+    case GateState::kFault:
+      return "fault";
+    case GateState::kCount:
+      break;
+  }
+  return "?";
+}
+
+const char* to_string(GateCommand c) {
+  switch (c) {
+    case GateCommand::kNone:
+      return "none";
+    case GateCommand::kArm:
+      return "arm";
+    case GateCommand::kDisarmGate:
+      return "disarm_gate";
+    case GateCommand::kRelease:
+      return "release";
+    case GateCommand::kCount:
+      break;
+  }
+  return "?";
+}
+
+const char* to_string(ControlMode m) {
+  switch (m) {
+    case ControlMode::kIdle:
+      return "idle";
+    case ControlMode::kHold:
+      return "hold";
+    case ControlMode::kTrack:
+      return "track";
+    case ControlMode::kEscape:
+      return "escape";
+    case ControlMode::kRampDown:
+      return "ramp_down";
+    case ControlMode::kDisarm:
+      return "disarm";
+    case ControlMode::kCount:
+      break;
+  }
+  return "?";
+}
+
+namespace {
+bool stale(airdock::micros_t last, airdock::micros_t now, airdock::micros_t timeout) {
+  return last == INT64_MIN || now - last > timeout;
+}
+}  // namespace
+
+MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
+                         const MissionConfig& cfg) {
+  MissionStep r{s0, MissionOutput{}};
+  MissionState& s = r.state;
+  MissionOutput& o = r.out;
+  const airdock::micros_t now = in.now_us;
+  if (s.started_us == INT64_MIN) {
+    s.started_us = now;
+    s.phase_since_us = now;
+  }
+  if (in.gate_events & kGateEvContact) s.contact = true;
+  if ((in.gate_events & kGateEvClosed) || in.gate_state == GateState::kClosed) s.gate_closed = true;
+  if ((in.gate_events & kGateEvLatchConfirmed) || (!cfg.latch_switch_fitted && s.gate_closed)) {
+    s.latch_confirmed = true;
+  }
+
+  auto go = [&](MissionPhase p) {
+    if (s.phase != p) {
+      s.phase = p;
+      s.phase_since_us = now;
+      o.phase_changed = true;
+    }
+  };
+  auto abort_with = [&](AbortCause c) {
+    if (s.phase == MissionPhase::kAbort || s.phase == MissionPhase::kDocked) return;
+    s.cause = c;
+    go(MissionPhase::kAbort);
+  };
+
+  const bool gate_fault =
+      in.gate_state == GateState::kFault || (in.gate_events & kGateEvFault) != 0;
+  const bool gate_silent = stale(in.gate_last_heard_us, now, cfg.gate_timeout_us);
+  const bool own_fix_lost = !in.rtk_fixed || stale(in.own_fix_last_us, now, cfg.own_fix_timeout_us);
+  const bool leader_lost =
+      !in.leader_initialised || stale(in.leader_last_update_us, now, cfg.leader_timeout_us);
+
+  // Aborts that apply to every flying phase, in order of priority.
+  const MissionPhase ph = s.phase;
+  const bool flying = ph == MissionPhase::kArmGate || ph == MissionPhase::kObserve ||
+                      ph == MissionPhase::kApproach || ph == MissionPhase::kMissed ||
+                      ph == MissionPhase::kGoAround || ph == MissionPhase::kCaptured ||
+                      ph == MissionPhase::kRampDown;
+  if (flying) {
+    const bool attached = ph == MissionPhase::kCaptured || ph == MissionPhase::kRampDown;
+    if (!in.offboard_active) {
+      abort_with(AbortCause::kPilotTakeover);
+    } else if (!attached && own_fix_lost) {
+      abort_with(AbortCause::kOwnFixLost);
+    } else if (!attached && in.geofence_breach) {
+      abort_with(AbortCause::kGeofence);
+    } else if (!attached && gate_fault) {
+      abort_with(AbortCause::kGateFault);
+    } else if (!attached && gate_silent) {
+      abort_with(AbortCause::kGateSilent);
+    } else if (ph == MissionPhase::kObserve || ph == MissionPhase::kApproach) {
+      if (in.leader_diverged) {
+        abort_with(AbortCause::kLeaderDiverged);
+      } else if (leader_lost) {
+        abort_with(AbortCause::kLeaderLost);
+      }
+    }
+  }
+
+  const airdock::micros_t in_phase = now - s.phase_since_us;
+  switch (s.phase) {
+    case MissionPhase::kPreflight: {
+      const bool tag_seen = !stale(in.tag_last_seen_us, now, cfg.tag_recent_us);
+      const bool ready = in.rtk_fixed && !own_fix_lost && tag_seen && in.gate_self_test_ok &&
+                         in.gate_config_hash_ok && in.offboard_active && in.armed && !gate_silent &&
+                         !gate_fault &&
+                         (in.gate_state == GateState::kOpen || in.gate_state == GateState::kArmed);
+      if (ready) {
+        go(MissionPhase::kArmGate);
+      } else if (in_phase > cfg.preflight_timeout_us) {
+        s.cause = AbortCause::kPreflightTimeout;
+        go(MissionPhase::kAbort);
+      }
+      break;
+    }
+    case MissionPhase::kArmGate:
+      if (in.gate_events & kGateEvArmRejected) {
+        abort_with(AbortCause::kArmRejected);
+      } else if (in.gate_state == GateState::kArmed || (in.gate_events & kGateEvArmAck)) {
+        go(MissionPhase::kObserve);
+      } else if (in_phase > cfg.arm_timeout_us) {
+        abort_with(AbortCause::kArmTimeout);
+      }
+      break;
+    case MissionPhase::kObserve:
+      if (s.gate_closed) {
+        abort_with(AbortCause::kGateFault);  // closed on nothing: cannot dock any more
+      } else if (in.gate_state == GateState::kOpen) {
+        go(MissionPhase::kArmGate);  // the gate lost its armed state (e.g. reset): re-arm
+      } else if (in.horizon_found && in_phase >= cfg.observe_min_us) {
+        go(MissionPhase::kApproach);
+        ++s.attempt;
+        o.start_approach = true;
+      } else if (in_phase > cfg.observe_max_us) {
+        abort_with(AbortCause::kNoFeasiblePlan);
+      }
+      break;
+    case MissionPhase::kApproach:
+      if (s.gate_closed) {
+        go(MissionPhase::kCaptured);
+      } else if (!in.plan_valid) {
+        abort_with(AbortCause::kPlanExpired);
+      } else if (now > in.plan_tf_us + cfg.capture_grace_us) {
+        go(MissionPhase::kMissed);
+      }
+      break;
+    case MissionPhase::kCaptured:
+      if (s.latch_confirmed) {
+        go(MissionPhase::kRampDown);
+      } else if (in_phase > cfg.latch_timeout_us) {
+        abort_with(AbortCause::kLatchTimeout);
+      }
+      break;
+    case MissionPhase::kRampDown:
+      if (in.load_slipping) {
+        abort_with(AbortCause::kLoadNotOnBar);
+      } else if (in_phase >= cfg.ramp_us && in.load_on_bar) {
+        go(MissionPhase::kDocked);
+      }
+      break;
+    case MissionPhase::kMissed:
+      if (s.gate_closed) {
+        go(MissionPhase::kCaptured);
+      } else if (in.escape_plan_ok) {
+        go(MissionPhase::kGoAround);
+      } else if (in_phase > 0) {
+        abort_with(AbortCause::kNoFeasiblePlan);  // the escape could not be planned
+      }
+      break;
+    case MissionPhase::kGoAround:
+      if (s.gate_closed) {
+        go(MissionPhase::kCaptured);
+      } else if (!in.escape_plan_ok) {
+        abort_with(AbortCause::kPlanExpired);
+      } else if (now >= in.plan_tf_us) {
+        if (s.attempt < cfg.max_attempts) {
+          go(MissionPhase::kObserve);
+        } else {
+          abort_with(AbortCause::kRetriesExhausted);
+        }
+      }
+      break;
+    case MissionPhase::kDocked:
+    case MissionPhase::kAbort:
+    case MissionPhase::kCount:
+      break;
+  }
+
+  // Outputs of the (new) phase.
+  auto gate_cmd = [&](GateCommand c) {
+    if (s.last_gate_cmd_us == INT64_MIN || now - s.last_gate_cmd_us >= cfg.gate_cmd_repeat_us ||
+        o.phase_changed) {
+      o.gate = c;
+      s.last_gate_cmd_us = now;
+    }
+  };
+  const airdock::micros_t t_in = now - s.phase_since_us;
+  switch (s.phase) {
+    case MissionPhase::kPreflight:
+      o.control = in.offboard_active ? ControlMode::kHold : ControlMode::kIdle;
+      o.run_leader_estimation = true;
+      break;
+    case MissionPhase::kArmGate:
+      o.control = ControlMode::kHold;
+      o.run_leader_estimation = true;
+      if (in.gate_state != GateState::kArmed) gate_cmd(GateCommand::kArm);
+      break;
+    case MissionPhase::kObserve:
+      o.control = ControlMode::kHold;
+      o.run_leader_estimation = true;
+      o.run_horizon_search = t_in >= cfg.observe_min_us;
+      break;
+    case MissionPhase::kApproach:
+      // start_approach: the caller adopts the new plan before acting on control.
+      o.control = (in.plan_valid || o.start_approach) ? ControlMode::kTrack : ControlMode::kHold;
+      o.run_leader_estimation = true;
+      o.replan = !o.start_approach;
+      break;
+    case MissionPhase::kCaptured:
+      o.control = in.plan_valid ? ControlMode::kTrack : ControlMode::kHold;
+      o.run_leader_estimation = true;
+      break;
+    case MissionPhase::kRampDown: {
+      o.control = ControlMode::kRampDown;
+      const double frac =
+          cfg.ramp_us > 0
+              ? std::min(1.0, static_cast<double>(t_in) / static_cast<double>(cfg.ramp_us))
+              : 1.0;
+      o.thrust_scale = 1.0 - (1.0 - cfg.ramp_end_scale) * frac;
+      break;
+    }
+    case MissionPhase::kDocked:
+      o.control = ControlMode::kDisarm;
+      o.thrust_scale = cfg.ramp_end_scale;
+      break;
+    case MissionPhase::kMissed:
+      o.control = ControlMode::kHold;
+      o.plan_escape = true;
+      break;
+    case MissionPhase::kGoAround:
+      o.control = in.escape_plan_ok ? ControlMode::kEscape : ControlMode::kHold;
+      break;
+    case MissionPhase::kAbort:
+      o.control = in.offboard_active ? ControlMode::kHold : ControlMode::kIdle;
+      // An armed gate with no docking to do is disarmed (never closes on something else);
+      // a closed gate is never released here.
+      if (in.gate_state == GateState::kArmed && !s.gate_closed) gate_cmd(GateCommand::kDisarmGate);
+      break;
+    case MissionPhase::kCount:
+      break;
+  }
+  if (s.gate_closed && o.gate == GateCommand::kDisarmGate) o.gate = GateCommand::kNone;
+  return r;
+}
+
+}  // namespace airdock::core

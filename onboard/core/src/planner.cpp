@@ -1,0 +1,375 @@
+// SPDX-License-Identifier: MIT
+// Interception planner: aim at the gate capture point, horizon search, replanning, go-around.
+#include "airdock/core/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace airdock::core {
+
+const char* to_string(PlanError e) {
+  switch (e) {
+    case PlanError::kNoPrediction:
+      return "no_prediction";
+    case PlanError::kBadInput:
+      return "bad_input";
+    case PlanError::kInputInfeasible:
+      return "input_infeasible";
+    case PlanError::kPositionInfeasible:
+      return "position_infeasible";
+    case PlanError::kCovarianceTooLarge:
+      return "covariance_too_large";
+    case PlanError::kNoFeasibleHorizon:
+      return "no_feasible_horizon";
+    case PlanError::kNoPlan:
+      return "no_plan";
+    case PlanError::kCount:
+      break;
+  }
+  return "?";
+}
+
+const char* to_string(ReplanStatus s) {
+  switch (s) {
+    case ReplanStatus::kReplanned:
+      return "replanned";
+    case ReplanStatus::kBlended:
+      return "blended";
+    case ReplanStatus::kFrozen:
+      return "frozen";
+    case ReplanStatus::kKeptLast:
+      return "kept_last";
+    case ReplanStatus::kNoPlan:
+      return "no_plan";
+    case ReplanStatus::kCount:
+      break;
+  }
+  return "?";
+}
+
+namespace {
+
+// R_W_B whose thrust axis produces specific force f and whose heading follows yaw (as g_kin).
+Mat3 attitude_for(const Vec3& f, double yaw_rad) {
+  Vec3 z_B = -f;
+  if (!(z_B.norm() > 1e-6) || !z_B.allFinite()) z_B = Vec3(0.0, 0.0, 1.0);
+  z_B.normalize();
+  const Vec3 x_C(std::cos(yaw_rad), std::sin(yaw_rad), 0.0);
+  Vec3 y_B = z_B.cross(x_C);
+  if (!(y_B.norm() > 1e-6)) return rot_z(yaw_rad);
+  y_B.normalize();
+  Mat3 R;
+  R.col(0) = y_B.cross(z_B);
+  R.col(1) = y_B;
+  R.col(2) = z_B;
+  return R;
+}
+
+bool finite_ref(const RefState& r) {
+  return r.p_m.allFinite() && r.v_mps.allFinite() && r.a_mps2.allFinite() &&
+         std::isfinite(r.yaw_rad) && std::isfinite(r.yaw_rate_rps);
+}
+
+}  // namespace
+
+RefState Plan::sample(airdock::micros_t t_us) const {
+  const double tau = std::max(0.0, airdock::to_seconds(t_us - t0_us));
+  RefState r;
+  if (tau <= prim.T_s) {
+    r = prim.sample(tau);
+  } else {
+    const RefState end = prim.sample(prim.T_s);
+    if (escape) {
+      r.p_m = end.p_m;
+    } else {
+      // Beyond T_f: move on with the bar's predicted velocity (no acceleration).
+      r.p_m = end.p_m + aim.v_mps * (tau - prim.T_s);
+      r.v_mps = aim.v_mps;
+    }
+  }
+  const double ty = std::min(tau, yaw.T);
+  r.yaw_rad = yaw.pos(ty);
+  r.yaw_rate_rps = tau < yaw.T ? yaw.vel(ty) : 0.0;
+  return r;
+}
+
+Planner::Planner(const PlannerConfig& cfg) : cfg_(cfg) {}
+
+double Planner::yaw_reference(double current_yaw_rad) const {
+  // The bar is symmetric: of the two headings that line the gate up, take the nearer one.
+  double target = bar_yaw_rad_ + cfg_.gate.gate_yaw_offset_rad;
+  double d = wrap_pi(target - current_yaw_rad);
+  if (std::abs(d) > std::numbers::pi / 2.0) d = wrap_pi(d + std::numbers::pi);
+  return current_yaw_rad + d;
+}
+
+double Planner::highest_bar_d(airdock::micros_t now_us, airdock::micros_t tf_us,
+                              const LeaderPredictor& leader) const {
+  // Smallest d (highest point) of the bar's predicted path over [now, tf], at 5 points.
+  double top = 1e300;
+  for (int k = 0; k <= 4; ++k) {
+    const airdock::micros_t t = now_us + (tf_us - now_us) * k / 4;
+    auto p = leader.predict(t);
+    if (p) top = std::min(top, p->p_m.z());
+  }
+  return top;
+}
+
+Expected<Plan, PlanError> Planner::build_to(airdock::micros_t now_us, airdock::micros_t tf_us,
+                                            const RefState& from, const LeaderPrediction& aim,
+                                            double top_bar_d_m) const {
+  const double T = airdock::to_seconds(tf_us - now_us);
+  if (!(T >= cfg_.min_T_s) || !finite_ref(from) || !aim.p_m.allFinite() || !aim.v_mps.allFinite() ||
+      !std::isfinite(top_bar_d_m)) {
+    return unexpected(PlanError::kBadInput);
+  }
+  Plan plan;
+  plan.t0_us = now_us;
+  plan.tf_us = tf_us;
+  plan.aim = aim;
+  plan.yaw_ref_rad = yaw_reference(from.yaw_rad);
+  const double Ty = std::max(kMinDuration_s, std::min(cfg_.yaw_time_s, T));
+  auto yaw = min_jerk_full(AxisState{from.yaw_rad, from.yaw_rate_rps, 0.0}, plan.yaw_ref_rad, 0.0,
+                           0.0, Ty);
+  if (!yaw) return unexpected(PlanError::kBadInput);
+  plan.yaw = *yaw;
+
+  // CoM target: bar point minus the rotated gate offset; the attitude at T_f depends on the
+  // terminal acceleration, so iterate (the correction is a few mm after the second pass).
+  const Vec3 v_f = aim.v_mps + cfg_.v_eps_mps;
+  Mat3 R_f = rot_z(plan.yaw_ref_rad);
+  Primitive3 prim;
+  for (int pass = 0; pass < 3; ++pass) {
+    const Vec3 p_f = aim.p_m - R_f * cfg_.gate.r_gate_B_m;
+    auto pr = min_jerk_free_acc(from.p_m, from.v_mps, from.a_mps2, p_f, v_f, T);
+    if (!pr) return unexpected(PlanError::kBadInput);
+    prim = *pr;
+    R_f = attitude_for(prim.acc(T) - gravity_ned(), plan.yaw_ref_rad);
+  }
+  plan.prim = prim;
+  plan.p_gate_f_m = prim.pos(T) + R_f * cfg_.gate.r_gate_B_m;
+
+  plan.input = check_input(prim, cfg_.limits);
+  if (!is_feasible(plan.input)) return unexpected(PlanError::kInputInfeasible);
+  // Ground and "no overflight" (the gate point stays under the bar's highest predicted point;
+  // for a level body the gate is highest, so the level offset is the conservative one).
+  const HalfPlane ground{Vec3(0.0, 0.0, cfg_.ground_d_m - cfg_.ground_clearance_m),
+                         Vec3(0.0, 0.0, -1.0)};
+  const HalfPlane over{
+      Vec3(0.0, 0.0, top_bar_d_m - cfg_.overflight_tol_m - cfg_.gate.r_gate_B_m.z()),
+      Vec3(0.0, 0.0, 1.0)};
+  plan.position = check_half_plane(prim, ground);
+  if (is_feasible(plan.position)) plan.position = check_half_plane(prim, over);
+  if (is_feasible(plan.position)) plan.position = check_half_planes(prim, cfg_.geofence);
+  if (!is_feasible(plan.position)) return unexpected(PlanError::kPositionInfeasible);
+  plan.valid_until_us = now_us + cfg_.validity_us;
+  return plan;
+}
+
+Expected<Plan, PlanError> Planner::build_approach(airdock::micros_t now_us, airdock::micros_t tf_us,
+                                                  const RefState& from,
+                                                  const LeaderPredictor& leader) const {
+  auto aim = leader.predict(tf_us);
+  if (!aim) return unexpected(PlanError::kNoPrediction);
+  return build_to(now_us, tf_us, from, *aim, highest_bar_d(now_us, tf_us, leader));
+}
+
+Expected<HorizonChoice, PlanError> Planner::search_horizon(airdock::micros_t now_us,
+                                                           const RefState& from,
+                                                           const LeaderPredictor& leader) const {
+  HorizonChoice out;
+  const int n = std::max(1, cfg_.n_candidates);
+  const Vec3 e_along(std::cos(bar_yaw_rad_), std::sin(bar_yaw_rad_), 0.0);
+  const Vec3 e_across(-std::sin(bar_yaw_rad_), std::cos(bar_yaw_rad_), 0.0);
+  auto now_pred = leader.predict(now_us);
+  if (!now_pred) return unexpected(PlanError::kNoPrediction);
+  bool any_prediction = false;
+  for (int k = 0; k < n; ++k) {
+    const double T =
+        n == 1 ? cfg_.T_min_s : cfg_.T_min_s + (cfg_.T_max_s - cfg_.T_min_s) * k / (n - 1);
+    const airdock::micros_t tf = now_us + airdock::from_seconds(T);
+    auto aim = leader.predict(tf);
+    if (!aim) continue;
+    any_prediction = true;
+    const Mat3& C = aim->cov_p_m2;
+    const double s_across = std::sqrt(std::max(0.0, e_across.dot(C * e_across)));
+    const double s_along = std::sqrt(std::max(0.0, e_along.dot(C * e_along)));
+    const double s_vert = std::sqrt(std::max(0.0, C(2, 2)));
+    if (s_across > cfg_.sigma_across_max_m || s_along > cfg_.sigma_along_max_m ||
+        s_vert > cfg_.sigma_vert_max_m) {
+      continue;
+    }
+    ++out.n_cov_ok;
+    ++out.n_checked;
+    // Highest point of the path: the current and terminal predictions and the midpoint.
+    double top = std::min(now_pred->p_m.z(), aim->p_m.z());
+    auto mid = leader.predict(now_us + (tf - now_us) / 2);
+    if (mid) top = std::min(top, mid->p_m.z());
+    auto plan = build_to(now_us, tf, from, *aim, top);
+    if (plan) {
+      out.T_s = T;
+      out.tf_us = tf;
+      out.index = k;
+      out.plan = *plan;
+      return out;
+    }
+  }
+  if (!any_prediction) return unexpected(PlanError::kNoPrediction);
+  if (out.n_cov_ok == 0) return unexpected(PlanError::kCovarianceTooLarge);
+  return unexpected(PlanError::kNoFeasibleHorizon);
+}
+
+void Planner::adopt(const Plan& p) {
+  plan_ = p;
+  plan_.id = next_id_++;
+  has_plan_ = true;
+  consecutive_failed_ = 0;
+}
+
+Expected<Plan, PlanError> Planner::start_approach(airdock::micros_t now_us, airdock::micros_t tf_us,
+                                                  const RefState& from,
+                                                  const LeaderPredictor& leader) {
+  auto p = build_approach(now_us, tf_us, from, leader);
+  if (!p) {
+    last_error_ = p.error();
+    return p;
+  }
+  adopt(*p);
+  return plan_;
+}
+
+ReplanStatus Planner::replan(airdock::micros_t now_us, const LeaderPredictor& leader) {
+  if (!has_plan_) return ReplanStatus::kNoPlan;
+  if (plan_.escape) return ReplanStatus::kFrozen;
+  const double T_rem = airdock::to_seconds(plan_.tf_us - now_us);
+  if (T_rem <= cfg_.freeze_s) {
+    // Frozen: a late correction of a free-terminal-acceleration primitive would ask for huge
+    // accelerations; the plan is followed as it is, and stays valid to T_f + coast.
+    if (!plan_.frozen) {
+      plan_.frozen = true;
+      plan_.valid_until_us = std::max(plan_.valid_until_us, plan_.tf_us + cfg_.coast_us);
+    }
+    return ReplanStatus::kFrozen;
+  }
+  auto fail = [&](PlanError e) {
+    last_error_ = e;
+    ++failed_replans_;
+    ++consecutive_failed_;
+    return ReplanStatus::kKeptLast;
+  };
+  auto pred = leader.predict(plan_.tf_us);
+  if (!pred) return fail(PlanError::kNoPrediction);
+  double w = 1.0;
+  if (cfg_.blend_s > 0.0 && T_rem < cfg_.freeze_s + cfg_.blend_s) {
+    w = std::clamp((T_rem - cfg_.freeze_s) / cfg_.blend_s, 0.0, 1.0);
+  }
+  LeaderPrediction aim = *pred;
+  aim.p_m = plan_.aim.p_m + w * (pred->p_m - plan_.aim.p_m);
+  aim.v_mps = plan_.aim.v_mps + w * (pred->v_mps - plan_.aim.v_mps);
+  const RefState from = plan_.sample(now_us);
+  auto p = build_to(now_us, plan_.tf_us, from, aim, highest_bar_d(now_us, plan_.tf_us, leader));
+  if (!p) return fail(p.error());
+  const std::uint32_t id = next_id_++;
+  plan_ = *p;
+  plan_.id = id;
+  consecutive_failed_ = 0;
+  return w < 1.0 ? ReplanStatus::kBlended : ReplanStatus::kReplanned;
+}
+
+Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const RefState& from,
+                                               const LeaderPredictor& leader) {
+  if (!finite_ref(from)) return unexpected(PlanError::kBadInput);
+  Vec3 bar_p = from.p_m;
+  Vec3 bar_v = Vec3::Zero();
+  auto bar = leader.predict(now_us);
+  if (bar) {
+    bar_p = bar->p_m;
+    bar_v = bar->v_mps;
+  }
+  // Horizontal direction away from the bar's path: the follower's offset from the path line,
+  // or (directly under it) the across-bar direction opposite to the bar's travel side.
+  Vec3 path(bar_v.x(), bar_v.y(), 0.0);
+  if (path.norm() < 0.05)
+    path = Vec3(std::cos(bar_yaw_rad_ + std::numbers::pi / 2.0),
+                std::sin(bar_yaw_rad_ + std::numbers::pi / 2.0), 0.0);
+  path.normalize();
+  Vec3 off = from.p_m - bar_p;
+  off.z() = 0.0;
+  off -= path * path.dot(off);
+  Vec3 away = off.norm() > 0.05 ? Vec3(off.normalized()) : Vec3(-path.y(), path.x(), 0.0);
+  // Also fall back behind the bar: relative to it the follower drops back along -path.
+  away = (away - 0.5 * path).normalized();
+  const Vec3 target = from.p_m + away * cfg_.escape_back_m + Vec3(0.0, 0.0, cfg_.escape_drop_m);
+  double top = bar ? bar_p.z() : from.p_m.z();
+  for (int k = 1; k <= 4; ++k) {
+    auto p = leader.predict(now_us + airdock::from_seconds(1.0 * k));
+    if (p) top = std::min(top, p->p_m.z());
+  }
+  // The CoM stays below the bar's path (never over it); never asks more than where it is now.
+  const double under_d = std::min(top + cfg_.escape_clearance_m, from.p_m.z());
+  const HalfPlane ground{Vec3(0.0, 0.0, cfg_.ground_d_m - cfg_.ground_clearance_m),
+                         Vec3(0.0, 0.0, -1.0)};
+  const HalfPlane under{Vec3(0.0, 0.0, under_d), Vec3(0.0, 0.0, 1.0)};
+  PlanError err = PlanError::kInputInfeasible;
+  for (double T : cfg_.escape_T_s) {
+    auto pr =
+        min_jerk_full(from.p_m, from.v_mps, from.a_mps2, target, Vec3::Zero(), Vec3::Zero(), T);
+    if (!pr) {
+      err = PlanError::kBadInput;
+      continue;
+    }
+    Plan plan;
+    plan.escape = true;
+    plan.prim = *pr;
+    plan.t0_us = now_us;
+    plan.tf_us = now_us + airdock::from_seconds(T);
+    plan.yaw_ref_rad = from.yaw_rad;
+    auto yaw = min_jerk_full(AxisState{from.yaw_rad, from.yaw_rate_rps, 0.0}, from.yaw_rad, 0.0,
+                             0.0, std::min(T, 1.0));
+    if (yaw) plan.yaw = *yaw;
+    plan.input = check_input(plan.prim, cfg_.limits);
+    if (!is_feasible(plan.input)) {
+      err = PlanError::kInputInfeasible;
+      continue;
+    }
+    plan.position = check_half_plane(plan.prim, ground);
+    if (is_feasible(plan.position)) plan.position = check_half_plane(plan.prim, under);
+    if (is_feasible(plan.position)) plan.position = check_half_planes(plan.prim, cfg_.geofence);
+    if (!is_feasible(plan.position)) {
+      err = PlanError::kPositionInfeasible;
+      continue;
+    }
+    plan.p_gate_f_m = target;
+    plan.valid_until_us = plan.tf_us + cfg_.coast_us;
+    adopt(plan);
+    return plan_;
+  }
+  last_error_ = err;
+  return unexpected(err);
+}
+
+Plan Planner::hold_plan(airdock::micros_t now_us, const RefState& from) const {
+  // Brake smoothly to a stop (rest-to-rest full primitive), then hold that point.
+  Plan plan;
+  plan.escape = true;
+  const double T = 2.0;
+  const Vec3 p = from.p_m.allFinite() ? from.p_m : Vec3::Zero();
+  const Vec3 v = from.v_mps.allFinite() ? from.v_mps : Vec3::Zero();
+  const Vec3 a = from.a_mps2.allFinite() ? from.a_mps2 : Vec3::Zero();
+  auto pr = min_jerk_full(p, v, a, p + v * (T / 2.0), Vec3::Zero(), Vec3::Zero(), T);
+  if (pr) plan.prim = *pr;
+  const double yaw0 = std::isfinite(from.yaw_rad) ? from.yaw_rad : 0.0;
+  auto yaw = min_jerk_full(AxisState{yaw0, 0.0, 0.0}, yaw0, 0.0, 0.0, 1.0);
+  if (yaw) plan.yaw = *yaw;
+  plan.t0_us = now_us;
+  plan.tf_us = now_us + airdock::from_seconds(T);
+  plan.valid_until_us = INT64_MAX / 2;
+  plan.yaw_ref_rad = yaw0;
+  plan.input = check_input(plan.prim, cfg_.limits);
+  plan.position = PositionFeasibility::kFeasible;
+  plan.p_gate_f_m = plan.prim.pos(T);
+  return plan;
+}
+
+}  // namespace airdock::core
