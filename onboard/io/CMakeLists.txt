@@ -7,7 +7,11 @@
 add_library(airdock_io
   src/mavlink_frame.cpp
   src/mavlink_messages.cpp
-  src/autopilot.cpp)
+  src/autopilot.cpp
+  src/ubx.cpp
+  src/gnss_time.cpp
+  src/geodetic.cpp
+  src/transport.cpp)
 target_include_directories(airdock_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_io PUBLIC airdock_common)
 airdock_warnings(airdock_io)
@@ -15,12 +19,12 @@ target_compile_options(airdock_io PRIVATE -Wconversion -Wsign-conversion)
 
 if(NOT AIRDOCK_FUZZ)
   find_package(OpenCV QUIET COMPONENTS core videoio)
-  if(OpenCV_FOUND)
-    add_library(airdock_io_camera INTERFACE)
+  if(OpenCV_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/camera_capture.cpp)
+    add_library(airdock_io_camera src/camera_capture.cpp)
     target_include_directories(airdock_io_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
     target_include_directories(airdock_io_camera SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
     target_link_libraries(airdock_io_camera PUBLIC airdock_common opencv_core opencv_videoio)
-    
+    airdock_warnings(airdock_io_camera)
   else()
     message(STATUS "airdock_io_camera: OpenCV videoio not found, camera capture not built")
   endif()
@@ -29,7 +33,11 @@ endif()
 if(AIRDOCK_TESTS AND NOT AIRDOCK_FUZZ)
   airdock_gtest(io_mavlink_test LABEL onboard SOURCES test/mavlink_test.cpp LIBS airdock_io)
   airdock_gtest(io_autopilot_test LABEL onboard SOURCES test/autopilot_test.cpp LIBS airdock_io)
-  if(FALSE)
+  airdock_gtest(io_ubx_test LABEL onboard SOURCES test/ubx_test.cpp LIBS airdock_io)
+  airdock_gtest(io_gnss_time_test LABEL onboard SOURCES test/gnss_time_test.cpp LIBS airdock_io)
+  airdock_gtest(io_geodetic_test LABEL onboard SOURCES test/geodetic_test.cpp LIBS airdock_io)
+  airdock_gtest(io_transport_test LABEL onboard SOURCES test/transport_test.cpp LIBS airdock_io)
+  if(TARGET airdock_io_camera)
     find_package(OpenCV QUIET COMPONENTS imgcodecs)
     airdock_gtest(io_camera_test LABEL onboard SOURCES test/camera_capture_test.cpp
                   LIBS airdock_io_camera opencv_imgcodecs)
