@@ -10,7 +10,8 @@ if(NOT want)
   return()
 endif()
 
-add_library(airdock_gate_logic STATIC logic/src/force_filter.cpp logic/src/logic.cpp)
+add_library(airdock_gate_logic STATIC logic/src/force_filter.cpp logic/src/logic.cpp
+                                      logic/src/node.cpp)
 target_include_directories(airdock_gate_logic PUBLIC logic/include hal/include)
 target_link_libraries(airdock_gate_logic PUBLIC airdock_common)
 airdock_embedded_flags(airdock_gate_logic)
@@ -36,11 +37,19 @@ if(AIRDOCK_TARGET STREQUAL "gate-mcu")
   return()
 endif()
 
+# Host HAL + GateHost: the gate on a PC (tests, bench, firmware_gate/emulator/).
+add_library(airdock_gate_host STATIC host/src/host_hal.cpp host/src/gate_host.cpp)
+target_include_directories(airdock_gate_host PUBLIC host/include)
+target_link_libraries(airdock_gate_host PUBLIC airdock_gate_logic)
+airdock_warnings(airdock_gate_host)
+
 if(AIRDOCK_TESTS)
   airdock_gtest(gate_logic_test LABEL gate SOURCES tests/logic_test.cpp LIBS airdock_gate_vectors)
   airdock_gtest(gate_drivers_test LABEL gate SOURCES tests/drivers_test.cpp
                 LIBS airdock_gate_drivers)
   target_include_directories(gate_drivers_test PRIVATE tests)
+  airdock_gtest(gate_node_test LABEL gate SOURCES tests/node_test.cpp
+                LIBS airdock_gate_host airdock_common_golden)
 endif()
 
 if(AIRDOCK_TARGET STREQUAL "host" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/emulator/CMakeLists.txt)
