@@ -50,6 +50,9 @@ if(AIRDOCK_TESTS)
   target_include_directories(gate_drivers_test PRIVATE tests)
   airdock_gtest(gate_node_test LABEL gate SOURCES tests/node_test.cpp
                 LIBS airdock_gate_host airdock_common_golden)
+  airdock_gtest(gate_latency_test LABEL gate SOURCES tests/latency_test.cpp LIBS airdock_gate_host)
+  # Needs a physical board (ST-Link + USB-CAN); skips with the reason otherwise.
+  airdock_gtest(gate_hil_test LABEL hil SOURCES tests/hil_test.cpp LIBS airdock_common)
 endif()
 
 if(AIRDOCK_TARGET STREQUAL "host" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/emulator/CMakeLists.txt)

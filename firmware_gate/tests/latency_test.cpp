@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: MIT
+// Contact-to-closed latency (DESIGN §5 timing budget), measured on the host from a force step on
+// the gauge to the modelled servo reaching its closed angle, for the two reference front ends:
+//   A: HX711 at 80 Hz + 50 Hz analog servo      (paper: 0.2 s)
+//   B: fast ADC at 1 kHz + 333 Hz digital servo  (target <= 0.1 s)
+// Budget (worst case): (debounce + 1) sample periods (first sample containing the step, the
+// median's one-sample delay, debounce - 1 more) + one 1 kHz loop period + one PWM period (the
+// new pulse starts with the next period) + servo dead time + travel (60 deg at 0.08 s/60 deg).
+// The step is applied at 16 phases across a sample period; worst and mean are printed.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "gate/gate_host.hpp"
+#include "gatecan/gatecan.hpp"
+
+namespace airdock::gate::host {
+namespace {
+
+namespace gc = airdock::gatecan;
+
+struct Case {
+  const char* name;
+  LoadCellKind kind;
+  std::uint16_t servo_hz;
+  std::int32_t debounce;
+};
+
+struct Result {
+  double budget_ms;
+  double worst_ms;
+  double mean_ms;
+  double firmware_part_us;  // detection-to-pulse inside the firmware
+};
+
+Result measure(const Case& c) {
+  const bool fast = c.kind == LoadCellKind::kFastAdc1kHz;
+  GateHostOptions o;
+  o.hal.loadcell.kind = c.kind;
+  o.hal.loadcell.counts_per_newton = fast ? 100.0f : 1.0e5f;  // 12-bit ADC: ~40 N full scale
+  o.hal.loadcell.zero_counts = fast ? 2048 : 12'000;
+  o.hal.loadcell.noise_n = fast ? 0.012f : 0.002f;
+  o.hal.servo.period_us = static_cast<std::uint16_t>((1'000'000 + c.servo_hz / 2) / c.servo_hz);
+  o.hal.servo.dead_time_us = 2'000;
+  o.hal.servo.s_per_60deg = 0.08f;
+  Result r{};
+  const micros_t period = fast ? 1'000 : 12'500;
+  r.budget_ms = ((c.debounce + 1) * period + 1'000 + o.hal.servo.period_us +
+                 o.hal.servo.dead_time_us + 80'000) /
+                1000.0;
+  double sum = 0.0;
+  const int phases = 16;
+  for (int ph = 0; ph < phases; ++ph) {
+    GateHost g(o);
+    gc::Sender tx;
+    auto set = [&](gc::ParamIndex i, std::int32_t v) {
+      g.push_rx(tx.make(gc::ParamSet{static_cast<std::uint8_t>(i), 0, v}));
+      g.step();
+    };
+    g.run_for(300'000);
+    if (fast) {
+      set(gc::ParamIndex::LoadCellKind, 1);
+      set(gc::ParamIndex::CalScale_nN_per_count, 10'000'000);  // 1/100 N per count
+      set(gc::ParamIndex::CalOffset_counts, 2048);
+    }
+    set(gc::ParamIndex::ServoRate_Hz, c.servo_hz);
+    set(gc::ParamIndex::DebounceSamples, c.debounce);
+    g.run_for(100'000);
+    g.push_rx(tx.make(gc::GateCommand{gc::Command::Arm, 0, g.node().config().config_hash}));
+    g.run_for(200'000 + (ph * period) / phases);
+    EXPECT_EQ(g.node().state().state, State::kArmed) << c.name;
+    const micros_t t_step = g.now_us();
+    g.set_force_n(8.0f);
+    micros_t t_detect = 0;
+    while (g.servo_angle_deg() < g.hal().servo.options().travel_deg - 0.5f &&
+           g.now_us() - t_step < 1'000'000) {
+      g.step();
+      if (t_detect == 0 && g.node().state().state == State::kClosing) {
+        t_detect = g.now_us();
+        // The pulse was applied in the detecting iteration (before the clock advanced).
+        r.firmware_part_us = g.hal().servo.pulse_us() == 2000 ? 0.0 : 1e9;
+      }
+    }
+    const double ms = static_cast<double>(g.now_us() - t_step) / 1000.0;
+    sum += ms;
+    if (ms > r.worst_ms) r.worst_ms = ms;
+  }
+  r.mean_ms = sum / phases;
+  return r;
+}
+
+TEST(Latency, ContactToClosedBudget) {
+  const Case cases[] = {{"HX711 80 Hz + 50 Hz servo", LoadCellKind::kHx711_80Hz, 50, 2},
+                        {"fast ADC 1 kHz + 333 Hz servo", LoadCellKind::kFastAdc1kHz, 333, 3}};
+  std::printf("contact-to-closed latency (force step -> servo at 60 deg, 16 step phases)\n");
+  std::printf("%-32s %10s %10s %10s\n", "front end", "budget ms", "worst ms", "mean ms");
+  for (const Case& c : cases) {
+    const Result r = measure(c);
+    std::printf("%-32s %10.1f %10.1f %10.1f\n", c.name, r.budget_ms, r.worst_ms, r.mean_ms);
+    EXPECT_LE(r.worst_ms, r.budget_ms + 1.0) << c.name;  // +1 ms: loop quantisation
+    EXPECT_EQ(r.firmware_part_us, 0.0) << c.name << ": pulse not set in the detecting iteration";
+    EXPECT_LT(r.worst_ms, 200.0) << c.name << " is slower than the paper";
+    if (c.kind == LoadCellKind::kFastAdc1kHz) {
+      EXPECT_LE(r.worst_ms, 100.0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace airdock::gate::host
