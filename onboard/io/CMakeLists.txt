@@ -16,6 +16,11 @@ target_include_directories(airdock_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(airdock_io PUBLIC airdock_common)
 airdock_warnings(airdock_io)
 target_compile_options(airdock_io PRIVATE -Wconversion -Wsign-conversion)
+if(AIRDOCK_FUZZ)
+  # Coverage feedback and sanitizers inside the library the harnesses drive.
+  target_compile_options(airdock_io PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+endif()
 
 if(NOT AIRDOCK_FUZZ)
   find_package(OpenCV QUIET COMPONENTS core videoio)
