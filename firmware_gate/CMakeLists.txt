@@ -29,6 +29,10 @@ target_link_libraries(airdock_gate_vectors PUBLIC airdock_gate_logic)
 airdock_embedded_flags(airdock_gate_vectors)
 
 if(AIRDOCK_TARGET STREQUAL "gate-mcu")
+  # Per-function stack frames for the image check (gate_image.txt).
+  foreach(t airdock_gate_logic airdock_gate_drivers)
+    target_compile_options(${t} PRIVATE -fstack-usage)
+  endforeach()
   include(cmake/GateImage.cmake)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stm32f405/CMakeLists.txt)
     add_subdirectory(stm32f405)

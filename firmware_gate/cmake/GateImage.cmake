@@ -2,10 +2,17 @@
 # airdock_gate_image(<name> SOURCES ... LIBS ... [BUDGET]): a bare-metal STM32F405 image
 # <name>.elf with startup code, the gate linker script, a map file, .bin and .hex beside it.
 # BUDGET: link-time checks of flash <= 32 KiB and RAM (data + bss + stack) <= 8 KiB.
-# Every image is linked with the no-heap assertion of gate.ld (malloc/new absent).
+# Every image links with --wrap on every allocator symbol and no __wrap_ definitions: a call to
+# malloc/new that survives --gc-sections is a link error (see gate.ld).
 include_guard(GLOBAL)
 set(AIRDOCK_GATE_LD ${CMAKE_CURRENT_LIST_DIR}/../stm32f405/gate.ld)
 set(AIRDOCK_GATE_STARTUP ${CMAKE_CURRENT_LIST_DIR}/../stm32f405/src/startup.cpp)
+
+set(AIRDOCK_GATE_NO_HEAP "")
+foreach(sym malloc _malloc_r free _free_r calloc _calloc_r realloc _realloc_r _sbrk _sbrk_r
+        _Znwj _Znaj _ZdlPv _ZdaPv _ZdlPvj _ZdaPvj)
+  list(APPEND AIRDOCK_GATE_NO_HEAP "-Wl,--wrap=${sym}")
+endforeach()
 
 function(airdock_gate_image name)
   cmake_parse_arguments(A "BUDGET" "STACK" "SOURCES;LIBS" ${ARGN})
@@ -19,7 +26,7 @@ function(airdock_gate_image name)
   set(map ${CMAKE_CURRENT_BINARY_DIR}/${name}.map)
   target_link_options(${name} PRIVATE -T${AIRDOCK_GATE_LD} -nostartfiles --specs=nano.specs
                       --specs=nosys.specs -Wl,--gc-sections -Wl,-Map=${map} -Wl,--print-memory-usage
-                      -Wl,--defsym=AIRDOCK_NO_HEAP=1 -Wl,--defsym=AIRDOCK_STACK_SIZE=${A_STACK})
+                      ${AIRDOCK_GATE_NO_HEAP} -Wl,--defsym=AIRDOCK_STACK_SIZE=${A_STACK})
   if(A_BUDGET)
     target_link_options(${name} PRIVATE -Wl,--defsym=AIRDOCK_FLASH_BUDGET=32768
                         -Wl,--defsym=AIRDOCK_RAM_BUDGET=8192)

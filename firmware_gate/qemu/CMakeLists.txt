@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # The gate-logic test vectors cross-built for the Cortex-M4 and run in QEMU (netduinoplus2) with
 # semihosting; pass/fail reaches ctest through qemu's exit status (label gate-qemu).
-airdock_gate_image(gate_qemu_tests SOURCES qemu_main.cpp semihost.cpp
+airdock_gate_image(gate_qemu_tests SOURCES qemu_main.cpp semihost.cpp node_scenario.cpp
                    LIBS airdock_gate_vectors STACK 8192)
 target_include_directories(gate_qemu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The gate-logic test vectors on the Cortex-M4 (QEMU netduinoplus2, semihosting).
 //   (no argument)  run every vector; exit status = number of failed vectors (ctest: gate-qemu)
-//   count          also count the instructions of every gate::step and print the worst
+//   count          also count the instructions of every gate::step and of every
+//                  GateNode::iterate (node scenario) and print the worst of each
 // Instruction counting: with `-icount shift=0` QEMU advances its virtual clock by exactly 1 ns per
 // instruction, and its STM32F2xx timer model counts that clock at 1 GHz, so TIM2->CNT with
 // PSC = 0 counts executed instructions (not cycles: QEMU models no pipeline or wait states).
@@ -9,6 +10,7 @@
 // The stack is painted at boot and its high-water mark is reported.
 #include <cstdint>
 
+#include "node_scenario.hpp"
 #include "semihost.hpp"
 #include "vectors/logic_vectors.hpp"
 
@@ -152,15 +154,38 @@ extern "C" int airdock_main() {
     }
     sh::write("\n");
   }
+  // The whole control-loop iteration: GateNode::iterate over an in-RAM HAL.
+    g_worst = 0;
+  g_step = 0;
+  const std::uint32_t vectors_stack = stack_used();
+  paint_stack();
+  const auto node = airdock::gate::qemu::run_node_scenario(count ? before_step : nullptr,
+                                                           count ? after_step : nullptr);
+    const std::uint32_t node_stack = stack_used();
+  sh::write(node.passed ? "PASS node_scenario iterations=" : "FAIL node_scenario iterations=");
+  sh::write_u32(node.iterations);
+  if (!node.passed) {
+    sh::write(" ");
+    sh::write(node.failure);
+    ++failed;
+  }
+  sh::write("\n");
   if (count) {
+    sh::write("WORST GateNode::iterate instructions=");
+    sh::write_u32(g_worst);
+    sh::write(" at iteration ");
+    sh::write_u32(g_worst_step);
+    sh::write("\n");
     sh::write("WORST gate::step instructions=");
     sh::write_u32(worst_all);
     sh::write(" in ");
     sh::write(worst_name);
     sh::write("\n");
   }
-  sh::write("stack high-water mark bytes=");
-  sh::write_u32(stack_used());
+    sh::write("stack high-water mark bytes: logic vectors=");
+  sh::write_u32(vectors_stack);
+  sh::write(" node scenario (GateNode::iterate path)=");
+  sh::write_u32(node_stack);
   sh::write("\nvectors=");
   sh::write_u32(static_cast<std::uint32_t>(kNumVectors));
   sh::write(" failed=");

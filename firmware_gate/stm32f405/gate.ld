@@ -64,8 +64,8 @@ ASSERT(_flash_used <= _flash_budget,
        "airdock: image exceeds its flash budget")
 ASSERT(_ram_used <= _ram_budget,
        "airdock: data + bss + stack exceed the RAM budget")
-/* No heap on the gate: if anything pulled an allocator in, the link fails here. */
-ASSERT(_no_heap == 0 || (!DEFINED(malloc) && !DEFINED(_malloc_r) && !DEFINED(free) &&
-       !DEFINED(calloc) && !DEFINED(realloc) && !DEFINED(_sbrk) && !DEFINED(_Znwj) &&
-       !DEFINED(_Znaj) && !DEFINED(_ZdlPv) && !DEFINED(_ZdaPv) && !DEFINED(_ZdlPvj)),
-       "airdock: heap allocator (malloc/new) linked into a gate image")
+/* No heap on the gate: the images link with --wrap for every allocator entry point
+ * (cmake/GateImage.cmake) and nothing defines the __wrap_ symbols, so any code that survives
+ * --gc-sections and calls malloc/free/new/delete fails to link with "undefined reference to
+ * __wrap_...". (A DEFINED() test here would also trip on library objects that are pulled in
+ * and then garbage-collected, such as newlib's printf behind common's unused to_text().) */

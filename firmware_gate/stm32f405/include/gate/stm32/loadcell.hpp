@@ -67,8 +67,11 @@ class FastAdc {
     b_.write(adc::SQR3, ch_);
     b_.write(adc::CR2, adc::CR2_ADON);
   }
-  Expected<std::int32_t, DriverError> read() {
+  Expected<std::int32_t, DriverError> read() { return read_channel(ch_); }
+  // One conversion of another ADC1 channel (its pin configured analog by the caller).
+  Expected<std::int32_t, DriverError> read_channel(std::uint32_t ch) {
     using namespace rm;
+    b_.write(adc::SQR3, ch);
     set_bits(b_, adc::CR2, adc::CR2_SWSTART);
     if (!poll(b_, adc::SR, adc::SR_EOC, adc::SR_EOC, kPollShort)) {
       return unexpected(DriverError::kAdcTimeout);
