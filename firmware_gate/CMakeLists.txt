@@ -49,6 +49,8 @@ airdock_warnings(airdock_gate_host)
 
 if(AIRDOCK_TESTS)
   airdock_gtest(gate_logic_test LABEL gate SOURCES tests/logic_test.cpp LIBS airdock_gate_vectors)
+  airdock_gtest(gate_force_filter_test LABEL gate SOURCES tests/force_filter_test.cpp
+                LIBS airdock_gate_logic)
   airdock_gtest(gate_drivers_test LABEL gate SOURCES tests/drivers_test.cpp
                 LIBS airdock_gate_drivers)
   target_include_directories(gate_drivers_test PRIVATE tests)

@@ -32,7 +32,15 @@ else()
     COMMAND ${CMAKE_COMMAND} -E false)
 endif()
 
+# An image that calls malloc/new: never built by default; the test below expects its link to fail.
+airdock_gate_image(gate_heap_probe SOURCES src/heap_probe.cpp)
+set_target_properties(gate_heap_probe PROPERTIES EXCLUDE_FROM_ALL ON)
+
 if(AIRDOCK_TESTS)
+  add_test(NAME gate_no_heap_link_check
+           COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target gate_heap_probe)
+  set_tests_properties(gate_no_heap_link_check PROPERTIES LABELS gate-qemu
+                       PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_(malloc|_Znwj)")
   add_test(NAME gate_image_check
            COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM}
                    -DIMAGES=$<TARGET_FILE:gate_flight>,$<TARGET_FILE:gate_bench>
