@@ -14,4 +14,6 @@ airdock_warnings(airdock_camera)
 if(AIRDOCK_TESTS)
   airdock_gtest(camera_synthetic_camera_test LABEL perception
     SOURCES tests/synthetic_camera_test.cpp LIBS airdock_camera)
+  airdock_gtest(perception_golden_test LABEL perception
+    SOURCES tests/golden_detection_test.cpp LIBS airdock_camera)
 endif()

@@ -4,12 +4,121 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <vector>
 
 #include <Eigen/Dense>
 
 #include "tag_family_internal.hpp"
 
 namespace airdock::perception {
+namespace {
+
+// Bilinear sample of an 8-bit image (OpenCV convention: integer = pixel centre); false outside.
+bool sample(const ImageView& im, double x, double y, double& out) {
+  if (!(x >= 0.0 && y >= 0.0 && x <= im.width - 1.0 && y <= im.height - 1.0)) return false;
+  const int x0 = std::min(static_cast<int>(x), im.width - 2);
+  const int y0 = std::min(static_cast<int>(y), im.height - 2);
+  const double fx = x - x0;
+  const double fy = y - y0;
+  const std::uint8_t* r0 = im.data + static_cast<std::ptrdiff_t>(y0) * im.stride_bytes + x0;
+  const std::uint8_t* r1 = r0 + im.stride_bytes;
+  out = (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
+  return true;
+}
+
+// Distortion-aware sub-pixel corner refinement. apriltag fits straight lines in the DISTORTED
+// image, which bends a large tag's edges (0.75 px corner RMS at 0.5 m with k1 = -0.05 in our
+// golden test), and its fit on axis-aligned edges is biased by ~0.1-0.2 px. Here each side of
+// the black border is sampled at points on the straight line between the corners in UNDISTORTED
+// coordinates; at each point the edge is located along the local normal in the image by the area
+// (first-moment) method: for a profile normalised to w = 0 (black) .. 1 (white) over [-a, a],
+// the step lies at s0 = a - integral(w) -- unbiased for any symmetric blur. The edge points are
+// undistorted, a line is fitted to each side (total least squares), and adjacent lines are
+// intersected. Returns false (keep apriltag's corners) when a side has too few good points.
+bool refine_corners(const ImageView& im, const CameraCalibration& cal, int cells_across,
+                    std::array<Eigen::Vector2d, 4>& corners_px) {
+  std::array<Eigen::Vector2d, 4> xn;
+  for (std::size_t i = 0; i < 4; ++i) xn[i] = undistort_to_normalized(cal, corners_px[i]);
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& c : corners_px) centre += 0.25 * c;
+  std::array<Eigen::Vector3d, 4> lines;  // a x + b y + c = 0 in normalised coordinates
+  for (std::size_t side = 0; side < 4; ++side) {
+    const Eigen::Vector2d& A = xn[side];
+    const Eigen::Vector2d& B = xn[(side + 1) % 4];
+    const double len_px = (corners_px[(side + 1) % 4] - corners_px[side]).norm();
+    // The profile runs across the side, so the cell width that bounds it is that of the
+    // neighbouring sides (foreshortened on a tilted tag): use the shortest side.
+    double min_side = len_px;
+    for (std::size_t q = 0; q < 4; ++q) {
+      min_side = std::min(min_side, (corners_px[(q + 1) % 4] - corners_px[q]).norm());
+    }
+    const double cell_px = min_side / cells_across;
+    // Below ~5 px a cell the profile window is truncated by the blur and the neighbouring data
+    // cells; apriltag's own refinement is better there (golden test) and distortion is small.
+    if (cell_px < 5.0) return false;
+    const double a = std::min(0.5 * cell_px, 4.0);
+    const double h = 0.25;
+    const int m = std::clamp(static_cast<int>(len_px / 2.0), 6, 48);
+    std::vector<Eigen::Vector2d> pts;
+    for (int k = 0; k < m; ++k) {
+      const double f = 0.12 + 0.76 * (k + 0.5) / m;  // stay clear of the corners
+      const Eigen::Vector2d pn = A + f * (B - A);
+      const Eigen::Vector2d p = distort_normalized(cal, pn);
+      const Eigen::Vector2d tan = distort_normalized(cal, pn + 1e-4 * (B - A)) -
+                                  distort_normalized(cal, pn - 1e-4 * (B - A));
+      Eigen::Vector2d nrm(-tan.y(), tan.x());
+      nrm.normalize();
+      if (nrm.dot(p - centre) < 0.0) nrm = -nrm;  // outward, towards the white ring
+      double w_val = 0.0;
+      double b_val = 0.0;
+      if (!sample(im, p.x() + 0.5 * cell_px * nrm.x(), p.y() + 0.5 * cell_px * nrm.y(), w_val) ||
+          !sample(im, p.x() - 0.5 * cell_px * nrm.x(), p.y() - 0.5 * cell_px * nrm.y(), b_val)) {
+        continue;
+      }
+      if (w_val - b_val < 20.0) continue;
+      double integral = 0.0;
+      bool ok = true;
+      for (double s = -a + 0.5 * h; s < a; s += h) {
+        double v = 0.0;
+        if (!sample(im, p.x() + s * nrm.x(), p.y() + s * nrm.y(), v)) {
+          ok = false;
+          break;
+        }
+        integral += std::clamp((v - b_val) / (w_val - b_val), 0.0, 1.0) * h;
+      }
+      if (!ok) continue;
+      const double s0 = a - integral;
+      pts.push_back(undistort_to_normalized(cal, p + s0 * nrm));
+    }
+    if (pts.size() < 5) return false;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& q : pts) mean += q;
+    mean /= static_cast<double>(pts.size());
+    Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+    for (const auto& q : pts) S += (q - mean) * (q - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(S);
+    const Eigen::Vector2d n = es.eigenvectors().col(0);  // smallest eigenvalue: the normal
+    lines[side] = Eigen::Vector3d(n.x(), n.y(), -n.dot(mean));
+  }
+  std::array<Eigen::Vector2d, 4> refined;
+  for (std::size_t i = 0; i < 4; ++i) {
+    // Corner i lies between side i-1 (from corner i-1 to i) and side i (from i to i+1).
+    const Eigen::Vector3d x = lines[(i + 3) % 4].cross(lines[i]);
+    if (std::abs(x.z()) < 1e-12) return false;
+    const Eigen::Vector2d c(x.x() / x.z(), x.y() / x.z());
+    refined[i] = distort_normalized(cal, c);
+    // A refinement that moves a corner by more than a cell is a failure, not an improvement.
+    if (!refined[i].allFinite() ||
+        (refined[i] - corners_px[i]).norm() >
+            std::max(1.5, (corners_px[(i + 1) % 4] - corners_px[i]).norm() / cells_across)) {
+      return false;
+    }
+  }
+  corners_px = refined;
+  return true;
+}
+
+}  // namespace
 
 struct TagDetector::Impl {
   DetectorConfig cfg;
@@ -46,6 +155,7 @@ struct TagDetector::Impl {
   // detections. Returns the number accepted.
   int search(const ImageView& img, const Roi& roi, micros_t t_us, const RigidPose& cam_W_C,
              FrameResult& out);
+  const ImageView* image = nullptr;  // the frame being processed (for corner refinement)
   TagDetection make_detection(const apriltag_detection_t& det, const Roi& roi, micros_t t_us,
                               const RigidPose& cam_W_C, FrameResult& out, bool& ok);
 };
@@ -164,11 +274,18 @@ TagDetection TagDetector::Impl::make_detection(const apriltag_detection_t& det, 
   }
   d.centre_px = Eigen::Vector2d(det.c[0] - 0.5 + roi.x, det.c[1] - 0.5 + roi.y);
   double side = 1e9;
-  for (std::size_t i = 0; i < 4; ++i)
+  for (std::size_t i = 0; i < 4; ++i) {
     side = std::min(side, (d.corners_px[(i + 1) % 4] - d.corners_px[i]).norm());
+  }
   if (side < cfg.min_side_px) {
     ++out.rejected_small;
     return d;
+  }
+  if (cfg.refine_corners) {
+    // Twice: the second pass samples along the better first-pass edges.
+    for (int pass = 0; pass < 2; ++pass) {
+      if (!refine_corners(*image, calib, fam->width_at_border, d.corners_px)) break;
+    }
   }
   std::array<Eigen::Vector2d, 4> xn;
   for (std::size_t i = 0; i < 4; ++i) xn[i] = undistort_to_normalized(calib, d.corners_px[i]);
@@ -268,6 +385,7 @@ Expected<FrameResult, DetectError> TagDetector::detect(const ImageView& image,
     return unexpected(DetectError::kBadPose);
   }
   const RigidPose cam = camera_pose_in_world(vehicle_W_F, s.calib);
+  s.image = &image;
   FrameResult out;
   const Impl::Roi full{0, 0, image.width, image.height, s.cfg.full_frame_decimate};
 

@@ -51,6 +51,7 @@ struct DetectorConfig {
   double full_frame_decimate = 2.0;  // apriltag quad_decimate for the full-frame search
   float quad_sigma = 0.0F;
   bool refine_edges = true;
+  bool refine_corners = true;  // our distortion-aware edge refinement after apriltag's
   double decode_sharpening = 0.25;
   int max_hamming = 1;
   double min_decision_margin = 25.0;
