@@ -2,7 +2,9 @@
 # SPDX-License-Identifier: MIT
 # The test batch run inside the VM as /run.sh (one boot for every `vm` test). Each case prints
 # "AIRDOCK_CASE <name> PASS|FAIL"; GoogleTest programs print their own "[       OK ] <name>"
-# lines, which vm_case.sh reads the same way. Exit status: 0 when every case passed.
+# lines, which vm_case.sh reads the same way (a case without its line failed or never ran).
+# Exit status: 0 when the batch ran to its end (the cases carry their own results); the batch's
+# overall verdict is printed as "AIRDOCK_VM_BATCH ok|failed".
 rc=0
 case_result() { # name status
   if [ "$2" = 0 ]; then echo "AIRDOCK_CASE $1 PASS"; else echo "AIRDOCK_CASE $1 FAIL"; rc=1; fi
@@ -21,6 +23,7 @@ case_result VmSmoke.CansendCandump $?
 for t in /bin/*_vm_tests; do
   [ -x "$t" ] || continue
   echo "AIRDOCK_VM running $t"
-  "$t" --gtest_color=no --gtest_brief=0 || rc=1
+  "$t" --gtest_color=no || rc=1
 done
-exit $rc
+if [ "$rc" = 0 ]; then echo "AIRDOCK_VM_BATCH ok"; else echo "AIRDOCK_VM_BATCH failed"; fi
+exit 0

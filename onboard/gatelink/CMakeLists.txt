@@ -21,4 +21,18 @@ if(AIRDOCK_TESTS)
   airdock_gtest(gatelink_transport_test LABEL gatelink SOURCES test/transport_test.cpp
                 LIBS airdock_gatelink)
   airdock_gtest(gatelink_link_test LABEL gatelink SOURCES test/link_test.cpp LIBS airdock_gatelink)
+  # The link against the gate emulator as its own process: over UDP here (label gate), over
+  # SocketCAN vcan0 inside the QEMU VM (gatelink_vm_tests, run by hil_tests/vm, label vm).
+  if(TARGET dock_gate_emulator AND NOT CMAKE_CROSSCOMPILING)
+    airdock_gtest(gatelink_udp_tests LABEL gate TIMEOUT 60
+                  SOURCES test/link_process_test.cpp test/child_process.cpp LIBS airdock_gatelink)
+    target_compile_definitions(gatelink_udp_tests PRIVATE GATELINK_TEST_CAN=0
+                               GATELINK_EMULATOR="$<TARGET_FILE:dock_gate_emulator>")
+    add_dependencies(gatelink_udp_tests dock_gate_emulator)
+    add_executable(gatelink_vm_tests test/link_process_test.cpp test/child_process.cpp)
+    target_link_libraries(gatelink_vm_tests PRIVATE airdock_gatelink GTest::gtest_main)
+    target_compile_definitions(gatelink_vm_tests PRIVATE GATELINK_TEST_CAN=1
+                               GATELINK_EMULATOR="/bin/dock_gate_emulator")
+    airdock_warnings(gatelink_vm_tests)
+  endif()
 endif()

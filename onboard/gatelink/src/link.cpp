@@ -140,6 +140,9 @@ void GateLink::on_frame(const gc::CanFrame& f, micros_t rx_us) {
       param_.status = m->status;
       if (m->status == gc::ParamStatus::Ok) {
         param_.state = ParamResult::State::Done;
+        // A write changes the gate's configuration hash: the one it reported is stale until it
+        // reports again (RequestInfo).
+        if (param_is_set_) info_seen_[static_cast<std::size_t>(gc::InfoPage::ConfigHash)] = false;
         // A value the gate confirmed (set or read back) is now part of the configuration this
         // side has seen, so ARM quotes a hash over it.
         if (param_.index < gc::kParamCount) {

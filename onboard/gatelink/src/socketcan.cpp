@@ -12,11 +12,36 @@
 
 #include <cerrno>
 #include <cstring>
+#include <vector>
 
 #include "gatecan/messages.hpp"
 #include "sock_util.hpp"
 
 namespace airdock::gatelink {
+namespace {
+
+constexpr unsigned kBlockBits = 9;  // the gatecan block: IDs 0x000..0x1FF
+constexpr std::uint32_t kBlockIds = 1u << kBlockBits;
+
+// Covers the IDs [base, base + 2^bits) that are not excluded with aligned mask filters (at most
+// kBlockBits per excluded ID). Not CAN_RAW_JOIN_FILTERS with inverted filters: with joined
+// filters the kernel drops every error frame, since one can match only the error filter.
+void cover(const bool* excluded, std::uint32_t base, unsigned bits, std::vector<can_filter>& out) {
+  bool any = false;
+  for (std::uint32_t i = 0; i < (1u << bits); ++i) any |= excluded[base + i];
+  if (!any) {
+    can_filter f{};
+    f.can_id = base;
+    f.can_mask = (CAN_SFF_MASK & ~((1u << bits) - 1u)) | CAN_EFF_FLAG | CAN_RTR_FLAG;
+    out.push_back(f);
+    return;
+  }
+  if (bits == 0) return;
+  cover(excluded, base, bits - 1, out);
+  cover(excluded, base + (1u << (bits - 1)), bits - 1, out);
+}
+
+}  // namespace
 
 Expected<std::unique_ptr<SocketCanTransport>, TransportError> SocketCanTransport::open(
     const std::string& ifname, Side side) {
@@ -35,27 +60,22 @@ Expected<std::unique_ptr<SocketCanTransport>, TransportError> SocketCanTransport
   const unsigned idx = if_nametoindex(ifname.c_str());
   if (idx == 0) return fail(TransportError::NoSuchInterface);
 
-  // Filter 0: the gatecan block 0x000..0x1FF, standard data frames only (the EFF and RTR bits
-  // are in the mask and must be zero). Then one inverted exact filter per ID of our own
-  // direction; joined, a frame must pass every filter.
-  can_filter filters[1 + gatecan::kMessageCount]{};
-  std::size_t nf = 0;
-  filters[nf].can_id = 0x000;
-  filters[nf++].can_mask = 0x600u | CAN_EFF_FLAG | CAN_RTR_FLAG;
+  // Acceptance: standard data frames of the gatecan block minus our own direction's IDs, as an
+  // OR of mask filters (EFF and RTR bits in every mask, so they must be zero).
+  std::vector<can_filter> filters;
+  bool own[kBlockIds] = {};
   if (side != Side::Monitor) {
-    const auto own = side == Side::Onboard ? gatecan::Direction::OnboardToGate
-                                           : gatecan::Direction::GateToOnboard;
+    const auto own_dir = side == Side::Onboard ? gatecan::Direction::OnboardToGate
+                                               : gatecan::Direction::GateToOnboard;
     const gatecan::MessageInfo* table = gatecan::message_table();
     for (std::size_t i = 0; i < gatecan::kMessageCount; ++i) {
-      if (table[i].direction != own) continue;
-      filters[nf].can_id = static_cast<canid_t>(table[i].id) | CAN_INV_FILTER;
-      filters[nf++].can_mask = CAN_SFF_MASK;
+      const auto id = static_cast<std::uint32_t>(table[i].id);
+      if (table[i].direction == own_dir && id < kBlockIds) own[id] = true;
     }
   }
-  const int join = 1;
-  if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_JOIN_FILTERS, &join, sizeof join) != 0 ||
-      ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters,
-                   static_cast<socklen_t>(nf * sizeof(can_filter))) != 0) {
+  cover(own, 0, kBlockBits, filters);
+  if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
+                   static_cast<socklen_t>(filters.size() * sizeof(can_filter))) != 0) {
     return fail(TransportError::SocketFailed);
   }
   const can_err_mask_t err_mask = CAN_ERR_TX_TIMEOUT | CAN_ERR_LOSTARB | CAN_ERR_CRTL |

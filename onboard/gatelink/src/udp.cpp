@@ -62,6 +62,11 @@ Expected<std::unique_ptr<UdpTransport>, TransportError> UdpTransport::open(
   return std::unique_ptr<UdpTransport>(new UdpTransport(fd, ntohs(addr.sin_port), peer_port));
 }
 
+void UdpTransport::set_peer_port(std::uint16_t peer) {
+  peer_port_ = peer;
+  name_ = "udp:127.0.0.1:" + std::to_string(local_port_) + "->" + std::to_string(peer);
+}
+
 UdpTransport::~UdpTransport() {
   if (fd_ >= 0) ::close(fd_);
 }

@@ -105,6 +105,8 @@ class GateLink {
   // ---- inputs
   void on_rx(const RxItem& item);
   void set_phase(gatecan::MissionPhase phase, std::uint8_t flags = 0);
+  // Stops / restarts the heartbeat (a listen-only tool; tests of the gate's heartbeat timeout).
+  void set_heartbeat_enabled(bool on) { cfg_.send_heartbeat = on; }
   // Frames to send now (heartbeat, commands, parameter requests). Returns the count written.
   std::size_t poll(micros_t now_us, gatecan::CanFrame* out, std::size_t cap);
   // Time of the next poll() that may produce a frame or detect silence.

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 // SocketCAN transport: a CAN_RAW socket bound to one named interface (can0 on the vehicle,
 // vcan0 in the test VM).
-// - Kernel acceptance filters (CAN_RAW_JOIN_FILTERS: a frame must pass all of them): standard
-//   data frames with IDs 0x000..0x1FF (the gatecan block), minus every ID that travels in our own
-//   direction (from common's message table), so other nodes' traffic on a shared vehicle bus and
-//   the other onboard senders never wake us. Unknown IDs inside the block still reach the
-//   Receiver, which counts them (DESIGN.md §4). Side::Monitor keeps the whole block.
+// - Kernel acceptance filters: standard data frames with IDs 0x000..0x1FF (the gatecan block)
+//   minus every ID that travels in our own direction (from common's message table), as an OR of
+//   aligned mask filters, so other nodes' traffic on a shared vehicle bus and the other onboard
+//   senders never wake us. (Not CAN_RAW_JOIN_FILTERS: joined filters make the kernel drop every
+//   error frame, found by the VM test BusOffErrorFrameReported.) Unknown IDs inside the block still
+//   reach the Receiver, which counts them (DESIGN.md §4). Side::Monitor keeps the whole block.
 // - Error frames: CAN_RAW_ERR_FILTER = bus-off, controller problems, protocol violations,
 //   transceiver, ACK/no-ACK and restart; reported as RxItem::Kind::BusError/BusOff/Restarted.
 // - SO_TIMESTAMP: the kernel's reception time of every frame.

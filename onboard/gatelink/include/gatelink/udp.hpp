@@ -37,6 +37,8 @@ class UdpTransport final : public Transport {
   const std::string& name() const override { return name_; }
   std::uint64_t malformed() const { return malformed_; }
   std::uint16_t local_port() const { return local_port_; }
+  // Re-targets the sends (a peer that bound an ephemeral port and told us which).
+  void set_peer_port(std::uint16_t peer);
 
  private:
   UdpTransport(int fd, std::uint16_t local, std::uint16_t peer);
