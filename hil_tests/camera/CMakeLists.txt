@@ -16,4 +16,9 @@ if(AIRDOCK_TESTS)
     SOURCES tests/synthetic_camera_test.cpp LIBS airdock_camera)
   airdock_gtest(perception_golden_test LABEL perception
     SOURCES tests/golden_detection_test.cpp LIBS airdock_camera)
+  airdock_gtest(perception_calibrate_test LABEL perception
+    SOURCES tests/calibrate_test.cpp LIBS airdock_camera opencv_imgcodecs)
+  target_compile_definitions(perception_calibrate_test PRIVATE
+    DOCK_CALIBRATE_PATH="$<TARGET_FILE:dock_calibrate>")
+  add_dependencies(perception_calibrate_test dock_calibrate)
 endif()
