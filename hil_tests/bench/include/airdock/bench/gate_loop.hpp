@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+// airdock::bench::GateLoop: the gate in the loop. The gate firmware's own logic and node run on
+// the host HAL (airdock::gate::host::GateHost, its clock offset from the onboard clock and
+// near the 32-bit wrap); the onboard side is airdock::gatelink::GateLink (the flight code's
+// protocol state). Between them two CanPorts carry real gatecan frames with optional loss,
+// corruption and delay. The world's strain-gauge force drives the gate's load cell; the gate's
+// servo model gives the closed fraction the world's contact model uses for capture.
+// Glue only (this bench stands in for the onboard app's real-time loop here): the stack's gate
+// command becomes a GateLink request (repeated at most every 200 ms while the stack keeps asking),
+// the link's view and events become core::GateInput.
+// Gate configuration of the bench (docs/bench.md §Gate): the gate firmware's default configuration
+// and host HAL defaults - HX711 at 80 Hz, 50 Hz analog servo at 0.08 s / 60 deg (the paper's class
+// of hardware), with servo feedback and a latch switch fitted.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "airdock/bench/can_port.hpp"
+#include "airdock/bench/scenario.hpp"
+#include "airdock/core/docking_stack.hpp"
+#include "airdock/world/sensors.hpp"
+
+namespace airdock::gate::host {
+class GateHost;
+}
+namespace airdock::gatelink {
+class GateLink;
+}
+
+namespace airdock::bench {
+
+class GateLoop {
+ public:
+  GateLoop(const Scenario& s, const CanPortConfig& can, world::Rng up_rng, world::Rng down_rng);
+  ~GateLoop();
+  GateLoop(const GateLoop&) = delete;
+  GateLoop& operator=(const GateLoop&) = delete;
+
+  // Advances the gate to onboard time t (1 kHz loop) with the force on its strain gauge.
+  void step(micros_t t_us, const world::StrainGauge& gauge, double force_n);
+  // Moves frames both ways and hands the link's news to the stack.
+  void deliver_to_stack(micros_t t_us, core::DockingStack& stack);
+  // The stack's request of this control step.
+  void command(micros_t t_us, core::GateCommand c, core::MissionPhase phase);
+
+  [[nodiscard]] double closed_fraction() const;  // servo: 0 open .. 1 closed
+  [[nodiscard]] core::GateState state() const { return state_; }
+  [[nodiscard]] double reported_latency_s() const { return reported_latency_s_; }
+  [[nodiscard]] std::uint32_t can_lost() const;
+  [[nodiscard]] std::uint32_t can_corrupted() const;
+  [[nodiscard]] std::uint32_t can_rejected() const;
+
+ private:
+  std::unique_ptr<gate::host::GateHost> host_;
+  std::unique_ptr<gatelink::GateLink> link_;
+  CanPort up_, down_;
+  micros_t gate_offset_us_;
+  GateFault fault_;
+  micros_t fault_us_;
+  bool fault_applied_ = false;
+  bool hung_ = false;
+  core::GateState state_ = core::GateState::kUnknown;
+  core::GateCommand last_cmd_ = core::GateCommand::kNone;
+  micros_t last_cmd_us_ = INT64_MIN;
+  double reported_latency_s_ = -1.0;
+  std::uint8_t events_ = 0;
+  bool news_ = false;
+};
+
+}  // namespace airdock::bench

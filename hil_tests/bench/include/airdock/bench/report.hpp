@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+// airdock::bench campaign runs and reports: runs the trials of a campaign on J worker threads
+// (each trial is independent and deterministic, results are kept in trial order, so the outputs
+// do not depend on J), shows a progress bar, and writes:
+//   <out>/summary.csv        one row per trial (Table 1 columns + per-axis errors + latencies)
+//   <out>/trials/<name>.csv  every signal of every trial at 50 Hz (when logging)
+//   <out>/samples.csv        tracking-error samples and prediction error over time (for plots)
+//   <out>/report.md          the table, the campaign statistics, the paper's figures beside ours
+// Campaign statistics: success rate with a Wilson 95 % interval, failures by cause, medians and
+// percentiles of the prediction error at T_f and the tracking errors.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "airdock/bench/campaign.hpp"
+#include "airdock/bench/trial.hpp"
+
+namespace airdock::bench {
+
+struct RunOptions {
+  TrialOptions trial;
+  int jobs = 1;
+  bool progress = true;
+  bool write_logs = true;
+};
+
+struct CampaignStats {
+  int n = 0, docked = 0;
+  double rate = 0.0, lo95 = 0.0, hi95 = 0.0;
+  std::vector<std::pair<std::string, int>> failures;  // cause -> count, most frequent first
+  double pred_err_median_m = 0.0, pred_err_p90_m = 0.0, pred_err_max_m = 0.0;
+  double final_err_median_m = 0.0;
+  double track_p80_m = 0.0, track_v_p80_mps = 0.0;  // pooled over all approach samples
+  double track_p50_m = 0.0, track_v_p50_mps = 0.0;
+  double track_p95_m = 0.0, track_v_p95_mps = 0.0;
+  double gate_latency_median_s = 0.0;
+  double sim_s = 0.0, wall_s = 0.0;  // total simulated time and summed trial wall time
+};
+
+// Wilson score interval for k successes out of n at 95 %.
+void wilson95(int k, int n, double& lo, double& hi);
+
+std::vector<TrialResult> run_campaign(const Campaign& c, const RunOptions& o);
+CampaignStats campaign_stats(const std::vector<TrialResult>& rs);
+
+// Writes the files above into out_dir (created). Returns "" or an error message.
+std::string write_outputs(const Campaign& c, const RunOptions& o,
+                          const std::vector<TrialResult>& rs, const CampaignStats& st,
+                          const std::string& out_dir, double wall_total_s);
+// The human-readable table + statistics (also the body of report.md).
+std::string format_report(const Campaign& c, const RunOptions& o,
+                          const std::vector<TrialResult>& rs, const CampaignStats& st);
+
+}  // namespace airdock::bench

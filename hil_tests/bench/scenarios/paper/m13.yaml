@@ -1,0 +1,10 @@
+# SPDX-License-Identifier: MIT
+name: paper-m13
+description: moving trial 13 of 15 (Table 1), leader 0.65 m/s, observation 10 s, h = 7.5 s
+seed: 213
+expect: docked
+leader: {speed_mps: 0.65, start_s_m: 1.0}
+follower:
+  start: {along_m: 2.0, across_m: 2.5, below_m: 1.4}
+wind: {mean_mps: 0.9, from_deg: 121}
+mission: {observation_s: 10.0, horizon_s: 7.5}

@@ -1,0 +1,10 @@
+# SPDX-License-Identifier: MIT
+name: paper-m14
+description: moving trial 14 of 15 (Table 1), leader 0.65 m/s, observation 10 s, h = 7.5 s
+seed: 214
+expect: docked
+leader: {speed_mps: 0.65, start_s_m: 1.0}
+follower:
+  start: {along_m: 0.5, across_m: 4.0, below_m: 1.0}
+wind: {mean_mps: 1.2, from_deg: 158}
+mission: {observation_s: 10.0, horizon_s: 7.5}

@@ -1,0 +1,172 @@
+// SPDX-License-Identifier: MIT
+#include "airdock/bench/campaign.hpp"
+
+#include <filesystem>
+
+#include "airdock/world/rng.hpp"
+
+namespace airdock::bench {
+namespace fs = std::filesystem;
+
+std::uint64_t trial_seed(std::uint64_t campaign_seed, std::uint64_t scenario_seed, int index,
+                         int cycle) {
+  if (campaign_seed == 0 && cycle == 0) return scenario_seed;
+  world::Rng r(campaign_seed * 0x9E3779B97F4A7C15ULL + scenario_seed);
+  return r
+      .stream(static_cast<std::uint64_t>(index) * 1315423911ULL + static_cast<std::uint64_t>(cycle))
+      .next_u64();
+}
+
+namespace {
+
+Expected<YAML::Node, ScenarioError> resolve_base(const YAML::Node& base, const fs::path& dir,
+                                                 const std::string& file) {
+  if (!base) return unexpected(ScenarioError{file + ": base: missing"});
+  if (base.IsScalar()) return load_yaml((dir / base.Scalar()).string());
+  if (base.IsMap()) return YAML::Clone(base);
+  return unexpected(ScenarioError{file + ": base: expected a file name or a scenario map"});
+}
+
+Expected<YAML::Node, ScenarioError> sample(const YAML::Node& spec, world::Rng& rng,
+                                           const std::string& where) {
+  if (spec.IsMap() && spec["uniform"]) {
+    const YAML::Node u = spec["uniform"];
+    double lo = 0, hi = 0;
+    if (!u.IsSequence() || u.size() != 2 || !YAML::convert<double>::decode(u[0], lo) ||
+        !YAML::convert<double>::decode(u[1], hi) || hi < lo) {
+      return unexpected(ScenarioError{where + ": uniform: expected [lo, hi] with lo <= hi"});
+    }
+    return YAML::Node(rng.uniform(lo, hi));
+  }
+  if (spec.IsMap() && spec["choice"]) {
+    const YAML::Node c = spec["choice"];
+    if (!c.IsSequence() || c.size() == 0) {
+      return unexpected(ScenarioError{where + ": choice: expected a non-empty list"});
+    }
+    const auto i = static_cast<std::size_t>(rng.uniform() * static_cast<double>(c.size()));
+    return YAML::Clone(c[std::min(i, c.size() - 1)]);
+  }
+  return unexpected(ScenarioError{where + ": expected {uniform: [lo, hi]} or {choice: [...]}"});
+}
+
+}  // namespace
+
+Expected<Campaign, ScenarioError> load_campaign(const std::string& set,
+                                                const std::string& scenarios_dir,
+                                                const CampaignOptions& opt) {
+  fs::path file = set;
+  if (!fs::exists(file)) file = fs::path(scenarios_dir) / (set + ".yaml");
+  if (!fs::exists(file)) {
+    return unexpected(ScenarioError{"campaign '" + set + "': no such file, nor " + file.string()});
+  }
+  auto root_e = load_yaml(file.string());
+  if (!root_e) return unexpected(root_e.error());
+  const YAML::Node root = *root_e;
+  const std::string fname = file.string();
+  const fs::path dir = file.parent_path();
+  Campaign c;
+  c.file = fname;
+  if (!root.IsMap()) return unexpected(ScenarioError{fname + ": not a YAML map"});
+
+  try {
+    // A plain scenario file is a campaign of one.
+    if (!root["campaign"]) {
+      auto s = parse_scenario(root, fname);
+      if (!s) return unexpected(s.error());
+      c.name = s->name;
+      const int n = opt.trials.value_or(1);
+      for (int i = 0; i < n; ++i) {
+        Scenario t = *s;
+        t.seed = trial_seed(opt.seed, s->seed, i, i);
+        if (n > 1) t.name = s->name + "-" + std::to_string(i);
+        c.trials.push_back(std::move(t));
+      }
+      return c;
+    }
+    c.name = root["campaign"].as<std::string>();
+    if (root["description"]) c.description = root["description"].as<std::string>();
+
+    std::vector<YAML::Node> nodes;  // one per distinct trial before cycling
+    std::vector<std::string> sources;
+    if (root["trials"]) {
+      const YAML::Node list = root["trials"];
+      if (!list.IsSequence()) return unexpected(ScenarioError{fname + ": trials: expected a list"});
+      for (const auto& item : list) {
+        const std::string p = (dir / item.as<std::string>()).string();
+        auto n = load_yaml(p);
+        if (!n) return unexpected(n.error());
+        nodes.push_back(*n);
+        sources.push_back(p);
+      }
+    } else if (root["grid"]) {
+      auto base = resolve_base(root["base"], dir, fname);
+      if (!base) return unexpected(base.error());
+      std::vector<std::pair<std::string, YAML::Node>> axes;
+      for (const auto& kv : root["grid"]) {
+        if (!kv.second.IsSequence() || kv.second.size() == 0) {
+          return unexpected(ScenarioError{fname + ": grid." + kv.first.as<std::string>() +
+                                          ": expected a non-empty list"});
+        }
+        axes.emplace_back(kv.first.as<std::string>(), kv.second);
+      }
+      std::size_t total = 1;
+      for (const auto& a : axes) total *= a.second.size();
+      const int repeat = root["repeat"] ? root["repeat"].as<int>() : 1;
+      for (int rep = 0; rep < repeat; ++rep) {
+        for (std::size_t k = 0; k < total; ++k) {
+          YAML::Node n = YAML::Clone(*base);
+          std::size_t rem = k;
+          for (auto it = axes.rbegin(); it != axes.rend(); ++it) {
+            const std::size_t m = it->second.size();
+            const YAML::Node v = it->second[rem % m];
+            rem /= m;
+            set_dotted(n, it->first, v);
+          }
+          n["seed"] = static_cast<std::uint64_t>(1000 + rep * total + k);
+          n["name"] = c.name + "-" + std::to_string(rep * total + k);
+          nodes.push_back(n);
+          sources.push_back(fname + " (grid cell " + std::to_string(k) + ")");
+        }
+      }
+    } else if (root["vary"]) {
+      auto base = resolve_base(root["base"], dir, fname);
+      if (!base) return unexpected(base.error());
+      const int count = opt.trials.value_or(root["count"] ? root["count"].as<int>() : 100);
+      const std::uint64_t cseed = root["seed"] ? root["seed"].as<std::uint64_t>() : 1;
+      world::Rng rng(cseed + opt.seed);
+      for (int i = 0; i < count; ++i) {
+        world::Rng ri = rng.stream(static_cast<std::uint64_t>(i));
+        YAML::Node n = YAML::Clone(*base);
+        for (const auto& kv : root["vary"]) {
+          const std::string key = kv.first.as<std::string>();
+          auto v = sample(kv.second, ri, fname + ": vary." + key);
+          if (!v) return unexpected(v.error());
+          set_dotted(n, key, *v);
+        }
+        n["seed"] = ri.next_u64() >> 11;
+        n["name"] = c.name + "-" + std::to_string(i);
+        nodes.push_back(n);
+        sources.push_back(fname + " (sample " + std::to_string(i) + ")");
+      }
+    } else {
+      return unexpected(ScenarioError{fname + ": a campaign needs `trials`, `grid` or `vary`"});
+    }
+    if (nodes.empty()) return unexpected(ScenarioError{fname + ": the campaign has no trials"});
+
+    const int n = opt.trials.value_or(static_cast<int>(nodes.size()));
+    for (int i = 0; i < n; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i) % nodes.size();
+      const int cycle = i / static_cast<int>(nodes.size());
+      auto s = parse_scenario(nodes[k], sources[k]);
+      if (!s) return unexpected(s.error());
+      s->seed = trial_seed(opt.seed, s->seed, i, cycle);
+      if (cycle > 0) s->name += "-r" + std::to_string(cycle);
+      c.trials.push_back(std::move(*s));
+    }
+  } catch (const YAML::Exception& e) {
+    return unexpected(ScenarioError{fname + ": " + e.what()});
+  }
+  return c;
+}
+
+}  // namespace airdock::bench

@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: MIT
+#include "airdock/bench/gate_loop.hpp"
+
+#include "gate/gate_host.hpp"
+#include "gatelink/link.hpp"
+
+namespace airdock::bench {
+namespace {
+
+gate::host::GateHostOptions host_options(const Scenario& s) {
+  gate::host::GateHostOptions o;
+  o.bench_build = false;  // the flight build: it refuses injected load-cell frames
+  // The gate's default configuration (its default calibration matches this load cell):
+  // HX711 at 80 Hz, 50 Hz analog servo at 0.08 s / 60 deg - the paper's class of hardware.
+  o.hal.loadcell.kind = gate::host::LoadCellKind::kHx711_80Hz;
+  // The world's strain gauge already carries vibration, manoeuvre loads and noise.
+  o.hal.loadcell.vibration_n = 0.0f;
+  o.hal.loadcell.noise_n = 0.0f;
+  o.hal.loadcell.seed = static_cast<std::uint32_t>(s.seed);
+  o.hal.servo_feedback = true;
+  o.hal.latch_switch = true;
+  // Gate clock 5 s before its 32-bit wrap, unrelated to the onboard clock's origin.
+  o.start_us = (std::int64_t{1} << 32) - 5'000'000;
+  return o;
+}
+
+core::GateState to_core(gatecan::GateState g) {
+  switch (g) {
+    case gatecan::GateState::Boot:
+      return core::GateState::kBoot;
+    case gatecan::GateState::SelfTest:
+      return core::GateState::kSelfTest;
+    case gatecan::GateState::Open:
+      return core::GateState::kOpen;
+    case gatecan::GateState::Armed:
+      return core::GateState::kArmed;
+    case gatecan::GateState::Closing:
+      return core::GateState::kClosing;
+    case gatecan::GateState::Closed:
+      return core::GateState::kClosed;
+    case gatecan::GateState::Fault:
+      return core::GateState::kFault;
+    default:
+      return core::GateState::kUnknown;
+  }
+}
+
+gatecan::MissionPhase to_wire(core::MissionPhase p) {
+  switch (p) {
+    case core::MissionPhase::kPreflight:
+      return gatecan::MissionPhase::Preflight;
+    case core::MissionPhase::kArmGate:
+      return gatecan::MissionPhase::ArmGate;
+    case core::MissionPhase::kObserve:
+      return gatecan::MissionPhase::Observe;
+    case core::MissionPhase::kApproach:
+      return gatecan::MissionPhase::Approach;
+    case core::MissionPhase::kCaptured:
+    case core::MissionPhase::kRampDown:
+    case core::MissionPhase::kDocked:
+      return gatecan::MissionPhase::Docked;
+    case core::MissionPhase::kMissed:
+      return gatecan::MissionPhase::Missed;
+    case core::MissionPhase::kGoAround:
+      return gatecan::MissionPhase::GoAround;
+    case core::MissionPhase::kAbort:
+      return gatecan::MissionPhase::Abort;
+    default:
+      return gatecan::MissionPhase::Hover;
+  }
+}
+
+}  // namespace
+
+GateLoop::GateLoop(const Scenario& s, const CanPortConfig& can, world::Rng up_rng,
+                   world::Rng down_rng)
+    : host_(std::make_unique<gate::host::GateHost>(host_options(s))),
+      link_(std::make_unique<gatelink::GateLink>()),
+      up_(can, up_rng),
+      down_(can, down_rng),
+      gate_offset_us_(host_options(s).start_us),
+      fault_(s.fault.gate),
+      fault_us_(from_seconds(s.fault.time_s)) {}
+
+GateLoop::~GateLoop() = default;
+
+void GateLoop::step(micros_t t_us, const world::StrainGauge& /*gauge*/, double force_n) {
+  if (!fault_applied_ && fault_ != GateFault::kNone && t_us >= fault_us_) {
+    fault_applied_ = true;
+    switch (fault_) {
+      case GateFault::kLoadCellDisconnected:
+        host_->hal().loadcell.set_connected(false);
+        break;
+      case GateFault::kLoadCellStuck:
+        host_->hal().loadcell.set_stuck(true);
+        break;
+      case GateFault::kGateSilent:
+        hung_ = true;
+        break;
+      case GateFault::kNone:
+        break;
+    }
+  }
+  if (hung_) return;  // the MCU hangs: no loop, no frames (its servo holds its position)
+  host_->set_force_n(static_cast<float>(force_n));
+  host_->run_until(t_us + gate_offset_us_);
+  gatecan::CanFrame f;
+  while (host_->pop_tx(f)) down_.send(f, t_us);
+}
+
+void GateLoop::deliver_to_stack(micros_t t_us, core::DockingStack& stack) {
+  // Gate -> onboard.
+  while (auto rx = down_.receive(t_us)) {
+    gatelink::RxItem item;
+    item.kind = gatelink::RxItem::Kind::Frame;
+    item.frame = rx->first;
+    item.rx_time_us = rx->second;
+    link_->on_rx(item);
+    news_ = true;
+  }
+  gatelink::LinkEvent ev;
+  while (link_->pop_event(ev)) {
+    if (ev.kind != gatelink::LinkEvent::Kind::Gate) continue;
+    const auto& g = ev.gate_event;
+    switch (g.event) {
+      case gatecan::Event::Contact:
+        events_ |= core::kGateEvContact;
+        break;
+      case gatecan::Event::Closed:
+        events_ |= core::kGateEvClosed;
+        reported_latency_s_ = static_cast<double>(g.value) * 1e-6;
+        break;
+      case gatecan::Event::LatchConfirmed:
+        events_ |= core::kGateEvLatchConfirmed;
+        break;
+      case gatecan::Event::Fault:
+        events_ |= core::kGateEvFault;
+        break;
+      case gatecan::Event::CommandAck:
+        if (g.detail == static_cast<std::uint8_t>(gatecan::Command::Arm)) {
+          events_ |= core::kGateEvArmAck;
+        }
+        break;
+      case gatecan::Event::CommandReject:
+        if (g.detail == static_cast<std::uint8_t>(gatecan::Command::Arm)) {
+          events_ |= core::kGateEvArmRejected;
+        }
+        break;
+      default:
+        break;
+    }
+  }
+  if (news_ && link_->have_status()) {
+    core::GateInput in;
+    in.t_us = link_->status_rx_us();
+    in.state = to_core(link_->status().state);
+    state_ = in.state;
+    in.events = events_;
+    in.self_test_ok = in.state == core::GateState::kOpen || in.state == core::GateState::kArmed ||
+                      in.state == core::GateState::kClosing || in.state == core::GateState::kClosed;
+    const auto h = link_->config_hash_ok();
+    in.config_hash_ok = h.has_value() && *h;
+    stack.on_gate(in);
+    events_ = 0;
+    news_ = false;
+  }
+  // Onboard -> gate.
+  gatecan::CanFrame out[16];
+  const std::size_t n = link_->poll(t_us, out, 16);
+  for (std::size_t i = 0; i < n; ++i) up_.send(out[i], t_us);
+  while (auto rx = up_.receive(t_us)) {
+    if (!hung_) host_->push_rx(rx->first);
+  }
+}
+
+void GateLoop::command(micros_t t_us, core::GateCommand c, core::MissionPhase phase) {
+  link_->set_phase(to_wire(phase));
+  if (c == core::GateCommand::kNone) {
+    last_cmd_ = c;
+    return;
+  }
+  // The stack repeats its request every step while it waits: pass it on every 200 ms.
+  if (c == last_cmd_ && t_us - last_cmd_us_ < 200'000) return;
+  last_cmd_ = c;
+  last_cmd_us_ = t_us;
+  switch (c) {
+    case core::GateCommand::kArm:
+      link_->arm(t_us);
+      break;
+    case core::GateCommand::kDisarmGate:
+      link_->command(gatecan::Command::Disarm, 0, t_us);
+      break;
+    default:
+      break;  // kRelease is never sent in flight (the stack filters it too)
+  }
+}
+
+double GateLoop::closed_fraction() const {
+  const float travel = host_->hal().servo.options().travel_deg;
+  if (travel <= 0.0f) return 0.0;
+  // Within half a degree of the end stop the arm is over the channel: closed.
+  const float a = host_->servo_angle_deg();
+  return a >= travel - 0.5f ? 1.0 : static_cast<double>(a / travel);
+}
+
+std::uint32_t GateLoop::can_lost() const {
+  return up_.counters().lost + down_.counters().lost;
+}
+std::uint32_t GateLoop::can_corrupted() const {
+  return up_.counters().corrupted + down_.counters().corrupted;
+}
+std::uint32_t GateLoop::can_rejected() const {
+  const auto& c = link_->rx_counters();
+  return c.unknown_id + c.wrong_dlc + c.bad_version + c.bad_crc + c.bad_payload +
+         c.repeated_counter + c.stale_counter;
+}
+
+}  // namespace airdock::bench

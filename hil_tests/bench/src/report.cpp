@@ -1,0 +1,219 @@
+// SPDX-License-Identifier: MIT
+#include "airdock/bench/report.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace airdock::bench {
+namespace fs = std::filesystem;
+
+void wilson95(int k, int n, double& lo, double& hi) {
+  if (n <= 0) {
+    lo = 0.0;
+    hi = 1.0;
+    return;
+  }
+  const double z = 1.959964, p = static_cast<double>(k) / n, nn = n;
+  const double den = 1.0 + z * z / nn;
+  const double c = (p + z * z / (2.0 * nn)) / den;
+  const double h = z * std::sqrt(p * (1.0 - p) / nn + z * z / (4.0 * nn * nn)) / den;
+  lo = std::max(0.0, c - h);
+  hi = std::min(1.0, c + h);
+}
+
+namespace {
+double pct(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double idx = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(idx));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (idx - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+}  // namespace
+
+std::vector<TrialResult> run_campaign(const Campaign& c, const RunOptions& o) {
+  const int n = static_cast<int>(c.trials.size());
+  std::vector<TrialResult> out(static_cast<std::size_t>(n));
+  std::atomic<int> next{0}, done{0};
+  std::mutex io;
+  TrialOptions to = o.trial;
+  to.log = o.write_logs;
+  auto worker = [&]() {
+    for (;;) {
+      const int i = next.fetch_add(1);
+      if (i >= n) return;
+      out[static_cast<std::size_t>(i)] = run_trial(c.trials[static_cast<std::size_t>(i)], to);
+      const int d = done.fetch_add(1) + 1;
+      if (o.progress) {
+        std::lock_guard<std::mutex> lk(io);
+        int ok = 0;
+        for (int k = 0; k < n; ++k) ok += out[static_cast<std::size_t>(k)].docked ? 1 : 0;
+        const int w = 30, fill = d * w / n;
+        std::fprintf(stderr, "\r[%.*s%*s] %d/%d trials, %d docked  ", fill,
+                     "##############################", w - fill, "", d, n, ok);
+        if (d == n) std::fprintf(stderr, "\n");
+      }
+    }
+  };
+  const int jobs = std::max(1, std::min(o.jobs, n));
+  std::vector<std::thread> th;
+  for (int j = 0; j < jobs; ++j) th.emplace_back(worker);
+  for (auto& t : th) t.join();
+  return out;
+}
+
+CampaignStats campaign_stats(const std::vector<TrialResult>& rs) {
+  CampaignStats s;
+  s.n = static_cast<int>(rs.size());
+  std::map<std::string, int> causes;
+  std::vector<double> pe, fe, tp, tv, gl;
+  for (const auto& r : rs) {
+    if (r.docked) {
+      ++s.docked;
+    } else {
+      ++causes[r.cause.empty() ? std::string(to_string(r.outcome)) : r.cause];
+    }
+    if (r.predicted_error_m >= 0.0) pe.push_back(r.predicted_error_m);
+    if (r.final_error_m >= 0.0) fe.push_back(r.final_error_m);
+    if (r.gate_latency_s >= 0.0) gl.push_back(r.gate_latency_s);
+    for (float x : r.track_err_m) tp.push_back(static_cast<double>(x));
+    for (float x : r.track_verr_mps) tv.push_back(static_cast<double>(x));
+    s.sim_s += r.sim_s;
+    s.wall_s += r.wall_s;
+  }
+  s.rate = s.n ? static_cast<double>(s.docked) / s.n : 0.0;
+  wilson95(s.docked, s.n, s.lo95, s.hi95);
+  for (const auto& kv : causes) s.failures.emplace_back(kv.first, kv.second);
+  std::stable_sort(s.failures.begin(), s.failures.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  s.pred_err_median_m = pct(pe, 0.5);
+  s.pred_err_p90_m = pct(pe, 0.9);
+  s.pred_err_max_m = pe.empty() ? 0.0 : *std::max_element(pe.begin(), pe.end());
+  s.final_err_median_m = pct(fe, 0.5);
+  s.track_p50_m = pct(tp, 0.5);
+  s.track_p80_m = pct(tp, 0.8);
+  s.track_p95_m = pct(tp, 0.95);
+  s.track_v_p50_mps = pct(tv, 0.5);
+  s.track_v_p80_mps = pct(tv, 0.8);
+  s.track_v_p95_mps = pct(tv, 0.95);
+  s.gate_latency_median_s = pct(gl, 0.5);
+  return s;
+}
+
+std::string format_report(const Campaign& c, const RunOptions& o,
+                          const std::vector<TrialResult>& rs, const CampaignStats& st) {
+  std::ostringstream os;
+  char b[512];
+  os << "campaign " << c.name << " (" << rs.size() << " trials, camera "
+     << to_string(o.trial.camera) << ", estimator " << to_string(o.trial.estimator) << ")\n\n";
+  os << "| trial | v_leader m/s | obs s | h s | pred err m | final err m | across m | along m "
+        "| vert m | v_mean m/s | v_max m/s | gate s | docked | cause |\n";
+  os << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rs) {
+    std::snprintf(b, sizeof b,
+                  "| %s | %.2f | %.1f | %.1f | %.3f | %.3f | %+.3f | %+.3f | %+.3f | %.2f | %.2f "
+                  "| %.3f | %s | %s |\n",
+                  r.name.c_str(), r.leader_speed_mps, r.observation_s, r.mission_s,
+                  r.predicted_error_m, r.final_error_m, r.err_across_m, r.err_along_m,
+                  r.err_vertical_m, r.follower_mean_speed_mps, r.follower_max_speed_mps,
+                  r.gate_latency_s, r.docked ? "yes" : "no", r.cause.c_str());
+    os << b;
+  }
+  os << "\n";
+  std::snprintf(b, sizeof b, "success: %d/%d = %.1f %% (95 %% interval %.1f-%.1f %%)\n", st.docked,
+                st.n, 100.0 * st.rate, 100.0 * st.lo95, 100.0 * st.hi95);
+  os << b;
+  if (!st.failures.empty()) {
+    os << "failures by cause:";
+    for (const auto& [k, v] : st.failures) os << " " << k << " x" << v << ";";
+    os << "\n";
+  }
+  os << "\n| figure | this run | seed paper |\n|---|---|---|\n";
+  std::snprintf(b, sizeof b, "| docked | %d/%d | 24/25 |\n", st.docked, st.n);
+  os << b;
+  std::snprintf(b, sizeof b,
+                "| prediction error at T_f, median / p90 / max | %.3f / %.3f / %.3f m | typically "
+                "< 0.05 m; median 0.099 m at h = 7.5 s, worst 0.244 m |\n",
+                st.pred_err_median_m, st.pred_err_p90_m, st.pred_err_max_m);
+  os << b;
+  std::snprintf(b, sizeof b,
+                "| position tracking error p50 / p80 / p95 | %.3f / %.3f / %.3f m | mostly < 0.05 "
+                "m (target p80 < 0.05 m) |\n",
+                st.track_p50_m, st.track_p80_m, st.track_p95_m);
+  os << b;
+  std::snprintf(b, sizeof b,
+                "| velocity tracking error p50 / p80 / p95 | %.3f / %.3f / %.3f m/s | mostly < "
+                "0.1 m/s (target p80 < 0.1 m/s) |\n",
+                st.track_v_p50_mps, st.track_v_p80_mps, st.track_v_p95_mps);
+  os << b;
+  std::snprintf(b, sizeof b, "| gate contact -> closed, median | %.3f s | 0.2 s |\n",
+                st.gate_latency_median_s);
+  os << b;
+  std::snprintf(b, sizeof b, "| final error at contact, median | %.3f m | - |\n",
+                st.final_err_median_m);
+  os << b;
+  return os.str();
+}
+
+std::string write_outputs(const Campaign& c, const RunOptions& o,
+                          const std::vector<TrialResult>& rs, const CampaignStats& st,
+                          const std::string& out_dir, double wall_total_s) {
+  std::error_code ec;
+  fs::create_directories(fs::path(out_dir) / "trials", ec);
+  if (ec) return "cannot create " + out_dir + ": " + ec.message();
+  {
+    std::ofstream f(fs::path(out_dir) / "summary.csv");
+    if (!f) return "cannot write " + out_dir + "/summary.csv";
+    f << summary_header();
+    for (const auto& r : rs) f << summary_row(r);
+  }
+  {
+    std::ofstream f(fs::path(out_dir) / "samples.csv");
+    f << "trial,kind,x,y\n";
+    char b[128];
+    for (const auto& r : rs) {
+      for (std::size_t i = 0; i < r.track_err_m.size(); ++i) {
+        std::snprintf(b, sizeof b, "%s,track,%.4f,%.4f\n", r.name.c_str(),
+                      static_cast<double>(r.track_err_m[i]),
+                      static_cast<double>(r.track_verr_mps[i]));
+        f << b;
+      }
+      for (const auto& [t, e] : r.pred_err_t) {
+        std::snprintf(b, sizeof b, "%s,pred,%.3f,%.4f\n", r.name.c_str(), static_cast<double>(t),
+                      static_cast<double>(e));
+        f << b;
+      }
+    }
+  }
+  if (o.write_logs) {
+    for (const auto& r : rs) {
+      std::ofstream f(fs::path(out_dir) / "trials" / (r.name + ".csv"));
+      f << r.log_csv;
+    }
+  }
+  {
+    std::ofstream f(fs::path(out_dir) / "report.md");
+    f << "# dock_bench: " << c.name << "\n\n";
+    if (!c.description.empty()) f << c.description << "\n\n";
+    f << format_report(c, o, rs, st);
+    char b[256];
+    std::snprintf(b, sizeof b,
+                  "\nsimulated %.0f s in %.1f s of wall time (%.1fx real time overall, %.1fx per "
+                  "trial thread)\n",
+                  st.sim_s, wall_total_s, wall_total_s > 0 ? st.sim_s / wall_total_s : 0.0,
+                  st.wall_s > 0 ? st.sim_s / st.wall_s : 0.0);
+    f << b;
+  }
+  return "";
+}
+
+}  // namespace airdock::bench

@@ -1,0 +1,600 @@
+// SPDX-License-Identifier: MIT
+#include "airdock/bench/trial.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+#include "airdock/bench/can_port.hpp"
+#include "airdock/bench/gate_loop.hpp"
+#include "airdock/camera/synthetic_camera.hpp"
+#include "airdock/core/docking_stack.hpp"
+#include "airdock/perception/tag_detector.hpp"
+#include "airdock/perception/tag_pose.hpp"
+#include "airdock/world/sensors.hpp"
+#include "airdock/world/world.hpp"
+
+namespace airdock::bench {
+
+const char* to_string(CameraMode m) {
+  return m == CameraMode::kRendered ? "rendered" : "geometric";
+}
+const char* to_string(Estimator e) {
+  return e == Estimator::kPaper ? "paper" : "ours";
+}
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::kDocked:
+      return "docked";
+    case Outcome::kMissedHover:
+      return "missed_hover";
+    case Outcome::kAbort:
+      return "abort";
+    case Outcome::kCrash:
+      return "crash";
+    case Outcome::kTimeout:
+      return "timeout";
+  }
+  return "?";
+}
+
+namespace {
+
+using core::MissionPhase;
+using Eigen::Matrix3d;
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+
+// Rng stream ids of the bench's consumers (the world uses 1 and 2).
+enum : std::uint64_t {
+  kStreamLeaderGnss = 10,
+  kStreamFollowerGnss,
+  kStreamImu,
+  kStreamGauge,
+  kStreamCamera,
+  kStreamCanUp,
+  kStreamCanDown,
+  kStreamCamNoise,
+  kStreamAutopilot,
+};
+
+constexpr micros_t kControlPeriodUs = 10'000;  // the onboard loop at 100 Hz
+constexpr micros_t kSetpointDelayUs = 10'000;  // MAVLink serial link + autopilot scheduling
+
+// Camera on the follower: forward, pitched up 20 deg to see the tag above the bar from below it;
+// 0.10 m ahead of and 0.05 m above the CoM. 640x480, 90 deg horizontal field of view (the
+// perception issue's camera). Assumed mount; calibrated (not guessed) on the real vehicle.
+perception::CameraCalibration bench_calibration() {
+  perception::CameraCalibration c = perception::pinhole(640, 480, 90.0 * std::numbers::pi / 180.0);
+  const double a = 20.0 * std::numbers::pi / 180.0;
+  const Vector3d z_c(std::cos(a), 0.0, -std::sin(a));
+  const Vector3d x_c(0.0, 1.0, 0.0);
+  const Vector3d y_c = z_c.cross(x_c);
+  c.R_F_C.col(0) = x_c;
+  c.R_F_C.col(1) = y_c;
+  c.R_F_C.col(2) = z_c;
+  c.t_F_C = Vector3d(0.10, 0.0, -0.05);
+  return c;
+}
+
+double percentile(std::vector<float> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double idx = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(idx));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return static_cast<double>(v[lo]) +
+         (idx - static_cast<double>(lo)) * static_cast<double>(v[hi] - v[lo]);
+}
+
+// The onboard side's own pose estimate over time (for the camera's capture-time pose).
+struct PoseSample {
+  micros_t t_us;
+  Vector3d p;
+  Quaterniond q;
+};
+
+class PoseHistory {
+ public:
+  void push(micros_t t, const Vector3d& p, const Quaterniond& q) {
+    h_.push_back({t, p, q});
+    while (h_.size() > 200) h_.pop_front();
+  }
+  bool at(micros_t t, perception::RigidPose& out) const {
+    if (h_.empty() || t < h_.front().t_us) return false;
+    for (std::size_t i = h_.size(); i-- > 0;) {
+      if (h_[i].t_us <= t) {
+        if (i + 1 < h_.size()) {
+          const PoseSample& a = h_[i];
+          const PoseSample& b = h_[i + 1];
+          const double f = static_cast<double>(t - a.t_us) / static_cast<double>(b.t_us - a.t_us);
+          out.p = a.p + f * (b.p - a.p);
+          out.R = a.q.slerp(f, b.q).toRotationMatrix();
+        } else {
+          out.p = h_[i].p;
+          out.R = h_[i].q.toRotationMatrix();
+        }
+        return true;
+      }
+    }
+    return false;
+  }
+
+ private:
+  std::deque<PoseSample> h_;
+};
+
+struct PendingFrame {
+  micros_t t_capture_us;
+  micros_t t_arrival_us;
+  perception::RigidPose camera_W_C;  // truth
+  perception::RigidPose tag_W_T;     // truth
+  camera::Twist cam_twist, tag_twist;
+};
+
+core::DockingStackConfig stack_config(const Scenario& s, const TrialOptions& opt) {
+  core::DockingStackConfig c;
+  const auto& z = s.world.zipline;
+  const auto& g = s.world.gate;
+  c.use_paper_leader = opt.estimator == Estimator::kPaper;
+  // What the vehicle knows about the platform (measured on the real one): the antenna on the
+  // trolley above the pivot, the tag 0.2 m above the bar.
+  c.leader.r_antenna_P_m = Vector3d(0.0, 0.0, -(z.hang_length_m + z.antenna_height_m));
+  c.leader.r_marker_P_m = z.marker_offset_p;
+  c.ekf.r_antenna_B_m = s.follower_antenna_b;
+  c.planner.gate.r_gate_B_m = g.r_gate_b;
+  c.planner.gate.gate_yaw_offset_rad = -g.channel_yaw_b_rad;
+  c.bar_yaw_rad = z.line_heading_rad + z.bar_yaw_rel_line_rad;
+  const Vector3d across(-std::sin(z.line_heading_rad), std::cos(z.line_heading_rad), 0.0);
+  c.planner.v_eps_mps =
+      -s.mission.v_eps_across_mps * across + Vector3d(0, 0, -s.mission.v_eps_up_mps);
+  c.planner.ground_d_m = 0.0;
+  if (s.mission.horizon_s > 0.0) {
+    c.planner.T_min_s = s.mission.horizon_s;
+    c.planner.T_max_s = s.mission.horizon_s;
+    c.planner.n_candidates = 1;
+  }
+  if (s.mission.observation_s > 0.0) {
+    // The paper's fixed observation window: it ends at observation_s, whatever the covariance.
+    c.mission.observe_min_us = from_seconds(s.mission.observation_s);
+    c.planner.sigma_across_max_m = 1e3;
+    c.planner.sigma_along_max_m = 1e3;
+    c.planner.sigma_vert_max_m = 1e3;
+  }
+  c.mission.max_attempts = s.mission.max_attempts;
+  c.attitude.hover_thrust = 1.0 / s.world.follower.thrust_to_weight;  // nominal, then estimated
+  return c;
+}
+
+}  // namespace
+
+TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  TrialResult r;
+  r.name = s.name;
+  r.seed = s.seed;
+  world::Rng root(s.seed);
+
+  world::World w(s.world, s.seed);
+  const auto& zl = w.zipline();
+  const Vector3d across(-std::sin(zl.params().line_heading_rad),
+                        std::cos(zl.params().line_heading_rad), 0.0);
+  const Vector3d bar0 = w.truth().leader.bar_ned;
+  const Vector3d gate0 = bar0 + s.start.along_m * zl.line_dir() + s.start.across_m * across +
+                         Vector3d(0, 0, s.start.below_m);
+  // Face the bar: nose towards -across (the channel, along body y, then lies along the bar).
+  const double yaw0 = std::atan2(-across.y(), -across.x());
+  const Quaterniond q0(Eigen::AngleAxisd(yaw0, Vector3d::UnitZ()));
+  const Vector3d start = gate0 - q0 * s.world.gate.r_gate_b;
+  w.reset_follower(start, yaw0);
+
+  world::Gnss leader_gnss(s.leader_gnss, root.stream(kStreamLeaderGnss));
+  world::Gnss follower_gnss(s.follower_gnss, root.stream(kStreamFollowerGnss));
+  world::Imu imu(s.imu, root.stream(kStreamImu));
+  world::StrainGauge gauge(s.gauge, root.stream(kStreamGauge));
+  world::CameraClock cam_clock(s.camera, root.stream(kStreamCamera));
+  world::Rng ap_rng = root.stream(kStreamAutopilot);
+  // The autopilot's own position error in POSCTL (its EKF on the same RTK): a few cm.
+  const Vector3d ap_err(ap_rng.normal(0, 0.02), ap_rng.normal(0, 0.02), ap_rng.normal(0, 0.03));
+
+  // Camera and detector.
+  const perception::CameraCalibration calib = bench_calibration();
+  perception::DetectorConfig dcfg;
+  camera::PlatformGeometry pg;
+  pg.tag_size_m = dcfg.tag_size_m;
+  pg.bar_centre_T = dcfg.bar_offset_T;
+  pg.a_frame_height_m = zl.params().hang_length_m;
+  camera::ImageEffects fx;
+  fx.seed = root.stream(kStreamCamNoise).next_u64();
+  auto cam_e = camera::SyntheticCamera::create(calib, pg, fx);
+  std::unique_ptr<perception::TagDetector> detector;
+  if (opt.camera == CameraMode::kRendered) {
+    auto d = perception::TagDetector::create(dcfg, calib);
+    if (d) detector = std::move(*d);
+  }
+  if (!cam_e || (opt.camera == CameraMode::kRendered && !detector)) {
+    r.outcome = Outcome::kAbort;
+    r.cause = "bench:camera_setup";
+    return r;
+  }
+  const camera::SyntheticCamera& cam = *cam_e;
+  perception::TagPoseParams tpp;
+  tpp.tag_size_m = dcfg.tag_size_m;
+  tpp.focal_px = calib.fx_px;
+  tpp.corner_sigma_px = std::max(0.2, s.noise.camera_sigma_px);
+
+  // Gate: firmware logic on its host HAL, the onboard link, the CAN ports.
+  CanPortConfig up_cfg;  // onboard -> gate
+  up_cfg.loss_prob = s.can.loss_prob;
+  up_cfg.corrupt_prob = s.can.corrupt_prob;
+  up_cfg.delay_us = from_seconds(s.can.delay_ms * 1e-3);
+  up_cfg.jitter_us = from_seconds(s.can.jitter_ms * 1e-3);
+  GateLoop gate(s, up_cfg, root.stream(kStreamCanUp), root.stream(kStreamCanDown));
+
+  // The onboard stack.
+  auto st = core::DockingStack::create(stack_config(s, opt));
+  if (!st) {
+    r.outcome = Outcome::kAbort;
+    r.cause = std::string("bench:stack_config:") + core::to_string(st.error());
+    return r;
+  }
+  core::DockingStack& stack = *st;
+
+  // Loop state.
+  world::AttitudeTarget sp =
+      world::autopilot_hold(s.world.follower, start, yaw0, start, Vector3d::Zero());
+  std::deque<std::pair<micros_t, world::AttitudeTarget>> sp_queue;
+  bool offboard_sp = false;  // the autopilot follows companion setpoints
+  Vector3d hold_point = start;
+  micros_t last_sp_rx_us = INT64_MIN;
+  std::deque<PendingFrame> frames;
+  PoseHistory poses;
+  Quaterniond last_att = q0;
+  MissionPhase phase = MissionPhase::kPreflight, prev_phase = MissionPhase::kPreflight;
+  micros_t t_observe = -1, t_approach = -1, t_tf = -1, t_terminal = -1;
+  core::LeaderPrediction aim_initial{}, aim_last{};
+  bool have_aim = false;
+  Vector3d bar_at_tf = Vector3d::Zero();
+  bool tf_recorded = false;
+  micros_t t_first_contact = -1, t_capture = -1;
+  double speed_sum = 0.0, bar_speed_sum = 0.0;
+  int speed_n = 0;
+  std::vector<std::pair<micros_t, Vector3d>> aim_hist;  // (t, aim position) during the approach
+  std::ostringstream log;
+  if (opt.log) {
+    log << "t_s,phase,px,py,pz,vx,vy,vz,ref_px,ref_py,ref_pz,ref_vx,ref_vy,ref_vz,est_px,est_py,"
+           "est_pz,bar_x,bar_y,bar_z,bar_vx,bar_vy,bar_vz,bar_est_x,bar_est_y,bar_est_z,aim_x,"
+           "aim_y,aim_z,gate_x,gate_y,gate_z,gauge_n,gate_state,across_m,along_m,vertical_m,"
+           "floor_contact,captured,wind_x,wind_y,wind_z,thrust_norm,roll_rad,pitch_rad,yaw_rad,"
+           "dist_m\n";
+  }
+  micros_t next_log = 0, next_ctrl = 0;
+  core::StackOutput out{};
+  const micros_t t_end = from_seconds(s.duration_s);
+  const micros_t handover = from_seconds(s.mission.handover_s);
+  bool crashed = false;
+  std::string crash_cause;
+
+  while (w.now_us() < t_end) {
+    const micros_t now = w.now_us();
+    // ---- autopilot: companion setpoints (after the link delay) or its own position hold.
+    while (!sp_queue.empty() && sp_queue.front().first <= now) {
+      sp = sp_queue.front().second;
+      sp_queue.pop_front();
+      last_sp_rx_us = now;
+      offboard_sp = true;
+    }
+    const bool offboard = now >= handover;
+    if (!offboard || !offboard_sp || now - last_sp_rx_us > 500'000) {
+      // PX4 offboard loss failsafe (COM_OF_LOSS_T 0.5 s) -> position hold where it is.
+      if (offboard_sp && now - last_sp_rx_us > 500'000) {
+        hold_point = w.truth().follower.p_ned;
+        offboard_sp = false;
+      }
+      const auto& f = w.truth().follower;
+      sp = world::autopilot_hold(s.world.follower, hold_point,
+                                 core::yaw_of(f.q_W_B.toRotationMatrix()) * 0.0 + yaw0,
+                                 f.p_ned + ap_err, f.v_ned);
+    }
+
+    // ---- physics
+    const world::WorldTruth& T = w.step(sp, gate.closed_fraction());
+    const micros_t t = w.now_us();
+    const auto& F = T.follower;
+    const auto& L = T.leader;
+
+    // ---- sensors
+    leader_gnss.sample(t, L.antenna_ned, L.antenna_vel_ned);
+    const Vector3d ant = F.p_ned + F.q_W_B * s.follower_antenna_b;
+    const Vector3d ant_v = F.v_ned + F.q_W_B * F.w_b.cross(s.follower_antenna_b);
+    follower_gnss.sample(t, ant, ant_v);
+    imu.sample(t, w.follower().specific_force_b(), F.w_b, F.q_W_B);
+    const double thrust_ratio = F.thrust_n / (s.world.follower.mass_kg * 9.80665);
+    const double gauge_n = gauge.force_n(to_seconds(t), T.contact.gauge_force_n,
+                                         w.follower().specific_force_b(), thrust_ratio);
+    gate.step(t, gauge, gauge_n);
+
+    while (auto fx1 = leader_gnss.pop(t)) {
+      ++r.leader_fixes;
+      const auto fs = stack.on_leader_gnss(
+          fx1->t_valid_us, fx1->p_ned, Vector3d(fx1->sigma_h_m, fx1->sigma_h_m, fx1->sigma_v_m), t);
+      if (!core::is_fused(fs)) ++r.leader_fix_rejects;
+    }
+    while (auto fx2 = follower_gnss.pop(t)) {
+      core::GnssFix g;
+      g.t_capture_us = fx2->t_valid_us;
+      g.p_m = fx2->p_ned;
+      g.v_mps = fx2->v_ned;
+      g.sigma_p_m = Vector3d(fx2->sigma_h_m, fx2->sigma_h_m, fx2->sigma_v_m);
+      g.sigma_v_mps = Vector3d::Constant(s.follower_gnss.sigma_vel_mps * 1.5);
+      g.rtk_fixed = fx2->rtk_fixed;
+      ++r.own_fixes;
+      if (stack.on_follower_gnss(g, t) != core::EkfUpdate::kFused) ++r.own_fix_rejects;
+    }
+    while (auto im = imu.pop(t)) {
+      core::ImuSample m;
+      m.t_us = im->t_valid_us;
+      m.f_B_mps2 = im->accel_b;
+      m.omega_B_rps = im->gyro_b;
+      m.q_W_B = im->q_W_B;
+      last_att = im->q_W_B;
+      stack.on_imu(m);
+    }
+    // Camera: capture now (truth poses), deliver after the latency.
+    if (auto tc = cam_clock.capture_due(t); tc && s.noise.camera_enabled) {
+      PendingFrame pf;
+      pf.t_capture_us = *tc;
+      pf.t_arrival_us = cam_clock.arrival_us(*tc);
+      pf.camera_W_C = perception::camera_pose_in_world(
+          perception::RigidPose{F.q_W_B.toRotationMatrix(), F.p_ned}, calib);
+      pf.tag_W_T = perception::RigidPose{L.R_W_Tag, L.marker_ned};
+      pf.cam_twist.v_W_mps = F.v_ned;
+      pf.cam_twist.w_W_radps = F.q_W_B * F.w_b;
+      pf.tag_twist.v_W_mps = L.bar_vel_ned;
+      frames.push_back(pf);
+    }
+    while (!frames.empty() && frames.front().t_arrival_us <= t) {
+      const PendingFrame pf = frames.front();
+      frames.pop_front();
+      ++r.frames;
+      perception::RigidPose veh;
+      if (!poses.at(pf.t_capture_us, veh)) continue;  // no own estimate yet
+      if (opt.camera == CameraMode::kRendered) {
+        const cv::Mat img = cam.render(pf.camera_W_C, pf.tag_W_T, pf.t_capture_us);
+        perception::ImageView view{img.data, img.cols, img.rows, static_cast<int>(img.step)};
+        auto res = detector->detect(view, pf.t_capture_us, veh);
+        if (res && !res->detections.empty()) {
+          const auto& d = res->detections.front();
+          const Vector3d sig = d.cov_W.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseMax(0.005);
+          if (!core::is_fused(stack.on_leader_tag(pf.t_capture_us, d.p_W_tag, sig, t))) {
+            ++r.tag_rejects;
+          }
+          ++r.tags_detected;
+        }
+      } else {
+        const auto obs = cam.project_corners(pf.camera_W_C, pf.tag_W_T, pf.t_capture_us,
+                                             s.noise.camera_sigma_px);
+        if (!obs.in_view) continue;
+        std::array<Eigen::Vector2d, 4> xn;
+        double side = 0.0;
+        for (int i = 0; i < 4; ++i) {
+          xn[static_cast<std::size_t>(i)] = perception::undistort_to_normalized(
+              calib, obs.corners_px[static_cast<std::size_t>(i)]);
+          side = std::max(side, (obs.corners_px[static_cast<std::size_t>(i)] -
+                                 obs.corners_px[static_cast<std::size_t>((i + 1) % 4)])
+                                    .norm());
+        }
+        if (side < dcfg.min_side_px) continue;  // the detector would not find it either
+        const perception::RigidPose cam_est = perception::camera_pose_in_world(veh, calib);
+        perception::PosePrior prior;
+        prior.has_down = true;
+        prior.gravity_C = cam_est.R.transpose() * Vector3d::UnitZ();
+        prior.down_T = dcfg.down_T;
+        auto pose = perception::estimate_tag_pose(xn, tpp, prior);
+        if (!pose) continue;
+        const Vector3d p_tag = cam_est.p + cam_est.R * pose->chosen.t_C_T;
+        const Matrix3d cov = cam_est.R * pose->cov_t_C * cam_est.R.transpose();
+        const Vector3d sig = cov.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseMax(0.005);
+        if (!core::is_fused(stack.on_leader_tag(pf.t_capture_us, p_tag, sig, t))) ++r.tag_rejects;
+        ++r.tags_detected;
+      }
+    }
+
+    // ---- onboard gate link -> stack; stack -> gate link
+    gate.deliver_to_stack(t, stack);
+
+    // ---- onboard control loop
+    if (t >= next_ctrl) {
+      next_ctrl += kControlPeriodUs;
+      stack.on_vehicle(core::VehicleStatus{t, offboard, true});
+      out = stack.step(t);
+      poses.push(t, out.diag.p_hat_m, last_att);
+      if (out.send_setpoint && offboard) {
+        world::AttitudeTarget a;
+        a.q_W_Bsp = out.setpoint.q_W_B;
+        a.thrust_norm = out.setpoint.thrust_norm;
+        if (out.request_disarm) a.thrust_norm = 0.0;  // forced disarm: motors stop
+        sp_queue.emplace_back(t + kSetpointDelayUs, a);
+      }
+      gate.command(t, out.gate_command, out.phase);
+      prev_phase = phase;
+      phase = out.phase;
+      if (phase != prev_phase) {
+        if (phase == MissionPhase::kObserve && t_observe < 0) t_observe = t;
+        if (phase == MissionPhase::kApproach && t_approach < 0) {
+          t_approach = t;
+          t_tf = out.diag.plan.tf_us;
+          aim_initial = out.diag.plan.aim;
+          have_aim = true;
+          r.observation_s = to_seconds(t - t_observe);
+          r.mission_s = to_seconds(t_tf - t);
+        }
+        if ((phase == MissionPhase::kDocked || phase == MissionPhase::kAbort) && t_terminal < 0) {
+          t_terminal = t;
+        }
+      }
+      // Approach of the first attempt: tracking errors, speeds, predictions.
+      if (t_approach >= 0 && phase == MissionPhase::kApproach && out.diag.attempt <= 1) {
+        const Vector3d ep = F.p_ned - out.diag.ref.p_m;
+        const Vector3d ev = F.v_ned - out.diag.ref.v_mps;
+        r.track_err_m.push_back(static_cast<float>(ep.norm()));
+        r.track_verr_mps.push_back(static_cast<float>(ev.norm()));
+        speed_sum += F.v_ned.norm();
+        bar_speed_sum += L.bar_vel_ned.norm();
+        ++speed_n;
+        r.follower_max_speed_mps = std::max(r.follower_max_speed_mps, F.v_ned.norm());
+        if (out.diag.have_plan && !out.diag.plan.escape) {
+          aim_last = out.diag.plan.aim;
+          aim_hist.emplace_back(t, aim_last.p_m);
+        }
+      }
+    }
+    if (t_tf > 0 && !tf_recorded && t >= t_tf) {
+      bar_at_tf = L.bar_ned;
+      tf_recorded = true;
+      if (!r.contact && T.contact.crossing_valid) {
+        r.err_across_m = T.contact.across_m;
+        r.err_along_m = T.contact.along_m;
+        r.err_vertical_m = T.contact.vertical_m;
+        r.final_error_m = (T.gate_point_ned - L.bar_ned).norm();
+      }
+    }
+    // ---- contact and capture (world truth)
+    if (T.contact.floor_contact && t_first_contact < 0) {
+      t_first_contact = t;
+      r.contact = true;
+      r.err_across_m = T.contact.across_m;
+      r.err_along_m = T.contact.along_m;
+      r.err_vertical_m = T.contact.vertical_m;
+      // Distance from the capture point to the bar's seated position.
+      r.final_error_m = std::hypot(T.contact.across_m, T.contact.along_m, T.contact.vertical_m);
+    }
+    if (T.contact.captured && t_capture < 0) {
+      t_capture = t;
+      r.captured = true;
+      if (t_first_contact >= 0) r.gate_latency_s = to_seconds(t_capture - t_first_contact);
+    }
+    if (T.contact.prop_strike && !crashed) {
+      crashed = true;
+      crash_cause = "prop_strike";
+    }
+    if (F.ground_contact && F.v_ned.norm() > 0.5 && !crashed) {
+      crashed = true;
+      crash_cause = "ground";
+    }
+
+    // ---- log
+    if (opt.log && t >= next_log) {
+      next_log += opt.log_period_us;
+      const Vector3d e = core::euler_zyx(F.q_W_B);
+      const auto& d = out.diag;
+      char buf[1024];
+      std::snprintf(
+          buf, sizeof buf,
+          "%.3f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
+          "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%d,"
+          "%.4f,%.4f,%.4f,%d,%d,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+          to_seconds(t), core::to_string(phase), F.p_ned.x(), F.p_ned.y(), F.p_ned.z(), F.v_ned.x(),
+          F.v_ned.y(), F.v_ned.z(), d.ref.p_m.x(), d.ref.p_m.y(), d.ref.p_m.z(), d.ref.v_mps.x(),
+          d.ref.v_mps.y(), d.ref.v_mps.z(), d.p_hat_m.x(), d.p_hat_m.y(), d.p_hat_m.z(),
+          L.bar_ned.x(), L.bar_ned.y(), L.bar_ned.z(), L.bar_vel_ned.x(), L.bar_vel_ned.y(),
+          L.bar_vel_ned.z(), d.bar_now.p_m.x(), d.bar_now.p_m.y(), d.bar_now.p_m.z(),
+          d.bar_tf.p_m.x(), d.bar_tf.p_m.y(), d.bar_tf.p_m.z(), T.gate_point_ned.x(),
+          T.gate_point_ned.y(), T.gate_point_ned.z(), gauge_n, static_cast<int>(gate.state()),
+          T.contact.across_m, T.contact.along_m, T.contact.vertical_m,
+          T.contact.floor_contact ? 1 : 0, T.contact.captured ? 1 : 0, T.wind_ned.x(),
+          T.wind_ned.y(), T.wind_ned.z(), sp.thrust_norm, e.x(), e.y(), e.z(),
+          (T.gate_point_ned - L.bar_ned).norm());
+      log << buf;
+    }
+
+    if (crashed) break;
+    if (t_terminal >= 0 && t - t_terminal > from_seconds(s.settle_s)) break;
+  }
+
+  // ---- results
+  const auto& T = w.truth();
+  r.sim_s = to_seconds(w.now_us());
+  r.final_phase = core::to_string(phase);
+  r.attempts = out.diag.attempt;
+  if (speed_n > 0) {
+    r.follower_mean_speed_mps = speed_sum / speed_n;
+    r.leader_speed_mps = bar_speed_sum / speed_n;
+  }
+  if (tf_recorded && have_aim) {
+    r.predicted_error_initial_m = (aim_initial.p_m - bar_at_tf).norm();
+    r.predicted_error_m = (aim_last.p_m - bar_at_tf).norm();
+    for (const auto& [ta, pa] : aim_hist) {
+      r.pred_err_t.emplace_back(static_cast<float>(to_seconds(ta - t_tf)),
+                                static_cast<float>((pa - bar_at_tf).norm()));
+    }
+  }
+  r.track_p50_m = percentile(r.track_err_m, 0.5);
+  r.track_p80_m = percentile(r.track_err_m, 0.8);
+  r.track_p95_m = percentile(r.track_err_m, 0.95);
+  r.track_v_p50_mps = percentile(r.track_verr_mps, 0.5);
+  r.track_v_p80_mps = percentile(r.track_verr_mps, 0.8);
+  r.track_v_p95_mps = percentile(r.track_verr_mps, 0.95);
+  r.gate_reported_latency_s = gate.reported_latency_s();
+  r.can_lost = gate.can_lost();
+  r.can_corrupted = gate.can_corrupted();
+  r.can_rejected = gate.can_rejected();
+  r.hover_clearance_m = (T.gate_point_ned - T.leader.bar_ned).norm();
+  const bool hovering = T.follower.v_ned.norm() < 0.5 && !T.follower.ground_contact;
+
+  if (crashed) {
+    r.outcome = Outcome::kCrash;
+    r.cause = crash_cause;
+  } else if (phase == MissionPhase::kDocked && r.captured) {
+    r.outcome = Outcome::kDocked;
+    r.docked = true;
+  } else if (phase == MissionPhase::kAbort) {
+    const bool missed = out.diag.cause == core::AbortCause::kRetriesExhausted;
+    r.outcome = (missed && !r.captured) ? Outcome::kMissedHover : Outcome::kAbort;
+    r.cause = std::string(missed ? "missed:" : "abort:") + core::to_string(out.diag.cause);
+    if (!hovering) r.cause += ":not_hovering";
+    if (r.hover_clearance_m < 0.5) r.cause += ":near_platform";
+  } else {
+    r.outcome = Outcome::kTimeout;
+    r.cause = std::string("timeout:") + core::to_string(phase);
+  }
+  if (opt.log) r.log_csv = log.str();
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
+std::string summary_header() {
+  return "name,seed,outcome,cause,final_phase,attempts,docked,captured,leader_speed_mps,"
+         "observation_s,mission_s,predicted_error_m,predicted_error_initial_m,final_error_m,"
+         "follower_mean_speed_mps,follower_max_speed_mps,contact,err_across_m,err_along_m,"
+         "err_vertical_m,gate_latency_s,gate_reported_latency_s,track_p50_m,track_p80_m,"
+         "track_p95_m,track_v_p50_mps,track_v_p80_mps,track_v_p95_mps,hover_clearance_m,sim_s,"
+         "frames,tags_detected,tag_rejects,own_fixes,own_fix_rejects,leader_fixes,"
+         "leader_fix_rejects,can_lost,can_corrupted,can_rejected\n";
+}
+
+std::string summary_row(const TrialResult& r) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "%s,%llu,%s,%s,%s,%d,%d,%d,%.3f,%.2f,%.2f,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%.4f,%.4f,"
+                "%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.2f,%u,%u,%u,%u,%u,%u,%u,%u,%u,"
+                "%u\n",
+                r.name.c_str(), static_cast<unsigned long long>(r.seed), to_string(r.outcome),
+                r.cause.c_str(), r.final_phase.c_str(), r.attempts, r.docked ? 1 : 0,
+                r.captured ? 1 : 0, r.leader_speed_mps, r.observation_s, r.mission_s,
+                r.predicted_error_m, r.predicted_error_initial_m, r.final_error_m,
+                r.follower_mean_speed_mps, r.follower_max_speed_mps, r.contact ? 1 : 0,
+                r.err_across_m, r.err_along_m, r.err_vertical_m, r.gate_latency_s,
+                r.gate_reported_latency_s, r.track_p50_m, r.track_p80_m, r.track_p95_m,
+                r.track_v_p50_mps, r.track_v_p80_mps, r.track_v_p95_mps, r.hover_clearance_m,
+                r.sim_s, r.frames, r.tags_detected, r.tag_rejects, r.own_fixes, r.own_fix_rejects,
+                r.leader_fixes, r.leader_fix_rejects, r.can_lost, r.can_corrupted, r.can_rejected);
+  return buf;
+}
+
+}  // namespace airdock::bench
