@@ -69,6 +69,10 @@ if(AIRDOCK_TESTS AND NOT AIRDOCK_FUZZ)
   endif()
 endif()
 
+if(NOT AIRDOCK_FUZZ)
+  airdock_benchmark(io_parsers_bench SOURCES bench/io_parsers_bench.cpp LIBS airdock_io)
+endif()
+
 if(AIRDOCK_FUZZ)
   add_subdirectory(fuzz)
 endif()
