@@ -315,8 +315,9 @@ TEST(Node, CalibrationWithKnownMassGoesToFlash) {
   run(g, ob, 3);
   ASSERT_TRUE(g.hal().flash_has_params);
   // The source makes 1e5 counts/N: 10 nN/count.
-  EXPECT_NEAR(g.hal().flash_params.get(gc::ParamIndex::CalScale_nN_per_count), 10'000, 20);
-  EXPECT_NEAR(g.hal().flash_params.get(gc::ParamIndex::CalOffset_counts), 12'000, 60);
+  EXPECT_NEAR(g.hal().flash_params.get(gc::ParamIndex::CalScale_nN_per_count), 10'000, 40);
+  EXPECT_NEAR(g.hal().flash_params.get(gc::ParamIndex::CalOffset_counts), 12'000,
+              120);  // 16-sample mean
 }
 
 TEST(Node, BusOffIsReportedAndCountedNeverMovesServo) {

@@ -40,8 +40,16 @@ bool LoadCellSource::read(micros_t now_us, std::int32_t& counts) {
   const float t = static_cast<float>(now_us) * 1.0e-6f;
   const float f =
       force_n_ + o_.vibration_n * std::sin(6.2831853f * o_.vibration_hz * t) + o_.noise_n * u;
-  double c = static_cast<double>(o_.zero_counts) + static_cast<double>(f * o_.counts_per_newton);
   const bool adc = o_.kind == LoadCellKind::kFastAdc1kHz;
+  const std::int32_t chip_noise =
+      o_.intrinsic_noise_counts >= 0 ? o_.intrinsic_noise_counts : (adc ? 1 : 30);
+  rng_ ^= rng_ << 13;
+  rng_ ^= rng_ >> 17;
+  rng_ ^= rng_ << 5;
+  const auto span = static_cast<std::uint32_t>(2 * chip_noise + 1);
+  const double dither = static_cast<double>(static_cast<std::int32_t>(rng_ % span) - chip_noise);
+  double c =
+      static_cast<double>(o_.zero_counts) + static_cast<double>(f * o_.counts_per_newton) + dither;
   const double lo = adc ? 0.0 : -8388608.0, hi = adc ? 4095.0 : 8388607.0;
   if (c < lo) c = lo;
   if (c > hi) c = hi;

@@ -528,9 +528,13 @@ struct Trace {
   }
 };
 
-void no_false_close(VectorCtx& ctx, micros_t period_us, std::uint32_t seed, int seconds) {
+// baseline_tau_s: 0.1 s (Config default) and 1 / (2 pi 30 Hz) (the protocol's default
+// FilterCutoff_dHz = 300 as mapped by config_from_params).
+void no_false_close(VectorCtx& ctx, micros_t period_us, std::uint32_t seed, int seconds,
+                    float baseline_tau_s) {
   Bench b(ctx, period_us);
   b.cfg.debounce_samples = period_us <= 1'000 ? 3 : 2;
+  b.cfg.filter.baseline_tau_s = baseline_tau_s;
   GV_CHECK(b.to_armed());
   Trace tr(seed);
   int raw_over = 0;
@@ -564,14 +568,14 @@ void no_false_close(VectorCtx& ctx, micros_t period_us, std::uint32_t seed, int 
 
 void no_false_close_hx711(VectorCtx& ctx) {
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
-    no_false_close(ctx, 12'500, seed * 7919u, 20);
+    no_false_close(ctx, 12'500, seed * 7919u, 20, seed == 3 ? 0.0053f : 0.1f);
     if (ctx.failed_expr != nullptr) return;
   }
 }
 
 void no_false_close_fast_adc(VectorCtx& ctx) {
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
-    no_false_close(ctx, 1'000, seed * 104729u, 20);
+    no_false_close(ctx, 1'000, seed * 104729u, 20, seed == 3 ? 0.0053f : 0.1f);
     if (ctx.failed_expr != nullptr) return;
   }
 }

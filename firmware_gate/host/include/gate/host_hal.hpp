@@ -33,7 +33,11 @@ struct LoadCellOptions {
   std::int32_t zero_counts = 12'000;
   float vibration_n = 0.0f;     // propeller vibration amplitude
   float vibration_hz = 150.0f;  // blade-pass frequency
-  float noise_n = 0.002f;       // uniform noise amplitude (a real HX711 never repeats for long)
+  float noise_n = 0.002f;       // uniform force noise amplitude (vibration-free pickup)
+  // The converter's own noise, always present (HX711 at gain 128: tens of counts; a 12-bit ADC:
+  // about one LSB), so a noiseless force still never gives identical raw samples for long,
+  // which the gate would rightly call a stuck sensor.
+  std::int32_t intrinsic_noise_counts = -1;  // -1: 30 for the HX711, 1 for the fast ADC
   std::uint32_t seed = 1;
 };
 
