@@ -22,3 +22,5 @@ if(AIRDOCK_TESTS)
     DOCK_CALIBRATE_PATH="$<TARGET_FILE:dock_calibrate>")
   add_dependencies(perception_calibrate_test dock_calibrate)
 endif()
+
+airdock_benchmark(perception_bench SOURCES bench/perception_bench.cpp LIBS airdock_camera)

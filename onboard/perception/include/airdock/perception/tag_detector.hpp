@@ -57,9 +57,9 @@ struct DetectorConfig {
   double min_decision_margin = 25.0;
   double min_side_px = 10.0;  // shortest tag edge in pixels
   bool tracking = true;
-  double roi_margin = 0.75;  // ROI half-size = (0.5 + margin) * tag side + roi_pad_px
+  double roi_margin = 0.5;  // ROI half-size = (0.5 + margin) * tag side + roi_pad_px
   int roi_pad_px = 16;
-  double roi_target_side_px = 64.0;     // ROI decimation aims at this tag side (1 <= decimate <= 4)
+  double roi_target_side_px = 28.0;     // ROI decimation aims at this tag side (1 <= decimate <= 4)
   micros_t track_timeout_us = 500'000;  // no detection for this long: lost (full frame)
   bool full_frame_fallback = true;      // ROI miss: search the full frame in the same call
   micros_t prior_timeout_us = 1'000'000;  // previous normal usable as a prior for this long
