@@ -60,11 +60,47 @@ void FollowerEkf::initialise(airdock::micros_t t_us, const Vec3& p_m, const Vec3
   t_us_ = t_us;
   have_imu_time_ = true;
   init_ = true;
-  hist_n_ = 0;
-  hist_head_ = 0;
-  hist_[0] = Snap{t_us, x_};
+  hist_[0] = Snap{t_us, x_, P_, ImuSample{}};
   hist_head_ = 1;
   hist_n_ = 1;
+}
+
+void FollowerEkf::propagate(StateVec& x, StateMat& P, const ImuSample& imu, double dt, Mat3& R,
+                            Vec3& f_W) const {
+  double roll = 0.0;
+  double pitch = 0.0;
+  R = attitude_with_yaw(imu.q_W_B, x(6), roll, pitch);
+  f_W = R * imu.f_B_mps2;
+  const Vec3 a = f_W + gravity_ned();
+  // Euler yaw rate from body rates: psi_dot = (q sin(roll) + r cos(roll)) / cos(pitch).
+  const double cp = std::max(std::cos(pitch), 0.1);
+  const double psi_dot =
+      (imu.omega_B_rps.y() * std::sin(roll) + imu.omega_B_rps.z() * std::cos(roll)) / cp;
+  x.head<3>() += x.segment<3>(3) * dt + 0.5 * a * dt * dt;
+  x.segment<3>(3) += a * dt;
+  x(6) = wrap_pi(x(6) + psi_dot * dt);
+  // F = d x+ / d x: double integrator, plus the yaw dependence of the rotated acceleration
+  // (d(Rz(psi) f)/dpsi = e_z x (R f)).
+  const Vec3 dadpsi(-f_W.y(), f_W.x(), 0.0);
+  // Continuous white acceleration / yaw-rate noise, discretised exactly for the p-v block.
+  const double qa = cfg_.acc_noise_mps2_rthz * cfg_.acc_noise_mps2_rthz;
+  const double qg = cfg_.gyro_noise_rps_rthz * cfg_.gyro_noise_rps_rthz;
+  // P = F P F^T + Q written out by blocks (F is sparse; this keeps the tick cheap).
+  StateMat FP = P;
+  FP.topRows<3>() += dt * P.middleRows<3>(3) + (0.5 * dt * dt) * dadpsi * P.row(6);
+  FP.middleRows<3>(3) += dt * dadpsi * P.row(6);
+  StateMat FPFt = FP;
+  FPFt.leftCols<3>() += dt * FP.middleCols<3>(3) + (0.5 * dt * dt) * FP.col(6) * dadpsi.transpose();
+  FPFt.middleCols<3>(3) += dt * FP.col(6) * dadpsi.transpose();
+  P = FPFt;
+  const double dt2 = dt * dt;
+  for (int i = 0; i < 3; ++i) {
+    P(i, i) += qa * dt2 * dt / 3.0;
+    P(i, i + 3) += qa * dt2 / 2.0;
+    P(i + 3, i) += qa * dt2 / 2.0;
+    P(i + 3, i + 3) += qa * dt;
+  }
+  P(6, 6) += qg * dt;
 }
 
 void FollowerEkf::predict(const ImuSample& imu) {
@@ -84,45 +120,19 @@ void FollowerEkf::predict(const ImuSample& imu) {
   if (dt_us <= 0 || dt_us > cfg_.max_imu_gap_us) {
     if (dt_us != 0) {
       ++imu_gaps_;
-      if (dt_us > 0) t_us_ = imu.t_us;
+      if (dt_us > 0) {
+        // Re-time without propagating; the history cannot bridge the gap.
+        t_us_ = imu.t_us;
+        hist_[0] = Snap{t_us_, x_, P_, imu};
+        hist_head_ = 1;
+        hist_n_ = 1;
+      }
     }
     return;
   }
-  const double dt = airdock::to_seconds(dt_us);
-  double roll = 0.0;
-  double pitch = 0.0;
-  R_W_B_ = attitude_with_yaw(imu.q_W_B, x_(6), roll, pitch);
-  f_W_ = R_W_B_ * imu.f_B_mps2;
-  const Vec3 a = f_W_ + gravity_ned();
-  // Euler yaw rate from body rates: psi_dot = (q sin(roll) + r cos(roll)) / cos(pitch).
-  const double cp = std::max(std::cos(pitch), 0.1);
-  const double psi_dot =
-      (imu.omega_B_rps.y() * std::sin(roll) + imu.omega_B_rps.z() * std::cos(roll)) / cp;
-
-  x_.head<3>() += x_.segment<3>(3) * dt + 0.5 * a * dt * dt;
-  x_.segment<3>(3) += a * dt;
-  x_(6) = wrap_pi(x_(6) + psi_dot * dt);
-
-  // F = d x+ / d x: double integrator, plus the yaw dependence of the rotated acceleration.
-  StateMat F = StateMat::Identity();
-  F.block<3, 3>(0, 3) = Mat3::Identity() * dt;
-  const Vec3 dadpsi(-f_W_.y(), f_W_.x(), 0.0);  // d(Rz(psi) f)/dpsi = e_z x (R f)
-  F.block<3, 1>(0, 6) = 0.5 * dadpsi * dt * dt;
-  F.block<3, 1>(3, 6) = dadpsi * dt;
-  // Continuous white acceleration / yaw-rate noise: Q = G Qc G^T dt (first order in dt, plus
-  // the exact p-v coupling of a white acceleration).
-  const double qa = cfg_.acc_noise_mps2_rthz * cfg_.acc_noise_mps2_rthz;
-  const double qg = cfg_.gyro_noise_rps_rthz * cfg_.gyro_noise_rps_rthz;
-  StateMat Q = StateMat::Zero();
-  Q.block<3, 3>(0, 0) = Mat3::Identity() * qa * dt * dt * dt / 3.0;
-  Q.block<3, 3>(0, 3) = Mat3::Identity() * qa * dt * dt / 2.0;
-  Q.block<3, 3>(3, 0) = Mat3::Identity() * qa * dt * dt / 2.0;
-  Q.block<3, 3>(3, 3) = Mat3::Identity() * qa * dt;
-  Q(6, 6) = qg * dt;
-  P_ = F * P_ * F.transpose() + Q;
+  propagate(x_, P_, imu, airdock::to_seconds(dt_us), R_W_B_, f_W_);
   t_us_ = imu.t_us;
-
-  hist_[static_cast<std::size_t>(hist_head_)] = Snap{t_us_, x_};
+  hist_[static_cast<std::size_t>(hist_head_)] = Snap{t_us_, x_, P_, imu};
   hist_head_ = (hist_head_ + 1) % kHistory;
   hist_n_ = std::min(hist_n_ + 1, kHistory);
 }
@@ -133,46 +143,32 @@ EkfUpdate FollowerEkf::check_time(airdock::micros_t t_c, airdock::micros_t now_u
   if (t_c < now_us - cfg_.max_delay_us || t_c < t_us_ - cfg_.max_delay_us) {
     return EkfUpdate::kRejectTooOld;
   }
-  if (hist_n_ > 0) {
-    const Snap& oldest =
-        hist_[static_cast<std::size_t>((hist_head_ - hist_n_ + kHistory) % kHistory)];
-    if (t_c < oldest.t_us) return EkfUpdate::kRejectTooOld;
-  }
+  if (hist_n_ == 0 || t_c < snap(0).t_us) return EkfUpdate::kRejectTooOld;
   return EkfUpdate::kFused;
 }
 
-FollowerEkf::StateVec FollowerEkf::state_at(airdock::micros_t t_c_us) const {
-  if (t_c_us >= t_us_ || hist_n_ == 0) {
-    // Capture time at or after the state time: extrapolate with the current velocity.
-    StateVec x = x_;
-    x.head<3>() += x_.segment<3>(3) * airdock::to_seconds(t_c_us - t_us_);
-    return x;
+int FollowerEkf::snapshot_index(airdock::micros_t t_us) const {
+  for (int k = hist_n_ - 1; k >= 0; --k) {
+    if (snap(k).t_us <= t_us) return k;
   }
-  // Newest snapshot at or before t_c, then interpolate towards the next one.
-  for (int k = 0; k < hist_n_; ++k) {
-    const int idx = (hist_head_ - 1 - k + 2 * kHistory) % kHistory;
-    const Snap& s = hist_[static_cast<std::size_t>(idx)];
-    if (s.t_us <= t_c_us) {
-      StateVec x = s.x;
-      x.head<3>() += s.x.segment<3>(3) * airdock::to_seconds(t_c_us - s.t_us);
-      return x;
-    }
-  }
-  return hist_[static_cast<std::size_t>((hist_head_ - hist_n_ + kHistory) % kHistory)].x;
+  return -1;
 }
 
-void FollowerEkf::apply_correction(const StateVec& dx) {
-  x_ += dx;
-  x_(6) = wrap_pi(x_(6));
-  // Keep the history consistent: the correction dx at now corresponds to Phi(t_i -> now)^-1 dx
-  // at t_i (dv and dpsi unchanged, dp reduced by dv (now - t_i)).
-  for (int k = 0; k < hist_n_; ++k) {
-    Snap& s = hist_[static_cast<std::size_t>(k)];
-    const double back = airdock::to_seconds(t_us_ - s.t_us);
-    s.x.head<3>() += dx.head<3>() - dx.segment<3>(3) * back;
-    s.x.segment<3>(3) += dx.segment<3>(3);
-    s.x(6) = wrap_pi(s.x(6) + dx(6));
+void FollowerEkf::replay_from(int k, const StateVec& x, const StateMat& P) {
+  StateVec xr = x;
+  StateMat Pr = P;
+  snap(k).x = xr;
+  snap(k).P = Pr;
+  Mat3 R = R_W_B_;
+  Vec3 f = f_W_;
+  for (int i = k + 1; i < hist_n_; ++i) {
+    Snap& s = snap(i);
+    propagate(xr, Pr, s.imu, airdock::to_seconds(s.t_us - snap(i - 1).t_us), R, f);
+    s.x = xr;
+    s.P = Pr;
   }
+  x_ = xr;
+  P_ = Pr;
 }
 
 EkfUpdate FollowerEkf::update_gnss(const GnssFix& fix, airdock::micros_t now_us) {
@@ -184,42 +180,46 @@ EkfUpdate FollowerEkf::update_gnss(const GnssFix& fix, airdock::micros_t now_us)
   if (!init_) return EkfUpdate::kNotInitialised;
   const EkfUpdate tc = check_time(fix.t_capture_us, now_us);
   if (tc != EkfUpdate::kFused) return tc;
-  const StateVec xc = state_at(fix.t_capture_us);
-  const double back = airdock::to_seconds(t_us_ - fix.t_capture_us);
+  const int k = snapshot_index(fix.t_capture_us);
+  if (k < 0) return EkfUpdate::kRejectTooOld;
+  const Snap& s = snap(k);
+  // The snapshot is at most one IMU period before t_c: bridge that with the velocity.
+  const double gap = airdock::to_seconds(fix.t_capture_us - s.t_us);
+  const StateVec& x = s.x;
+  const StateMat& P = s.P;
   const int m = fix.has_velocity ? 6 : 3;
-  // Measurement of the state at t_c: z = H_c x_c; x_c = Phi^-1 x_now, Phi^-1 = [[I, -back I],
-  // [0, I]] on (p, v), so H = H_c Phi^-1.
-  const Vec3 lever = R_W_B_ * cfg_.r_antenna_B_m;
+  const Vec3 lever = rot_z(x(6)) * cfg_.r_antenna_B_m;
   Eigen::Matrix<double, 6, kN> H = Eigen::Matrix<double, 6, kN>::Zero();
   Eigen::Matrix<double, 6, 1> nu = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> r = Eigen::Matrix<double, 6, 1>::Ones();
   H.block<3, 3>(0, 0) = Mat3::Identity();
-  H.block<3, 3>(0, 3) = -Mat3::Identity() * back;
+  H.block<3, 3>(0, 3) = Mat3::Identity() * gap;
   H.block<3, 1>(0, 6) = Vec3(-lever.y(), lever.x(), 0.0);
-  nu.head<3>() = fix.p_m - (xc.head<3>() + lever);
+  nu.head<3>() = fix.p_m - (x.head<3>() + x.segment<3>(3) * gap + lever);
   r.head<3>() = fix.sigma_p_m.cwiseAbs2();
   if (fix.has_velocity) {
     H.block<3, 3>(3, 3) = Mat3::Identity();
-    nu.tail<3>() = fix.v_mps - xc.segment<3>(3);
+    nu.tail<3>() = fix.v_mps - x.segment<3>(3);
     r.tail<3>() = fix.sigma_v_mps.cwiseAbs2();
   }
   const Eigen::MatrixXd Hm = H.topRows(m);
-  Eigen::MatrixXd S = Hm * P_ * Hm.transpose();
+  Eigen::MatrixXd S = Hm * P * Hm.transpose();
   S.diagonal() += r.head(m);
   Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
   if (ldlt.info() != Eigen::Success) return EkfUpdate::kRejectBadInput;
   const Eigen::VectorXd nuv = nu.head(m);
   last_nis_ = nuv.dot(ldlt.solve(nuv));
-  const double gate = cfg_.nis_gate_3dof * (m == 6 ? 22.46 / 16.27 : 1.0);  // 6 dof, 99.9 %
+  const double gate = m == 6 ? cfg_.nis_gate_3dof * (22.46 / 16.27) : cfg_.nis_gate_3dof;
   if (!(last_nis_ <= gate)) return EkfUpdate::kRejectNis;
-  const Eigen::MatrixXd PHt = P_ * Hm.transpose();
+  const Eigen::MatrixXd PHt = P * Hm.transpose();
   const Eigen::MatrixXd K = ldlt.solve(PHt.transpose()).transpose();
-  const StateVec dx = K * nuv;
+  StateVec xn = x + K * nuv;
+  xn(6) = wrap_pi(xn(6));
   // Joseph form keeps P symmetric positive.
   const StateMat IKH = StateMat::Identity() - K * Hm;
-  Eigen::MatrixXd Rm = r.head(m).asDiagonal();
-  P_ = IKH * P_ * IKH.transpose() + K * Rm * K.transpose();
-  apply_correction(dx);
+  const Eigen::MatrixXd Rm = r.head(m).asDiagonal();
+  const StateMat Pn = IKH * P * IKH.transpose() + K * Rm * K.transpose();
+  replay_from(k, xn, Pn);
   return EkfUpdate::kFused;
 }
 
@@ -231,16 +231,19 @@ EkfUpdate FollowerEkf::update_heading(airdock::micros_t t_capture_us, double yaw
   if (!init_) return EkfUpdate::kNotInitialised;
   const EkfUpdate tc = check_time(t_capture_us, now_us);
   if (tc != EkfUpdate::kFused) return tc;
-  const StateVec xc = state_at(t_capture_us);
-  const double nu = wrap_pi(yaw_rad - xc(6));
-  const double S = P_(6, 6) + sigma_rad * sigma_rad;
+  const int k = snapshot_index(t_capture_us);
+  if (k < 0) return EkfUpdate::kRejectTooOld;
+  const Snap& s = snap(k);
+  const double nu = wrap_pi(yaw_rad - s.x(6));
+  const double S = s.P(6, 6) + sigma_rad * sigma_rad;
   last_nis_ = nu * nu / S;
   if (!(last_nis_ <= cfg_.nis_gate_1dof)) return EkfUpdate::kRejectNis;
-  const StateVec K = P_.col(6) / S;
-  const StateVec dx = K * nu;
-  P_ -= K * P_.row(6);
-  P_ = 0.5 * (P_ + P_.transpose());
-  apply_correction(dx);
+  const StateVec K = s.P.col(6) / S;
+  StateVec xn = s.x + K * nu;
+  xn(6) = wrap_pi(xn(6));
+  StateMat Pn = s.P - K * s.P.row(6);
+  Pn = 0.5 * (Pn + Pn.transpose());
+  replay_from(k, xn, Pn);
   return EkfUpdate::kFused;
 }
 

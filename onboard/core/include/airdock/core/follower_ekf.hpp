@@ -9,11 +9,10 @@
 //   The first IMU sample only sets the time. dt outside (0, max_imu_gap] re-times without
 //   propagating (and counts a gap).
 // - update_gnss_position/velocity/heading(): RTK fixes at their capture time t_c <= now.
-//   Latency compensation: the innovation is formed against the estimate at t_c from a history
-//   ring (kept consistent with later corrections by mapping each correction back through the
-//   double-integrator transition), and the correction is applied to the current state with the
-//   measurement Jacobian H Phi(t_c -> now)^-1 (exact for the linear model without process noise
-//   between t_c and now). Chi-square gated (per-update status). Too old (> max_delay_us) or
+//   Latency compensation: the history holds the state, covariance and IMU sample of every
+//   predict step; a fix captured at t_c is fused into the snapshot at t_c and the IMU samples
+//   since are replayed (exact for the EKF, ~1-3 us for 50-150 ms of 200 Hz IMU). Chi-square
+//   gated (per-update status). Too old (> max_delay_us or beyond the history) or
 //   future-stamped samples are rejected.
 // - Disturbance: d = acceleration not explained by the thrust model (wind, thrust-map error).
 //   update_disturbance(f_model_W) takes the specific force the commanded thrust should give in
@@ -74,7 +73,7 @@ struct FollowerEkfConfig {
   airdock::micros_t max_imu_gap_us = 100'000;
   Vec3 r_antenna_B_m = Vec3::Zero();  // GNSS antenna lever arm, body FRD
   // Disturbance filter: random walk of the disturbance and noise of the residual.
-  double dist_q_mps2_rts = 0.5;  // m/s^2 per sqrt(s)
+  double dist_q_mps2_rts = 0.3;  // m/s^2 per sqrt(s)
   double dist_r_mps2 = 1.0;      // residual noise (vibration), m/s^2
   double dist_max_mps2 = 5.0;    // clamp of the estimate
 };
@@ -116,11 +115,23 @@ class FollowerEkf {
   struct Snap {
     airdock::micros_t t_us = 0;
     StateVec x = StateVec::Zero();
+    StateMat P = StateMat::Zero();
+    ImuSample imu{};  // the sample that propagated the previous snapshot to this one
   };
   EkfUpdate check_time(airdock::micros_t t_c, airdock::micros_t now_us) const;
-  // Estimate at t_c (history) and the transition Phi(t_c -> now).
-  StateVec state_at(airdock::micros_t t_c_us) const;
-  void apply_correction(const StateVec& dx);
+  // One IMU propagation of (x, P) over dt; also returns the rotation and world specific force.
+  void propagate(StateVec& x, StateMat& P, const ImuSample& imu, double dt, Mat3& R,
+                 Vec3& f_W) const;
+  // Index (0 = oldest) of the newest snapshot at or before t, or -1.
+  int snapshot_index(airdock::micros_t t_us) const;
+  Snap& snap(int k) {
+    return hist_[static_cast<std::size_t>((hist_head_ - hist_n_ + k + 2 * kHistory) % kHistory)];
+  }
+  const Snap& snap(int k) const {
+    return hist_[static_cast<std::size_t>((hist_head_ - hist_n_ + k + 2 * kHistory) % kHistory)];
+  }
+  // Replays the IMU samples after snapshot k from (x, P) at snapshot k to now.
+  void replay_from(int k, const StateVec& x, const StateMat& P);
 
   FollowerEkfConfig cfg_;
   bool init_ = false;

@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: MIT
+// LeaderFilter: consistency (NEES within chi-square bounds over many seeds), fusion status of
+// late / future / outlier samples, OOSM equals in-order fusion, bias and lever arms, coasting,
+// model choice, divergence.
+#include "airdock/core/leader_filter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "test_util.hpp"
+
+namespace airdock::core {
+namespace {
+
+struct Truth {
+  Vec3 p0{2, -1, -6};
+  Vec3 v{0.5, 0.1, 0.0};
+  Vec3 a{0.0, 0.0, 0.0};
+  Vec3 pos(double t) const { return p0 + v * t + 0.5 * a * t * t; }
+  Vec3 vel(double t) const { return v + a * t; }
+};
+
+TEST(LeaderFilter, ConsistentOverManySeeds) {
+  // Constant-velocity truth, GNSS 10 Hz (sigma 2 cm, bias 5 cm) and vision 30 Hz (sigma 3 cm).
+  // NEES of position+velocity (6 dof) at the end of each run, averaged over the runs.
+  const int runs = 200;
+  double nees = 0.0;
+  for (int r = 0; r < runs; ++r) {
+    test::Rng rng(static_cast<std::uint32_t>(1000 + r));
+    // The truth moves at constant velocity, so the filter's process noise is made negligible
+    // (with a real q the truth would have to be drawn from the same noise model).
+    LeaderFilterConfig cfg;
+    cfg.q_acc_m2ps3 = 1e-9;
+    cfg.q_jerk_m2ps5 = 1e-9;
+    cfg.q_bias_m2ps = 1e-12;
+    cfg.r_marker_P_m.setZero();
+    LeaderFilter f(cfg);
+    Truth tr;
+    tr.v = rng.uni3(Vec3(-0.7, -0.7, -0.05), Vec3(0.7, 0.7, 0.05));
+    const Vec3 bias(0.05, -0.03, 0.02);
+    for (int k = 0; k < 300; ++k) {  // 10 s at 30 Hz
+      const airdock::micros_t t = k * 33'333;
+      const double ts = airdock::to_seconds(t);
+      f.fuse_vision(t, tr.pos(ts) + rng.gauss3(0.03), Vec3::Constant(0.03), t);
+      if (k % 3 == 0) f.fuse_gnss(t, tr.pos(ts) + bias + rng.gauss3(0.02), Vec3::Constant(0.02), t);
+    }
+    auto p = f.predict(f.state_time_us());
+    ASSERT_TRUE(p);
+    const double ts = airdock::to_seconds(f.state_time_us());
+    const Vec3 ep = p->p_m - tr.pos(ts);
+    const Vec3 ev = p->v_mps - tr.vel(ts);
+    for (int i = 0; i < 3; ++i) {
+      nees += ep[i] * ep[i] / p->cov_p_m2(i, i) + ev[i] * ev[i] / p->cov_v_m2ps2(i, i);
+    }
+  }
+  nees /= runs;
+  // 6 dof: the mean of 200 chi-square(6) draws lies in [5.2, 6.9] with 99 % probability;
+  // the two models' fused choice and the per-axis diagonal (no p-v cross term) widen it a bit.
+  EXPECT_GT(nees, 6.0 * 0.7);
+  EXPECT_LT(nees, 6.0 * 1.3);
+}
+
+TEST(LeaderFilter, PredictionCovarianceCoversTheError) {
+  // Prediction 5 s ahead of a CV target: normalised error averages ~1 per axis.
+  const int runs = 200;
+  double nees = 0.0;
+  for (int r = 0; r < runs; ++r) {
+    test::Rng rng(static_cast<std::uint32_t>(5000 + r));
+    LeaderFilterConfig cfg;
+    cfg.q_acc_m2ps3 = 1e-9;
+    cfg.use_ca_model = false;
+    cfg.r_marker_P_m.setZero();
+    LeaderFilter f(cfg);
+    Truth tr;
+    for (int k = 0; k < 100; ++k) {
+      const airdock::micros_t t = k * 100'000;
+      f.fuse_vision(t, tr.pos(airdock::to_seconds(t)) + rng.gauss3(0.05), Vec3::Constant(0.05), t);
+    }
+    const airdock::micros_t tf = f.state_time_us() + 5'000'000;
+    auto p = f.predict(tf);
+    ASSERT_TRUE(p);
+    const Vec3 e = p->p_m - tr.pos(airdock::to_seconds(tf));
+    for (int i = 0; i < 3; ++i) nees += e[i] * e[i] / p->cov_p_m2(i, i);
+  }
+  nees /= 3.0 * runs;
+  EXPECT_GT(nees, 0.7);
+  EXPECT_LT(nees, 1.3);
+}
+
+TEST(LeaderFilter, FusionStatusesAndCounters) {
+  LeaderFilter f;
+  const Vec3 s = Vec3::Constant(0.02);
+  EXPECT_EQ(f.fuse_gnss(1'000'000, Vec3(0, 0, -5), s, 1'000'000), FusionStatus::kFusedInit);
+  EXPECT_EQ(f.fuse_gnss(1'100'000, Vec3(0, 0, -5), s, 1'100'000), FusionStatus::kFusedCurrent);
+  EXPECT_EQ(f.fuse_gnss(1'300'000, Vec3(0, 0, -5), s, 1'200'000), FusionStatus::kRejectTooNew);
+  EXPECT_EQ(f.fuse_gnss(500'000, Vec3(0, 0, -5), s, 1'200'000), FusionStatus::kRejectTooOld);
+  EXPECT_EQ(f.fuse_gnss(1'050'000, Vec3(0, 0, -5), s, 1'200'000), FusionStatus::kFusedOosm);
+  EXPECT_EQ(f.fuse_gnss(1'200'000, Vec3(5, 0, -5), s, 1'200'000), FusionStatus::kRejectNis);
+  EXPECT_EQ(f.fuse_gnss(1'200'000, Vec3(std::nan(""), 0, -5), s, 1'200'000),
+            FusionStatus::kRejectBadInput);
+  EXPECT_EQ(f.fuse_gnss(1'200'000, Vec3(0, 0, -5), Vec3::Zero(), 1'200'000),
+            FusionStatus::kRejectBadInput);
+  // Before the first sample: too old for the history.
+  EXPECT_EQ(f.fuse_vision(990'000, Vec3(0, 0, -5), s, 1'200'000), FusionStatus::kRejectTooOld);
+  const FusionCounters& c = f.counters();
+  EXPECT_EQ(c.count(LeaderSource::kGnss, FusionStatus::kFusedInit), 1u);
+  EXPECT_EQ(c.count(LeaderSource::kGnss, FusionStatus::kFusedOosm), 1u);
+  EXPECT_EQ(c.count(LeaderSource::kGnss, FusionStatus::kRejectNis), 1u);
+  EXPECT_EQ(c.count(LeaderSource::kGnss, FusionStatus::kRejectBadInput), 2u);
+  EXPECT_EQ(c.count(LeaderSource::kVision, FusionStatus::kRejectTooOld), 1u);
+  EXPECT_GT(f.last_report().nis, 0.0);
+}
+
+TEST(LeaderFilter, OutOfSequenceFusionEqualsInOrderFusion) {
+  test::Rng rng(9);
+  Truth tr;
+  struct M {
+    airdock::micros_t t;
+    bool gnss;
+    Vec3 z;
+  };
+  std::vector<M> ms;
+  for (int k = 0; k < 40; ++k) {
+    const airdock::micros_t t = 1'000'000 + k * 50'000;
+    ms.push_back({t, k % 2 == 1, tr.pos(airdock::to_seconds(t)) + rng.gauss3(0.02)});
+  }
+  LeaderFilter a, b;
+  for (const M& m : ms) {
+    if (m.gnss)
+      a.fuse_gnss(m.t, m.z, Vec3::Constant(0.02), m.t);
+    else
+      a.fuse_vision(m.t, m.z, Vec3::Constant(0.03), m.t);
+  }
+  // b gets the GNSS samples 120 ms late (after the vision samples that follow them).
+  std::vector<M> late;
+  int oosm = 0;
+  for (const M& m : ms) {
+    if (m.gnss) {
+      late.push_back(m);
+    } else {
+      const FusionStatus sv = b.fuse_vision(m.t, m.z, Vec3::Constant(0.03), m.t);
+      EXPECT_TRUE(is_fused(sv)) << to_string(sv) << " at " << m.t;
+    }
+    while (!late.empty() && late.front().t + 120'000 <= m.t) {
+      const FusionStatus s = b.fuse_gnss(late.front().t, late.front().z, Vec3::Constant(0.02), m.t);
+      oosm += s == FusionStatus::kFusedOosm;
+      EXPECT_TRUE(is_fused(s)) << to_string(s) << " at " << late.front().t;
+      late.erase(late.begin());
+    }
+  }
+  for (const M& m : late) b.fuse_gnss(m.t, m.z, Vec3::Constant(0.02), ms.back().t + 200'000);
+  EXPECT_GT(oosm, 10);
+  auto pa = a.predict(3'000'000);
+  auto pb = b.predict(3'000'000);
+  ASSERT_TRUE(pa && pb);
+  EXPECT_LT((pa->p_m - pb->p_m).norm(), 1e-9);
+  EXPECT_LT((pa->v_mps - pb->v_mps).norm(), 1e-9);
+  EXPECT_LT((pa->cov_p_m2 - pb->cov_p_m2).norm(), 1e-12);
+}
+
+TEST(LeaderFilter, EstimatesBiasAndCoastsOnGnss) {
+  test::Rng rng(11);
+  LeaderFilterConfig cfg;
+  cfg.r_marker_P_m = Vec3(0, 0, -0.2);  // tag 0.2 m above the bar
+  cfg.r_antenna_P_m = Vec3(0.1, 0, -0.3);
+  LeaderFilter f(cfg);
+  f.set_platform_yaw(0.5);
+  const Mat3 R = rot_z(0.5);
+  Truth tr;
+  const Vec3 bias(0.15, -0.1, 0.05);
+  airdock::micros_t t = 0;
+  for (int k = 0; k < 300; ++k) {
+    t = k * 33'333;
+    const Vec3 bar = tr.pos(airdock::to_seconds(t));
+    f.fuse_vision(t, bar + R * cfg.r_marker_P_m + rng.gauss3(0.01), Vec3::Constant(0.01), t);
+    if (k % 3 == 0) {
+      f.fuse_gnss(t, bar + R * cfg.r_antenna_P_m + bias + rng.gauss3(0.01), Vec3::Constant(0.01),
+                  t);
+    }
+  }
+  EXPECT_LT((f.bias_m() - bias).norm(), 0.02);
+  // Tag out of view for 2 s: GNSS only, corrected by the bias estimate.
+  for (int k = 1; k <= 20; ++k) {
+    const airdock::micros_t tg = t + k * 100'000;
+    const Vec3 bar = tr.pos(airdock::to_seconds(tg));
+    EXPECT_TRUE(is_fused(f.fuse_gnss(tg, bar + R * cfg.r_antenna_P_m + bias + rng.gauss3(0.01),
+                                     Vec3::Constant(0.01), tg)));
+  }
+  const airdock::micros_t tend = t + 2'000'000;
+  auto p = f.predict(tend);
+  ASSERT_TRUE(p);
+  EXPECT_LT((p->p_m - tr.pos(airdock::to_seconds(tend))).norm(), 0.03);
+  EXPECT_GE(f.last_fused_us(LeaderSource::kGnss),
+            f.last_fused_us(LeaderSource::kVision) + 1'900'000);
+}
+
+TEST(LeaderFilter, ChoosesTheAccelerationModelForAParabola) {
+  test::Rng rng(12);
+  LeaderFilterConfig cfg;
+  cfg.r_marker_P_m.setZero();
+  cfg.q_jerk_m2ps5 = 1e-3;
+  LeaderFilter f(cfg);
+  Truth tr;
+  tr.a = Vec3(0.0, 0.0, 0.3);  // the sagging zipline's vertical parabola, exaggerated
+  for (int k = 0; k < 400; ++k) {
+    const airdock::micros_t t = k * 33'333;
+    f.fuse_vision(t, tr.pos(airdock::to_seconds(t)) + rng.gauss3(0.01), Vec3::Constant(0.01), t);
+  }
+  EXPECT_EQ(f.model(2), MotionModel::kConstantAcceleration);
+  const airdock::micros_t tf = f.state_time_us() + 3'000'000;
+  auto p = f.predict(tf);
+  ASSERT_TRUE(p);
+  EXPECT_LT(std::abs(p->p_m.z() - tr.pos(airdock::to_seconds(tf)).z()), 0.2);
+}
+
+TEST(LeaderFilter, ReinitialisesAfterConsecutiveRejects) {
+  LeaderFilterConfig cfg;
+  cfg.max_consecutive_rejects = 5;
+  LeaderFilter f(cfg);
+  const Vec3 s = Vec3::Constant(0.02);
+  airdock::micros_t t = 0;
+  for (int k = 0; k < 20; ++k, t += 100'000) f.fuse_vision(t, Vec3(0, 0, -5), s, t);
+  EXPECT_FALSE(f.diverged());
+  // The platform "jumps" 3 m (e.g. a wrong tag association or a reset of the leader's frame).
+  int rejects = 0;
+  FusionStatus last = FusionStatus::kRejectNis;
+  for (int k = 0; k < 6; ++k, t += 100'000) {
+    last = f.fuse_vision(t, Vec3(3, 0, -5), s, t);
+    rejects += last == FusionStatus::kRejectNis;
+  }
+  EXPECT_EQ(rejects, 5);
+  EXPECT_EQ(last, FusionStatus::kFusedInit);
+  EXPECT_TRUE(f.diverged());
+  EXPECT_EQ(f.reinit_count(), 1u);
+}
+
+TEST(LeaderFilter, PredictErrors) {
+  LeaderFilter f;
+  EXPECT_EQ(f.predict(0).error(), PredictError::kNotInitialised);
+  f.fuse_vision(0, Vec3::Zero(), Vec3::Constant(0.1), 0);
+  EXPECT_EQ(f.predict(100'000'000).error(), PredictError::kTooFarAhead);
+  EXPECT_EQ(f.predict(-10'000'000).error(), PredictError::kTooOld);
+}
+
+}  // namespace
+}  // namespace airdock::core
