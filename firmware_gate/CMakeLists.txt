@@ -29,9 +29,11 @@ target_link_libraries(airdock_gate_vectors PUBLIC airdock_gate_logic)
 airdock_embedded_flags(airdock_gate_vectors)
 
 if(AIRDOCK_TARGET STREQUAL "gate-mcu")
-  # Per-function stack frames for the image check (gate_image.txt).
-  foreach(t airdock_gate_logic airdock_gate_drivers)
-    target_compile_options(${t} PRIVATE -fstack-usage)
+    # Per-function stack frames and call graphs for the image check (gate_image.txt): the
+  # worst-case stack depth of the flight image is computed from these (stm32f405/stack_depth.py).
+  # common/ is included (flags only add .su/.ci outputs; its code is unchanged).
+  foreach(t airdock_gate_logic airdock_gate_drivers airdock_common)
+    target_compile_options(${t} PRIVATE -fstack-usage -fcallgraph-info=su)
   endforeach()
   include(cmake/GateImage.cmake)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stm32f405/CMakeLists.txt)

@@ -22,7 +22,7 @@ function(airdock_gate_image name)
   add_executable(${name} ${A_SOURCES} ${AIRDOCK_GATE_STARTUP})
   target_link_libraries(${name} PRIVATE ${A_LIBS})
   airdock_embedded_flags(${name})
-  target_compile_options(${name} PRIVATE -fstack-usage)
+  target_compile_options(${name} PRIVATE -fstack-usage -fcallgraph-info=su)
   set(map ${CMAKE_CURRENT_BINARY_DIR}/${name}.map)
   target_link_options(${name} PRIVATE -T${AIRDOCK_GATE_LD} -nostartfiles --specs=nano.specs
                       --specs=nosys.specs -Wl,--gc-sections -Wl,-Map=${map} -Wl,--print-memory-usage

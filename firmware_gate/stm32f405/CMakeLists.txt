@@ -44,7 +44,8 @@ if(AIRDOCK_TESTS)
   add_test(NAME gate_image_check
            COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM}
                    -DIMAGES=$<TARGET_FILE:gate_flight>,$<TARGET_FILE:gate_bench>
-                   -DSU_DIR=${PROJECT_BINARY_DIR}/firmware_gate -DOUT=${CMAKE_BINARY_DIR}/gate_image.txt
+                   -DSU_DIR=${PROJECT_BINARY_DIR}/firmware_gate -DBIN_DIR=${PROJECT_BINARY_DIR}
+                   -DSTACK_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/stack_depth.py -DSTACK_RESERVED=2048 -DOUT=${CMAKE_BINARY_DIR}/gate_image.txt
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/image_check.cmake)
   set_tests_properties(gate_image_check PROPERTIES LABELS gate-qemu)
 endif()

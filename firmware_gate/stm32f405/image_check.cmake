@@ -55,5 +55,22 @@ string(APPEND report "largest stack frames (-fstack-usage, bytes):\n")
 foreach(t IN LISTS top)
   string(APPEND report "  ${t}\n")
 endforeach()
+# Worst-case stack depth of the flight image from the call graphs, plus one exception frame with
+# the FPU context (26 words = 104 B, ARMv7-M lazy stacking) for a fault taken at the deepest
+# point; must fit the stack the linker script reserves.
+file(GLOB_RECURSE ci_files ${BIN_DIR}/common/*.ci ${BIN_DIR}/firmware_gate/CMakeFiles/*.ci
+     ${BIN_DIR}/firmware_gate/stm32f405/CMakeFiles/gate_flight.dir/*.ci)
+find_program(PY3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+execute_process(COMMAND ${PY3} ${STACK_SCRIPT} Reset_Handler -- ${ci_files}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE st ERROR_VARIABLE st)
+string(APPEND report "gate_flight.elf call-graph stack analysis (-fcallgraph-info=su):\n${st}")
+if(NOT rc EQUAL 0 OR NOT st MATCHES "worst stack from Reset_Handler: ([0-9]+) bytes")
+  message(FATAL_ERROR "${report}stack analysis failed")
+endif()
+math(EXPR worst "${CMAKE_MATCH_1} + 104")
+string(APPEND report "worst stack incl. one FP exception frame: ${worst} B of ${STACK_RESERVED} B reserved\n")
+if(worst GREATER STACK_RESERVED)
+  message(FATAL_ERROR "${report}stack reservation too small")
+endif()
 file(WRITE ${OUT} "${report}")
 message("${report}")
