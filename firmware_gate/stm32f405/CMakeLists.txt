@@ -41,6 +41,12 @@ if(AIRDOCK_TESTS)
            COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target gate_heap_probe)
   set_tests_properties(gate_no_heap_link_check PROPERTIES LABELS gate-qemu
                        PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_(malloc|_Znwj)")
+  find_program(AIRDOCK_QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
+  add_test(NAME gate_flight_boots_in_qemu
+           COMMAND ${CMAKE_COMMAND} -DQEMU=${AIRDOCK_QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:gate_flight>
+                   -DSECONDS=3 -DHSE_BOUND=500000 -DSHORT_BOUND=50000
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/flight_smoke.cmake)
+  set_tests_properties(gate_flight_boots_in_qemu PROPERTIES LABELS gate-qemu TIMEOUT 60)
   add_test(NAME gate_image_check
            COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM}
                    -DIMAGES=$<TARGET_FILE:gate_flight>,$<TARGET_FILE:gate_bench>
