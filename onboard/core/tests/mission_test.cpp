@@ -1,0 +1,330 @@
+// SPDX-License-Identifier: MIT
+// Mission state machine: the nominal timeline, every abort cause, go-around and bounded
+// retries, and the invariants over random input sequences.
+#include "airdock/core/mission.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_util.hpp"
+
+namespace airdock::core {
+namespace {
+
+// Inputs of a healthy vehicle, gate and leader at time t.
+MissionInputs healthy(airdock::micros_t t) {
+  MissionInputs in;
+  in.now_us = t;
+  in.offboard_active = true;
+  in.armed = true;
+  in.rtk_fixed = true;
+  in.own_fix_last_us = t;
+  in.tag_last_seen_us = t;
+  in.leader_initialised = true;
+  in.leader_last_update_us = t;
+  in.gate_state = GateState::kOpen;
+  in.gate_last_heard_us = t;
+  in.gate_self_test_ok = true;
+  in.gate_config_hash_ok = true;
+  return in;
+}
+
+struct Sim {
+  MissionConfig cfg;
+  MissionState s;
+  MissionOutput last;
+  airdock::micros_t t = 0;
+  MissionPhase step(MissionInputs in) {
+    const MissionStep r = mission_step(s, in, cfg);
+    s = r.state;
+    last = r.out;
+    return s.phase;
+  }
+};
+
+// Runs to the start of the approach; returns the time.
+void to_approach(Sim& sim) {
+  MissionInputs in = healthy(sim.t);
+  EXPECT_EQ(sim.step(in), MissionPhase::kArmGate);
+  EXPECT_EQ(sim.last.gate, GateCommand::kArm);
+  sim.t += 10'000;
+  in = healthy(sim.t);
+  in.gate_state = GateState::kArmed;
+  EXPECT_EQ(sim.step(in), MissionPhase::kObserve);
+  // Observation: the horizon search only runs after observe_min.
+  sim.t += 10'000;
+  in = healthy(sim.t);
+  in.gate_state = GateState::kArmed;
+  in.horizon_found = true;
+  EXPECT_EQ(sim.step(in), MissionPhase::kObserve);
+  EXPECT_FALSE(sim.last.run_horizon_search);
+  sim.t += sim.cfg.observe_min_us;
+  in.now_us = sim.t;
+  in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us = sim.t;
+  EXPECT_EQ(sim.step(in), MissionPhase::kApproach);
+  EXPECT_TRUE(sim.last.start_approach);
+  EXPECT_EQ(sim.last.control, ControlMode::kTrack);
+}
+
+MissionInputs approach_inputs(airdock::micros_t t, airdock::micros_t tf) {
+  MissionInputs in = healthy(t);
+  in.gate_state = GateState::kArmed;
+  in.plan_valid = true;
+  in.plan_tf_us = tf;
+  return in;
+}
+
+TEST(Mission, NominalDocking) {
+  Sim sim;
+  to_approach(sim);
+  const airdock::micros_t tf = sim.t + 7'000'000;
+  sim.t += 100'000;
+  EXPECT_EQ(sim.step(approach_inputs(sim.t, tf)), MissionPhase::kApproach);
+  EXPECT_TRUE(sim.last.replan);
+  EXPECT_EQ(sim.last.control, ControlMode::kTrack);
+  // Contact then closed at T_f.
+  sim.t = tf;
+  MissionInputs in = approach_inputs(sim.t, tf);
+  in.gate_events = kGateEvContact | kGateEvClosed;
+  in.gate_state = GateState::kClosed;
+  EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);
+  sim.t += 50'000;
+  in = approach_inputs(sim.t, tf);
+  in.gate_state = GateState::kClosed;
+  in.gate_events = kGateEvLatchConfirmed;
+  EXPECT_EQ(sim.step(in), MissionPhase::kRampDown);
+  EXPECT_EQ(sim.last.control, ControlMode::kRampDown);
+  // Thrust ramps down while the load stays on the bar, then disarm.
+  double prev = 1.0;
+  for (int k = 1; k <= 25; ++k) {
+    sim.t += 100'000;
+    in = approach_inputs(sim.t, tf);
+    in.gate_state = GateState::kClosed;
+    in.load_on_bar = true;
+    sim.step(in);
+    if (sim.s.phase == MissionPhase::kRampDown) {
+      EXPECT_LE(sim.last.thrust_scale, prev);
+      prev = sim.last.thrust_scale;
+    }
+  }
+  EXPECT_EQ(sim.s.phase, MissionPhase::kDocked);
+  EXPECT_EQ(sim.last.control, ControlMode::kDisarm);
+  EXPECT_EQ(sim.s.cause, AbortCause::kNone);
+}
+
+TEST(Mission, MissGoAroundAndBoundedRetries) {
+  Sim sim;
+  sim.cfg.max_attempts = 2;
+  to_approach(sim);
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    EXPECT_EQ(sim.s.attempt, attempt);
+    const airdock::micros_t tf = sim.t + 5'000'000;
+    sim.t = tf + sim.cfg.capture_grace_us + 1;
+    EXPECT_EQ(sim.step(approach_inputs(sim.t, tf)), MissionPhase::kMissed);
+    EXPECT_TRUE(sim.last.plan_escape);
+    sim.t += 10'000;
+    MissionInputs in = healthy(sim.t);
+    in.gate_state = GateState::kArmed;
+    in.escape_plan_ok = true;
+    in.plan_tf_us = sim.t + 3'000'000;
+    EXPECT_EQ(sim.step(in), MissionPhase::kGoAround);
+    EXPECT_EQ(sim.last.control, ControlMode::kEscape);
+    sim.t += 3'000'000;
+    in = healthy(sim.t);
+    in.gate_state = GateState::kArmed;
+    in.escape_plan_ok = true;
+    in.plan_tf_us = sim.t;
+    const MissionPhase next = sim.step(in);
+    if (attempt == 1) {
+      EXPECT_EQ(next, MissionPhase::kObserve);  // re-observe
+      sim.t += sim.cfg.observe_min_us + 10'000;
+      in = healthy(sim.t);
+      in.gate_state = GateState::kArmed;
+      in.horizon_found = true;
+      sim.step(in);  // may need one step to pass observe_min
+      if (sim.s.phase != MissionPhase::kApproach) {
+        sim.t += 10'000;
+        in.now_us = sim.t;
+        sim.step(in);
+      }
+      EXPECT_EQ(sim.s.phase, MissionPhase::kApproach);
+    } else {
+      EXPECT_EQ(next, MissionPhase::kAbort);
+      EXPECT_EQ(sim.s.cause, AbortCause::kRetriesExhausted);
+      EXPECT_EQ(sim.last.control, ControlMode::kHold);
+      EXPECT_EQ(sim.last.gate, GateCommand::kDisarmGate);
+    }
+  }
+}
+
+struct AbortCase {
+  const char* name;
+  void (*mutate)(MissionInputs&);
+  AbortCause cause;
+};
+
+TEST(Mission, EveryAbortCauseDuringTheApproach) {
+  const AbortCase cases[] = {
+      {"leader lost", [](MissionInputs& in) { in.leader_last_update_us -= 2'000'000; },
+       AbortCause::kLeaderLost},
+      {"leader diverged", [](MissionInputs& in) { in.leader_diverged = true; },
+       AbortCause::kLeaderDiverged},
+      {"plan expired", [](MissionInputs& in) { in.plan_valid = false; }, AbortCause::kPlanExpired},
+      {"gate fault", [](MissionInputs& in) { in.gate_events = kGateEvFault; },
+       AbortCause::kGateFault},
+      {"gate fault state", [](MissionInputs& in) { in.gate_state = GateState::kFault; },
+       AbortCause::kGateFault},
+      {"gate silent", [](MissionInputs& in) { in.gate_last_heard_us -= 1'000'000; },
+       AbortCause::kGateSilent},
+      {"own fix lost", [](MissionInputs& in) { in.rtk_fixed = false; }, AbortCause::kOwnFixLost},
+      {"own fix stale", [](MissionInputs& in) { in.own_fix_last_us -= 2'000'000; },
+       AbortCause::kOwnFixLost},
+      {"geofence", [](MissionInputs& in) { in.geofence_breach = true; }, AbortCause::kGeofence},
+      {"pilot", [](MissionInputs& in) { in.offboard_active = false; }, AbortCause::kPilotTakeover},
+  };
+  for (const AbortCase& c : cases) {
+    Sim sim;
+    to_approach(sim);
+    sim.t += 100'000;
+    MissionInputs in = approach_inputs(sim.t, sim.t + 5'000'000);
+    c.mutate(in);
+    EXPECT_EQ(sim.step(in), MissionPhase::kAbort) << c.name;
+    EXPECT_EQ(sim.s.cause, c.cause) << c.name;
+    EXPECT_NE(sim.last.control, ControlMode::kTrack) << c.name;
+    EXPECT_EQ(sim.last.control, in.offboard_active ? ControlMode::kHold : ControlMode::kIdle)
+        << c.name;
+    // Abort is terminal.
+    sim.t += 100'000;
+    EXPECT_EQ(sim.step(approach_inputs(sim.t, sim.t + 5'000'000)), MissionPhase::kAbort);
+  }
+}
+
+TEST(Mission, PreflightArmAndObserveAborts) {
+  {  // not ready: stays in preflight, then times out
+    Sim sim;
+    MissionInputs in = healthy(0);
+    in.gate_config_hash_ok = false;
+    EXPECT_EQ(sim.step(in), MissionPhase::kPreflight);
+    in.now_us = sim.cfg.preflight_timeout_us + 1;
+    EXPECT_EQ(sim.step(in), MissionPhase::kAbort);
+    EXPECT_EQ(sim.s.cause, AbortCause::kPreflightTimeout);
+  }
+  for (auto missing : {0, 1, 2, 3}) {  // each preflight condition is required
+    Sim sim;
+    MissionInputs in = healthy(0);
+    if (missing == 0) in.rtk_fixed = false;
+    if (missing == 1) in.tag_last_seen_us = INT64_MIN;
+    if (missing == 2) in.gate_self_test_ok = false;
+    if (missing == 3) in.offboard_active = false;
+    EXPECT_EQ(sim.step(in), MissionPhase::kPreflight) << missing;
+  }
+  {  // ARM rejected
+    Sim sim;
+    sim.step(healthy(0));
+    MissionInputs in = healthy(10'000);
+    in.gate_events = kGateEvArmRejected;
+    EXPECT_EQ(sim.step(in), MissionPhase::kAbort);
+    EXPECT_EQ(sim.s.cause, AbortCause::kArmRejected);
+  }
+  {  // ARM never acknowledged
+    Sim sim;
+    sim.step(healthy(0));
+    EXPECT_EQ(sim.step(healthy(sim.cfg.arm_timeout_us + 1)), MissionPhase::kAbort);
+    EXPECT_EQ(sim.s.cause, AbortCause::kArmTimeout);
+  }
+  {  // no horizon found in time
+    Sim sim;
+    sim.step(healthy(0));
+    MissionInputs in = healthy(10'000);
+    in.gate_state = GateState::kArmed;
+    sim.step(in);
+    in.now_us = in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us =
+        10'000 + sim.cfg.observe_max_us + 1;
+    EXPECT_EQ(sim.step(in), MissionPhase::kAbort);
+    EXPECT_EQ(sim.s.cause, AbortCause::kNoFeasiblePlan);
+  }
+  {  // latch never confirmed
+    Sim sim;
+    to_approach(sim);
+    MissionInputs in = approach_inputs(sim.t, sim.t + 1'000'000);
+    in.gate_state = GateState::kClosed;
+    EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);
+    in.now_us = in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us =
+        sim.t + sim.cfg.latch_timeout_us + 1;
+    EXPECT_EQ(sim.step(in), MissionPhase::kAbort);
+    EXPECT_EQ(sim.s.cause, AbortCause::kLatchTimeout);
+    EXPECT_EQ(sim.last.gate, GateCommand::kNone);  // never release, never disarm a closed gate
+  }
+  {  // the load slips during the ramp
+    Sim sim;
+    to_approach(sim);
+    MissionInputs in = approach_inputs(sim.t, sim.t + 1'000'000);
+    in.gate_state = GateState::kClosed;
+    in.gate_events = kGateEvLatchConfirmed;
+    sim.step(in);
+    sim.step(in);
+    EXPECT_EQ(sim.s.phase, MissionPhase::kRampDown);
+    in.gate_events = 0;
+    in.load_slipping = true;
+    EXPECT_EQ(sim.step(in), MissionPhase::kAbort);
+    EXPECT_EQ(sim.s.cause, AbortCause::kLoadNotOnBar);
+  }
+}
+
+TEST(Mission, InvariantsOverRandomInputSequences) {
+  // Random inputs (biased towards progress): never kRelease; never disarm a closed gate; track
+  // or escape only with a valid (or just adopted) plan; outputs match the phase.
+  test::Rng rng(77);
+  for (int run = 0; run < 300; ++run) {
+    Sim sim;
+    airdock::micros_t t = 0;
+    bool closed_seen = false;
+    for (int k = 0; k < 400; ++k) {
+      t += static_cast<airdock::micros_t>(rng.uni(1'000, 400'000));
+      MissionInputs in = healthy(t);
+      auto p = [&](double prob) { return rng.uni(0, 1) < prob; };
+      in.offboard_active = !p(0.003);
+      in.rtk_fixed = !p(0.003);
+      in.geofence_breach = p(0.002);
+      in.leader_diverged = p(0.002);
+      if (p(0.01)) in.leader_last_update_us = t - 3'000'000;
+      if (p(0.005)) in.gate_last_heard_us = t - 3'000'000;
+      in.horizon_found = p(0.5);
+      in.plan_valid = p(0.95);
+      in.plan_tf_us = t + static_cast<airdock::micros_t>(rng.uni(-2e6, 8e6));
+      in.escape_plan_ok = p(0.9);
+      const int g = static_cast<int>(rng.uni(0, 8));
+      in.gate_state = static_cast<GateState>(g);
+      if (p(0.1)) in.gate_state = GateState::kArmed;
+      in.gate_events = static_cast<std::uint8_t>(rng.uni(0, 64)) & (p(0.2) ? 0x3F : 0x10);
+      in.load_on_bar = p(0.7);
+      in.load_slipping = p(0.02);
+      const MissionStep r = mission_step(sim.s, in, sim.cfg);
+      closed_seen = closed_seen || r.state.gate_closed;
+      ASSERT_NE(r.out.gate, GateCommand::kRelease);
+      if (r.state.gate_closed) {
+        ASSERT_NE(r.out.gate, GateCommand::kDisarmGate);
+      }
+      if (r.out.control == ControlMode::kTrack) {
+        ASSERT_TRUE(in.plan_valid || r.out.start_approach);
+      }
+      if (r.out.control == ControlMode::kEscape) {
+        ASSERT_TRUE(in.escape_plan_ok);
+      }
+      if (r.state.phase == MissionPhase::kAbort) {
+        ASSERT_NE(r.state.cause, AbortCause::kNone);
+        ASSERT_TRUE(r.out.control == ControlMode::kHold || r.out.control == ControlMode::kIdle);
+      }
+      if (!in.offboard_active && r.state.phase != MissionPhase::kDocked) {
+        ASSERT_TRUE(r.out.control == ControlMode::kIdle || r.out.control == ControlMode::kHold);
+      }
+      ASSERT_GE(r.out.thrust_scale, sim.cfg.ramp_end_scale - 1e-12);
+      ASSERT_LE(r.out.thrust_scale, 1.0);
+      ASSERT_LE(r.state.attempt, sim.cfg.max_attempts);
+      sim.s = r.state;
+    }
+    (void)closed_seen;
+  }
+}
+
+}  // namespace
+}  // namespace airdock::core

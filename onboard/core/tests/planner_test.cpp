@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: MIT
+// Planner: gate capture point aiming, yaw alignment, horizon search (shortest feasible T under
+// the covariance bound), replanning (freeze / blend / keep last valid), validity, go-around.
+#include "airdock/core/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace airdock::core {
+namespace {
+
+// A bar moving at constant velocity whose prediction uncertainty grows with the horizon.
+class FakeLeader final : public LeaderPredictor {
+ public:
+  Vec3 p0{10.0, 0.0, -6.0};
+  Vec3 v{0.0, 0.5, 0.0};
+  airdock::micros_t t_obs_us = 0;  // time of the last "measurement"
+  double sigma0_m = 0.005;
+  double growth_mps = 0.004;  // sigma grows linearly with the horizon
+  bool fail = false;
+  Expected<LeaderPrediction, PredictError> predict(airdock::micros_t t_us) const override {
+    if (fail) return unexpected(PredictError::kNotInitialised);
+    LeaderPrediction p;
+    const double t = airdock::to_seconds(t_us);
+    p.t_us = t_us;
+    p.p_m = p0 + v * t;
+    p.v_mps = v;
+    const double h = std::max(0.0, airdock::to_seconds(t_us - t_obs_us));
+    const double s = sigma0_m + growth_mps * h;
+    p.cov_p_m2 = Mat3::Identity() * s * s;
+    p.cov_v_m2ps2 = Mat3::Identity() * 1e-4;
+    return p;
+  }
+};
+
+RefState hover_at(const Vec3& p, double yaw = 0.0) {
+  RefState r;
+  r.p_m = p;
+  r.yaw_rad = yaw;
+  return r;
+}
+
+TEST(Planner, AimsTheGateCapturePointAtTheBar) {
+  PlannerConfig cfg;
+  Planner pl(cfg);
+  pl.set_bar_yaw(std::numbers::pi / 2);  // bar along east, moving east
+  FakeLeader lead;
+  const airdock::micros_t tf = 8'000'000;
+  auto p = pl.start_approach(0, tf, hover_at(Vec3(8, -1, -4)), lead);
+  ASSERT_TRUE(p) << to_string(p.error());
+  const LeaderPrediction bar = *lead.predict(tf);
+  // The gate point (CoM + R_W_B(T_f) r_gate) meets the bar; terminal velocity = bar + v_eps.
+  EXPECT_LT((p->p_gate_f_m - bar.p_m).norm(), 1e-3);
+  EXPECT_LT((p->prim.vel(p->prim.T_s) - (bar.v_mps + cfg.v_eps_mps)).norm(), 1e-9);
+  // The CoM is below the bar by about the gate height.
+  EXPECT_NEAR(p->prim.pos(p->prim.T_s).z() - bar.p_m.z(), -cfg.gate.r_gate_B_m.z(), 0.01);
+  EXPECT_TRUE(is_feasible(p->input));
+  EXPECT_TRUE(is_feasible(p->position));
+  EXPECT_EQ(p->valid_until_us, cfg.validity_us);
+  // Yaw lines the gate up with the bar (gate offset 0: body yaw = bar heading, mod pi).
+  EXPECT_NEAR(wrap_pi(p->yaw_ref_rad - std::numbers::pi / 2), 0.0, 1e-12);
+  const RefState end = p->sample(tf);
+  EXPECT_NEAR(end.yaw_rad, p->yaw_ref_rad, 1e-9);
+  // After T_f the reference moves on with the bar.
+  const RefState after = p->sample(tf + 500'000);
+  EXPECT_LT((after.v_mps - bar.v_mps).norm(), 1e-12);
+}
+
+TEST(Planner, YawReferenceTakesTheNearerOfTheTwoAlignedHeadings) {
+  Planner pl;
+  pl.set_bar_yaw(0.3);
+  FakeLeader lead;
+  auto p = pl.build_approach(0, 8'000'000, hover_at(Vec3(8, -1, -4), 3.0), lead);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->yaw_ref_rad, 0.3 + std::numbers::pi, 1e-12);
+}
+
+TEST(Planner, HorizonSearchReturnsTheShortestFeasibleHorizonMeetingTheBound) {
+  PlannerConfig cfg;
+  cfg.T_min_s = 1.0;
+  cfg.T_max_s = 12.0;
+  Planner pl(cfg);
+  pl.set_bar_yaw(std::numbers::pi / 2);
+  FakeLeader lead;
+  const RefState from = hover_at(Vec3(4, -1, -3));
+  auto hc = pl.search_horizon(0, from, lead);
+  ASSERT_TRUE(hc) << to_string(hc.error());
+  // Brute force over the same candidates.
+  int expect = -1;
+  for (int k = 0; k < cfg.n_candidates && expect < 0; ++k) {
+    const double T = cfg.T_min_s + (cfg.T_max_s - cfg.T_min_s) * k / (cfg.n_candidates - 1);
+    const airdock::micros_t tf = airdock::from_seconds(T);
+    auto aim = lead.predict(tf);
+    if (std::sqrt(aim->cov_p_m2(0, 0)) > cfg.sigma_across_max_m) continue;
+    if (pl.build_approach(0, tf, from, lead)) expect = k;
+  }
+  EXPECT_EQ(hc->index, expect);
+  EXPECT_GT(hc->index, 0);  // the shortest candidates are infeasible (too far in 1 s)
+  EXPECT_TRUE(is_feasible(hc->plan.input));
+  // A tighter bound than the shortest horizon can give: covariance too large.
+  PlannerConfig tight = cfg;
+  tight.sigma_across_max_m = 0.001;
+  EXPECT_EQ(Planner(tight).search_horizon(0, from, lead).error(), PlanError::kCovarianceTooLarge);
+  // Limits nothing can meet: no feasible horizon.
+  PlannerConfig weak = cfg;
+  weak.limits.f_max_mps2 = 9.0;
+  EXPECT_EQ(Planner(weak).search_horizon(0, from, lead).error(), PlanError::kNoFeasibleHorizon);
+  lead.fail = true;
+  EXPECT_EQ(pl.search_horizon(0, from, lead).error(), PlanError::kNoPrediction);
+}
+
+TEST(Planner, ReplanFreezesBlendsAndKeepsTheLastValidPlan) {
+  PlannerConfig cfg;
+  Planner pl(cfg);
+  pl.set_bar_yaw(std::numbers::pi / 2);
+  FakeLeader lead;
+  const airdock::micros_t tf = 6'000'000;
+  ASSERT_TRUE(pl.start_approach(0, tf, hover_at(Vec3(8, -1, -4)), lead));
+  const std::uint32_t id0 = pl.current().id;
+  // A normal replan with a 5 cm correction: adopted, continuous reference.
+  lead.p0.x() += 0.05;
+  const RefState before = pl.current().sample(2'000'000);
+  EXPECT_EQ(pl.replan(2'000'000, lead), ReplanStatus::kReplanned);
+  EXPECT_NE(pl.current().id, id0);
+  const RefState after = pl.current().sample(2'000'000);
+  EXPECT_LT((after.p_m - before.p_m).norm(), 1e-12);
+  EXPECT_LT((after.v_mps - before.v_mps).norm(), 1e-12);
+  EXPECT_LT((after.a_mps2 - before.a_mps2).norm(), 1e-12);
+  EXPECT_EQ(pl.current().valid_until_us, 2'000'000 + cfg.validity_us);
+  // A replan whose target jumped 30 m: infeasible, the last valid plan is kept.
+  const std::uint32_t id1 = pl.current().id;
+  lead.p0.x() += 30.0;
+  EXPECT_EQ(pl.replan(2'500'000, lead), ReplanStatus::kKeptLast);
+  EXPECT_EQ(pl.current().id, id1);
+  EXPECT_EQ(pl.last_error(), PlanError::kInputInfeasible);
+  EXPECT_EQ(pl.consecutive_failed_replans(), 1u);
+  lead.p0.x() -= 30.0;
+  // In the blend window the correction is weighted down.
+  lead.p0.x() += 0.05;
+  const airdock::micros_t t_blend = tf - airdock::from_seconds(cfg.freeze_s + 0.5 * cfg.blend_s);
+  EXPECT_EQ(pl.replan(t_blend, lead), ReplanStatus::kBlended);
+  const Vec3 full = lead.predict(tf)->p_m;
+  EXPECT_NEAR(pl.current().aim.p_m.x(), full.x() - 0.025, 1e-9);
+  // In the freeze window nothing changes, and the plan stays valid to T_f + coast.
+  const std::uint32_t id2 = pl.current().id;
+  lead.p0.x() += 0.05;
+  const airdock::micros_t t_freeze = tf - airdock::from_seconds(0.5 * cfg.freeze_s);
+  EXPECT_EQ(pl.replan(t_freeze, lead), ReplanStatus::kFrozen);
+  EXPECT_EQ(pl.current().id, id2);
+  EXPECT_TRUE(pl.current().frozen);
+  EXPECT_TRUE(pl.current().valid(tf + cfg.coast_us));
+  EXPECT_FALSE(pl.current().valid(tf + cfg.coast_us + 1));
+}
+
+TEST(Planner, PlanExpiresWithoutReplans) {
+  Planner pl;
+  FakeLeader lead;
+  ASSERT_TRUE(pl.start_approach(0, 8'000'000, hover_at(Vec3(8, -1, -4)), lead));
+  EXPECT_TRUE(pl.current().valid(pl.config().validity_us));
+  EXPECT_FALSE(pl.current().valid(pl.config().validity_us + 1));
+  lead.fail = true;
+  EXPECT_EQ(pl.replan(300'000, lead), ReplanStatus::kKeptLast);
+  EXPECT_EQ(pl.last_error(), PlanError::kNoPrediction);
+}
+
+TEST(Planner, RejectsAPlanThatPassesOverTheBar) {
+  Planner pl;
+  FakeLeader lead;
+  // Starting 1 m above the bar: the keep-out above the bar's path is violated.
+  auto p = pl.build_approach(0, 8'000'000, hover_at(Vec3(8, -1, -7)), lead);
+  ASSERT_FALSE(p);
+  EXPECT_EQ(p.error(), PlanError::kPositionInfeasible);
+  // The geofence too.
+  PlannerConfig cfg;
+  cfg.geofence.push_back(HalfPlane{Vec3(0, 2.0, 0), Vec3(0, -1, 0)});  // stay west of e = 2
+  auto q = Planner(cfg).build_approach(0, 8'000'000, hover_at(Vec3(8, -1, -4)), lead);
+  ASSERT_FALSE(q);
+  EXPECT_EQ(q.error(), PlanError::kPositionInfeasible);
+}
+
+TEST(Planner, GoAroundStaysUnderTheBarsPathAndStops) {
+  Planner pl;
+  pl.set_bar_yaw(std::numbers::pi / 2);
+  FakeLeader lead;
+  // At the miss: the CoM is under the bar, moving with it.
+  const airdock::micros_t t = 8'000'000;
+  const LeaderPrediction bar = *lead.predict(t);
+  RefState from = hover_at(bar.p_m + Vec3(0.05, 0, 0.15), std::numbers::pi / 2);
+  from.v_mps = bar.v_mps;
+  auto e = pl.plan_escape(t, from, lead);
+  ASSERT_TRUE(e) << to_string(e.error());
+  EXPECT_TRUE(e->escape);
+  EXPECT_TRUE(is_feasible(e->input));
+  const double T = e->prim.T_s;
+  EXPECT_LT(e->prim.vel(T).norm(), 1e-9);
+  for (int i = 0; i <= 1000; ++i) {
+    const double tt = T * i / 1000.0;
+    EXPECT_GE(e->prim.pos(tt).z(), bar.p_m.z() + 0.1 - 1e-9);  // below the bar's height
+  }
+  // It ends away from the bar's path (across it) and lower.
+  const Vec3 end = e->prim.pos(T);
+  EXPECT_GT(end.z(), from.p_m.z() + 0.9);
+  EXPECT_GT(std::abs(end.x() - bar.p_m.x()), 1.0);
+  EXPECT_TRUE(pl.current().escape);
+  EXPECT_TRUE(pl.current().valid(e->tf_us));
+}
+
+TEST(Planner, BadInput) {
+  Planner pl;
+  FakeLeader lead;
+  RefState bad = hover_at(Vec3(std::nan(""), 0, 0));
+  EXPECT_EQ(pl.build_approach(0, 8'000'000, bad, lead).error(), PlanError::kBadInput);
+  EXPECT_EQ(pl.build_approach(8'000'000, 8'000'000, hover_at(Vec3::Zero()), lead).error(),
+            PlanError::kBadInput);
+  EXPECT_EQ(pl.replan(0, lead), ReplanStatus::kNoPlan);
+  const Plan h = pl.hold_plan(0, bad);
+  EXPECT_TRUE(h.sample(1'000'000).p_m.allFinite());
+}
+
+}  // namespace
+}  // namespace airdock::core
