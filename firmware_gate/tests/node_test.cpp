@@ -303,6 +303,22 @@ TEST(Node, ParametersOnlyWhileOpenAndStoredInFlash) {
             static_cast<std::uint8_t>(gc::FaultBit::FlashError));
 }
 
+TEST(Node, CorruptStoredParametersAreReportedAndDefaultsUsed) {
+  GateHostOptions o;
+  o.hal.loadcell.kind = LoadCellKind::kHx711_80Hz;
+  GateHost probe(o);
+  probe.hal().flash_has_params = true;
+  probe.hal().flash_params = gc::default_params();
+  probe.hal().flash_params.set(gc::ParamIndex::DebounceSamples, 0);  // below its minimum
+  probe.watchdog_reset();  // the node reads the sector again
+  Onboard ob;
+  run(probe, ob, 5);
+  const gc::GateEvent* f = ob.find(gc::Event::Fault);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->detail, static_cast<std::uint8_t>(gc::FaultBit::ConfigInvalid));
+  EXPECT_EQ(probe.node().config().debounce_samples, 2);
+}
+
 TEST(Node, CalibrationWithKnownMassGoesToFlash) {
   GateHost g = make_gate();
   Onboard ob;

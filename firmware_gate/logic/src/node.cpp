@@ -381,7 +381,8 @@ void GateNode::send_periodic() {
 void GateNode::iterate() {
   now32_ = hal_.now_us32();
   const std::uint32_t start32 = now32_;
-  const std::uint16_t faults_before = s_.faults;
+  // At boot every preset bit (e.g. ConfigInvalid from the constructor) is news.
+  const std::uint16_t faults_before = booted_ ? s_.faults : std::uint16_t{0};
   now_us_ = clock_.extend(now32_);
 
   Inputs in{};
