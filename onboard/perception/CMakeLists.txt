@@ -47,4 +47,6 @@ if(AIRDOCK_TESTS AND NOT CMAKE_CROSSCOMPILING)
     SOURCES tests/calibration_test.cpp LIBS airdock_perception)
   airdock_gtest(perception_tag_pose_test LABEL perception
     SOURCES tests/tag_pose_test.cpp LIBS airdock_perception)
+  airdock_gtest(perception_tag_detector_test LABEL perception
+    SOURCES tests/tag_detector_test.cpp LIBS airdock_perception)
 endif()
