@@ -29,6 +29,10 @@ if(AIRDOCK_TESTS)
     target_compile_definitions(gatelink_udp_tests PRIVATE GATELINK_TEST_CAN=0
                                GATELINK_EMULATOR="$<TARGET_FILE:dock_gate_emulator>")
     add_dependencies(gatelink_udp_tests dock_gate_emulator)
+    add_test(NAME gatelink_dock_gate_cli
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/dock_gate_cli_test.sh $<TARGET_FILE:dock_gate>
+                     $<TARGET_FILE:dock_gate_emulator>)
+    set_tests_properties(gatelink_dock_gate_cli PROPERTIES LABELS gate TIMEOUT 120)
     add_executable(gatelink_vm_tests test/link_process_test.cpp test/child_process.cpp)
     target_link_libraries(gatelink_vm_tests PRIVATE airdock_gatelink GTest::gtest_main)
     target_compile_definitions(gatelink_vm_tests PRIVATE GATELINK_TEST_CAN=1

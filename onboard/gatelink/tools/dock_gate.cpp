@@ -94,9 +94,20 @@ struct Tool {
 };
 
 // Waits for the gate's status and asks for its info pages.
+// The gate follows the alive counters of each message ID (common's Receiver); a dock_gate started
+// right after another one restarts them at 0, which the gate takes for a replay until that ID
+// has been quiet for kResyncAfter_us. So the first request waits until that long after start
+// (the heartbeats sent meanwhile re-synchronise the heartbeat ID the same way).
 bool connect(Tool& t) {
-  if (!t.listen_only) t.link.command(gc::Command::RequestInfo, 0, monotonic_now_us());
+  const micros_t start = monotonic_now_us();
   const bool ok = t.node->run_until([&] { return t.link.have_status(); }, t.timeout_us);
+  if (ok && !t.listen_only) {
+    t.node->spin_until(start + gc::kResyncAfter_us + 50'000);
+    t.link.command(gc::Command::RequestInfo, 0, monotonic_now_us());
+    t.node->run_until(
+        [&] { return t.link.command_result().state != CommandResult::State::Pending; },
+        t.timeout_us);
+  }
   if (!ok)
     std::fprintf(stderr, "dock_gate: no status from the gate on %s within %.1f s\n",
                  t.transport->name().c_str(), static_cast<double>(t.timeout_us) * 1e-6);
