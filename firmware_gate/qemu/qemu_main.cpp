@@ -155,13 +155,13 @@ extern "C" int airdock_main() {
     sh::write("\n");
   }
   // The whole control-loop iteration: GateNode::iterate over an in-RAM HAL.
-    g_worst = 0;
+  g_worst = 0;
   g_step = 0;
   const std::uint32_t vectors_stack = stack_used();
   paint_stack();
   const auto node = airdock::gate::qemu::run_node_scenario(count ? before_step : nullptr,
                                                            count ? after_step : nullptr);
-    const std::uint32_t node_stack = stack_used();
+  const std::uint32_t node_stack = stack_used();
   sh::write(node.passed ? "PASS node_scenario iterations=" : "FAIL node_scenario iterations=");
   sh::write_u32(node.iterations);
   if (!node.passed) {
@@ -182,7 +182,7 @@ extern "C" int airdock_main() {
     sh::write(worst_name);
     sh::write("\n");
   }
-    sh::write("stack high-water mark bytes: logic vectors=");
+  sh::write("stack high-water mark bytes: logic vectors=");
   sh::write_u32(vectors_stack);
   sh::write(" node scenario (GateNode::iterate path)=");
   sh::write_u32(node_stack);
