@@ -164,6 +164,27 @@ void GateLoop::deliver_to_stack(micros_t t_us, core::DockingStack& stack) {
     events_ = 0;
     news_ = false;
   }
+  // Preflight configuration of the gate (what the onboard app does before a mission): the bench
+  // gate has servo feedback and a latch switch fitted; tell the gate, then ask for its info pages
+  // so that the link sees the gate's new configuration hash (which ARM quotes).
+  // Parameters are writable only while the gate is OPEN (after its self-test).
+  if (config_step_ >= 0 && config_step_ < 2 && link_->have_status() &&
+      link_->status().state == gatecan::GateState::Open) {
+    const auto& pr = link_->param_result();
+    const auto idx = config_step_ == 0 ? gatecan::ParamIndex::ServoFeedbackFitted
+                                       : gatecan::ParamIndex::LatchSwitchFitted;
+    if (pr.state == gatelink::ParamResult::State::Done &&
+        pr.index == static_cast<std::uint8_t>(idx)) {
+      ++config_step_;
+      if (config_step_ == 2) link_->command(gatecan::Command::RequestInfo, 0, t_us);
+    } else if (pr.state != gatelink::ParamResult::State::Pending) {
+      if (pr.state == gatelink::ParamResult::State::Failed && ++config_failures_ > 10) {
+        config_step_ = -1;  // give up: the stack's preflight will see the gate as misconfigured
+      } else {
+        (void)link_->request_param_set(static_cast<std::uint8_t>(idx), 1, t_us);
+      }
+    }
+  }
   // Onboard -> gate.
   gatecan::CanFrame out[16];
   const std::size_t n = link_->poll(t_us, out, 16);

@@ -479,13 +479,12 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
       r.captured = true;
       if (t_first_contact >= 0) r.gate_latency_s = to_seconds(t_capture - t_first_contact);
     }
-    if (T.contact.prop_strike && !crashed) {
+    if ((T.contact.prop_strike || (F.ground_contact && F.v_ned.norm() > 0.5)) && !crashed) {
       crashed = true;
-      crash_cause = "prop_strike";
-    }
-    if (F.ground_contact && F.v_ned.norm() > 0.5 && !crashed) {
-      crashed = true;
-      crash_cause = "ground";
+      crash_cause =
+          std::string(T.contact.prop_strike ? "prop_strike@" : "ground@") + core::to_string(phase);
+      if (phase == MissionPhase::kAbort)
+        crash_cause += std::string(":") + core::to_string(out.diag.cause);
     }
 
     // ---- log

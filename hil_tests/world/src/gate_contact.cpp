@@ -38,7 +38,7 @@ ContactResult GateContact::update(const ContactInput& in) {
     const bool within_across = std::abs(q.y()) <= margin;
     const double bottom = q.z() + half_w;  // bar bottom face, G z (down); floor at 0
     const double rim_top = -g_.channel_depth_m;
-    r.in_channel = within_length && within_across && bottom > rim_top;
+    r.in_channel = within_length && within_across && bottom > rim_top && (inside_ || captured_);
 
     if (captured_) {
       // Closed gate: the bar is confined to |y| <= margin, z in [rim_top + half_w, -half_w].
@@ -52,22 +52,37 @@ ContactResult GateContact::update(const ContactInput& in) {
       f_bar_g -= 2.0 * (b.dot(vr)) * b;
       r.in_channel = true;
       r.floor_contact = q.z() > zhi;
-    } else if (within_length && within_across) {
-      const double pen = bottom;  // > 0: pressed into the floor
-      if (pen > 0.0) {
-        const double fz =
-            std::max(0.0, g_.floor_stiffness_npm * pen + g_.floor_damping_nspm * vr.z());
-        f_bar_g.z() = -fz;
-        r.floor_contact = fz > 0.0;
+    } else if (within_length) {
+      // The bar enters the channel only through its opening, from above: which side of the walls
+      // it is on is decided while it is above the rims and kept while it is below them.
+      const bool below_rim = bottom > rim_top;
+      if (!below_rim) inside_ = within_across;
+      const double k = g_.floor_stiffness_npm, c = g_.floor_damping_nspm;
+      const double outer = margin + g_.rim_width_m + half_w;  // outer face of a wall
+      const double ay = std::abs(q.y());
+      const double sy = q.y() >= 0.0 ? 1.0 : -1.0;
+      if (below_rim && inside_) {
+        if (bottom > 0.0) {  // pressed into the floor (the gauge arm)
+          const double fz = std::max(0.0, k * bottom + c * vr.z());
+          f_bar_g.z() = -fz;
+          r.floor_contact = fz > 0.0;
+        }
+        if (ay > margin) {  // against the inner face of a wall
+          f_bar_g.y() -= std::max(0.0, k * (ay - margin) + c * sy * vr.y()) * sy;
+          r.rim_strike = true;
+        }
+      } else if (below_rim && ay < outer) {
+        // Outside the channel, within a wall's footprint: on the rim top or against the outer
+        // face, whichever is penetrated less (the bar came from above or from the side).
+        const double pen_z = bottom - rim_top, pen_y = outer - ay;
+        if (pen_z <= pen_y) {
+          f_bar_g.z() = -std::max(0.0, k * pen_z + c * vr.z());
+        } else {
+          f_bar_g.y() += std::max(0.0, k * pen_y - c * sy * vr.y()) * sy;
+        }
+        r.rim_strike = true;
       }
-    } else if (within_length && std::abs(q.y()) <= margin + g_.rim_width_m + half_w) {
-      const double pen = bottom - rim_top;
-      if (pen > 0.0) {
-        const double fz =
-            std::max(0.0, g_.floor_stiffness_npm * pen + g_.floor_damping_nspm * vr.z());
-        f_bar_g.z() = -fz;
-        r.rim_strike = fz > 0.0;
-      }
+      r.in_channel = below_rim && inside_ && within_across;
     }
 
     if (!captured_ && in.gate_closed_frac >= 1.0) {

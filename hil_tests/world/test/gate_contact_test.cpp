@@ -25,6 +25,11 @@ ContactInput at(const GateGeometry& g, double across, double along, double botto
   return in;
 }
 
+// The bar comes down from above the rims at (across, along) first, as it does in flight.
+void approach_from_above(GateContact& c, const GateGeometry& g, double across, double along) {
+  c.update(at(g, across, along, -g.channel_depth_m - 0.02));
+}
+
 TEST(GateContact, MarginIsPaperGeometry) {
   EXPECT_NEAR(GateGeometry{}.across_margin_m(), 0.0475, 1e-12);
 }
@@ -32,6 +37,7 @@ TEST(GateContact, MarginIsPaperGeometry) {
 TEST(GateContact, PressInsideChannelLoadsTheGauge) {
   GateGeometry g;
   GateContact c(g);
+  approach_from_above(c, g, 0.02, 0.1);
   const ContactResult r = c.update(at(g, 0.02, 0.1, 0.002));
   EXPECT_TRUE(r.in_channel);
   EXPECT_TRUE(r.floor_contact);
@@ -48,6 +54,7 @@ TEST(GateContact, AcrossMissLandsOnRimWithoutGaugeLoad) {
   GateGeometry g;
   GateContact c(g);
   // 55 mm across: outside the 47.5 mm margin; bar bottom 1 mm below the rim top.
+  approach_from_above(c, g, 0.055, 0.0);
   const ContactResult r = c.update(at(g, 0.055, 0.0, -g.channel_depth_m + 0.001));
   EXPECT_FALSE(r.in_channel);
   EXPECT_TRUE(r.rim_strike);
@@ -58,6 +65,7 @@ TEST(GateContact, AcrossMissLandsOnRimWithoutGaugeLoad) {
 TEST(GateContact, ClosingWithBarInsideCapturesAndHolds) {
   GateGeometry g;
   GateContact c(g);
+  approach_from_above(c, g, 0.0, 0.0);
   EXPECT_FALSE(c.update(at(g, 0.0, 0.0, -0.01, 0.5)).captured);
   const ContactResult r = c.update(at(g, 0.0, 0.0, -0.01, 1.0));
   EXPECT_TRUE(r.captured);
@@ -66,6 +74,20 @@ TEST(GateContact, ClosingWithBarInsideCapturesAndHolds) {
   EXPECT_TRUE(h.captured);
   EXPECT_GT(h.force_on_bar_ned.z(), 0.0);
   EXPECT_LT(h.gauge_force_n, 0.0);  // the follower hangs from the bar
+}
+
+TEST(GateContact, SidewaysInsideTheChannelMeetsTheWallNotTheRim) {
+  GateGeometry g;
+  GateContact c(g);
+  approach_from_above(c, g, 0.03, 0.0);
+  c.update(at(g, 0.03, 0.0, -0.02));
+  // Moved sideways 5 mm past the margin while 2 cm below the rim top: the wall pushes it back
+  // across, with a force of k * 5 mm, and nothing vertical.
+  const ContactResult r = c.update(at(g, 0.0525, 0.0, -0.02));
+  EXPECT_TRUE(r.rim_strike);
+  EXPECT_FALSE(r.in_channel);
+  EXPECT_NEAR(std::abs(r.force_on_bar_ned.x()), 3000.0 * 0.005, 1e-6);
+  EXPECT_NEAR(r.force_on_bar_ned.z(), 0.0, 1e-9);
 }
 
 TEST(GateContact, ClosingEmptyIsReported) {

@@ -66,6 +66,8 @@ class GateLoop {
   double reported_latency_s_ = -1.0;
   std::uint8_t events_ = 0;
   bool news_ = false;
+  int config_step_ = 0;  // 0: set servo feedback, 1: set latch switch, 2: done, -1: failed
+  int config_failures_ = 0;
 };
 
 }  // namespace airdock::bench

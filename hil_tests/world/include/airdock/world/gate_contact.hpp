@@ -13,7 +13,9 @@
 // channel, y across, z down. The reported
 // errors are the bar's crossing point relative to the capture point, in G: across (y), along
 // (the gate's position along the bar from its centre), vertical (z of the bar centre above the
-// seated position, positive = bar above the seat). Units SI. Pure: the state is only `captured`.
+// seated position, positive = bar above the seat). Units SI. State: `captured` and which side of
+// the channel walls the bar is on (it enters through the opening from above; a bar that moves
+// sideways inside the channel meets a wall, one that comes down outside lands on a rim).
 #pragma once
 
 #include <Eigen/Core>
@@ -79,6 +81,7 @@ class GateContact {
  private:
   GateGeometry g_;
   bool captured_ = false;
+  bool inside_ = false;  // the bar went below the rims through the opening (not over a wall)
 };
 
 }  // namespace airdock::world
