@@ -38,7 +38,8 @@ struct Model {
     kLock,
     kFlashErr,
     kFlashVerify,
-    kEoc
+    kEoc,
+    kSlak
   };
   std::set<Quirk> never;
   FakeBus bus;
@@ -69,7 +70,8 @@ struct Model {
       } else if (!has(kInakClear)) {
         msr &= ~r::can::MSR_INAK;
       }
-      msr = (v & r::can::MCR_SLEEP) ? (msr | r::can::MSR_SLAK) : (msr & ~r::can::MSR_SLAK);
+      msr = ((v & r::can::MCR_SLEEP) || has(kSlak)) ? (msr | r::can::MSR_SLAK)
+                                                    : (msr & ~r::can::MSR_SLAK);
       R[r::can::MSR] = msr;
     } else if (a == r::rcc::CSR) {
       if ((v & r::rcc::CSR_LSION) && !has(kLsi)) R[a] |= r::rcc::CSR_LSIRDY;
@@ -221,6 +223,14 @@ TEST(BxCan, PollsGiveUp) {
     ASSERT_FALSE(st.has_value());
     EXPECT_EQ(st.error(), DriverError::kCanInitTimeout);
     EXPECT_EQ(m.bus.writes_to(r::can::BTR), 0);
+  }
+  {
+    Model m;
+    m.never.insert(Model::kSlak);  // stuck in sleep mode
+    BxCan<FakeBus> can(m.bus);
+    const Status st = can.init(kIds, 5);
+    ASSERT_FALSE(st.has_value());
+    EXPECT_EQ(st.error(), DriverError::kCanSleepTimeout);
   }
   {
     Model m;

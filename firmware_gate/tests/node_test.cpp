@@ -303,6 +303,20 @@ TEST(Node, ParametersOnlyWhileOpenAndStoredInFlash) {
             static_cast<std::uint8_t>(gc::FaultBit::FlashError));
 }
 
+TEST(Node, DriverTimeoutGoesToFault) {
+  GateHost g = make_gate();
+  Onboard ob;
+  run(g, ob, 400);
+  g.hal().inject_driver_fault = true;  // a bounded poll gave up (e.g. the ADC's EOC)
+  run(g, ob, 30);
+  EXPECT_EQ(g.node().state().state, State::kFault);
+  EXPECT_EQ(ob.status.back().state, gc::GateState::Fault);
+  EXPECT_EQ(g.hal().servo.pulse_us(), 1000);  // open stays open
+  ob.command(g, gc::Command::ClearFault);
+  run(g, ob, 300);
+  EXPECT_EQ(g.node().state().state, State::kOpen);
+}
+
 TEST(Node, CorruptStoredParametersAreReportedAndDefaultsUsed) {
   GateHostOptions o;
   o.hal.loadcell.kind = LoadCellKind::kHx711_80Hz;
