@@ -19,6 +19,24 @@ wait $dump
 grep -q 'vcan0 123#DEADBEEF' /tmp/smoke.log
 case_result VmSmoke.CansendCandump $?
 
+# dock_gate (the CLI) against dock_gate_emulator on vcan0.
+if [ -x /bin/dock_gate ] && [ -x /bin/dock_gate_emulator ]; then
+  mkfifo /tmp/emu.in
+  dock_gate_emulator --bus can:vcan0 </tmp/emu.in >/tmp/emu.log 2>&1 &
+  emu=$!
+  exec 3>/tmp/emu.in  # the emulator's stdin stays open
+  sleep 0.5
+  dock_gate --bus can:vcan0 --timeout 3 status >/tmp/dg.log 2>&1
+  cat /tmp/dg.log
+  grep -q 'state=OPEN' /tmp/dg.log && grep -q 'config_hash=' /tmp/dg.log
+  case_result VmCli.DockGateStatusOverVcan $?
+  # Only one gate may be on vcan0 when the next cases start their own.
+  kill "$emu"
+  wait "$emu" 2>/dev/null
+  exec 3>&-
+  if pidof dock_gate_emulator >/dev/null; then echo "AIRDOCK_VM a dock_gate_emulator is still running"; rc=1; fi
+fi
+
 # The GoogleTest programs built for the VM (each gets vcan0 and the other binaries in /bin).
 for t in /bin/*_vm_tests; do
   [ -x "$t" ] || continue

@@ -50,11 +50,30 @@ fi
 log "fetching $pkg into $dir (once)"
 tmp="$(mktemp -d "$CACHE_ROOT/.fetch.XXXXXX")"
 trap 'rm -rf "$tmp"' EXIT
-(cd "$tmp" && apt-get download "$pkg" >/dev/null 2>"$tmp/apt.err") ||
-  { cat "$tmp/apt.err" >&2; log "apt-get download $pkg failed"; exit 1; }
+if ! (cd "$tmp" && apt-get download "$pkg" >/dev/null 2>"$tmp/apt.err"); then
+  # Stale package lists name a version the mirror no longer has: refresh once and re-resolve.
+  if [[ $(id -u) -eq 0 ]]; then
+    log "apt-get download $pkg failed; running apt-get update and retrying"
+    apt-get update -qq >/dev/null 2>&1 || true
+    pkg="$(resolve_pkg || true)"
+    dir="$CACHE_ROOT/$pkg"
+    if [[ -n "$pkg" ]] && complete "$dir"; then echo "$dir"; exit 0; fi
+  fi
+  if [[ -z "$pkg" ]] || ! (cd "$tmp" && apt-get download "$pkg" >/dev/null 2>"$tmp/apt.err"); then
+    cat "$tmp/apt.err" >&2
+    newest="$(ls -1d "$CACHE_ROOT"/linux-image-* 2>/dev/null | sort -V | tail -1 || true)"
+    if [[ -n "$newest" ]] && complete "$newest"; then
+      log "apt-get download failed; using the cached $(basename "$newest")"
+      echo "$newest"
+      exit 0
+    fi
+    log "apt-get download ${pkg:-linux-image-amd64} failed"
+    exit 1
+  fi
+fi
+kver="${pkg#linux-image-}"
 deb="$(ls "$tmp"/*.deb | head -1)"
 dpkg-deb -x "$deb" "$tmp/root"
-kver="${pkg#linux-image-}"
 bz="$tmp/root/boot/vmlinuz-$kver"
 [[ -s "$bz" ]] || { log "no boot/vmlinuz-$kver in $deb"; exit 1; }
 

@@ -105,12 +105,17 @@ class GateProcess : public ::testing::Test {
     node_->on_tx = [this](const gc::CanFrame& f, micros_t) {
       sent_.push_back(f);
       if (f.id == static_cast<std::uint32_t>(gc::MsgId::OnboardHeartbeat)) last_heartbeat_ = f;
+      if (f.id == static_cast<std::uint32_t>(gc::MsgId::ParamGet)) last_param_get_ = f;
     };
     node_->on_rx = [this](const RxItem& item) {
       if (item.kind == RxItem::Kind::Frame &&
           item.frame.id == static_cast<std::uint32_t>(gc::MsgId::GateStatus)) {
         last_status_ = item.frame;
         last_status_rx_us_ = item.rx_time_us;
+      }
+      if (item.kind == RxItem::Kind::Frame &&
+          item.frame.id == static_cast<std::uint32_t>(gc::MsgId::ParamAck)) {
+        last_param_ack_ = item.frame;
       }
     };
     ASSERT_TRUE(wait_state(gc::GateState::Open)) << "gate never OPEN";
@@ -194,6 +199,8 @@ class GateProcess : public ::testing::Test {
   std::vector<LinkEvent> events_;
   gc::CanFrame last_heartbeat_{};
   gc::CanFrame last_status_{};
+  gc::CanFrame last_param_get_{};
+  gc::CanFrame last_param_ack_{};
   micros_t last_status_rx_us_ = 0;
 };
 
@@ -310,10 +317,15 @@ TEST_F(GateProcess, MalformedFramesRejectedAndCountedOnBothSides) {
   // Unknown layout version with a valid CRC.
   inject(with_version(forger.make(cmd), 0x7), true);
   inject(with_version(forger.make(st), 0x7), false);
-  // Replays: the last heartbeat we sent and the last status we received, again.
-  node_->run_until([&] { return last_heartbeat_.dlc != 0 && last_status_.dlc != 0; }, kWait);
-  inject(last_heartbeat_, true);
-  inject(last_status_, false);
+  // Replays: the last ParamGet we sent and the last ParamAck we received, again. On-demand
+  // messages, so nothing newer of the same ID comes between (a replay of a 50 Hz frame delayed by
+  // more than 10 periods would look like a fresh frame after lost ones: the 4-bit counter's
+  // limit), and the verdict is a repeated counter however slow cansend is.
+  ASSERT_TRUE(node_->get_param(0, kWait).has_value());
+  ASSERT_NE(last_param_get_.dlc, 0);
+  ASSERT_NE(last_param_ack_.dlc, 0);
+  inject(last_param_get_, true);
+  inject(last_param_ack_, false);
 
   // Onboard side.
   ASSERT_TRUE(node_->run_until(
