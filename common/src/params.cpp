@@ -7,11 +7,12 @@ namespace airdock::gatecan {
 namespace {
 
 // Defaults: the reference gate of DESIGN §5 (HX711 at 80 Hz, 50 Hz analog servo, 60 deg travel
-// at 0.08 s/60 deg, 3 N contact threshold ~ 4x the hover vibration seen on the gauge).
+// at 0.08 s/60 deg, 3 N contact threshold ~ 5x the 0.6 N hover vibration of the gate tests,
+// baseline corner 1.6 Hz).
 constexpr ParamDef kParams[kParamCount] = {
     {ParamIndex::ContactThreshold_mN, "contact_threshold_mN", 100, 100'000, 3'000},
     {ParamIndex::DebounceSamples, "debounce_samples", 1, 50, 2},
-    {ParamIndex::FilterCutoff_dHz, "filter_cutoff_dHz", 10, 5'000, 300},
+    {ParamIndex::FilterCutoff_dHz, "filter_cutoff_dHz", 1, 5'000, 16},
     {ParamIndex::ServoOpenPulse_us, "servo_open_pulse_us", 500, 2'500, 1'000},
     {ParamIndex::ServoClosedPulse_us, "servo_closed_pulse_us", 500, 2'500, 2'000},
     {ParamIndex::ServoRate_Hz, "servo_rate_Hz", 50, 400, 50},

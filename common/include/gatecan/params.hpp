@@ -18,7 +18,9 @@ namespace airdock::gatecan {
 enum class ParamIndex : std::uint8_t {
   ContactThreshold_mN = 0,    // filtered force above which contact is declared
   DebounceSamples = 1,        // consecutive samples above the threshold
-  FilterCutoff_dHz = 2,       // low-pass corner of the force filter, 0.1 Hz
+  FilterCutoff_dHz = 2,       // corner of the manoeuvre-load baseline the force is taken
+                              // against, 0.1 Hz (1.6 Hz: tau 0.1 s; the contact path itself is a
+                              // median of three, one sample of delay)
   ServoOpenPulse_us = 3,      // servo pulse for the open gate
   ServoClosedPulse_us = 4,    // servo pulse for the closed gate
   ServoRate_Hz = 5,           // PWM frame rate: 50 (analog) or 333 (digital servo)
