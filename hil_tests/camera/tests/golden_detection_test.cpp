@@ -217,7 +217,7 @@ TEST(GoldenDetection, ApproachSequenceTracksWithRoiAndPrior) {
       percentile(normal_err, 0.5) / kDeg, percentile(normal_err, 0.99) / kDeg, flips);
   EXPECT_EQ(detected, n);
   EXPECT_GE(roi_frames, n - 2);  // all but the acquisition frame
-  EXPECT_LE(rms, 0.15);
+  EXPECT_LE(rms, 0.1);
   EXPECT_LE(percentile(pos_rel, 0.5), 0.003);
   EXPECT_EQ(flips, 0);
 }
@@ -273,7 +273,7 @@ TEST(GoldenDetection, WorldPositionUnderFastRotationWithLatency) {
       err_right.size(), percentile(err_right, 0.5), percentile(err_right, 1.0),
       percentile(err_naive, 0.5));
   EXPECT_GE(err_right.size(), 16U);
-  EXPECT_LT(percentile(err_right, 1.0), 0.02);  // 0.5 % of the 4 m range
+  EXPECT_LT(percentile(err_right, 1.0), 0.01);  // 0.25 % of the 4 m range
   EXPECT_GT(percentile(err_naive, 0.5), 5.0 * percentile(err_right, 0.5));
 }
 

@@ -53,11 +53,14 @@ bool refine_corners(const ImageView& im, const CameraCalibration& cal, int cells
       min_side = std::min(min_side, (corners_px[(q + 1) % 4] - corners_px[q]).norm());
     }
     const double cell_px = min_side / cells_across;
-    // Below ~5 px a cell the profile window is truncated by the blur and the neighbouring data
-    // cells; apriltag's own refinement is better there (golden test) and distortion is small.
-    if (cell_px < 5.0) return false;
+    // Below ~3 px a cell the profile window (half a cell each side) is truncated by the blur and
+    // the neighbouring data cells; apriltag's own corners are kept there.
+    if (cell_px < 3.0) return false;
     const double a = std::min(0.5 * cell_px, 4.0);
-    const double h = 0.25;
+    // An exact number of steps across [-a, a]: a window of 2a + h instead of 2a would shift every
+    // edge by up to h (a 0.12 px bias measured before this was fixed).
+    const int steps = std::max(8, static_cast<int>(std::lround(2.0 * a / 0.25)));
+    const double h = 2.0 * a / steps;
     const int m = std::clamp(static_cast<int>(len_px / 2.0), 6, 48);
     std::vector<Eigen::Vector2d> pts;
     for (int k = 0; k < m; ++k) {
@@ -78,7 +81,8 @@ bool refine_corners(const ImageView& im, const CameraCalibration& cal, int cells
       if (w_val - b_val < 20.0) continue;
       double integral = 0.0;
       bool ok = true;
-      for (double s = -a + 0.5 * h; s < a; s += h) {
+      for (int q = 0; q < steps; ++q) {
+        const double s = -a + (q + 0.5) * h;
         double v = 0.0;
         if (!sample(im, p.x() + s * nrm.x(), p.y() + s * nrm.y(), v)) {
           ok = false;
