@@ -256,7 +256,9 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
       (mode == ControlMode::kEscape && !(plan_ok && plan.escape))) {
     mode = ControlMode::kHold;  // never follow an expired plan
   }
-  if (mode == ControlMode::kHold) {
+  if (!ekf_.initialised()) {
+    have_hold_ = false;  // no estimate yet: nothing to hold, nothing is sent
+  } else if (mode == ControlMode::kHold) {
     if (!have_hold_) {
       hold_plan_ = planner_.hold_plan(now_us, current_ref());
       have_hold_ = true;

@@ -20,6 +20,8 @@ const char* to_string(EkfUpdate u) {
       return "reject_too_new";
     case EkfUpdate::kRejectBadInput:
       return "reject_bad_input";
+    case EkfUpdate::kReset:
+      return "reset";
     case EkfUpdate::kNotInitialised:
       return "not_initialised";
     case EkfUpdate::kCount:
@@ -210,7 +212,17 @@ EkfUpdate FollowerEkf::update_gnss(const GnssFix& fix, airdock::micros_t now_us)
   const Eigen::VectorXd nuv = nu.head(m);
   last_nis_ = nuv.dot(ldlt.solve(nuv));
   const double gate = m == 6 ? cfg_.nis_gate_3dof * (22.46 / 16.27) : cfg_.nis_gate_3dof;
-  if (!(last_nis_ <= gate)) return EkfUpdate::kRejectNis;
+  if (!(last_nis_ <= gate)) {
+    if (++consecutive_rejects_ < cfg_.max_consecutive_rejects) return EkfUpdate::kRejectNis;
+    // Every fix disagrees: the estimate diverged (or the vehicle was moved); restart from the
+    // fix rather than coast on the IMU for ever.
+    consecutive_rejects_ = 0;
+    ++resets_;
+    const double yaw = x_(6);
+    initialise(t_us_, fix.p_m - lever, fix.has_velocity ? fix.v_mps : Vec3::Zero(), yaw);
+    return EkfUpdate::kReset;
+  }
+  consecutive_rejects_ = 0;
   const Eigen::MatrixXd PHt = P * Hm.transpose();
   const Eigen::MatrixXd K = ldlt.solve(PHt.transpose()).transpose();
   StateVec xn = x + K * nuv;

@@ -152,6 +152,9 @@ Expected<Plan, PlanError> Planner::build_to(airdock::micros_t now_us, airdock::m
 
   plan.input = check_input(prim, cfg_.limits);
   if (!is_feasible(plan.input)) return unexpected(PlanError::kInputInfeasible);
+  if (!(prim.acc(T).norm() <= cfg_.terminal_acc_max_mps2)) {
+    return unexpected(PlanError::kInputInfeasible);
+  }
   // Ground and "no overflight" (the gate point stays under the bar's highest predicted point;
   // for a level body the gate is highest, so the level offset is the conservative one).
   const HalfPlane ground{Vec3(0.0, 0.0, cfg_.ground_d_m - cfg_.ground_clearance_m),

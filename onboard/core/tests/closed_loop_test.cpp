@@ -53,8 +53,8 @@ struct Loop {
       t += 5000;
       const ImuSample imu = plant.imu(t, rng);
       ekf.predict(imu);
-      ekf.update_disturbance(t, thrust_to_specific_force(ekf.R_W_B(), sp.thrust_norm,
-                                                         att.hover_thrust));
+      ekf.update_disturbance(
+          t, thrust_to_specific_force(ekf.R_W_B(), sp.thrust_norm, att.hover_thrust));
       if (t % 100'000 == 0) pending.push_back(plant.fix(t, rng));
       while (!pending.empty() && pending.front().t_capture_us + 50'000 <= t) {
         ekf.update_gnss(pending.front(), t);

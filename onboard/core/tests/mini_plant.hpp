@@ -33,8 +33,8 @@ struct MiniPlant {
     return r;
   }
   void step(double dt, const AttitudeSetpoint& sp) {
-    const Vec3 f_cmd = thrust_to_specific_force(sp.q_W_B.toRotationMatrix(), sp.thrust_norm,
-                                                true_hover);
+    const Vec3 f_cmd =
+        thrust_to_specific_force(sp.q_W_B.toRotationMatrix(), sp.thrust_norm, true_hover);
     const double k = 1.0 - std::exp(-dt / tau_s);
     f_act += (f_cmd - f_act) * k;
     const double dyaw = wrap_pi(sp.yaw_rad - yaw) * k;

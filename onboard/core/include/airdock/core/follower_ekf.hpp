@@ -55,6 +55,7 @@ enum class EkfUpdate : std::uint8_t {
   kRejectTooNew,
   kRejectBadInput,
   kNotInitialised,
+  kReset,  // max_consecutive_rejects fixes in a row failed the gate: re-initialised on this fix
   kCount
 };
 const char* to_string(EkfUpdate u);
@@ -66,8 +67,9 @@ struct FollowerEkfConfig {
   double init_sigma_p_m = 1.0;
   double init_sigma_v_mps = 0.5;
   double init_sigma_psi_rad = 0.3;
-  double nis_gate_3dof = 16.27;  // 99.9 %
-  double nis_gate_1dof = 10.83;  // 99.9 %
+  double nis_gate_3dof = 16.27;      // 99.9 %
+  double nis_gate_1dof = 10.83;      // 99.9 %
+  int max_consecutive_rejects = 10;  // then re-initialise p, v from the fix (divergence)
   airdock::micros_t max_delay_us = 400'000;
   airdock::micros_t max_future_us = 5'000;
   airdock::micros_t max_imu_gap_us = 100'000;
@@ -109,6 +111,7 @@ class FollowerEkf {
   Mat3 R_W_B() const { return R_W_B_; }
   Vec3 last_f_W_mps2() const { return f_W_; }  // last rotated specific force (world)
   std::uint32_t imu_gaps() const { return imu_gaps_; }
+  std::uint32_t resets() const { return resets_; }
   double last_nis() const { return last_nis_; }
 
  private:
@@ -149,6 +152,8 @@ class FollowerEkf {
   int hist_head_ = 0;
   int hist_n_ = 0;
   std::uint32_t imu_gaps_ = 0;
+  std::uint32_t resets_ = 0;
+  int consecutive_rejects_ = 0;
   double last_nis_ = 0.0;
 };
 

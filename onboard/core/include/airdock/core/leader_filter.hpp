@@ -57,8 +57,10 @@ enum class LeaderSource : std::uint8_t { kGnss = 0, kVision = 1, kCount };
 enum class MotionModel : std::uint8_t { kConstantVelocity = 0, kConstantAcceleration = 1 };
 
 struct LeaderFilterConfig {
-  double q_acc_m2ps3 = 0.05;                    // CV model: white-acceleration spectral density
-  double q_jerk_m2ps5 = 0.05;                   // CA model: white-jerk spectral density
+  // Defaults for the zipline (constant lateral speed, slow sag): the prediction sigma at 5 s is
+  // ~2 cm (CV). A bobbing / towed platform needs larger values (bench-tuned, see docs/core.md).
+  double q_acc_m2ps3 = 2e-5;                    // CV model: white-acceleration spectral density
+  double q_jerk_m2ps5 = 1e-5;                   // CA model: white-jerk spectral density
   double q_bias_m2ps = 1e-5;                    // GNSS-vision bias random walk
   double init_sigma_v_mps = 2.0;                // prior on velocity at initialisation
   double init_sigma_a_mps2 = 1.0;               // prior on acceleration (CA)

@@ -71,13 +71,16 @@ struct PlannerConfig {
   InputLimits limits{3.0, 18.0, 4.0, 0.02, 0.1};
   GateGeometry gate{};
   Vec3 v_eps_mps = Vec3(0.0, 0.0, -0.1);  // relative velocity at contact (NED): rise into bar
+  // |a(T_f)| bound: at contact the follower should be nearly level and steady (a free terminal
+  // acceleration grows quickly for short horizons); a plan above it is kInputInfeasible.
+  double terminal_acc_max_mps2 = 2.5;
   // Horizon search.
   double T_min_s = 2.0;
   double T_max_s = 12.0;
   int n_candidates = 100;
-  double sigma_across_max_m = 0.03;  // prediction std across the bar (horizontal)
-  double sigma_along_max_m = 0.10;   // along the bar
-  double sigma_vert_max_m = 0.03;    // vertical
+  double sigma_across_max_m = 0.04;  // prediction std across the bar (horizontal)
+  double sigma_along_max_m = 0.12;   // along the bar
+  double sigma_vert_max_m = 0.04;    // vertical
   // Replanning.
   double min_T_s = 0.05;  // shortest remaining time a plan may be built for
   double freeze_s = 0.3;

@@ -1,0 +1,250 @@
+// SPDX-License-Identifier: MIT
+// DockingStack end to end on a minimal world: a zipline bar (constant speed, sagging path),
+// tag and GNSS measurements with latency, the follower as the minimal plant (0.15 s lag, wind),
+// and an emulated gate (arms on ARM, closes when the capture point is inside the gate).
+#include "airdock/core/docking_stack.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <numbers>
+
+#include "mini_plant.hpp"
+
+namespace airdock::core {
+namespace {
+
+struct World {
+  test::Rng rng{31};
+  test::MiniPlant plant;
+  DockingStackConfig cfg;
+  Vec3 bar_offset = Vec3::Zero();  // a sudden shift of the true bar (bob, swing)
+  GateState gate = GateState::kOpen;
+  bool attached = false;
+  Vec3 attach_rel = Vec3::Zero();
+  airdock::micros_t t = 0;
+  struct Delayed {
+    airdock::micros_t t_rx;
+    int kind;  // 0 follower GNSS, 1 leader GNSS, 2 tag
+    GnssFix fix;
+    Vec3 z;
+    airdock::micros_t t_cap;
+  };
+  std::deque<Delayed> queue;
+  MissionPhase max_phase_seen = MissionPhase::kPreflight;
+  bool aborted = false;
+  AbortCause cause = AbortCause::kNone;
+  Vec3 capture_err = Vec3::Constant(1e9);
+  double t_capture_s = 0.0;
+  bool disarm = false;
+  bool limits_ok = true;
+  bool shifted = false;
+
+  Vec3 bar(airdock::micros_t tt) const {
+    const double s = airdock::to_seconds(tt);
+    return Vec3(10.0, -6.0 + 0.5 * s, -6.0 + 0.004 * (s - 12.0) * (s - 12.0)) + bar_offset;
+  }
+  Vec3 bar_v(airdock::micros_t tt) const {
+    const double s = airdock::to_seconds(tt);
+    return Vec3(0.0, 0.5, 0.008 * (s - 12.0));
+  }
+
+  World() {
+    cfg.bar_yaw_rad = std::numbers::pi / 2;  // the zipline runs east
+    cfg.leader.r_marker_P_m = Vec3(0.0, 0.0, -0.2);
+    cfg.leader.r_antenna_P_m = Vec3(0.0, 0.0, -0.3);
+    cfg.planner.ground_d_m = 0.0;
+    plant.p = Vec3(7.0, -7.0, -4.5);
+    plant.yaw = std::numbers::pi / 2;
+  }
+
+  void run(DockingStack& st, airdock::micros_t t_end, airdock::micros_t shift_before_tf = -1) {
+    AttitudeSetpoint sp = g_kin(Vec3::Zero(), plant.yaw, cfg.attitude.hover_thrust, cfg.attitude);
+    bool send = false;
+    while (t < t_end) {
+      // Plant (the autopilot holds position by itself until setpoints come).
+      if (attached) {
+        plant.p = bar(t) + attach_rel;
+        plant.v = bar_v(t);
+      } else if (send) {
+        plant.step(0.005, sp);
+      }
+      t += 5000;
+      ImuSample imu = plant.imu(t, rng);
+      if (attached) {  // hanging on the bar: the accelerometer feels the bar's motion only
+        imu.f_B_mps2 = plant.R().transpose() * (-gravity_ned()) + rng.gauss3(0.05);
+      }
+      st.on_imu(imu);
+      const Vec3 b = bar(t);
+      if (t % 100'000 == 0) {
+        queue.push_back({t + 50'000, 0, plant.fix(t, rng), Vec3::Zero(), t});
+        queue.push_back({t + 100'000, 1, GnssFix{},
+                         b + Vec3(0, 0, -0.3) + Vec3(0.03, -0.02, 0.01) + rng.gauss3(0.015), t});
+      }
+      if (t % 35'000 == 0) {
+        queue.push_back({t + 40'000, 2, GnssFix{}, b + Vec3(0, 0, -0.2) + rng.gauss3(0.01), t});
+      }
+      while (!queue.empty() && queue.front().t_rx <= t) {
+        const Delayed& d = queue.front();
+        if (d.kind == 0) st.on_follower_gnss(d.fix, t);
+        if (d.kind == 1) st.on_leader_gnss(d.t_cap, d.z, Vec3::Constant(0.015), t);
+        if (d.kind == 2) st.on_leader_tag(d.t_cap, d.z, Vec3::Constant(0.01), t);
+        queue.pop_front();
+      }
+      if (t % 20'000 == 0) {
+        GateInput g;
+        g.t_us = t;
+        g.state = gate;
+        g.self_test_ok = true;
+        g.config_hash_ok = true;
+        // Capture geometry: the gate point within the opening across the bar, on the bar's
+        // usable length, and at the bar's height (within 3 cm).
+        const Vec3 gp = plant.p + plant.R() * cfg.planner.gate.r_gate_B_m;
+        const Vec3 rel = gp - b;
+        if (gate == GateState::kArmed && std::abs(rel.x()) < 0.047 && std::abs(rel.y()) < 0.2 &&
+            std::abs(rel.z()) < 0.03) {
+          gate = GateState::kClosed;
+          g.state = gate;
+          g.events = kGateEvContact | kGateEvClosed | kGateEvLatchConfirmed;
+          attached = true;
+          attach_rel = plant.p - b;
+          capture_err = rel;
+          t_capture_s = airdock::to_seconds(t);
+        }
+        st.on_gate(g);
+      }
+      if (t % 10'000 == 0) {
+        st.on_vehicle(VehicleStatus{t, true, true});
+        const StackOutput out = st.step(t);
+        if (shift_before_tf >= 0 && !shifted && out.phase == MissionPhase::kApproach &&
+            out.diag.have_plan && out.diag.plan.tf_us - t <= shift_before_tf) {
+          bar_offset = Vec3(0.05, 0.0, 0.0);  // 5 cm across the bar, late
+          shifted = true;
+        }
+        if (getenv("DBG") && t % 1'000'000 == 0) {
+          auto pr = st.leader().predict(t + 5'000'000);
+          std::printf(
+              "t %.1f phase %s err %s T %.2f sig5 %.3f %.3f %.3f p %.2f %.2f %.2f truth %.2f %.2f "
+              "%.2f\n",
+              airdock::to_seconds(t), to_string(out.phase), to_string(out.diag.last_plan_error),
+              out.diag.last_search_T_s, pr ? std::sqrt(pr->cov_p_m2(0, 0)) : -1.0,
+              pr ? std::sqrt(pr->cov_p_m2(1, 1)) : -1.0, pr ? std::sqrt(pr->cov_p_m2(2, 2)) : -1.0,
+              out.diag.p_hat_m.x(), out.diag.p_hat_m.y(), out.diag.p_hat_m.z(), plant.p.x(),
+              plant.p.y(), plant.p.z());
+        }
+        send = out.send_setpoint;
+        if (send) sp = out.setpoint;
+        limits_ok = limits_ok && (!send || (sp.thrust_norm >= cfg.attitude.thrust_min - 1e-12 &&
+                                            sp.thrust_norm <= cfg.attitude.thrust_max + 1e-12));
+        if (out.gate_command == GateCommand::kArm && gate == GateState::kOpen) {
+          gate = GateState::kArmed;
+        }
+        if (out.gate_command == GateCommand::kDisarmGate && gate == GateState::kArmed) {
+          gate = GateState::kOpen;
+        }
+        EXPECT_NE(out.gate_command, GateCommand::kRelease);
+        if (out.phase == MissionPhase::kAbort && !aborted) {
+          aborted = true;
+          cause = out.diag.cause;
+          std::printf("abort at %.2f s: %s (phase before %s)\n", airdock::to_seconds(t),
+                      to_string(cause), to_string(max_phase_seen));
+        }
+        disarm = disarm || out.request_disarm;
+        if (static_cast<int>(out.phase) > static_cast<int>(max_phase_seen)) {
+          max_phase_seen = out.phase;
+        }
+        if (out.phase == MissionPhase::kDocked) break;
+      }
+    }
+  }
+};
+
+TEST(DockingStack, CreateValidatesTheConfiguration) {
+  DockingStackConfig bad;
+  bad.attitude.hover_thrust = 1.5;
+  EXPECT_EQ(DockingStack::create(bad).error(), StackError::kBadConfig);
+  DockingStackConfig bad_lqr;
+  bad_lqr.lqr.r_acc = 0.0;
+  EXPECT_EQ(DockingStack::create(bad_lqr).error(), StackError::kLqrDesign);
+  EXPECT_TRUE(DockingStack::create(DockingStackConfig{}));
+}
+
+TEST(DockingStack, WholeMissionDocksOnTheZipline) {
+  World w;
+  auto st = DockingStack::create(w.cfg);
+  ASSERT_TRUE(st);
+  w.run(*st, 60'000'000);
+  std::printf("capture at %.2f s, gate-bar error across %.3f along %.3f vertical %.3f m\n",
+              w.t_capture_s, w.capture_err.x(), w.capture_err.y(), w.capture_err.z());
+  EXPECT_FALSE(w.aborted) << to_string(w.cause);
+  EXPECT_EQ(st->mission().phase, MissionPhase::kDocked);
+  EXPECT_TRUE(w.disarm);
+  EXPECT_TRUE(w.limits_ok);
+  EXPECT_EQ(st->mission().attempt, 1);
+}
+
+TEST(DockingStack, LateFiveCentimetreUpdateDoesNotAbort) {
+  World w;
+  auto st = DockingStack::create(w.cfg);
+  ASSERT_TRUE(st);
+  w.run(*st, 60'000'000, 700'000);
+  EXPECT_TRUE(w.shifted);
+  std::printf("late shift: capture at %.2f s (attempt %d), across %.3f along %.3f vertical %.3f\n",
+              w.t_capture_s, st->mission().attempt, w.capture_err.x(), w.capture_err.y(),
+              w.capture_err.z());
+  EXPECT_FALSE(w.aborted) << to_string(w.cause);
+  // Docked on the first pass, or missed and docked after a go-around: never an abort.
+  EXPECT_EQ(st->mission().phase, MissionPhase::kDocked);
+  EXPECT_TRUE(w.limits_ok);
+}
+
+TEST(DockingStack, LostLeaderAbortsToHold) {
+  World w;
+  w.cfg.mission.observe_min_us = 10'000'000;  // still observing when the leader goes silent
+  auto st = DockingStack::create(w.cfg);
+  ASSERT_TRUE(st);
+  // Run into the observation, then stop every leader measurement.
+  w.run(*st, 4'000'000);
+  ASSERT_EQ(st->mission().phase, MissionPhase::kObserve);
+  // Feed the follower only.
+  for (int k = 0; k < 400; ++k) {
+    w.t += 10'000;
+    st->on_imu(w.plant.imu(w.t, w.rng));
+    if (w.t % 100'000 == 0) st->on_follower_gnss(w.plant.fix(w.t, w.rng), w.t);
+    GateInput g;
+    g.t_us = w.t;
+    g.state = GateState::kArmed;
+    g.self_test_ok = g.config_hash_ok = true;
+    st->on_gate(g);
+    st->on_vehicle(VehicleStatus{w.t, true, true});
+    const StackOutput out = st->step(w.t);
+    if (out.phase == MissionPhase::kAbort) {
+      EXPECT_EQ(out.diag.cause, AbortCause::kLeaderLost);
+      EXPECT_EQ(out.control, ControlMode::kHold);
+      EXPECT_TRUE(out.send_setpoint);
+      return;
+    }
+  }
+  FAIL() << "no abort on a lost leader";
+}
+
+TEST(DockingStack, BadInputsAreRejected) {
+  DockingStack st;
+  EXPECT_EQ(st.on_leader_tag(0, Vec3(std::nan(""), 0, 0), Vec3::Constant(0.01), 0),
+            FusionStatus::kRejectBadInput);
+  GnssFix f;
+  f.p_m.x() = std::nan("");
+  EXPECT_EQ(st.on_follower_gnss(f, 0), EkfUpdate::kRejectBadInput);
+  ImuSample imu;
+  imu.f_B_mps2.x() = std::nan("");
+  st.on_imu(imu);
+  const StackOutput out = st.step(0);
+  EXPECT_FALSE(out.send_setpoint);  // nothing initialised, pilot not handed over
+  EXPECT_EQ(out.phase, MissionPhase::kPreflight);
+}
+
+}  // namespace
+}  // namespace airdock::core
