@@ -3,7 +3,26 @@
 # airdock_perception), the dock_calibrate tool, tests (label perception) and benchmarks.
 # OpenCV: its CMake config ships only in Debian's libopencv-dev meta package (which pulls every
 # module, contrib included), so fall back to the per-module -dev packages' headers and libraries.
+# When cross compiling (onboard-armhf) and the target's OpenCV/apriltag are not installed, the
+# part is skipped with a message instead of failing the whole configure.
 find_package(OpenCV QUIET COMPONENTS core imgproc calib3d imgcodecs)
+find_package(apriltag QUIET)
+find_package(Eigen3 REQUIRED NO_MODULE)
+set(_cv_libs "")
+if(NOT OpenCV_FOUND)
+  find_path(AIRDOCK_OPENCV_INCLUDE opencv2/core.hpp PATH_SUFFIXES opencv4)
+  foreach(m core imgproc calib3d imgcodecs)
+    find_library(AIRDOCK_OPENCV_${m} opencv_${m})
+    list(APPEND _cv_libs ${AIRDOCK_OPENCV_${m}})
+  endforeach()
+endif()
+if(NOT apriltag_FOUND OR (NOT OpenCV_FOUND AND (NOT AIRDOCK_OPENCV_INCLUDE OR _cv_libs MATCHES "NOTFOUND")))
+  if(CMAKE_CROSSCOMPILING)
+    message(STATUS "perception: skipped, no OpenCV/apriltag for the target architecture")
+    return()
+  endif()
+  message(FATAL_ERROR "perception needs Debian's libapriltag-dev and libopencv-{core,imgproc,calib3d,imgcodecs}-dev")
+endif()
 if(NOT TARGET airdock_perception_opencv)
   add_library(airdock_perception_opencv INTERFACE)
   if(OpenCV_FOUND)
@@ -11,19 +30,11 @@ if(NOT TARGET airdock_perception_opencv)
     target_link_libraries(airdock_perception_opencv INTERFACE
       opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs)
   else()
-    find_path(AIRDOCK_OPENCV_INCLUDE opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-    set(_cv_libs "")
-    foreach(m core imgproc calib3d imgcodecs)
-      find_library(AIRDOCK_OPENCV_${m} opencv_${m} REQUIRED)
-      list(APPEND _cv_libs ${AIRDOCK_OPENCV_${m}})
-    endforeach()
     target_include_directories(airdock_perception_opencv SYSTEM INTERFACE ${AIRDOCK_OPENCV_INCLUDE})
     target_link_libraries(airdock_perception_opencv INTERFACE ${_cv_libs})
     message(STATUS "perception: OpenCV from ${AIRDOCK_OPENCV_INCLUDE} (no OpenCVConfig.cmake)")
   endif()
 endif()
-find_package(apriltag REQUIRED)
-find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_library(airdock_perception
   src/calibration.cpp
