@@ -52,6 +52,21 @@ CommandLong arm_command(Target t, bool arm, bool force) {
   return c;
 }
 
+CommandLong hold_mode_command(Flavour f, Target t) {
+  CommandLong c;
+  c.target_system = t.sysid;
+  c.target_component = t.compid;
+  c.command = kCmdDoSetMode;
+  c.param[0] = static_cast<float>(kModeFlagCustomModeEnabled);
+  if (f == Flavour::Px4) {
+    c.param[1] = static_cast<float>(kPx4MainModeAuto);
+    c.param[2] = static_cast<float>(kPx4SubModeAutoLoiter);
+  } else {
+    c.param[1] = static_cast<float>(kArduCopterLoiter);
+  }
+  return c;
+}
+
 const char* to_string(SetpointError e) {
   switch (e) {
     case SetpointError::NonFinite:

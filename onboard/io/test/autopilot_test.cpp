@@ -50,6 +50,10 @@ TEST(AutopilotCommands, ModeArmAndForcedDisarm) {
   const auto kill = arm_command({1, 1}, false, true);
   EXPECT_EQ(kill.param[0], 0.0F);
   EXPECT_EQ(kill.param[1], 21196.0F);
+  const auto hold = hold_mode_command(Flavour::Px4, {1, 1});
+  EXPECT_EQ(hold.param[1], 4.0F);
+  EXPECT_EQ(hold.param[2], 3.0F);
+  EXPECT_EQ(hold_mode_command(Flavour::ArduPilot, {1, 1}).param[1], 5.0F);
   const auto hb = companion_heartbeat();
   EXPECT_EQ(hb.type, 18);
   EXPECT_EQ(hb.autopilot, 8);

@@ -40,6 +40,9 @@ constexpr std::uint8_t kMavResultInProgress = 5;
 constexpr std::uint8_t kCompIdOnboardComputer = 191;
 constexpr std::uint8_t kTypeMaskIgnoreBodyRates = 0b0000'0111;
 constexpr std::uint32_t kPx4MainModeOffboard = 6;  // px4_custom_mode.h: main mode in byte 2
+constexpr std::uint32_t kPx4MainModeAuto = 4;      // with sub mode 3 = LOITER (hold)
+constexpr std::uint32_t kPx4SubModeAutoLoiter = 3;
+constexpr std::uint32_t kArduCopterLoiter = 5;
 constexpr std::uint32_t kArduCopterGuided = 4;
 constexpr std::uint32_t kArduCopterGuidedNoGps = 20;
 
@@ -64,6 +67,9 @@ bool is_armed(const mavlink::Heartbeat& hb);
 mavlink::Heartbeat companion_heartbeat();
 mavlink::CommandLong set_mode_command(const ModeSpec& m, Target t);
 mavlink::CommandLong arm_command(Target t, bool arm, bool force);
+// The autopilot's own position hold (PX4 AUTO.LOITER, ArduPilot LOITER): the operator's abort,
+// handing the vehicle back to the autopilot rather than just stopping the setpoint stream.
+mavlink::CommandLong hold_mode_command(Flavour f, Target t);
 
 enum class SetpointError : std::uint8_t { NonFinite, ZeroQuaternion, kCount };
 const char* to_string(SetpointError e);

@@ -1,0 +1,35 @@
+# SPDX-License-Identifier: MIT
+# onboard/app: dock_onboard (the program on the companion) and dock_replay, on top of
+# airdock_core (the flight core) and airdock_io (the adapters). Library airdock_app holds the
+# config loader, the raw log and the deterministic OnboardCore, so tests and both programs share it.
+find_package(yaml-cpp REQUIRED)
+
+add_library(airdock_app src/config.cpp src/raw_log.cpp src/onboard_core.cpp)
+target_include_directories(airdock_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(airdock_app PUBLIC airdock_core airdock_io PRIVATE yaml-cpp)
+airdock_warnings(airdock_app)
+
+add_executable(dock_onboard tools/dock_onboard.cpp)
+target_link_libraries(dock_onboard PRIVATE airdock_app)
+airdock_warnings(dock_onboard)
+add_executable(dock_replay tools/dock_replay.cpp)
+target_link_libraries(dock_replay PRIVATE airdock_app)
+airdock_warnings(dock_replay)
+add_executable(fake_autopilot tools/fake_autopilot.cpp)
+target_link_libraries(fake_autopilot PRIVATE airdock_io)
+airdock_warnings(fake_autopilot)
+
+if(AIRDOCK_TESTS)
+  airdock_gtest(app_config_test LABEL onboard SOURCES test/config_test.cpp LIBS airdock_app)
+  airdock_gtest(app_raw_log_test LABEL onboard SOURCES test/raw_log_test.cpp LIBS airdock_app)
+  airdock_gtest(app_onboard_core_test LABEL onboard SOURCES test/onboard_core_test.cpp LIBS airdock_app)
+  if(NOT CMAKE_CROSSCOMPILING)
+    # The real programs: exit codes for a bad config, a missing device, no autopilot; then a run
+    # against fake_autopilot over UDP whose log dock_replay reproduces bit for bit.
+    add_test(NAME app_dock_onboard_cli
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/dock_onboard_cli.sh
+                     $<TARGET_FILE:dock_onboard> $<TARGET_FILE:dock_replay>
+                     $<TARGET_FILE:fake_autopilot> ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
+    set_tests_properties(app_dock_onboard_cli PROPERTIES LABELS "onboard" TIMEOUT 60)
+  endif()
+endif()

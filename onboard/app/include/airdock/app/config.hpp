@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: MIT
+// dock_onboard's configuration: one YAML file (vehicle, limits, mission, geofence, origin, camera
+// calibration file, devices, loop rate, log directory), validated completely before anything is
+// opened. Every problem is reported as "<section>.<key>: <what is wrong>" — unknown keys too, so a
+// typo never silently falls back to a default. Units in key names (_deg, _s, _m, _hz).
+// Contract: parse_config() accepts any text (untrusted; fuzzed) and never throws; yaml-cpp's
+// exceptions are caught inside. load_config() also resolves relative paths (camera calibration,
+// log directory) against the config file's folder and checks that the calibration file exists.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "airdock/core/docking_stack.hpp"
+#include "airdock/expected.hpp"
+#include "airdock/io/autopilot.hpp"
+#include "airdock/io/geodetic.hpp"
+
+namespace airdock::app {
+
+enum class ConfigErrc : std::uint8_t {
+  Syntax,
+  UnknownKey,
+  Missing,
+  BadType,
+  OutOfRange,
+  FileMissing,
+  kCount
+};
+
+struct ConfigError {
+  ConfigErrc code = ConfigErrc::Syntax;
+  std::string message;  // "<section>.<key>: ..." for people
+};
+
+struct GeofenceBox {  // local NED about the origin, metres
+  double north_min_m = -100, north_max_m = 100;
+  double east_min_m = -100, east_max_m = 100;
+  double up_max_m = 30;  // ceiling above the origin
+};
+
+struct OnboardConfig {
+  // vehicle
+  io::autopilot::ModeSpec mode = io::autopilot::ModeSpec::px4_offboard();
+  io::autopilot::Target autopilot{1, 1};
+  std::uint8_t own_sysid = 1;
+  std::uint8_t own_compid = io::autopilot::kCompIdOnboardComputer;
+  // the flight core (limits, mission, geofence mapped into it)
+  core::DockingStackConfig stack{};
+  GeofenceBox geofence{};
+  io::geo::Geodetic origin{};
+  // camera
+  bool camera_enabled = false;
+  std::string camera_device = "/dev/video0";
+  int camera_width = 1280, camera_height = 720;
+  double camera_fps = 30;
+  std::string camera_calibration;  // path (resolved)
+  // devices: transport specs (see airdock/io/transport.hpp); empty = not used
+  std::string dev_autopilot = "udp:0.0.0.0:14540";
+  std::string dev_gnss;
+  std::string dev_leader_gnss;
+  std::string dev_command = "udp:127.0.0.1:14701";
+  // real-time loop
+  double loop_rate_hz = 50;
+  micros_t heartbeat_timeout_us = 1'500'000;
+  micros_t autopilot_wait_us = 10'000'000;  // preflight: wait this long for a heartbeat
+  // logs
+  std::string log_dir = "logs";
+};
+
+Expected<OnboardConfig, ConfigError> parse_config(std::string_view yaml_text);
+Expected<OnboardConfig, ConfigError> load_config(const std::string& path);
+// A short human-readable summary for the preflight report.
+std::string summary(const OnboardConfig& c);
+
+}  // namespace airdock::app

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+// OnboardCore: everything dock_onboard does between the raw bytes and the bytes it sends, as one
+// deterministic object. on_record() takes each raw input (MAVLink from the autopilot, UBX from the
+// own and the leader's receiver, operator commands) with its receive time; tick(now_us) runs one
+// real-time step and returns the bytes for the autopilot. Nothing in it reads a clock or does
+// I/O, so dock_replay, feeding the logged records in order and calling tick() at the logged tick
+// times, reproduces every output bit for bit (the SIL and replay tests compare them).
+//
+// Mapping of inputs (frames: local NED about the configured origin, body FRD):
+//   HEARTBEAT (autopilot sysid)    -> Sequencer (mode, arming, takeover) and VehicleStatus
+//   COMMAND_ACK, TIMESYNC          -> Sequencer, TimeSync (replies queued for the next tick)
+//   ATTITUDE_QUATERNION + HIGHRES_IMU (or SCALED_IMU if no HIGHRES_IMU) -> ImuSample, stamped
+//     on our clock through the TIMESYNC offset (receive time until TIMESYNC has converged)
+//   UBX NAV-PVT (+ NAV-HPPOSLLH of the same epoch) own -> follower GnssFix, capture time from the
+//     TowClock; leader's -> on_leader_gnss; NAV-RELPOSNED (moving base) -> leader = own - rel
+//   "start" -> engage offboard/guided; "abort" -> autopilot hold mode, setpoints stop
+// Setpoints: the stack's when it sends; while engagement is pending and the stack is idle, a
+// level hover setpoint (current yaw, hover thrust) keeps the stream PX4 requires.
+// The gate link and the camera/tag path are not wired in here yet (see docs/io.md).
+// csv_header()/csv_line() give the per-tick output file both programs write; doubles are printed
+// with 17 significant digits, so equal files mean bit-identical outputs.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "airdock/app/config.hpp"
+#include "airdock/app/raw_log.hpp"
+#include "airdock/core/docking_stack.hpp"
+#include "airdock/io/autopilot.hpp"
+#include "airdock/io/gnss_time.hpp"
+#include "airdock/io/mavlink_frame.hpp"
+#include "airdock/io/ubx.hpp"
+
+namespace airdock::app {
+
+struct TickResult {
+  std::vector<std::uint8_t> to_autopilot;  // MAVLink frames to write now
+  core::StackOutput out{};
+  io::autopilot::Sequencer::Events events{};
+  io::autopilot::Sequencer::State link_state = io::autopilot::Sequencer::State::WaitHeartbeat;
+  bool sent_setpoint = false;
+  float q[4] = {1, 0, 0, 0};
+  float thrust = 0;
+  std::vector<std::string> operator_messages;  // STATUSTEXT from the autopilot, command replies
+};
+
+struct CoreCounters {
+  std::uint64_t imu = 0, attitude = 0, heartbeats = 0, own_fixes = 0, leader_fixes = 0, relpos = 0,
+                ubx_errors = 0, commands = 0, unknown_commands = 0;
+};
+
+class OnboardCore {
+ public:
+  explicit OnboardCore(const OnboardConfig& cfg);
+  bool ok() const { return ok_; }
+  void on_record(const Record& r);
+  TickResult tick(micros_t now_us);
+  const io::mavlink::LinkStats& mavlink_stats() const { return mav_.stats(); }
+  const CoreCounters& counters() const { return n_; }
+  const io::autopilot::TimeSync& timesync() const { return ts_; }
+  const core::DockingStack& stack() const { return stack_; }
+
+ private:
+  void on_mavlink(const io::mavlink::Frame& f, micros_t t_us);
+  void on_ubx(const io::ubx::Frame& f, micros_t t_us, bool leader);
+  void on_command(const std::string& cmd, micros_t t_us);
+  template <typename T>
+  void send(const T& m, std::vector<std::uint8_t>& out);
+  micros_t to_local(std::uint64_t remote_us, micros_t rx_us) const;
+
+  OnboardConfig cfg_;
+  bool ok_ = false;
+  core::DockingStack stack_;
+  io::mavlink::FrameParser mav_;
+  io::ubx::UbxParser own_ubx_, leader_ubx_;
+  io::autopilot::Sequencer seq_;
+  io::autopilot::TimeSync ts_;
+  io::mavlink::Sender tx_;
+  io::geo::LocalNed ned_;
+  io::gnss::TowClock own_tow_, leader_tow_;
+  std::optional<io::ubx::NavHpposllh> own_hp_, leader_hp_;
+  std::optional<std::pair<std::uint32_t, core::Vec3>> own_last_p_;  // iTOW, NED
+  core::Quat q_W_B_ = core::Quat::Identity();
+  bool have_highres_ = false;
+  bool armed_ = false;
+  micros_t start_us_ = -1;
+  micros_t next_heartbeat_us_ = 0;
+  micros_t next_timesync_us_ = 0;
+  bool abort_requested_ = false;
+  bool abort_sent_ = false;
+  bool disarm_requested_ = false;
+  bool takeover_ = false;              // seen on a heartbeat, reported by the next tick
+  std::vector<std::uint8_t> pending_;  // queued replies (TIMESYNC) for the next tick
+  std::vector<std::string> messages_;
+  CoreCounters n_;
+};
+
+std::string csv_header();
+std::string csv_line(micros_t now_us, const TickResult& r);
+
+}  // namespace airdock::app

@@ -1,0 +1,308 @@
+// SPDX-License-Identifier: MIT
+#include "airdock/app/onboard_core.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "airdock/io/mavlink_messages.hpp"
+
+namespace airdock::app {
+
+namespace ap = io::autopilot;
+namespace mav = io::mavlink;
+namespace ubx = io::ubx;
+using core::Vec3;
+
+namespace {
+constexpr double kMilliG = core::kGravity_mps2 * 1e-3;
+constexpr std::uint8_t kMavTypeGcs = 6;
+
+ap::Sequencer::Config seq_config(const OnboardConfig& c) {
+  ap::Sequencer::Config s;
+  s.mode = c.mode;
+  s.target = c.autopilot;
+  s.heartbeat_timeout_us = c.heartbeat_timeout_us;
+  return s;
+}
+}  // namespace
+
+OnboardCore::OnboardCore(const OnboardConfig& cfg)
+    : cfg_(cfg), stack_(cfg.stack), seq_(seq_config(cfg)), tx_(cfg.own_sysid, cfg.own_compid) {
+  auto ned = io::geo::LocalNed::make(cfg.origin);
+  ok_ = stack_.ok() && ned.has_value();
+  if (ned) ned_ = *ned;
+}
+
+template <typename T>
+void OnboardCore::send(const T& m, std::vector<std::uint8_t>& out) {
+  std::array<std::uint8_t, mav::kMaxFrameLen> buf{};
+  const std::size_t n = tx_.encode(m, buf);
+  out.insert(out.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n));
+}
+
+micros_t OnboardCore::to_local(std::uint64_t remote_us, micros_t rx_us) const {
+  if (!ts_.valid() || remote_us == 0) return rx_us;
+  const micros_t t = static_cast<micros_t>(remote_us) - ts_.offset_us();
+  // A stamp in the future or older than 1 s is not believable: fall back to the receive time.
+  return (t > rx_us || rx_us - t > 1'000'000) ? rx_us : t;
+}
+
+void OnboardCore::on_record(const Record& r) {
+  switch (r.kind) {
+    case RecordKind::AutopilotRx:
+      mav_.feed(r.data);
+      while (auto f = mav_.next())
+        if (f->has_value()) on_mavlink(f->value(), r.t_us);
+      break;
+    case RecordKind::GnssRx:
+    case RecordKind::LeaderGnssRx: {
+      const bool leader = r.kind == RecordKind::LeaderGnssRx;
+      ubx::UbxParser& p = leader ? leader_ubx_ : own_ubx_;
+      p.feed(r.data);
+      while (auto f = p.next()) {
+        if (f->has_value())
+          on_ubx(f->value(), r.t_us, leader);
+        else
+          ++n_.ubx_errors;
+      }
+      break;
+    }
+    case RecordKind::CommandRx: {
+      std::string s(r.data.begin(), r.data.end());
+      while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+      on_command(s, r.t_us);
+      break;
+    }
+    case RecordKind::Tick:    // ticks are driven by the caller through tick()
+    case RecordKind::Config:  // consumed by the program before the core exists
+      break;
+  }
+}
+
+void OnboardCore::on_mavlink(const mav::Frame& f, micros_t t) {
+  if (f.sysid != cfg_.autopilot.sysid) return;  // another vehicle or a GCS on a shared link
+  switch (f.msgid) {
+    case mav::Heartbeat::kId: {
+      const auto hb = mav::decode<mav::Heartbeat>(f).value();
+      if (hb.type == kMavTypeGcs || hb.autopilot == ap::kMavAutopilotInvalid) return;
+      if (f.compid != cfg_.autopilot.compid) return;
+      ++n_.heartbeats;
+      const auto ev = seq_.on_heartbeat(hb, t);
+      if (ev.pilot_takeover) takeover_ = true;
+      armed_ = ap::is_armed(hb);
+      core::VehicleStatus v;
+      v.t_us = t;
+      v.offboard_active = seq_.state() == ap::Sequencer::State::Engaged;
+      v.armed = armed_;
+      stack_.on_vehicle(v);
+      break;
+    }
+    case mav::CommandAck::kId: {
+      const auto ack = mav::decode<mav::CommandAck>(f).value();
+      const auto ev = seq_.on_command_ack(ack, t);
+      if (ev.command_failed)
+        messages_.push_back("autopilot rejected command " + std::to_string(ack.command) +
+                            " (MAV_RESULT " + std::to_string(ack.result) + ")");
+      break;
+    }
+    case mav::Timesync::kId: {
+      const auto m = mav::decode<mav::Timesync>(f).value();
+      if (auto reply = ts_.on_message(m, t, {f.sysid, f.compid})) send(*reply, pending_);
+      break;
+    }
+    case mav::AttitudeQuaternion::kId: {
+      const auto a = mav::decode<mav::AttitudeQuaternion>(f).value();
+      const core::Quat q(a.q1, a.q2, a.q3, a.q4);
+      if (std::isfinite(q.norm()) && q.norm() > 0.5) q_W_B_ = q.normalized();
+      ++n_.attitude;
+      break;
+    }
+    case mav::HighresImu::kId: {
+      const auto m = mav::decode<mav::HighresImu>(f).value();
+      have_highres_ = true;
+      core::ImuSample s;
+      s.t_us = to_local(m.time_usec, t);
+      s.f_B_mps2 = Vec3(m.xacc, m.yacc, m.zacc);
+      s.omega_B_rps = Vec3(m.xgyro, m.ygyro, m.zgyro);
+      s.q_W_B = q_W_B_;
+      stack_.on_imu(s);
+      ++n_.imu;
+      break;
+    }
+    case mav::ScaledImu::kId: {
+      if (have_highres_) break;
+      const auto m = mav::decode<mav::ScaledImu>(f).value();
+      core::ImuSample s;
+      s.t_us = to_local(static_cast<std::uint64_t>(m.time_boot_ms) * 1000, t);
+      s.f_B_mps2 = Vec3(m.xacc, m.yacc, m.zacc) * kMilliG;
+      s.omega_B_rps = Vec3(m.xgyro, m.ygyro, m.zgyro) * 1e-3;
+      s.q_W_B = q_W_B_;
+      stack_.on_imu(s);
+      ++n_.imu;
+      break;
+    }
+    case mav::Statustext::kId: {
+      const auto st = mav::decode<mav::Statustext>(f).value();
+      messages_.push_back("autopilot: " + std::string(st.view()));
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+void OnboardCore::on_ubx(const ubx::Frame& f, micros_t t, bool leader) {
+  auto& hp = leader ? leader_hp_ : own_hp_;
+  auto& tow = leader ? leader_tow_ : own_tow_;
+  if (auto h = ubx::decode_nav_hpposllh(f)) {
+    hp = *h;
+    return;
+  }
+  if (auto rel = ubx::decode_nav_relposned(f)) {
+    // Moving base on the follower: rel = this antenna - the leader's antenna.
+    if (leader || !rel->rel_pos_valid() || !own_last_p_ || own_last_p_->first != rel->itow_ms)
+      return;
+    const auto r = rel->rel_pos_ned_m();
+    tow.observe(rel->itow_ms, t);
+    const micros_t tc = tow.to_local_us(rel->itow_ms).value_or(t);
+    const Vec3 sigma(rel->acc_n_01mm * 1e-4, rel->acc_e_01mm * 1e-4, rel->acc_d_01mm * 1e-4);
+    stack_.on_leader_gnss(tc, own_last_p_->second - Vec3(r[0], r[1], r[2]),
+                          sigma.cwiseMax(Vec3::Constant(0.005)), t);
+    ++n_.relpos;
+    return;
+  }
+  auto pvt = ubx::decode_nav_pvt(f);
+  if (!pvt) return;
+  ubx::GnssFix fix = ubx::to_fix(*pvt);
+  if (hp) ubx::refine(fix, *hp);
+  if (!fix.fix_ok) return;
+  tow.observe(fix.itow_ms, t);
+  const micros_t tc = tow.to_local_us(fix.itow_ms).value_or(t);
+  const auto p = ned_.to_ned({fix.lat_rad, fix.lon_rad, fix.height_m});
+  const Vec3 p_m(p[0], p[1], p[2]);
+  // hAcc is a horizontal (2-axis) accuracy: per axis ~ hAcc / sqrt(2); floor 5 mm.
+  const double sh = std::max(fix.h_acc_m / std::numbers::sqrt2, 0.005);
+  const double sv = std::max(fix.v_acc_m, 0.005);
+  if (leader) {
+    stack_.on_leader_gnss(tc, p_m, Vec3(sh, sh, sv), t);
+    ++n_.leader_fixes;
+  } else {
+    core::GnssFix g;
+    g.t_capture_us = tc;
+    g.p_m = p_m;
+    g.v_mps = Vec3(fix.vel_ned_mps[0], fix.vel_ned_mps[1], fix.vel_ned_mps[2]);
+    g.sigma_p_m = Vec3(sh, sh, sv);
+    g.sigma_v_mps = Vec3::Constant(std::max(fix.s_acc_mps, 0.01));
+    g.rtk_fixed = fix.carr_soln == ubx::CarrierSolution::Fixed;
+    stack_.on_follower_gnss(g, t);
+    own_last_p_ = std::make_pair(fix.itow_ms, p_m);
+    ++n_.own_fixes;
+  }
+}
+
+void OnboardCore::on_command(const std::string& cmd, micros_t t) {
+  ++n_.commands;
+  if (cmd == "start") {
+    seq_.request_engage(t);
+    messages_.push_back("operator: start (engaging " +
+                        std::string(cfg_.mode.flavour == ap::Flavour::Px4 ? "offboard" : "guided") +
+                        ")");
+  } else if (cmd == "abort") {
+    abort_requested_ = true;
+    messages_.push_back("operator: abort (autopilot hold mode)");
+  } else {
+    ++n_.unknown_commands;
+    messages_.push_back("operator: unknown command '" + cmd.substr(0, 32) + "' (start | abort)");
+  }
+}
+
+TickResult OnboardCore::tick(micros_t now_us) {
+  TickResult r;
+  if (start_us_ < 0) {
+    start_us_ = now_us;
+    next_heartbeat_us_ = now_us;
+    next_timesync_us_ = now_us;
+  }
+  r.to_autopilot.swap(pending_);
+  if (now_us >= next_heartbeat_us_) {
+    send(ap::companion_heartbeat(), r.to_autopilot);
+    next_heartbeat_us_ += 1'000'000;
+  }
+  if (now_us >= next_timesync_us_) {
+    send(ts_.make_request(now_us), r.to_autopilot);
+    next_timesync_us_ += ts_.valid() ? 1'000'000 : 200'000;  // converge fast, then 1 Hz
+  }
+  r.out = stack_.step(now_us);
+  const auto time_boot_ms = static_cast<std::uint32_t>((now_us - start_us_) / 1000);
+  const auto state = seq_.state();
+  const bool engaging = state == ap::Sequencer::State::Streaming ||
+                        state == ap::Sequencer::State::Requested ||
+                        state == ap::Sequencer::State::Engaged;
+  if (!abort_requested_ && engaging) {
+    std::array<double, 4> q{1, 0, 0, 0};
+    double thrust = cfg_.stack.attitude.hover_thrust;
+    if (r.out.send_setpoint) {
+      const core::Quat& qs = r.out.setpoint.q_W_B;
+      q = {qs.w(), qs.x(), qs.y(), qs.z()};
+      thrust = r.out.setpoint.thrust_norm;
+    } else {
+      // Level at the current heading: what the vehicle does if offboard engages before the
+      // mission takes control.
+      const double yaw = core::yaw_of(q_W_B_.toRotationMatrix());
+      q = {std::cos(yaw / 2), 0, 0, std::sin(yaw / 2)};
+    }
+    if (auto sp = ap::attitude_setpoint(q, thrust, time_boot_ms, cfg_.autopilot)) {
+      send(*sp, r.to_autopilot);
+      seq_.note_setpoint_sent(now_us);
+      r.sent_setpoint = true;
+      for (std::size_t i = 0; i < 4; ++i) r.q[i] = sp->q[i];
+      r.thrust = sp->thrust;
+    }
+  }
+  if (r.out.request_disarm && !disarm_requested_) {
+    seq_.request_disarm(true, now_us);  // docked: PX4/ArduPilot need the force code in flight
+    disarm_requested_ = true;
+  }
+  if (abort_requested_ && !abort_sent_) {
+    send(ap::hold_mode_command(cfg_.mode.flavour, cfg_.autopilot), r.to_autopilot);
+    abort_sent_ = true;
+  }
+  auto o = seq_.tick(now_us);
+  if (o.command) send(*o.command, r.to_autopilot);
+  r.events = o.events;
+  r.events.pilot_takeover = r.events.pilot_takeover || takeover_;
+  takeover_ = false;
+  if (o.events.pilot_takeover) messages_.push_back("pilot took over (mode change)");
+  if (o.events.command_failed)
+    messages_.push_back("command " + std::to_string(o.events.failed_command) + " failed");
+  r.link_state = seq_.state();
+  r.operator_messages.swap(messages_);
+  return r;
+}
+
+std::string csv_header() {
+  return "t_us,phase,control,link,sent,qw,qx,qy,qz,thrust,p_n,p_e,p_d,v_n,v_e,v_d,yaw,"
+         "gate_cmd,disarm,takeover,link_lost,bytes_out,fnv_out\n";
+}
+
+std::string csv_line(micros_t now_us, const TickResult& r) {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the bytes sent
+  for (std::uint8_t b : r.to_autopilot) h = (h ^ b) * 1099511628211ULL;
+  const auto& d = r.out.diag;
+  char buf[640];
+  std::snprintf(
+      buf, sizeof buf,
+      "%lld,%s,%s,%s,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+      "%.17g,%s,%d,%d,%d,%zu,%016llx\n",
+      static_cast<long long>(now_us), core::to_string(r.out.phase), core::to_string(r.out.control),
+      ap::to_string(r.link_state), r.sent_setpoint ? 1 : 0, static_cast<double>(r.q[0]),
+      static_cast<double>(r.q[1]), static_cast<double>(r.q[2]), static_cast<double>(r.q[3]),
+      static_cast<double>(r.thrust), d.p_hat_m.x(), d.p_hat_m.y(), d.p_hat_m.z(), d.v_hat_mps.x(),
+      d.v_hat_mps.y(), d.v_hat_mps.z(), d.yaw_hat_rad, core::to_string(r.out.gate_command),
+      r.out.request_disarm ? 1 : 0, r.events.pilot_takeover ? 1 : 0, r.events.link_lost ? 1 : 0,
+      r.to_autopilot.size(), static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace airdock::app

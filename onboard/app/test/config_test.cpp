@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: MIT
+// Config validation: a full file maps into the flight core; each mistake gets its own clear error.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "airdock/app/config.hpp"
+
+using namespace airdock::app;
+
+namespace {
+const char* kGood = R"(
+vehicle: {autopilot: ardupilot, mode: guided_nogps, sysid: 3, compid: 1, hover_thrust: 0.42}
+limits: {tilt_max_deg: 30, thrust_min: 0.1, thrust_max: 0.9}
+mission: {max_attempts: 2, observe_min_s: 3, observe_max_s: 20, horizon_min_s: 3, horizon_max_s: 10, bar_yaw_deg: 90}
+geofence: {north_min_m: -50, north_max_m: 60, east_min_m: -40, east_max_m: 40, up_max_m: 25}
+origin: {lat_deg: 40.82, lon_deg: -96.70, height_m: 350}
+devices: {autopilot: "serial:/dev/ttyACM0:921600", gnss: "serial:/dev/ttyUSB0:115200", leader_gnss: "udp:0.0.0.0:14600"}
+loop: {rate_hz: 100}
+)";
+
+ConfigError err(const std::string& text) {
+  auto c = parse_config(text);
+  EXPECT_FALSE(c.has_value()) << text;
+  return c ? ConfigError{} : c.error();
+}
+}  // namespace
+
+TEST(Config, FullFileMapsIntoTheStack) {
+  auto c = parse_config(kGood);
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_EQ(c->mode.flavour, airdock::io::autopilot::Flavour::ArduPilot);
+  EXPECT_EQ(c->mode.mode, 20U);
+  EXPECT_EQ(c->autopilot.sysid, 3);
+  EXPECT_DOUBLE_EQ(c->stack.attitude.hover_thrust, 0.42);
+  EXPECT_NEAR(c->stack.attitude.tilt_max_rad, 30 * std::numbers::pi / 180, 1e-12);
+  EXPECT_EQ(c->stack.mission.max_attempts, 2);
+  EXPECT_EQ(c->stack.mission.observe_min_us, 3'000'000);
+  EXPECT_DOUBLE_EQ(c->stack.planner.T_max_s, 10);
+  EXPECT_EQ(c->stack.planner.geofence.size(), 5U);
+  EXPECT_EQ(c->dev_leader_gnss, "udp:0.0.0.0:14600");
+  EXPECT_DOUBLE_EQ(c->loop_rate_hz, 100);
+  EXPECT_FALSE(summary(*c).empty());
+}
+
+TEST(Config, EachMistakeHasItsOwnError) {
+  EXPECT_EQ(err("vehicle: [1, 2").code, ConfigErrc::Syntax);
+  EXPECT_EQ(err("").code, ConfigErrc::Missing);
+  EXPECT_EQ(err("- a\n- b\n").code, ConfigErrc::BadType);
+  auto e =
+      err("origin: {lat_deg: 1, lon_deg: 2, height_m: 3}\ndevices: {autopilot: udp:0.0.0.0:1}\n");
+  EXPECT_EQ(e.code, ConfigErrc::Missing);
+  EXPECT_EQ(e.message, "vehicle: section missing");
+  e = err(std::string(kGood) + "extras: {a: 1}\n");
+  EXPECT_EQ(e.code, ConfigErrc::UnknownKey);
+  EXPECT_EQ(e.message, "extras: unknown section");
+  std::string typo = kGood;
+  typo.replace(typo.find("tilt_max_deg"), 12, "tilt_max");
+  e = err(typo);
+  EXPECT_EQ(e.code, ConfigErrc::UnknownKey);
+  EXPECT_EQ(e.message, "limits.tilt_max: unknown key");
+  std::string bad = kGood;
+  bad.replace(bad.find("sysid: 3"), 8, "sysid: x");
+  e = err(bad);
+  EXPECT_EQ(e.code, ConfigErrc::BadType);
+  EXPECT_EQ(e.message, "vehicle.sysid: expected an integer, got 'x'");
+  bad = kGood;
+  bad.replace(bad.find("rate_hz: 100"), 12, "rate_hz: 5");
+  e = err(bad);
+  EXPECT_EQ(e.code, ConfigErrc::OutOfRange);
+  EXPECT_EQ(e.message, "loop.rate_hz: 5 is outside [10, 500]");
+  bad = kGood;
+  bad.replace(bad.find("mode: guided_nogps"), 18, "mode: offboard");
+  EXPECT_EQ(err(bad).message, "vehicle.mode: ArduPilot uses 'guided_nogps' or 'guided'");
+  bad = kGood;
+  bad.replace(bad.find("thrust_min: 0.1"), 15, "thrust_min: 0.45");
+  EXPECT_EQ(err(bad).message, "vehicle.hover_thrust must lie between the thrust limits");
+  bad = kGood;
+  bad.replace(bad.find("\"serial:/dev/ttyACM0:921600\""), 28, "\"tcp:1.2.3.4:5\"");
+  EXPECT_EQ(err(bad).code, ConfigErrc::BadType);
+  bad = kGood;
+  bad.replace(bad.find("autopilot: ardupilot"), 20, "autopilot: inav");
+  EXPECT_EQ(err(bad).message, "vehicle.autopilot: 'inav' is not one of px4 | ardupilot");
+}
+
+TEST(Config, LoadResolvesPathsAndChecksTheCalibrationFile) {
+  EXPECT_EQ(load_config("/nonexistent/airdock.yaml").error().code, ConfigErrc::FileMissing);
+}

@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# dock_onboard as a program: clear errors and exit codes, then a live run against fake_autopilot
+# over UDP (offboard engaged only after the setpoint stream), then dock_replay reproducing the
+# run's per-tick outputs bit for bit from its raw log.
+set -u
+ONBOARD=$1 REPLAY=$2 FAKE=$3 WORK=$4
+rm -rf "$WORK" && mkdir -p "$WORK"
+fails=0
+check() {  # check <name> <expected exit> <expected text> <command...>
+  local name=$1 want=$2 text=$3; shift 3
+  out=$("$@" 2>&1); rc=$?
+  if [[ $rc -ne $want ]] || ! grep -q -- "$text" <<<"$out"; then
+    echo "FAIL $name: exit $rc (want $want), output:"; echo "$out"; fails=$((fails + 1))
+  else
+    echo "ok   $name: exit $rc, '$text'"
+  fi
+}
+base_cfg() {  # base_cfg <autopilot spec> <extra yaml>
+  cat <<EOC
+vehicle: {autopilot: px4, sysid: 1, compid: 1}
+origin: {lat_deg: 40.82, lon_deg: -96.70, height_m: 350}
+devices: {autopilot: "$1", command: "udp:127.0.0.1:24701"}
+loop: {rate_hz: 50, autopilot_wait_s: 1.0, heartbeat_timeout_s: 1.0}
+log: {dir: logs}
+$2
+EOC
+}
+base_cfg "udp:127.0.0.1:24540" "" > "$WORK/good.yaml"
+printf 'vehicle: {autopilot: px4, sysid: 300}\n' > "$WORK/bad_range.yaml"
+base_cfg "udp:127.0.0.1:24540" "limits: {tilt_max: 30}" > "$WORK/typo.yaml"
+base_cfg "serial:/dev/airdock-no-such-tty:921600" "" > "$WORK/no_device.yaml"
+base_cfg "udp:127.0.0.1:24540" "camera: {enabled: true, calibration: missing.yaml}" > "$WORK/no_calib.yaml"
+
+check usage 2 "usage" "$ONBOARD"
+check missing-file 2 "cannot read the file" "$ONBOARD" "$WORK/none.yaml"
+check out-of-range 2 "vehicle.sysid: 300 is outside" "$ONBOARD" "$WORK/bad_range.yaml"
+check unknown-key 2 "limits.tilt_max: unknown key" "$ONBOARD" "$WORK/typo.yaml"
+check no-calibration 2 "camera.calibration" "$ONBOARD" "$WORK/no_calib.yaml"
+check check-config 0 "config ok" "$ONBOARD" "$WORK/good.yaml" --check-config
+check missing-device 3 "No such file or directory" "$ONBOARD" "$WORK/no_device.yaml"
+check no-autopilot 4 "no heartbeat from the autopilot" "$ONBOARD" "$WORK/good.yaml"
+
+# Live run: the fake vehicle streams for 4 s; the operator says "start" after 0.5 s; dock_onboard
+# streams setpoints, requests OFFBOARD after 1 s of stream; the fake vehicle stops at 4 s and
+# dock_onboard reports the lost autopilot (exit 4) one heartbeat timeout later.
+rm -rf "$WORK/logs"
+"$FAKE" 24540 24580 4 > "$WORK/fake.txt" 2>&1 &
+fake=$!
+( sleep 0.5; echo start > /dev/udp/127.0.0.1/24701 ) &
+"$ONBOARD" "$WORK/good.yaml" --duration-s 8 > "$WORK/onboard.txt" 2>&1
+rc=$?
+wait $fake; frc=$?
+cat "$WORK/fake.txt"
+tail -4 "$WORK/onboard.txt"
+if [[ $frc -ne 0 ]]; then echo "FAIL live: the fake vehicle never entered OFFBOARD"; fails=$((fails + 1)); fi
+if [[ $rc -ne 4 ]] || ! grep -q "lost the autopilot" "$WORK/onboard.txt"; then
+  echo "FAIL live: dock_onboard exit $rc, want 4 with 'lost the autopilot'"; fails=$((fails + 1))
+fi
+if ! grep -q "operator: start" "$WORK/onboard.txt"; then echo "FAIL live: start command not seen"; fails=$((fails + 1)); fi
+log=$(ls "$WORK"/logs/*.adlog | head -1)
+check replay-bit-for-bit 0 "outputs identical" "$REPLAY" "$log" --expect "${log%.adlog}.csv" --out "$WORK/replay.csv"
+if ! grep -q ",engaged," "${log%.adlog}.csv"; then echo "FAIL live: never engaged in the csv"; fails=$((fails + 1)); fi
+# A corrupted log is refused with a clear error.
+printf 'garbage' > "$WORK/bad.adlog"
+check replay-bad-log 5 "not an airdock log" "$REPLAY" "$WORK/bad.adlog"
+echo "$fails failures"
+exit $((fails > 0))

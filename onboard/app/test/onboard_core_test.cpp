@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: MIT
+// OnboardCore as a timeline: PX4 heartbeats, the operator's start, the setpoint stream before
+// the OFFBOARD request, engagement, pilot takeover, abort to hold mode; then the same records fed
+// to a second core give byte-identical outputs (the replay property).
+#include <gtest/gtest.h>
+
+#include "airdock/app/onboard_core.hpp"
+#include "airdock/io/mavlink_messages.hpp"
+#include "airdock/io/ubx.hpp"
+
+using namespace airdock;
+using namespace airdock::app;
+namespace mav = airdock::io::mavlink;
+
+namespace {
+OnboardConfig config() {
+  auto c = parse_config(R"(
+vehicle: {autopilot: px4}
+origin: {lat_deg: 40.82, lon_deg: -96.70, height_m: 350}
+devices: {autopilot: "udp:0.0.0.0:14540"}
+)");
+  EXPECT_TRUE(c) << c.error().message;
+  return *c;
+}
+
+template <typename T>
+Record frame(const T& m, micros_t t, mav::Sender& s) {
+  std::array<std::uint8_t, mav::kMaxFrameLen> b{};
+  const std::size_t n = s.encode(m, b);
+  return Record{RecordKind::AutopilotRx, t,
+                std::vector<std::uint8_t>(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(n))};
+}
+
+std::vector<mav::Frame> frames_of(const std::vector<std::uint8_t>& bytes) {
+  mav::FrameParser p;
+  p.feed(bytes);
+  std::vector<mav::Frame> out;
+  while (auto r = p.next())
+    if (r->has_value()) out.push_back(r->value());
+  return out;
+}
+
+// A scripted session: records plus tick times.
+std::vector<Record> session() {
+  std::vector<Record> recs;
+  mav::Sender px4(1, 1);
+  recs.push_back(Record{RecordKind::Config, 0, {}});
+  std::uint32_t mode = 3;
+  for (micros_t t = 1'000'000; t < 5'000'000; t += 20'000) {
+    if (t % 500'000 == 0) {
+      if (t == 3'000'000) mode = 6;  // the vehicle reports OFFBOARD
+      if (t == 4'500'000) mode = 3;  // the pilot flips back to POSCTL
+      recs.push_back(frame(mav::Heartbeat{2, 12, 129, mode << 16, 4, 3}, t + 100, px4));
+    }
+    mav::HighresImu imu;
+    imu.time_usec = static_cast<std::uint64_t>(t);
+    imu.zacc = -9.8F;
+    recs.push_back(frame(imu, t + 200, px4));
+    if (t == 1'200'000)
+      recs.push_back(Record{RecordKind::CommandRx, t + 300, {'s', 't', 'a', 'r', 't', '\n'}});
+    if (t == 2'000'000) {
+      io::ubx::NavPvt p;
+      p.itow_ms = 1000;
+      p.flags = 0x83;
+      p.lat_e7 = 408'200'000;
+      p.lon_e7 = -967'000'000;
+      p.height_mm = 360'000;
+      p.h_acc_mm = 14;
+      p.v_acc_mm = 20;
+      recs.push_back(Record{RecordKind::GnssRx, t + 400, io::ubx::encode(p)});
+    }
+    recs.push_back(Record{RecordKind::Tick, t + 1000, {}});
+  }
+  return recs;
+}
+}  // namespace
+
+TEST(OnboardCore, EngagesAfterTheStreamAndSeesTheTakeover) {
+  OnboardCore core(config());
+  ASSERT_TRUE(core.ok());
+  micros_t first_setpoint = -1, mode_request = -1;
+  bool engaged = false, takeover = false;
+  for (const Record& r : session()) {
+    if (r.kind != RecordKind::Tick) {
+      core.on_record(r);
+      continue;
+    }
+    const TickResult res = core.tick(r.t_us);
+    for (const mav::Frame& f : frames_of(res.to_autopilot)) {
+      if (f.msgid == mav::SetAttitudeTarget::kId && first_setpoint < 0) first_setpoint = r.t_us;
+      if (f.msgid == mav::CommandLong::kId && mode_request < 0) {
+        const auto c = mav::decode<mav::CommandLong>(f).value();
+        EXPECT_EQ(c.command, 176);
+        EXPECT_EQ(c.param[1], 6.0F);
+        mode_request = r.t_us;
+      }
+    }
+    engaged = engaged || res.link_state == io::autopilot::Sequencer::State::Engaged;
+    takeover = takeover || res.events.pilot_takeover;
+  }
+  EXPECT_EQ(first_setpoint, 1'201'000);                 // first tick after "start"
+  EXPECT_GE(mode_request - first_setpoint, 1'000'000);  // a full second of stream first
+  EXPECT_TRUE(engaged);
+  EXPECT_TRUE(takeover);
+  EXPECT_EQ(core.counters().own_fixes, 1U);
+  EXPECT_GT(core.counters().imu, 100U);
+}
+
+TEST(OnboardCore, ReplayOfTheSameRecordsIsBitIdentical) {
+  std::string a, b;
+  for (std::string* out : {&a, &b}) {
+    OnboardCore core(config());
+    for (const Record& r : session()) {
+      if (r.kind == RecordKind::Tick)
+        *out += csv_line(r.t_us, core.tick(r.t_us));
+      else
+        core.on_record(r);
+    }
+  }
+  EXPECT_GT(a.size(), 10000U);
+  EXPECT_EQ(a, b);
+}
+
+TEST(OnboardCore, AbortSendsHoldModeAndStopsSetpoints) {
+  OnboardCore core(config());
+  mav::Sender px4(1, 1);
+  core.on_record(frame(mav::Heartbeat{2, 12, 129, 3U << 16, 4, 3}, 0, px4));
+  core.on_record(Record{RecordKind::CommandRx, 10, {'s', 't', 'a', 'r', 't'}});
+  EXPECT_TRUE(core.tick(20).sent_setpoint);
+  core.on_record(Record{RecordKind::CommandRx, 30, {'a', 'b', 'o', 'r', 't'}});
+  const TickResult r = core.tick(40);
+  EXPECT_FALSE(r.sent_setpoint);
+  bool hold = false;
+  for (const auto& f : frames_of(r.to_autopilot))
+    if (f.msgid == mav::CommandLong::kId) hold = mav::decode<mav::CommandLong>(f)->param[1] == 4.0F;
+  EXPECT_TRUE(hold);
+  core.on_record(Record{RecordKind::CommandRx, 50, {'x'}});
+  EXPECT_EQ(core.counters().unknown_commands, 1U);
+}
