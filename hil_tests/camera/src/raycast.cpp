@@ -96,11 +96,16 @@ Rays::Rays(const perception::CameraCalibration& c) : c_(c) {
   bool has_dist = false;
   for (double k : c.dist) has_dist = has_dist || k != 0.0;
   if (!has_dist) return;
-  map_.create(c.height_px + 1, c.width_px + 1, CV_64FC2);
-  for (int j = 0; j <= c.height_px; ++j) {
+  // The undistortion is smooth: an exact solve every kStep pixel corners and bilinear
+  // interpolation in between is within ~1e-3 px for machine-vision lenses, 16x cheaper to build.
+  const int gw = c.width_px / kStep + 2;
+  const int gh = c.height_px / kStep + 2;
+  map_.create(gh, gw, CV_64FC2);
+  for (int j = 0; j < gh; ++j) {
     auto* row = map_.ptr<cv::Vec2d>(j);
-    for (int i = 0; i <= c.width_px; ++i) {
-      const Eigen::Vector2d xn = perception::undistort_to_normalized(c, {i - 0.5, j - 0.5});
+    for (int i = 0; i < gw; ++i) {
+      const Eigen::Vector2d xn =
+          perception::undistort_to_normalized(c, {i * kStep - 0.5, j * kStep - 0.5});
       row[i] = cv::Vec2d(xn.x(), xn.y());
     }
   }
@@ -110,7 +115,15 @@ Eigen::Vector2d Rays::corner(int i, int j) const {
   if (map_.empty()) {
     return {(i - 0.5 - c_.cx_px) / c_.fx_px, (j - 0.5 - c_.cy_px) / c_.fy_px};
   }
-  const cv::Vec2d v = map_.at<cv::Vec2d>(j, i);
+  const int gi = std::min(i / kStep, map_.cols - 2);
+  const int gj = std::min(j / kStep, map_.rows - 2);
+  const double fx = static_cast<double>(i - gi * kStep) / kStep;
+  const double fy = static_cast<double>(j - gj * kStep) / kStep;
+  const cv::Vec2d a = map_.at<cv::Vec2d>(gj, gi);
+  const cv::Vec2d b = map_.at<cv::Vec2d>(gj, gi + 1);
+  const cv::Vec2d d = map_.at<cv::Vec2d>(gj + 1, gi);
+  const cv::Vec2d e = map_.at<cv::Vec2d>(gj + 1, gi + 1);
+  const cv::Vec2d v = (1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * d + fx * e);
   return {v[0], v[1]};
 }
 

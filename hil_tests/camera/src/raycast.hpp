@@ -52,8 +52,9 @@ class Rays {
   [[nodiscard]] bool distorted() const { return !map_.empty(); }
 
  private:
+  static constexpr int kStep = 4;  // pixel corners between exact solves
   perception::CameraCalibration c_;
-  cv::Mat map_;  // CV_64FC2 (H+1) x (W+1) when the lens has distortion
+  cv::Mat map_;  // CV_64FC2 coarse grid of undistorted rays when the lens has distortion
 };
 
 // Projects object vertices to fill scene.bounds and min_feature_px; returns the union rect

@@ -5,6 +5,7 @@
 #include "airdock/camera/synthetic_camera.hpp"
 
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -185,4 +186,20 @@ TEST(SyntheticCamera, DefaultMountKeepsTagInViewUntilLastHalfMetre) {
   }
   std::printf("default mount: tag fully in view down to a gate-to-bar distance of %.2f m\n",
               closest_in_view);
+}
+
+TEST(SyntheticCamera, SameCalibrationFileDrivesCameraAndDetector) {
+  const std::string path = testing::TempDir() + "/airdock_default_camera.yml";
+  ASSERT_TRUE(ap::save_calibration(path, ac::default_calibration()).has_value());
+  const auto loaded = ap::load_calibration(path);
+  ASSERT_TRUE(loaded.has_value());
+  ac::ImageEffects fx = clean();
+  auto a = ac::SyntheticCamera::create(ac::default_calibration(), {}, fx);
+  auto b = ac::SyntheticCamera::create(*loaded, {}, fx);
+  ASSERT_TRUE(a && b);
+  const ap::RigidPose tag = ac::upright_tag_pose({3.0, 0.2, -0.3}, -Eigen::Vector3d::UnitX());
+  const cv::Mat ia = a->render(camera_looking_north(), tag, 0);
+  const cv::Mat ib = b->render(camera_looking_north(), tag, 0);
+  EXPECT_EQ(cv::norm(ia, ib, cv::NORM_INF), 0.0);
+  EXPECT_TRUE(ap::TagDetector::create(ac::detector_config_for({}), *loaded).has_value());
 }
