@@ -65,11 +65,8 @@ struct Limits {
 
 // Extremes of the cubic acceleration of one axis on [t1, t2]: candidates are the ends and the
 // roots of the quadratic jerk alpha/2 t^2 + beta t + gamma inside the section.
+// lo / hi enter with the end values and leave with the extremes over the section.
 inline void acc_range(const MinJerkAxis& ax, double t1, double t2, double& lo, double& hi) {
-  double a1 = ax.acc(t1);
-  double a2 = ax.acc(t2);
-  lo = std::min(a1, a2);
-  hi = std::max(a1, a2);
   const double qa = 0.5 * ax.alpha;
   const double qb = ax.beta;
   const double qc = ax.gamma;
@@ -97,40 +94,43 @@ inline void acc_range(const MinJerkAxis& ax, double t1, double t2, double& lo, d
   }
 }
 
-// max |j| of one axis on [t1, t2]: the quadratic's ends and its vertex.
-inline double jerk_absmax(const MinJerkAxis& ax, double t1, double t2) {
-  double m = std::max(std::abs(ax.jerk(t1)), std::abs(ax.jerk(t2)));
-  if (ax.alpha != 0.0) {
-    const double tv = -ax.beta / ax.alpha;
-    if (tv > t1 && tv < t2) m = std::max(m, std::abs(ax.jerk(tv)));
-  }
-  return m;
+// The state needed at a section end: acceleration and jerk (computed once per point).
+struct EndPoint {
+  double t;
+  Vec3 a;
+  Vec3 j;
+};
+
+inline EndPoint at(const Primitive3& prim, double t) {
+  return {t, prim.acc(t), prim.jerk(t)};
 }
 
-InputFeasibility point_check(const Primitive3& prim, const Limits& L, double t) {
-  const double f = thrust_at(prim, t);
-  if (!std::isfinite(f)) return InputFeasibility::kIndeterminable;
-  if (f > L.fmax) return InputFeasibility::kInfeasibleThrustHigh;
-  if (f < L.fmin) return InputFeasibility::kInfeasibleThrustLow;
-  if (tilt_rate_at(prim, t) > L.wmax) return InputFeasibility::kInfeasibleRates;
+InputFeasibility point_check(const Limits& L, const EndPoint& e) {
+  const Vec3 f = e.a - gravity_ned();
+  const double fn2 = f.squaredNorm();
+  if (!std::isfinite(fn2)) return InputFeasibility::kIndeterminable;
+  if (fn2 > L.fmax * L.fmax) return InputFeasibility::kInfeasibleThrustHigh;
+  if (fn2 < L.fmin * L.fmin) return InputFeasibility::kInfeasibleThrustLow;
+  // Exact tilt rate |j - n (n.j)| / |f| (squared, no square root needed).
+  const double fj = f.dot(e.j);
+  const double w2 = (e.j.squaredNorm() - fj * fj / fn2) / fn2;
+  if (w2 > L.wmax * L.wmax) return InputFeasibility::kInfeasibleRates;
   return InputFeasibility::kFeasible;
 }
 
-InputFeasibility section(const Primitive3& prim, const Limits& L, double t1, double t2) {
-  // A sampled point outside the limits settles "infeasible" (exact, not a bound).
-  InputFeasibility r = point_check(prim, L, t1);
-  if (r != InputFeasibility::kFeasible) return r;
-  r = point_check(prim, L, t2);
-  if (r != InputFeasibility::kFeasible) return r;
-
+// [t1, t2] whose ends have already passed point_check.
+InputFeasibility section(const Primitive3& prim, const Limits& L, const EndPoint& e1,
+                         const EndPoint& e2) {
+  const double t1 = e1.t;
+  const double t2 = e2.t;
   const double g = kGravity_mps2;
   double fmax_sq = 0.0;
   double fmin_sq = 0.0;
   double jmax_sq = 0.0;
   for (int i = 0; i < 3; ++i) {
     const MinJerkAxis& ax = prim.axis[static_cast<std::size_t>(i)];
-    double lo = 0.0;
-    double hi = 0.0;
+    double lo = std::min(e1.a[i], e2.a[i]);
+    double hi = std::max(e1.a[i], e2.a[i]);
     acc_range(ax, t1, t2, lo, hi);
     if (i == 2) {  // specific force = a - g, g along +d
       lo -= g;
@@ -142,7 +142,11 @@ InputFeasibility section(const Primitive3& prim, const Limits& L, double t1, dou
     } else if (hi < 0.0) {
       fmin_sq += hi * hi;
     }
-    const double jm = jerk_absmax(ax, t1, t2);
+    double jm = std::max(std::abs(e1.j[i]), std::abs(e2.j[i]));
+    if (ax.alpha != 0.0) {
+      const double tv = -ax.beta / ax.alpha;
+      if (tv > t1 && tv < t2) jm = std::max(jm, std::abs(ax.jerk(tv)));
+    }
     jmax_sq += jm * jm;
   }
   // Paper §IV-A: thrust bounded by the box of accelerations, body rate by |j| / f_min_box.
@@ -151,10 +155,13 @@ InputFeasibility section(const Primitive3& prim, const Limits& L, double t1, dou
     return InputFeasibility::kFeasible;
   }
   if (!(t2 - t1 > L.min_section)) return InputFeasibility::kIndeterminable;
-  const double tm = 0.5 * (t1 + t2);
-  r = section(prim, L, t1, tm);
+  const EndPoint em = at(prim, 0.5 * (t1 + t2));
+  // A sampled point outside the limits settles "infeasible" (exact, not a bound).
+  const InputFeasibility rm = point_check(L, em);
+  if (rm != InputFeasibility::kFeasible) return rm;
+  const InputFeasibility r = section(prim, L, e1, em);
   if (r != InputFeasibility::kFeasible) return r;
-  return section(prim, L, tm, t2);
+  return section(prim, L, em, e2);
 }
 
 }  // namespace
@@ -174,8 +181,13 @@ InputFeasibility check_input(const Primitive3& prim, const InputLimits& lim, dou
   }
   const double t1 = std::clamp(t1_s, 0.0, prim.T_s);
   const double t2 = std::clamp(t2_s, 0.0, prim.T_s);
-  if (!(t2 > t1)) return point_check(prim, L, t1);
-  return section(prim, L, t1, t2);
+  const EndPoint e1 = at(prim, t1);
+  InputFeasibility r = point_check(L, e1);
+  if (r != InputFeasibility::kFeasible || !(t2 > t1)) return r;
+  const EndPoint e2 = at(prim, t2);
+  r = point_check(L, e2);
+  if (r != InputFeasibility::kFeasible) return r;
+  return section(prim, L, e1, e2);
 }
 
 namespace {

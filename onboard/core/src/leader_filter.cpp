@@ -100,6 +100,9 @@ void update_axis(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P,
   x += K * nu;
   P -= K * PHt.transpose();
   P = 0.5 * (P + P.transpose());
+  // Cross-covariances of an unobserved state (the bias while only vision arrives) decay
+  // geometrically; flush them before they become denormal (x86 denormals cost ~100x).
+  P = (P.array().abs() < 1e-100).select(0.0, P);
 }
 
 }  // namespace
