@@ -25,3 +25,17 @@ endfunction()
 
 airdock_fuzzer(fuzz_mavlink mavlink fuzz_mavlink.cpp)
 airdock_fuzzer(fuzz_ubx ubx fuzz_ubx.cpp)
+
+# The config loader lives in onboard/app, which the fuzz preset does not build: compile its one
+# source here (it needs only yaml-cpp and the header-only parts of the core's config structs).
+find_package(yaml-cpp QUIET)
+find_package(Eigen3 3.3 QUIET NO_MODULE)
+set(_app ${CMAKE_CURRENT_SOURCE_DIR}/../../app)
+if(yaml-cpp_FOUND AND Eigen3_FOUND AND EXISTS ${_app}/src/config.cpp)
+  airdock_fuzzer(fuzz_config config fuzz_config.cpp ${_app}/src/config.cpp)
+  target_include_directories(fuzz_config PRIVATE ${_app}/include
+                             ${CMAKE_CURRENT_SOURCE_DIR}/../../core/include)
+  target_link_libraries(fuzz_config PRIVATE yaml-cpp Eigen3::Eigen)
+else()
+  message(STATUS "fuzz_config not built (needs yaml-cpp, Eigen and onboard/app)")
+endif()

@@ -1,0 +1,3 @@
+vehicle: &a {autopilot: px4}
+origin: *a
+devices: [1, 2]
