@@ -44,6 +44,8 @@ struct Runner {
   bool quit = false;
   micros_t step_request_us = 0;
   std::uint32_t tx_failed = 0;
+  micros_t bus_off_until_us = 0;
+  static constexpr micros_t kBusOffRecovery_us = 10'000;
 
   void handle_line(const std::string& line) {
     double v = 0;
@@ -81,7 +83,7 @@ struct Runner {
   }
   bool stdin_open = true;
 
-  void receive_all() {
+  void receive_all(micros_t local_now_us) {
     for (;;) {
       auto item = bus->receive(0);
       if (!item) return;
@@ -90,10 +92,14 @@ struct Runner {
           emu->on_frame(item->frame);
           break;
         case RxItem::Kind::BusOff:
+          // The bxCAN recovers by itself (automatic bus-off management: 128 x 11 recessive bits,
+          // 1.4 ms at 1 Mbit/s); the emulated controller stays off for kBusOffRecovery_us.
           emu->set_bus_off(true);
+          bus_off_until_us = local_now_us + kBusOffRecovery_us;
           break;
         case RxItem::Kind::Restarted:
           emu->set_bus_off(false);
+          bus_off_until_us = 0;
           break;
         case RxItem::Kind::BusError:
           break;  // the node sees error counters through the HAL only
@@ -102,6 +108,10 @@ struct Runner {
   }
 
   void advance(micros_t local_us) {
+    if (bus_off_until_us != 0 && local_us >= bus_off_until_us) {
+      emu->set_bus_off(false);
+      bus_off_until_us = 0;
+    }
     out.clear();
     emu->advance_to(local_us, out);
     for (const auto& f : out) {
@@ -185,7 +195,7 @@ int main(int argc, char** argv) {
       while (r.step_request_us >= 1000) {
         r.step_request_us -= 1000;
         sim += 1000;
-        r.receive_all();
+        r.receive_all(sim);
         r.advance(sim);
       }
       std::printf("AT %lld\n", static_cast<long long>(sim));
@@ -195,8 +205,8 @@ int main(int argc, char** argv) {
 
   while (!r.quit) {
     if (r.stdin_open) r.read_stdin(0);
-    r.receive_all();
     const micros_t now = monotonic_now_us();
+    r.receive_all(now);
     // After a stop (SIGSTOP) the loop catches up iteration by iteration, as a gate whose
     // clock kept running; its frames then leave in a burst.
     r.advance(now);

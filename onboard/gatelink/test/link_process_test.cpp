@@ -495,6 +495,12 @@ TEST_F(GateProcess, BusOffErrorFrameReported) {
   ASSERT_EQ(::write(s, &cf, sizeof cf), static_cast<ssize_t>(sizeof cf)) << std::strerror(errno);
   ::close(s);
   EXPECT_TRUE(node_->run_until([&] { return link_.counters().bus_off >= 1; }, 2 * kSecond));
+  // The emulated gate saw it too: it recovers, reports the bus-off as a Fault event and counts it.
+  LinkEvent fault;
+  ASSERT_TRUE(wait_event(gc::Event::Fault, fault));
+  EXPECT_EQ(fault.gate_event.detail, static_cast<std::uint8_t>(gc::FaultBit::CanBusOff));
+  EXPECT_TRUE(wait_remote(gc::CounterIndex::BusOffEvents, 1));
+  EXPECT_EQ(link_.status().state, gc::GateState::Open);
 }
 #endif
 
