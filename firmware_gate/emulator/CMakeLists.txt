@@ -25,3 +25,8 @@ if(AIRDOCK_TESTS)
   airdock_gtest(gate_emulator_test LABEL gate SOURCES test/emulator_test.cpp
                 LIBS airdock_gate_emulator)
 endif()
+if(AIRDOCK_TESTS)
+  add_test(NAME gate_emulator_cli
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/emulator_cli_test.sh $<TARGET_FILE:dock_gate_emulator>)
+  set_tests_properties(gate_emulator_cli PROPERTIES LABELS gate TIMEOUT 30)
+endif()
