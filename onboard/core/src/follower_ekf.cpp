@@ -204,12 +204,14 @@ EkfUpdate FollowerEkf::update_gnss(const GnssFix& fix, airdock::micros_t now_us)
     nu.tail<3>() = fix.v_mps - x.segment<3>(3);
     r.tail<3>() = fix.sigma_v_mps.cwiseAbs2();
   }
-  const Eigen::MatrixXd Hm = H.topRows(m);
-  Eigen::MatrixXd S = Hm * P * Hm.transpose();
-  S.diagonal() += r.head(m);
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+  // Fixed 6 rows (no allocation): without velocity the velocity rows of H and nu are zero
+  // and their r is 1, which contributes exactly nothing to the update or the NIS.
+  const Eigen::Matrix<double, 6, kN>& Hm = H;
+  Eigen::Matrix<double, 6, 6> S = Hm * P * Hm.transpose();
+  S.diagonal() += r;
+  Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(S);
   if (ldlt.info() != Eigen::Success) return EkfUpdate::kRejectBadInput;
-  const Eigen::VectorXd nuv = nu.head(m);
+  const Eigen::Matrix<double, 6, 1>& nuv = nu;
   last_nis_ = nuv.dot(ldlt.solve(nuv));
   const double gate = m == 6 ? cfg_.nis_gate_3dof * (22.46 / 16.27) : cfg_.nis_gate_3dof;
   if (!(last_nis_ <= gate)) {
@@ -223,13 +225,13 @@ EkfUpdate FollowerEkf::update_gnss(const GnssFix& fix, airdock::micros_t now_us)
     return EkfUpdate::kReset;
   }
   consecutive_rejects_ = 0;
-  const Eigen::MatrixXd PHt = P * Hm.transpose();
-  const Eigen::MatrixXd K = ldlt.solve(PHt.transpose()).transpose();
+  const Eigen::Matrix<double, kN, 6> PHt = P * Hm.transpose();
+  const Eigen::Matrix<double, kN, 6> K = ldlt.solve(PHt.transpose()).transpose();
   StateVec xn = x + K * nuv;
   xn(6) = wrap_pi(xn(6));
   // Joseph form keeps P symmetric positive.
   const StateMat IKH = StateMat::Identity() - K * Hm;
-  const Eigen::MatrixXd Rm = r.head(m).asDiagonal();
+  const Eigen::Matrix<double, 6, 6> Rm = r.asDiagonal();
   const StateMat Pn = IKH * P * IKH.transpose() + K * Rm * K.transpose();
   replay_from(k, xn, Pn);
   return EkfUpdate::kFused;
