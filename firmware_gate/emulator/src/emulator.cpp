@@ -8,7 +8,10 @@ micros_t gate_start_us(micros_t local_us, std::int64_t offset_us) {
 }
 
 Emulator::Emulator(const EmulatorOptions& o)
-    : offset_us_(o.gate_clock_offset_us), script_(o.script), host_(o.host) {}
+    : offset_us_(o.gate_clock_offset_us),
+      loop_period_us_(o.host.loop_period_us),
+      script_(o.script),
+      host_(o.host) {}
 
 int Emulator::advance_to(micros_t local_us, std::vector<gatecan::CanFrame>& out) {
   if (!started_) {
@@ -17,8 +20,12 @@ int Emulator::advance_to(micros_t local_us, std::vector<gatecan::CanFrame>& out)
     start_local_us_ = host_.now_us() - offset_us_;
   }
   const micros_t target = local_us + offset_us_;
+  const micros_t period = loop_period_us_;
   int n = 0;
   while (host_.now_us() < target) {
+    // The last iteration runs at exactly the caller's time: an MCU timer is continuous, and a
+    // GateTime stamp late by up to one loop period would bias the onboard clock estimate by it.
+    if (target - host_.now_us() < period) host_.hal().clock.now_us = target;
     if (script_)
       host_.set_force_n(
           static_cast<float>(script_->at(host_.now_us() - offset_us_ - start_local_us_)));

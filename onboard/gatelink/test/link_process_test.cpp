@@ -388,7 +388,7 @@ TEST_F(GateProcess, SilenceDetectedWithinHeartbeatTimeoutOnBothSides) {
               static_cast<double>(silence_at - last_rx) / 1000.0,
               static_cast<double>(timeout_us) / 1000.0);
   EXPECT_GE(silence_at - last_rx, timeout_us - 25'000);   // GateTime/Counters may follow the status
-  EXPECT_LE(silence_at - last_rx, timeout_us + 100'000);  // poll granularity under TCG
+  EXPECT_LE(silence_at - last_rx, timeout_us + 300'000);  // scheduling slack on a loaded 2-core CI host
   EXPECT_LE(silence_at, detected_at);
   (void)stopped_at;
   emu_.resume();

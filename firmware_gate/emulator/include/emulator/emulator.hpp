@@ -3,10 +3,11 @@
 // the host HAL) placed on an outside time line, with its load-cell input scripted.
 //
 // Time: advance_to(local_us) runs the gate's 1 kHz loop until its clock reaches
-//   local_us + gate_clock_offset_us, so the gate's u32 microsecond clock (what GateTime and event
-//   stamps carry) is u32(local_us + offset): a test that knows the offset knows the truth for the
-//   onboard clock estimate; an offset near 2^32 - now crosses the wrap. local_us is whatever the
-//   caller uses: CLOCK_MONOTONIC in real time, a simulated clock when stepped.
+//   local_us + gate_clock_offset_us (missed periods are caught up one iteration each; the last
+//   iteration runs at exactly that time), so the gate's u32 microsecond clock (what GateTime and
+//   event stamps carry) is u32(local_us + offset): a test that knows the offset knows the truth for
+//   the onboard clock estimate; an offset near 2^32 - now crosses the wrap. local_us is whatever
+//   the caller uses: CLOCK_MONOTONIC in real time, a simulated clock when stepped.
 // Load cell: set_force_n() (newtons on the gauge), feed_counts() (raw samples), or a ForceScript
 //   (times since the first advance_to) applied before every loop iteration; in the bench build
 //   the node takes BenchLoadCell frames from the bus instead.
@@ -49,6 +50,7 @@ class Emulator {
 
  private:
   std::int64_t offset_us_;
+  micros_t loop_period_us_;
   const ForceScript* script_;
   gate::host::GateHost host_;
   bool started_ = false;
