@@ -4,11 +4,16 @@
 // model choice, divergence.
 #include "airdock/core/leader_filter.hpp"
 
+#include <algorithm>
+#include <cstdio>
+#include <numbers>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
+#include "airdock/core/leader_ls.hpp"
 #include "test_util.hpp"
 
 namespace airdock::core {
@@ -242,6 +247,84 @@ TEST(LeaderFilter, PredictErrors) {
   f.fuse_vision(0, Vec3::Zero(), Vec3::Constant(0.1), 0);
   EXPECT_EQ(f.predict(100'000'000).error(), PredictError::kTooFarAhead);
   EXPECT_EQ(f.predict(-10'000'000).error(), PredictError::kTooOld);
+}
+
+}  // namespace
+}  // namespace airdock::core
+
+namespace airdock::core {
+namespace {
+
+// Ours vs the paper's estimator on the same measurement streams: a zipline bar (0.5 m/s,
+// sagging path), GNSS 10 Hz with 100 ms latency, an antenna 0.3 m above the bar and a 3 cm
+// GNSS-vision offset; tag 30 Hz with 40 ms latency, 0.2 m above the bar. 10 s of
+// observation, prediction 7 s ahead (the paper's horizons are 5-9.5 s).
+TEST(LeaderFilter, BeatsThePaperBaselineOnTheSameData) {
+  std::vector<double> e_ours, e_paper, e_paper_lever;
+  for (int r = 0; r < 40; ++r) {
+    test::Rng rng(static_cast<std::uint32_t>(7000 + r));
+    LeaderFilterConfig cfg;
+    cfg.r_marker_P_m = Vec3(0, 0, -0.2);
+    cfg.r_antenna_P_m = Vec3(0, 0, -0.3);
+    LeaderFilter ours(cfg);
+    ours.set_platform_yaw(std::numbers::pi / 2);
+    PaperLeaderEstimator paper;
+    PaperLeaderEstimator paper_lever;  // the paper's filter given lever-arm corrected inputs
+    const double v = rng.uni(0.3, 0.65);
+    auto bar = [&](double t) {
+      return Vec3(10.0, -6.0 + v * t, -6.0 + 0.004 * (t - 12.0) * (t - 12.0));
+    };
+    const Vec3 bias(0.03, -0.02, 0.01);
+    struct Meas {
+      airdock::micros_t t_rx, t_cap;
+      bool gnss;
+      Vec3 z;
+    };
+    std::vector<Meas> q;
+    for (airdock::micros_t t = 0; t <= 10'000'000; t += 5000) {
+      const double s = airdock::to_seconds(t);
+      if (t % 100'000 == 0) {
+        q.push_back({t + 100'000, t, true, bar(s) + Vec3(0, 0, -0.3) + bias + rng.gauss3(0.015)});
+      }
+      if (t % 35'000 == 0) {
+        q.push_back({t + 40'000, t, false, bar(s) + Vec3(0, 0, -0.2) + rng.gauss3(0.01)});
+      }
+    }
+    std::stable_sort(q.begin(), q.end(),
+                     [](const Meas& a, const Meas& b) { return a.t_rx < b.t_rx; });
+    for (const Meas& m : q) {
+      if (m.t_rx > 10'000'000) break;
+      if (m.gnss) {
+        ours.fuse_gnss(m.t_cap, m.z, Vec3::Constant(0.015), m.t_rx);
+        paper.add_gps(m.t_rx, m.z);  // the paper: receive order, no lever arm, no latency
+        paper_lever.add_gps(m.t_rx, m.z - Vec3(0, 0, -0.3));
+      } else {
+        ours.fuse_vision(m.t_cap, m.z, Vec3::Constant(0.01), m.t_rx);
+        paper.add_camera(m.t_rx, m.z);
+        paper_lever.add_camera(m.t_rx, m.z - Vec3(0, 0, -0.2));
+      }
+    }
+    const airdock::micros_t tf = 17'000'000;
+    auto po = ours.predict(tf);
+    auto pp = paper.predict(tf);
+    ASSERT_TRUE(po && pp);
+    e_ours.push_back((po->p_m - bar(17.0)).norm());
+    e_paper.push_back((pp->p_m - bar(17.0)).norm());
+    e_paper_lever.push_back((paper_lever.predict(tf)->p_m - bar(17.0)).norm());
+  }
+  std::sort(e_ours.begin(), e_ours.end());
+  std::sort(e_paper.begin(), e_paper.end());
+  std::sort(e_paper_lever.begin(), e_paper_lever.end());
+  const double med_o = e_ours[e_ours.size() / 2], med_p = e_paper[e_paper.size() / 2];
+  const double p90_o = e_ours[e_ours.size() * 9 / 10], p90_p = e_paper[e_paper.size() * 9 / 10];
+  std::printf("7 s prediction error: ours median %.3f p90 %.3f m; paper median %.3f p90 %.3f m\n",
+              med_o, p90_o, med_p, p90_p);
+  std::printf("paper with lever-arm corrected inputs: median %.3f p90 %.3f m\n",
+              e_paper_lever[e_paper_lever.size() / 2],
+              e_paper_lever[e_paper_lever.size() * 9 / 10]);
+  EXPECT_LT(med_o, 0.5 * med_p);
+  EXPECT_LT(med_o, e_paper_lever[e_paper_lever.size() / 2]);
+  EXPECT_LT(p90_o, p90_p);
 }
 
 }  // namespace
