@@ -2,6 +2,16 @@
 # onboard/app: dock_onboard (the program on the companion) and dock_replay, on top of
 # airdock_core (the flight core) and airdock_io (the adapters). Library airdock_app holds the
 # config loader, the raw log and the deterministic OnboardCore, so tests and both programs share it.
+# yaml-cpp: Debian's libyaml-cpp-dev is for the host only. In a cross build the app is skipped
+# unless a target-architecture libyaml-cpp is installed (multiarch libyaml-cpp-dev:armhf); the
+# host's CMake package would otherwise be found and link x86-64 code into an ARM program.
+if(CMAKE_CROSSCOMPILING)
+  find_library(AIRDOCK_APP_YAMLCPP_TARGET yaml-cpp)
+  if(NOT AIRDOCK_APP_YAMLCPP_TARGET)
+    message(STATUS "onboard/app skipped: no yaml-cpp for the target (libyaml-cpp-dev:armhf)")
+    return()
+  endif()
+endif()
 find_package(yaml-cpp REQUIRED)
 
 add_library(airdock_app src/config.cpp src/raw_log.cpp src/onboard_core.cpp)

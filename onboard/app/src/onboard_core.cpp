@@ -115,6 +115,18 @@ void OnboardCore::on_mavlink(const mav::Frame& f, micros_t t) {
       const auto a = mav::decode<mav::AttitudeQuaternion>(f).value();
       const core::Quat q(a.q1, a.q2, a.q3, a.q4);
       if (std::isfinite(q.norm()) && q.norm() > 0.5) q_W_B_ = q.normalized();
+      have_quaternion_ = true;
+      ++n_.attitude;
+      break;
+    }
+    case mav::Attitude::kId: {
+      // ArduPilot streams ATTITUDE (Euler, ZYX) rather than ATTITUDE_QUATERNION by default.
+      if (have_quaternion_) break;
+      const auto a = mav::decode<mav::Attitude>(f).value();
+      if (!std::isfinite(a.roll) || !std::isfinite(a.pitch) || !std::isfinite(a.yaw)) break;
+      q_W_B_ = core::Quat(Eigen::AngleAxisd(a.yaw, Vec3::UnitZ()) *
+                          Eigen::AngleAxisd(a.pitch, Vec3::UnitY()) *
+                          Eigen::AngleAxisd(a.roll, Vec3::UnitX()));
       ++n_.attitude;
       break;
     }

@@ -4,6 +4,8 @@
 // to a second core give byte-identical outputs (the replay property).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "airdock/app/onboard_core.hpp"
 #include "airdock/io/mavlink_messages.hpp"
 #include "airdock/io/ubx.hpp"
@@ -136,4 +138,25 @@ TEST(OnboardCore, AbortSendsHoldModeAndStopsSetpoints) {
   EXPECT_TRUE(hold);
   core.on_record(Record{RecordKind::CommandRx, 50, {'x'}});
   EXPECT_EQ(core.counters().unknown_commands, 1U);
+}
+
+TEST(OnboardCore, ArduPilotEulerAttitudeSetsTheHoverHeading) {
+  auto c = parse_config(R"(
+vehicle: {autopilot: ardupilot}
+origin: {lat_deg: 40.82, lon_deg: -96.70, height_m: 350}
+devices: {autopilot: "udp:0.0.0.0:14550"}
+)");
+  ASSERT_TRUE(c);
+  OnboardCore core(*c);
+  mav::Sender apm(1, 1);
+  mav::Heartbeat hb{2, 3, 129, 5, 4, 3};  // ArduCopter LOITER
+  core.on_record(frame(hb, 0, apm));
+  core.on_record(frame(mav::Attitude{10, 0.0F, 0.0F, 1.0F, 0, 0, 0}, 5, apm));  // yaw 1 rad
+  core.on_record(Record{RecordKind::CommandRx, 10, {'s', 't', 'a', 'r', 't'}});
+  const TickResult r = core.tick(20);
+  ASSERT_TRUE(r.sent_setpoint);
+  // Level hover setpoint at the vehicle's heading: q = (cos 0.5, 0, 0, sin 0.5).
+  EXPECT_NEAR(r.q[0], std::cos(0.5), 1e-6);
+  EXPECT_NEAR(r.q[3], std::sin(0.5), 1e-6);
+  EXPECT_NEAR(r.thrust, 0.5, 1e-6);
 }

@@ -9,7 +9,8 @@
 // Mapping of inputs (frames: local NED about the configured origin, body FRD):
 //   HEARTBEAT (autopilot sysid)    -> Sequencer (mode, arming, takeover) and VehicleStatus
 //   COMMAND_ACK, TIMESYNC          -> Sequencer, TimeSync (replies queued for the next tick)
-//   ATTITUDE_QUATERNION + HIGHRES_IMU (or SCALED_IMU if no HIGHRES_IMU) -> ImuSample, stamped
+//   ATTITUDE_QUATERNION (or ATTITUDE, ArduPilot's default) + HIGHRES_IMU (or SCALED_IMU if no
+//     HIGHRES_IMU) -> ImuSample, stamped
 //     on our clock through the TIMESYNC offset (receive time until TIMESYNC has converged)
 //   UBX NAV-PVT (+ NAV-HPPOSLLH of the same epoch) own -> follower GnssFix, capture time from the
 //     TowClock; leader's -> on_leader_gnss; NAV-RELPOSNED (moving base) -> leader = own - rel
@@ -84,6 +85,7 @@ class OnboardCore {
   std::optional<std::pair<std::uint32_t, core::Vec3>> own_last_p_;  // iTOW, NED
   core::Quat q_W_B_ = core::Quat::Identity();
   bool have_highres_ = false;
+  bool have_quaternion_ = false;
   bool armed_ = false;
   micros_t start_us_ = -1;
   micros_t next_heartbeat_us_ = 0;
