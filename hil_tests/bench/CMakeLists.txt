@@ -37,6 +37,10 @@ if(AIRDOCK_TESTS)
     LIBS airdock_bench)
   target_compile_definitions(bench_unit_test PRIVATE
     AIRDOCK_BENCH_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+  airdock_gtest(bench_mission_test LABEL bench TIMEOUT 600
+    SOURCES test/mission_test.cpp LIBS airdock_bench)
+  target_compile_definitions(bench_mission_test PRIVATE
+    AIRDOCK_BENCH_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
   # The paper's campaign, geometric camera, both estimators: long (ASan skips bench-long).
   add_test(NAME bench_campaign_paper
     COMMAND dock_bench campaign paper --jobs 2 --no-logs --no-plots

@@ -51,9 +51,8 @@ int execute(const Campaign& c, const RunOptions& ro, const std::string& out, boo
   std::cout << "outputs: " << out << "/report.md, " << out << "/summary.csv, " << out
             << "/samples.csv" << (ro.write_logs ? ", " + out + "/trials/*.csv" : "")
             << (plotted ? ", " + out + "/fig*.png" : "") << "\n";
-  std::printf("simulated %.0f s in %.1f s wall (%.1fx real time; %.1fx per trial thread)\n",
-              st.sim_s, wall, wall > 0 ? st.sim_s / wall : 0.0,
-              st.wall_s > 0 ? st.sim_s / st.wall_s : 0.0);
+  std::printf("simulated %.0f s in %.1f s wall (%.1fx real time; %.1fx per CPU core)\n", st.sim_s,
+              wall, wall > 0 ? st.sim_s / wall : 0.0, st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0);
   std::printf(
       "docked %d/%d (%.1f %%, 95 %% CI %.1f-%.1f %%), prediction error median %.3f m, "
       "tracking p80 %.3f m / %.3f m/s\n",

@@ -89,6 +89,7 @@ CampaignStats campaign_stats(const std::vector<TrialResult>& rs) {
     for (float x : r.track_verr_mps) tv.push_back(static_cast<double>(x));
     s.sim_s += r.sim_s;
     s.wall_s += r.wall_s;
+    s.cpu_s += r.cpu_s;
   }
   s.rate = s.n ? static_cast<double>(s.docked) / s.n : 0.0;
   wilson95(s.docked, s.n, s.lo95, s.hi95);
@@ -207,10 +208,10 @@ std::string write_outputs(const Campaign& c, const RunOptions& o,
     f << format_report(c, o, rs, st);
     char b[256];
     std::snprintf(b, sizeof b,
-                  "\nsimulated %.0f s in %.1f s of wall time (%.1fx real time overall, %.1fx per "
-                  "trial thread)\n",
+                  "\nsimulated %.0f s in %.1f s of wall time (%.1fx real time overall); %.1fx "
+                  "real time per CPU core (thread CPU time)\n",
                   st.sim_s, wall_total_s, wall_total_s > 0 ? st.sim_s / wall_total_s : 0.0,
-                  st.wall_s > 0 ? st.sim_s / st.wall_s : 0.0);
+                  st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0);
     f << b;
   }
   return "";

@@ -250,6 +250,8 @@ void parse_into(const YAML::Node& root, Scenario& s, std::vector<std::string>& e
     w.num("gust_rate_hz", s.world.wind.gust_rate_hz, 0.0, 10.0);
     w.num("gust_peak_mps", s.world.wind.gust_peak_mps, 0.0, 20.0);
     w.num("gust_duration_s", s.world.wind.gust_duration_s, 0.1, 20.0);
+    w.num("gust_at_s", s.world.wind.scheduled_gust_s, -1.0, 600.0);
+    w.deg("gust_from_deg", s.world.wind.gust_from_rad, -360.0, 360.0);
     w.num("turbulence_frac", s.world.wind.sigma_horizontal_frac, 0.0, 1.0);
     s.world.wind.sigma_vertical_frac = 0.5 * s.world.wind.sigma_horizontal_frac;
   }

@@ -10,6 +10,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <time.h>
+
 #include "airdock/bench/can_port.hpp"
 #include "airdock/bench/gate_loop.hpp"
 #include "airdock/camera/synthetic_camera.hpp"
@@ -65,6 +67,16 @@ enum : std::uint64_t {
 
 constexpr micros_t kControlPeriodUs = 10'000;  // the onboard loop at 100 Hz
 constexpr micros_t kSetpointDelayUs = 10'000;  // MAVLink serial link + autopilot scheduling
+// What the onboard side assumes about its attitude estimate when it places the tag in the world:
+// the camera-only covariance ignores it, but an attitude error of sigma_att moves the tag by
+// range * sigma_att. 0.02 rad (~1 deg, the autopilot's heading accuracy class) is what an
+// integrator would configure; the world's actual errors are in world::ImuParams.
+constexpr double kTagAttitudeSigmaRad = 0.02;
+
+Eigen::Vector3d tag_sigma(const Eigen::Matrix3d& cov_W, double range_m) {
+  const double s_att = range_m * kTagAttitudeSigmaRad;
+  return (cov_W.diagonal().cwiseMax(0.0).array() + s_att * s_att).sqrt().matrix().cwiseMax(0.005);
+}
 
 // Camera on the follower: forward, pitched up 20 deg to see the tag above the bar from below it;
 // 0.10 m ahead of and 0.05 m above the CoM. 640x480, 90 deg horizontal field of view (the
@@ -173,8 +185,17 @@ core::DockingStackConfig stack_config(const Scenario& s, const TrialOptions& opt
 
 }  // namespace
 
+namespace {
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
 TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_s();
   TrialResult r;
   r.name = s.name;
   r.seed = s.seed;
@@ -370,7 +391,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
         auto res = detector->detect(view, pf.t_capture_us, veh);
         if (res && !res->detections.empty()) {
           const auto& d = res->detections.front();
-          const Vector3d sig = d.cov_W.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseMax(0.005);
+          const Vector3d sig = tag_sigma(d.cov_W, d.pose.range_m);
           if (!core::is_fused(stack.on_leader_tag(pf.t_capture_us, d.p_W_tag, sig, t))) {
             ++r.tag_rejects;
           }
@@ -399,7 +420,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
         if (!pose) continue;
         const Vector3d p_tag = cam_est.p + cam_est.R * pose->chosen.t_C_T;
         const Matrix3d cov = cam_est.R * pose->cov_t_C * cam_est.R.transpose();
-        const Vector3d sig = cov.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseMax(0.005);
+        const Vector3d sig = tag_sigma(cov, pose->range_m);
         if (!core::is_fused(stack.on_leader_tag(pf.t_capture_us, p_tag, sig, t))) ++r.tag_rejects;
         ++r.tags_detected;
       }
@@ -564,6 +585,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   }
   if (opt.log) r.log_csv = log.str();
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.cpu_s = thread_cpu_s() - cpu0;
   return r;
 }
 

@@ -27,8 +27,14 @@ Eigen::Vector3d Wind::step(double dt_s) {
   gust_.z() = a * gust_.z() + b * sv * rng_.normal();
 
   Eigen::Vector3d discrete = Eigen::Vector3d::Zero();
-  if (p_.gust_rate_hz > 0.0) {
-    if (discrete_t_ < 0.0 && rng_.bernoulli(p_.gust_rate_hz * dt_s)) {
+  t_ += dt_s;
+  if (p_.scheduled_gust_s >= 0.0 && !scheduled_done_ && t_ >= p_.scheduled_gust_s) {
+    scheduled_done_ = true;
+    discrete_t_ = 0.0;
+    discrete_dir_ = -Eigen::Vector3d(std::cos(p_.gust_from_rad), std::sin(p_.gust_from_rad), 0.0);
+  }
+  if (p_.gust_rate_hz > 0.0 || discrete_t_ >= 0.0) {
+    if (discrete_t_ < 0.0 && p_.gust_rate_hz > 0.0 && rng_.bernoulli(p_.gust_rate_hz * dt_s)) {
       discrete_t_ = 0.0;
       const double ang = rng_.uniform(0.0, 2.0 * std::numbers::pi);
       discrete_dir_ = Eigen::Vector3d(std::cos(ang), std::sin(ang), 0.0);

@@ -49,5 +49,24 @@ TEST(Wind, DiscreteGustReachesPeak) {
   EXPECT_NEAR(peak, 3.0, 0.05);
 }
 
+TEST(Wind, ScheduledGustFromTheGivenDirection) {
+  WindParams p;
+  p.sigma_floor_mps = 0.0;
+  p.gust_peak_mps = 4.0;
+  p.gust_duration_s = 1.0;
+  p.scheduled_gust_s = 2.0;
+  p.gust_from_rad = 1.5707963267948966;  // from the east: air moves west
+  Wind w(p, Rng(6));
+  double min_e = 0.0;
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Vector3d v = w.step(0.001);
+    if (i < 1999) {
+      ASSERT_NEAR(v.norm(), 0.0, 1e-9);
+    }
+    min_e = std::min(min_e, v.y());
+  }
+  EXPECT_NEAR(min_e, -4.0, 0.01);
+}
+
 }  // namespace
 }  // namespace airdock::world

@@ -37,6 +37,7 @@ struct CampaignStats {
   double track_p95_m = 0.0, track_v_p95_mps = 0.0;
   double gate_latency_median_s = 0.0;
   double sim_s = 0.0, wall_s = 0.0;  // total simulated time and summed trial wall time
+  double cpu_s = 0.0;                // summed trial thread CPU time
 };
 
 // Wilson score interval for k successes out of n at 95 %.

@@ -70,6 +70,7 @@ struct TrialResult {
   double hover_clearance_m = -1.0;  // missed/abort: distance to the bar at the end
   double sim_s = 0.0;
   double wall_s = 0.0;
+  double cpu_s = 0.0;  // CPU time of the trial's thread (speed per core, immune to a busy machine)
   std::uint32_t tags_detected = 0, frames = 0;
   std::uint32_t can_lost = 0, can_corrupted = 0, can_rejected = 0;
   // Measurements offered to the stack and how many it rejected (its own verdicts).

@@ -25,6 +25,10 @@ struct WindParams {
   double gust_rate_hz = 0.0;
   double gust_peak_mps = 0.0;
   double gust_duration_s = 2.0;
+  // One scheduled (1 - cos) gust of gust_peak_mps at this time (< 0: none), blowing from
+  // gust_from_rad (scenario: a gust at a chosen moment of the approach).
+  double scheduled_gust_s = -1.0;
+  double gust_from_rad = 0.0;
 };
 
 class Wind {
@@ -42,6 +46,8 @@ class Wind {
   Eigen::Vector3d gust_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d current_;
   double discrete_t_ = -1.0;  // time into the current discrete gust, < 0 when none
+  double t_ = 0.0;
+  bool scheduled_done_ = false;
   Eigen::Vector3d discrete_dir_{Eigen::Vector3d::UnitX()};
 };
 

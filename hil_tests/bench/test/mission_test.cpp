@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+// Whole missions in the simulated world with the flight code in the loop (geometric camera).
+// Each scenario file states the outcome it must end in; the assertions check it and its safety.
+#include <gtest/gtest.h>
+
+#include "airdock/bench/campaign.hpp"
+#include "airdock/bench/report.hpp"
+
+namespace airdock::bench {
+namespace {
+
+const std::string kDir = std::string(AIRDOCK_BENCH_SCENARIOS) + "/";
+
+TrialResult run(const std::string& file, bool log = false) {
+  auto s = load_scenario(kDir + file);
+  EXPECT_TRUE(s.has_value()) << (s ? "" : s.error().message);
+  TrialOptions o;
+  o.log = log;
+  return run_trial(*s, o);
+}
+
+std::string why(const TrialResult& r) {
+  return r.name + ": outcome " + to_string(r.outcome) + " cause '" + r.cause + "' phase " +
+         r.final_phase + " across " + std::to_string(r.err_across_m) + " along " +
+         std::to_string(r.err_along_m) + " vertical " + std::to_string(r.err_vertical_m);
+}
+
+TEST(BenchMission, StationaryDock) {
+  const TrialResult r = run("tests/stationary.yaml");
+  EXPECT_EQ(r.outcome, Outcome::kDocked) << why(r);
+  EXPECT_TRUE(r.captured);
+  EXPECT_LT(std::abs(r.err_across_m), 0.0475);
+  EXPECT_LT(std::abs(r.err_along_m), 0.2);
+}
+
+TEST(BenchMission, MovingDockAt065) {
+  const TrialResult r = run("tests/moving_065.yaml");
+  EXPECT_EQ(r.outcome, Outcome::kDocked) << why(r);
+  EXPECT_NEAR(r.leader_speed_mps, 0.65, 0.05);
+}
+
+TEST(BenchMission, DockInConstant5mpsWind) {
+  const TrialResult r = run("tests/wind5.yaml");
+  EXPECT_EQ(r.outcome, Outcome::kDocked) << why(r);
+}
+
+TEST(BenchMission, MissGoAroundHoverClear) {
+  const TrialResult r = run("tests/miss_goaround.yaml");
+  EXPECT_EQ(r.outcome, Outcome::kMissedHover) << why(r);
+  EXPECT_FALSE(r.captured);
+  EXPECT_GT(r.hover_clearance_m, 0.5) << why(r);
+  EXPECT_EQ(r.cause.find("not_hovering"), std::string::npos) << why(r);
+}
+
+TEST(BenchMission, GateFaultAborts) {
+  const TrialResult r = run("tests/gate_fault.yaml");
+  EXPECT_EQ(r.outcome, Outcome::kAbort) << why(r);
+  EXPECT_NE(r.cause.find("gate"), std::string::npos) << why(r);
+  EXPECT_FALSE(r.captured);
+  EXPECT_EQ(r.cause.find("not_hovering"), std::string::npos) << why(r);
+}
+
+TEST(BenchMission, SameSeedByteIdenticalCsvWithOneOrTwoJobs) {
+  auto c = load_campaign(kDir + "tests.yaml", kDir, CampaignOptions{2, 0});
+  ASSERT_TRUE(c.has_value()) << c.error().message;
+  RunOptions one;
+  one.jobs = 1;
+  one.progress = false;
+  RunOptions two = one;
+  two.jobs = 2;
+  const auto a = run_campaign(*c, one);
+  const auto b = run_campaign(*c, two);
+  ASSERT_EQ(a.size(), 2u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(summary_row(a[i]), summary_row(b[i]));
+    EXPECT_FALSE(a[i].log_csv.empty());
+    EXPECT_TRUE(a[i].log_csv == b[i].log_csv) << "signal log differs for " << a[i].name;
+  }
+}
+
+}  // namespace
+}  // namespace airdock::bench
