@@ -190,7 +190,11 @@ void OnboardCore::on_ubx(const ubx::Frame& f, micros_t t, bool leader) {
   if (hp) ubx::refine(fix, *hp);
   if (!fix.fix_ok) return;
   tow.observe(fix.itow_ms, t);
-  const micros_t tc = tow.to_local_us(fix.itow_ms).value_or(t);
+  // GPS time is common to both receivers: map the leader's epoch through the own receiver's
+  // clock map when it exists (short serial latency), not through the radio link's (its minimum
+  // latency would bias every leader capture time late).
+  const io::gnss::TowClock& clock = (leader && own_tow_.valid()) ? own_tow_ : tow;
+  const micros_t tc = clock.to_local_us(fix.itow_ms).value_or(t);
   const auto p = ned_.to_ned({fix.lat_rad, fix.lon_rad, fix.height_m});
   const Vec3 p_m(p[0], p[1], p[2]);
   // hAcc is a horizontal (2-axis) accuracy: per axis ~ hAcc / sqrt(2); floor 5 mm.
