@@ -72,8 +72,8 @@ gc::CanFrame with_version(gc::CanFrame f, std::uint8_t version) {
 
 class GateProcess : public ::testing::Test {
  protected:
-  // Starts the emulator and the link; waits until the gate reports OPEN.
-  void start(std::vector<std::string> extra = {}) {
+  // Starts the emulator and the link (start() then waits until the gate reports OPEN).
+  void start_no_wait(std::vector<std::string> extra = {}) {
     std::vector<std::string> argv = {GATELINK_EMULATOR};
 #if GATELINK_TEST_CAN
     argv.insert(argv.end(), {"--bus", std::string("can:") + kCanIf});
@@ -118,6 +118,10 @@ class GateProcess : public ::testing::Test {
         last_param_ack_ = item.frame;
       }
     };
+  }
+  void start(std::vector<std::string> extra = {}) {
+    start_no_wait(std::move(extra));
+    if (::testing::Test::HasFatalFailure()) return;
     ASSERT_TRUE(wait_state(gc::GateState::Open)) << "gate never OPEN";
   }
 
@@ -313,6 +317,10 @@ TEST_F(GateProcess, MalformedFramesRejectedAndCountedOnBothSides) {
   inject(f, true);
 #if !GATELINK_TEST_CAN
   inject(f, false);
+#else
+  // Outside the gatecan block: the kernel filters drop it on both sides (never counted).
+  f.id = 0x300;
+  inject(f, true);
 #endif
   // Unknown layout version with a valid CRC.
   inject(with_version(forger.make(cmd), 0x7), true);
@@ -320,12 +328,15 @@ TEST_F(GateProcess, MalformedFramesRejectedAndCountedOnBothSides) {
   // Replays: the last ParamGet we sent and the last ParamAck we received, again. On-demand
   // messages, so nothing newer of the same ID comes between (a replay of a 50 Hz frame delayed by
   // more than 10 periods would look like a fresh frame after lost ones: the 4-bit counter's
-  // limit), and the verdict is a repeated counter however slow cansend is.
+  // limit). Each replay follows its own request at once: a replay that comes after the ID was
+  // quiet for kResyncAfter_us (1 s; one slow cansend start on a loaded TCG guest) is taken, by
+  // design, for a restarted sender.
   ASSERT_TRUE(node_->get_param(0, kWait).has_value());
-  ASSERT_NE(last_param_get_.dlc, 0);
   ASSERT_NE(last_param_ack_.dlc, 0);
-  inject(last_param_get_, true);
   inject(last_param_ack_, false);
+  ASSERT_TRUE(node_->get_param(1, kWait).has_value());
+  ASSERT_NE(last_param_get_.dlc, 0);
+  inject(last_param_get_, true);
 
   // Onboard side.
   ASSERT_TRUE(node_->run_until(
@@ -333,15 +344,22 @@ TEST_F(GateProcess, MalformedFramesRejectedAndCountedOnBothSides) {
         const auto& c = link_.rx_counters();
         return c.bad_crc > onboard0.bad_crc && c.wrong_dlc > onboard0.wrong_dlc &&
                c.unknown_id > onboard0.unknown_id && c.bad_version > onboard0.bad_version &&
-               c.repeated_counter + c.stale_counter >
-                   onboard0.repeated_counter + onboard0.stale_counter;
+               c.repeated_counter > onboard0.repeated_counter;
       },
-      kWait));
+      kWait))
+      << "onboard counters now: bad_crc " << link_.rx_counters().bad_crc << " wrong_dlc "
+      << link_.rx_counters().wrong_dlc << " unknown_id " << link_.rx_counters().unknown_id
+      << " bad_version " << link_.rx_counters().bad_version << " repeated "
+      << link_.rx_counters().repeated_counter << " stale " << link_.rx_counters().stale_counter;
   const auto& c = link_.rx_counters();
   EXPECT_EQ(c.bad_crc, onboard0.bad_crc + 1);
   EXPECT_EQ(c.wrong_dlc, onboard0.wrong_dlc + 1);
   EXPECT_EQ(c.unknown_id, onboard0.unknown_id + 1);
   EXPECT_EQ(c.bad_version, onboard0.bad_version + 1);
+#if GATELINK_TEST_CAN
+  // The O2G frames injected for the gate never reached the link's socket (kernel filter).
+  EXPECT_EQ(link_.counters().other_direction, 0u);
+#endif
   // Gate side, as the gate reports it in its GateCounters frames.
   EXPECT_TRUE(wait_remote(gc::CounterIndex::RxBadCrc, g_crc + 1));
   EXPECT_TRUE(wait_remote(gc::CounterIndex::RxWrongDlc, g_dlc + 1));
@@ -387,8 +405,9 @@ TEST_F(GateProcess, SilenceDetectedWithinHeartbeatTimeoutOnBothSides) {
   std::printf("silence detected %.1f ms after the last status frame (timeout %.0f ms)\n",
               static_cast<double>(silence_at - last_rx) / 1000.0,
               static_cast<double>(timeout_us) / 1000.0);
-  EXPECT_GE(silence_at - last_rx, timeout_us - 25'000);   // GateTime/Counters may follow the status
-  EXPECT_LE(silence_at - last_rx, timeout_us + 300'000);  // scheduling slack on a loaded 2-core CI host
+  EXPECT_GE(silence_at - last_rx, timeout_us - 25'000);  // GateTime/Counters may follow the status
+  EXPECT_LE(silence_at - last_rx,
+            timeout_us + 300'000);  // scheduling slack on a loaded 2-core CI host
   EXPECT_LE(silence_at, detected_at);
   (void)stopped_at;
   emu_.resume();
@@ -429,6 +448,48 @@ TEST_F(GateProcess, ForceScriptFileDrivesContact) {
   ASSERT_TRUE(wait_event(gc::Event::Contact, contact));
   EXPECT_TRUE(wait_state(gc::GateState::Closed));
   std::remove(script.c_str());
+}
+
+TEST_F(GateProcess, BenchBuildTakesLoadCellSamplesFromTheBus) {
+  // The bench build's load cell is the bus: BenchLoadCell frames at 80 Hz (HX711 rate), raw
+  // counts as the gauge would read them (1e-5 N per count; 9 N = 900000 counts above zero).
+  gc::Sender bench;
+  std::uint16_t seq = 0;
+  std::int32_t counts = 12'000;
+  micros_t next = 0;
+  auto stream_for = [&](micros_t dur_us) {
+    const micros_t end = monotonic_now_us() + dur_us;
+    while (monotonic_now_us() < end) {
+      if (monotonic_now_us() >= next) {
+        next = monotonic_now_us() + 12'500;
+        node_->send_raw(bench.make(gc::BenchLoadCell{counts + (seq % 3), seq}));
+        ++seq;
+      }
+      node_->spin_until(std::min(end, next));
+    }
+  };
+  // The gate reaches OPEN only once samples flow (SELF_TEST counts them): do not wait for it.
+  start_no_wait({"--bench"});
+  ASSERT_FALSE(HasFatalFailure());
+  stream_for(1'000'000);
+  // If the samples started later than the gate's self-test window (a slow start under load),
+  // SELF_TEST faulted the load cell as too slow; the bench procedure is then ClearFault.
+  for (int i = 0; i < 3 && link_.have_status() && link_.status().state == gc::GateState::Fault;
+       ++i) {
+    link_.command(gc::Command::ClearFault, 0, monotonic_now_us());
+    stream_for(1'000'000);
+  }
+  ASSERT_TRUE(link_.have_status());
+  ASSERT_EQ(link_.status().state, gc::GateState::Open);
+  EXPECT_NE(link_.status().flags & (1u << static_cast<unsigned>(gc::StatusFlag::BenchBuild)), 0u);
+  link_.arm(monotonic_now_us());
+  stream_for(1'300'000);
+  ASSERT_EQ(link_.command_result().state, CommandResult::State::Acked);
+  counts += 900'000;
+  stream_for(1'000'000);
+  LinkEvent contact;
+  EXPECT_TRUE(wait_event(gc::Event::Contact, contact, 0));
+  EXPECT_EQ(link_.status().state, gc::GateState::Closed);
 }
 
 #if GATELINK_TEST_CAN

@@ -9,4 +9,5 @@ set(GATELINK_VM_CASES
   GateProcess.ClockOffsetWithin1msAcrossGateClockWrap
   GateProcess.ForceScriptFileDrivesContact
   GateProcess.CandumpCaptureDecodesToWhatWasSent
-  GateProcess.BusOffErrorFrameReported)
+  GateProcess.BusOffErrorFrameReported
+  GateProcess.BenchBuildTakesLoadCellSamplesFromTheBus)
