@@ -61,6 +61,7 @@ TEST(LeaderFilter, ConsistentOverManySeeds) {
     }
   }
   nees /= runs;
+  std::printf("leader filter mean NEES (p, v; 6 dof) over %d seeds: %.2f\n", runs, nees);
   // 6 dof: the mean of 200 chi-square(6) draws lies in [5.2, 6.9] with 99 % probability;
   // the two models' fused choice and the per-axis diagonal (no p-v cross term) widen it a bit.
   EXPECT_GT(nees, 6.0 * 0.7);
@@ -90,6 +91,7 @@ TEST(LeaderFilter, PredictionCovarianceCoversTheError) {
     for (int i = 0; i < 3; ++i) nees += e[i] * e[i] / p->cov_p_m2(i, i);
   }
   nees /= 3.0 * runs;
+  std::printf("5 s prediction: mean normalised squared error per axis %.3f\n", nees);
   EXPECT_GT(nees, 0.7);
   EXPECT_LT(nees, 1.3);
 }
