@@ -94,6 +94,19 @@ RefState Plan::sample(airdock::micros_t t_us) const {
   return r;
 }
 
+std::vector<HalfPlane> zipline_fence(const Vec3& pole_a_m, const Vec3& pole_b_m,
+                                     double string_lowest_d_m, double clearance_m) {
+  std::vector<HalfPlane> out;
+  Vec3 u = pole_b_m - pole_a_m;
+  u.z() = 0.0;
+  if (!(u.norm() > 1e-6) || !u.allFinite()) return out;
+  u.normalize();
+  out.push_back(HalfPlane{pole_a_m + u * clearance_m, u});
+  out.push_back(HalfPlane{pole_b_m - u * clearance_m, -u});
+  out.push_back(HalfPlane{Vec3(0.0, 0.0, string_lowest_d_m + clearance_m), Vec3(0.0, 0.0, 1.0)});
+  return out;
+}
+
 Planner::Planner(const PlannerConfig& cfg) : cfg_(cfg) {}
 
 double Planner::yaw_reference(double current_yaw_rad) const {

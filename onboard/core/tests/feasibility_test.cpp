@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 
@@ -30,7 +31,7 @@ TEST(Feasibility, NeverFeasibleWhereDenseSamplingFindsAViolation) {
   std::array<int, static_cast<int>(PositionFeasibility::kCount)> plane_mix{};
   int false_feasible_input = 0;
   int false_feasible_plane = 0;
-  long samples = 0;
+  std::int64_t samples = 0;
   for (int c = 0; c < n_cases; ++c) {
     const Vec3 p0 = rng.uni3(Vec3(-5, -5, -5), Vec3(5, 5, -0.5));
     const Vec3 v0 = rng.uni3(Vec3(-2, -2, -1), Vec3(2, 2, 1));
@@ -85,7 +86,7 @@ TEST(Feasibility, NeverFeasibleWhereDenseSamplingFindsAViolation) {
     false_feasible_input += bad_input;
     false_feasible_plane += bad_plane;
   }
-  std::printf("cases %d, samples %ld\n", n_cases, samples);
+  std::printf("cases %d, samples %lld\n", n_cases, static_cast<long long>(samples));
   std::printf("input: feasible %d indeterminable %d thrust_high %d thrust_low %d rates %d\n",
               input_mix[0], input_mix[1], input_mix[2], input_mix[3], input_mix[4]);
   std::printf("plane: feasible %d indeterminable %d infeasible %d\n", plane_mix[0], plane_mix[1],

@@ -207,6 +207,27 @@ TEST(Planner, GoAroundStaysUnderTheBarsPathAndStops) {
   EXPECT_TRUE(pl.current().valid(e->tf_us));
 }
 
+TEST(Planner, ZiplineFenceKeepsBetweenThePolesAndUnderTheString) {
+  // Poles 17 m apart along east, the string's lowest point at d = -7 m.
+  const auto planes = zipline_fence(Vec3(10, -8.5, -8), Vec3(10, 8.5, -8), -7.0, 0.5);
+  ASSERT_EQ(planes.size(), 3u);
+  auto inside = [&](const Vec3& p) {
+    for (const HalfPlane& h : planes) {
+      if (h.normal.dot(p - h.point_m) < 0.0) return false;
+    }
+    return true;
+  };
+  EXPECT_TRUE(inside(Vec3(8, 0, -5)));
+  EXPECT_FALSE(inside(Vec3(8, 8.2, -5)));   // too close to pole b
+  EXPECT_FALSE(inside(Vec3(8, -9.0, -5)));  // beyond pole a
+  EXPECT_FALSE(inside(Vec3(8, 0, -6.8)));   // too close under the string
+  PlannerConfig cfg;
+  cfg.geofence = planes;
+  FakeLeader lead;  // its bar moves east from e = 0: the plan stays inside
+  EXPECT_TRUE(Planner(cfg).build_approach(0, 8'000'000, hover_at(Vec3(8, -1, -4)), lead));
+  EXPECT_TRUE(zipline_fence(Vec3::Zero(), Vec3(0, 0, -3), -7, 0.5).empty());  // degenerate
+}
+
 TEST(Planner, BadInput) {
   Planner pl;
   FakeLeader lead;

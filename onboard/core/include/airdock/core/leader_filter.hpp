@@ -14,7 +14,7 @@
 //   vision (tag): z = p + R_W_P r_marker_P
 //   The vision frame is the reference because the follower flies in it (its camera measures the
 //   bar relative to itself); when the tag is out of view the filter coasts on GNSS, corrected by
-//   the last bias estimate (vision_age_us() tells how long).
+//   the last bias estimate (last_fused_us(kVision) tells since when).
 // Fusion at capture time: the filter state lives at the newest fused capture time. A sample
 // newer than that is fused directly (kFusedCurrent); an older one (out of sequence, within
 // max_delay_us and within the history) is fused by restoring the snapshot before it and

@@ -130,6 +130,12 @@ struct HorizonChoice {
   Plan plan{};        // the plan for that horizon (not yet adopted)
 };
 
+// Geofence half-planes of a zipline test range: stay between the two poles (a clearance
+// inside each, measured along the line a -> b, horizontally) and below the string (its lowest
+// point, NED d, plus a clearance). The result goes into PlannerConfig::geofence.
+std::vector<HalfPlane> zipline_fence(const Vec3& pole_a_m, const Vec3& pole_b_m,
+                                     double string_lowest_d_m, double clearance_m);
+
 class Planner {
  public:
   explicit Planner(const PlannerConfig& cfg = {});
