@@ -99,6 +99,15 @@ int ChildProcess::terminate() {
 }  // namespace airdock::gatelink::test
 
 namespace airdock::gatelink::test {
+bool ChildProcess::exited() {
+  if (pid_ <= 0) return true;
+  int status = 0;
+  if (::waitpid(pid_, &status, WNOHANG) != pid_) return false;
+  pid_ = -1;
+  exit_status_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return true;
+}
+
 int ChildProcess::terminate_wait() {
   if (pid_ <= 0) return -1;
   int status = 0;

@@ -24,6 +24,9 @@ class ChildProcess {
   void resume();         // SIGCONT
   int terminate();       // SIGTERM, wait; returns the exit status (or -signal)
   int terminate_wait();  // waits for a child that ends by itself; returns its exit status
+  // True once the child has ended (non-blocking; reaps it; exit_status() then holds its status).
+  bool exited();
+  int exit_status() const { return exit_status_; }
   int pid() const { return pid_; }
 
  private:
@@ -31,6 +34,7 @@ class ChildProcess {
   int in_fd_ = -1;
   int out_fd_ = -1;
   std::string buf_;
+  int exit_status_ = -1;
 };
 
 }  // namespace airdock::gatelink::test

@@ -166,9 +166,13 @@ class GateProcess : public ::testing::Test {
   void inject(const gc::CanFrame& f, bool to_gate) {
 #if GATELINK_TEST_CAN
     (void)to_gate;
+    // The link keeps receiving while cansend runs: a process that stops reading for seconds
+    // lets the socket's receive buffer overflow (about 2 s of gate traffic), and the kernel
+    // drops the newest frames, the injected one among them.
     ChildProcess c;
     ASSERT_TRUE(c.start({"/bin/cansend", kCanIf, hex_frame(f)}));
-    EXPECT_EQ(c.terminate_wait(), 0);
+    ASSERT_TRUE(node_->run_until([&] { return c.exited(); }, kWait));
+    EXPECT_EQ(c.exit_status(), 0);
 #else
     const int s = ::socket(AF_INET, SOCK_DGRAM, 0);
     ASSERT_GE(s, 0);
