@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 namespace airdock::bench {
 namespace fs = std::filesystem;
 
@@ -43,24 +45,27 @@ double pct(std::vector<double> v, double q) {
 std::vector<TrialResult> run_campaign(const Campaign& c, const RunOptions& o) {
   const int n = static_cast<int>(c.trials.size());
   std::vector<TrialResult> out(static_cast<std::size_t>(n));
-  std::atomic<int> next{0}, done{0};
+  std::atomic<int> next{0}, done{0}, docked{0};
   std::mutex io;
   TrialOptions to = o.trial;
+  // A progress bar on a terminal; on a pipe or a log file one line per tenth of the campaign.
+  const bool tty = isatty(STDERR_FILENO) != 0;
   to.log = o.write_logs;
   auto worker = [&]() {
     for (;;) {
       const int i = next.fetch_add(1);
       if (i >= n) return;
-      out[static_cast<std::size_t>(i)] = run_trial(c.trials[static_cast<std::size_t>(i)], to);
+      TrialResult r = run_trial(c.trials[static_cast<std::size_t>(i)], to);
+      if (r.docked) docked.fetch_add(1);
+      out[static_cast<std::size_t>(i)] = std::move(r);
       const int d = done.fetch_add(1) + 1;
-      if (o.progress) {
+      if (o.progress && (tty || d == n || (d * 10 / n) != ((d - 1) * 10 / n))) {
         std::lock_guard<std::mutex> lk(io);
-        int ok = 0;
-        for (int k = 0; k < n; ++k) ok += out[static_cast<std::size_t>(k)].docked ? 1 : 0;
+        const int ok = docked.load();
         const int w = 30, fill = d * w / n;
-        std::fprintf(stderr, "\r[%.*s%*s] %d/%d trials, %d docked  ", fill,
+        std::fprintf(stderr, "%s[%.*s%*s] %d/%d trials, %d docked  ", tty ? "\r" : "", fill,
                      "##############################", w - fill, "", d, n, ok);
-        if (d == n) std::fprintf(stderr, "\n");
+        if (d == n || !tty) std::fprintf(stderr, "\n");
       }
     }
   };

@@ -282,7 +282,8 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   bool have_aim = false;
   Vector3d bar_at_tf = Vector3d::Zero();
   bool tf_recorded = false;
-  micros_t t_first_contact = -1, t_capture = -1;
+  micros_t t_first_contact = -1, t_capture = -1, t_contact_onset = -1;
+  bool was_floor_contact = false;
   double speed_sum = 0.0, bar_speed_sum = 0.0;
   int speed_n = 0;
   std::vector<std::pair<micros_t, Vector3d>> aim_hist;  // (t, aim position) during the approach
@@ -386,6 +387,9 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
       perception::RigidPose veh;
       if (!poses.at(pf.t_capture_us, veh)) continue;  // no own estimate yet
       if (opt.camera == CameraMode::kRendered) {
+        // A tag not wholly inside the frame cannot be decoded: skip rendering that frame (the
+        // detector would find nothing in it; it still forgets the track after its timeout).
+        if (!cam.project_corners(pf.camera_W_C, pf.tag_W_T, pf.t_capture_us, 0.0).in_view) continue;
         const cv::Mat img = cam.render(pf.camera_W_C, pf.tag_W_T, pf.t_capture_us);
         perception::ImageView view{img.data, img.cols, img.rows, static_cast<int>(img.step)};
         auto res = detector->detect(view, pf.t_capture_us, veh);
@@ -486,6 +490,10 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
       }
     }
     // ---- contact and capture (world truth)
+    // Onset of each floor-contact episode; the gate latency is measured from the one that ends
+    // in the capture.
+    if (T.contact.floor_contact && !was_floor_contact && !r.captured) t_contact_onset = t;
+    was_floor_contact = T.contact.floor_contact;
     if (T.contact.floor_contact && t_first_contact < 0) {
       t_first_contact = t;
       r.contact = true;
@@ -498,7 +506,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
     if (T.contact.captured && t_capture < 0) {
       t_capture = t;
       r.captured = true;
-      if (t_first_contact >= 0) r.gate_latency_s = to_seconds(t_capture - t_first_contact);
+      if (t_contact_onset >= 0) r.gate_latency_s = to_seconds(t_capture - t_contact_onset);
     }
     if ((T.contact.prop_strike || (F.ground_contact && F.v_ned.norm() > 0.5)) && !crashed) {
       crashed = true;

@@ -62,7 +62,7 @@ struct TrialResult {
   // At contact (or at T_f): the bar relative to the capture point, gate axes.
   double err_across_m = 0.0, err_along_m = 0.0, err_vertical_m = 0.0;
   bool contact = false;
-  double gate_latency_s = -1.0;           // world: first floor contact -> capture
+  double gate_latency_s = -1.0;           // world: onset of the floor contact -> capture
   double gate_reported_latency_s = -1.0;  // the gate's CLOSED event (contact -> closed)
   // Tracking error percentiles over the approach (truth vs the reference).
   double track_p50_m = 0.0, track_p80_m = 0.0, track_p95_m = 0.0;
