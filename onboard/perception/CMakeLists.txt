@@ -1,22 +1,14 @@
 # SPDX-License-Identifier: MIT
 # onboard/perception: AprilTag detection, IPPE-square pose, calibration (library
 # airdock_perception), the dock_calibrate tool, tests (label perception) and benchmarks.
-# OpenCV: its CMake config ships only in Debian's libopencv-dev meta package (which pulls every
-# module, contrib included), so fall back to the per-module -dev packages' headers and libraries.
+# OpenCV through cmake/AirdockOpenCV.cmake (Debian's component -dev packages have no CMake config).
 # When cross compiling (onboard-armhf) and the target's OpenCV/apriltag are not installed, the
 # part is skipped with a message instead of failing the whole configure.
-find_package(OpenCV QUIET COMPONENTS core imgproc calib3d imgcodecs)
+include(AirdockOpenCV)
+airdock_opencv(_cv_found COMPONENTS core imgproc calib3d imgcodecs)
 find_package(apriltag QUIET)
 find_package(Eigen3 REQUIRED NO_MODULE)
-set(_cv_libs "")
-if(NOT OpenCV_FOUND)
-  find_path(AIRDOCK_OPENCV_INCLUDE opencv2/core.hpp PATH_SUFFIXES opencv4)
-  foreach(m core imgproc calib3d imgcodecs)
-    find_library(AIRDOCK_OPENCV_${m} opencv_${m})
-    list(APPEND _cv_libs ${AIRDOCK_OPENCV_${m}})
-  endforeach()
-endif()
-if(NOT apriltag_FOUND OR (NOT OpenCV_FOUND AND (NOT AIRDOCK_OPENCV_INCLUDE OR _cv_libs MATCHES "NOTFOUND")))
+if(NOT apriltag_FOUND OR NOT _cv_found)
   if(CMAKE_CROSSCOMPILING)
     message(STATUS "perception: skipped, no OpenCV/apriltag for the target architecture")
     return()
@@ -25,15 +17,8 @@ if(NOT apriltag_FOUND OR (NOT OpenCV_FOUND AND (NOT AIRDOCK_OPENCV_INCLUDE OR _c
 endif()
 if(NOT TARGET airdock_perception_opencv)
   add_library(airdock_perception_opencv INTERFACE)
-  if(OpenCV_FOUND)
-    target_include_directories(airdock_perception_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
-    target_link_libraries(airdock_perception_opencv INTERFACE
-      opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs)
-  else()
-    target_include_directories(airdock_perception_opencv SYSTEM INTERFACE ${AIRDOCK_OPENCV_INCLUDE})
-    target_link_libraries(airdock_perception_opencv INTERFACE ${_cv_libs})
-    message(STATUS "perception: OpenCV from ${AIRDOCK_OPENCV_INCLUDE} (no OpenCVConfig.cmake)")
-  endif()
+  target_link_libraries(airdock_perception_opencv INTERFACE airdock::opencv_core
+    airdock::opencv_imgproc airdock::opencv_calib3d airdock::opencv_imgcodecs)
 endif()
 
 add_library(airdock_perception
