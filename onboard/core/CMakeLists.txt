@@ -30,6 +30,10 @@ if(AIRDOCK_TESTS)
   if(AIRDOCK_CORE_FEAS_CASES)
     target_compile_definitions(core_feasibility_test PRIVATE
                                AIRDOCK_CORE_FEAS_CASES=${AIRDOCK_CORE_FEAS_CASES})
+  elseif(CMAKE_CROSSCOMPILING)
+    # Under qemu-user the 1e5 cases take ~4 min; the armhf run checks portability of the same
+    # property on 2e4 cases (the host Release build keeps 1e5).
+    target_compile_definitions(core_feasibility_test PRIVATE AIRDOCK_CORE_FEAS_CASES=20000)
   endif()
 endif()
 

@@ -91,7 +91,7 @@ TEST(Feasibility, NeverFeasibleWhereDenseSamplingFindsAViolation) {
               input_mix[0], input_mix[1], input_mix[2], input_mix[3], input_mix[4]);
   std::printf("plane: feasible %d indeterminable %d infeasible %d\n", plane_mix[0], plane_mix[1],
               plane_mix[2]);
-  EXPECT_GE(n_cases, 10000);
+  EXPECT_GE(n_cases, 10000);  // 1e5 in the host Release build
   EXPECT_EQ(false_feasible_input, 0);
   EXPECT_EQ(false_feasible_plane, 0);
   // The random set exercises every verdict (otherwise the property would be vacuous).
