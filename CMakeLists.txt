@@ -37,4 +37,12 @@ if(AIRDOCK_TARGET STREQUAL "host")
   add_subdirectory(hil_tests)
 endif()
 
+# Style is part of the build: every tracked C/C++ file as .clang-format makes it.
+find_program(AIRDOCK_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(AIRDOCK_TESTS AND AIRDOCK_TARGET STREQUAL "host" AND AIRDOCK_PARTS STREQUAL "all" AND AIRDOCK_CLANG_FORMAT)
+  add_test(NAME format_check COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR}
+           -DCLANG_FORMAT=${AIRDOCK_CLANG_FORMAT} -P ${CMAKE_SOURCE_DIR}/cmake/FormatCheck.cmake)
+  set_tests_properties(format_check PROPERTIES LABELS common)
+endif()
+
 airdock_write_benchmark_list()

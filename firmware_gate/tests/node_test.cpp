@@ -312,6 +312,8 @@ TEST(Node, DriverTimeoutGoesToFault) {
   EXPECT_EQ(g.node().state().state, State::kFault);
   EXPECT_EQ(ob.status.back().state, gc::GateState::Fault);
   EXPECT_EQ(g.hal().servo.pulse_us(), 1000);  // open stays open
+  // A fault is a Fault event only: no CommandAck without a command (a fall-through once sent one).
+  EXPECT_EQ(ob.count(gc::Event::CommandAck), 0);
   ob.command(g, gc::Command::ClearFault);
   run(g, ob, 300);
   EXPECT_EQ(g.node().state().state, State::kOpen);

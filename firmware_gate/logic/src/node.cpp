@@ -282,6 +282,7 @@ void GateNode::send_events(const Outputs& o) {
         send_event(gc::Event::LatchConfirmed, 0, ev_t32);
         break;
       case EventType::kFault:  // sent per bit by iterate(), which also sees node-raised bits
+        break;
       case EventType::kCmdAck:
         send_event(gc::Event::CommandAck, static_cast<std::uint8_t>(wire_command(e.cmd)),
                    current_arg_);
