@@ -283,7 +283,6 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   Vector3d bar_at_tf = Vector3d::Zero();
   bool tf_recorded = false;
   micros_t t_first_contact = -1, t_capture = -1, t_contact_onset = -1;
-  bool was_floor_contact = false;
   double speed_sum = 0.0, bar_speed_sum = 0.0;
   int speed_n = 0;
   std::vector<std::pair<micros_t, Vector3d>> aim_hist;  // (t, aim position) during the approach
@@ -490,10 +489,10 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
       }
     }
     // ---- contact and capture (world truth)
-    // Onset of each floor-contact episode; the gate latency is measured from the one that ends
-    // in the capture.
-    if (T.contact.floor_contact && !was_floor_contact && !r.captured) t_contact_onset = t;
-    was_floor_contact = T.contact.floor_contact;
+    // Gate latency: from the first floor contact of the attempt that ends in the capture
+    // (an attempt's first floor contact; the gate moving 0.2 m away from the bar ends an attempt).
+    if ((T.gate_point_ned - L.bar_ned).norm() > 0.2 && !r.captured) t_contact_onset = -1;
+    if (T.contact.floor_contact && t_contact_onset < 0 && !r.captured) t_contact_onset = t;
     if (T.contact.floor_contact && t_first_contact < 0) {
       t_first_contact = t;
       r.contact = true;
