@@ -13,14 +13,28 @@ if(CMAKE_CROSSCOMPILING)
   endif()
 endif()
 find_package(yaml-cpp REQUIRED)
+# The gate link and the tag pose come from their parts.
+foreach(t airdock_core airdock_io airdock_gatelink airdock_perception)
+  if(NOT TARGET ${t})
+    message(FATAL_ERROR "app needs ${t}: AIRDOCK_PARTS must list core io gatelink perception "
+                        "(or be all)")
+  endif()
+endforeach()
 
-add_library(airdock_app src/config.cpp src/raw_log.cpp src/onboard_core.cpp)
+add_library(airdock_app src/config.cpp src/raw_log.cpp src/onboard_core.cpp src/gate_glue.cpp
+  src/tag_glue.cpp src/bench_csv.cpp)
 target_include_directories(airdock_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(airdock_app PUBLIC airdock_core airdock_io PRIVATE yaml-cpp)
+target_link_libraries(airdock_app PUBLIC airdock_core airdock_io airdock_gatelink airdock_perception
+  PRIVATE yaml-cpp)
 airdock_warnings(airdock_app)
 
 add_executable(dock_onboard tools/dock_onboard.cpp)
 target_link_libraries(dock_onboard PRIVATE airdock_app)
+if(TARGET airdock_io_camera AND TARGET airdock::opencv_imgproc)
+  # V4L2 frames through the AprilTag detector (camera.source v4l2).
+  target_link_libraries(dock_onboard PRIVATE airdock_io_camera airdock::opencv_imgproc)
+  target_compile_definitions(dock_onboard PRIVATE AIRDOCK_APP_V4L2=1)
+endif()
 airdock_warnings(dock_onboard)
 add_executable(dock_replay tools/dock_replay.cpp)
 target_link_libraries(dock_replay PRIVATE airdock_app)
@@ -33,6 +47,12 @@ if(AIRDOCK_TESTS)
   airdock_gtest(app_config_test LABEL onboard SOURCES test/config_test.cpp LIBS airdock_app)
   airdock_gtest(app_raw_log_test LABEL onboard SOURCES test/raw_log_test.cpp LIBS airdock_app)
   airdock_gtest(app_onboard_core_test LABEL onboard SOURCES test/onboard_core_test.cpp LIBS airdock_app)
+  airdock_gtest(app_tag_glue_test LABEL onboard SOURCES test/tag_glue_test.cpp LIBS airdock_app)
+  if(TARGET airdock_gate_host)
+    # Against the gate firmware's own logic (needs the gate part).
+    airdock_gtest(app_gate_glue_test LABEL onboard SOURCES test/gate_glue_test.cpp
+                  LIBS airdock_app airdock_gate_host)
+  endif()
   if(NOT CMAKE_CROSSCOMPILING)
     # The real programs: exit codes for a bad config, a missing device, no autopilot; then a run
     # against fake_autopilot over UDP whose log dock_replay reproduces bit for bit.

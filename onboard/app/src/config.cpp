@@ -181,6 +181,7 @@ OnboardConfig parse(const YAML::Node& root) {
     fail(ConfigErrc::OutOfRange, "mission.horizon_max_s must exceed mission.horizon_min_s");
   c.stack.bar_yaw_rad = m.num("bar_yaw_deg", 0.0, -360.0, 360.0) * kDeg;
   c.stack.mission.latch_switch_fitted = m.flag("latch_switch_fitted", true);
+  c.gate_servo_feedback_fitted = m.flag("servo_feedback_fitted", true);
   c.stack.use_paper_leader = m.choice("leader_estimator", "filter", {"filter", "paper"}) == "paper";
   m.finish();
 
@@ -215,6 +216,10 @@ OnboardConfig parse(const YAML::Node& root) {
   c.camera_width = static_cast<int>(cam.integer("width", 1280, 16, 8192));
   c.camera_height = static_cast<int>(cam.integer("height", 720, 16, 8192));
   c.camera_fps = cam.num("fps", 30.0, 1.0, 500.0);
+  c.camera_source = cam.str("source", "v4l2");
+  if (c.camera_source != "v4l2" && c.camera_source.rfind("udp:", 0) != 0)
+    fail(ConfigErrc::BadType, "camera.source: '" + c.camera_source +
+                                  "' is not v4l2 or udp:<host>:<port> (tag corner datagrams)");
   c.camera_calibration =
       cam.str("calibration", c.camera_enabled ? std::nullopt : std::optional<std::string>(""));
   cam.finish();
@@ -224,7 +229,13 @@ OnboardConfig parse(const YAML::Node& root) {
   c.dev_gnss = d.str("gnss", "");
   c.dev_leader_gnss = d.str("leader_gnss", "");
   c.dev_command = d.str("command", "udp:127.0.0.1:14701");
+  c.dev_gate = d.str("gate", "");
   d.finish();
+  // gatelink's transport specs (onboard/gatelink/include/gatelink/transport.hpp).
+  if (!c.dev_gate.empty() && c.dev_gate != "udp" && c.dev_gate.rfind("udp:", 0) != 0 &&
+      c.dev_gate.rfind("can:", 0) != 0)
+    fail(ConfigErrc::BadType, "devices.gate: '" + c.dev_gate +
+                                  "' is not can:<iface>, udp, udp:<base> or udp:<local>:<peer>");
   for (const auto& [key, spec] :
        {std::pair{"devices.autopilot", c.dev_autopilot}, std::pair{"devices.gnss", c.dev_gnss},
         std::pair{"devices.leader_gnss", c.dev_leader_gnss},
@@ -295,7 +306,7 @@ std::string summary(const OnboardConfig& c) {
     << c.mode.mode << " via " << c.dev_autopilot << "\n"
     << "gnss " << (c.dev_gnss.empty() ? "-" : c.dev_gnss) << ", leader gnss "
     << (c.dev_leader_gnss.empty() ? "-" : c.dev_leader_gnss) << ", command " << c.dev_command
-    << "\n"
+    << ", gate " << (c.dev_gate.empty() ? "-" : c.dev_gate) << "\n"
     << "origin lat " << c.origin.lat_rad / kDeg << " lon " << c.origin.lon_rad / kDeg << " h "
     << c.origin.h_m << " m; loop " << c.loop_rate_hz << " Hz; log " << c.log_dir << "\n"
     << "limits tilt " << c.stack.attitude.tilt_max_rad / kDeg << " deg thrust ["

@@ -28,7 +28,11 @@ ap::Sequencer::Config seq_config(const OnboardConfig& c) {
 }  // namespace
 
 OnboardCore::OnboardCore(const OnboardConfig& cfg)
-    : cfg_(cfg), stack_(cfg.stack), seq_(seq_config(cfg)), tx_(cfg.own_sysid, cfg.own_compid) {
+    : cfg_(cfg),
+      stack_(cfg.stack),
+      seq_(seq_config(cfg)),
+      tx_(cfg.own_sysid, cfg.own_compid),
+      gate_(GateHardware{cfg.gate_servo_feedback_fitted, cfg.stack.mission.latch_switch_fitted}) {
   auto ned = io::geo::LocalNed::make(cfg.origin);
   ok_ = stack_.ok() && ned.has_value();
   if (ned) ned_ = *ned;
@@ -72,6 +76,34 @@ void OnboardCore::on_record(const Record& r) {
       std::string s(r.data.begin(), r.data.end());
       while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
       on_command(s, r.t_us);
+      break;
+    }
+    case RecordKind::GateRx: {
+      std::vector<gatecan::CanFrame> frames;
+      n_.gate_bad_records += decode_can_frames(r.data, frames);
+      for (const auto& f : frames) gate_.on_frame(f, r.t_us);
+      n_.gate_frames += frames.size();
+      break;
+    }
+    case RecordKind::Calibration: {
+      auto c = perception::parse_calibration(std::string(r.data.begin(), r.data.end()));
+      if (c) {
+        tag_.emplace(*c, TagGlueConfig{});
+        calib_error_.clear();
+      } else {
+        calib_error_ = perception::to_string(c.error());
+      }
+      break;
+    }
+    case RecordKind::CameraTag: {
+      if (!tag_) {
+        ++tags_without_camera_;
+        break;
+      }
+      if (auto o = decode_tag(r.data))
+        tag_->on_observation(*o, r.t_us, stack_);
+      else
+        tag_->on_malformed();
       break;
     }
     case RecordKind::Tick:    // ticks are driven by the caller through tick()
@@ -211,6 +243,7 @@ void OnboardCore::on_ubx(const ubx::Frame& f, micros_t t, bool leader) {
     g.sigma_p_m = Vec3(sh, sh, sv);
     g.sigma_v_mps = Vec3::Constant(std::max(fix.s_acc_mps, 0.01));
     g.rtk_fixed = fix.carr_soln == ubx::CarrierSolution::Fixed;
+    own_fixed_ = g.rtk_fixed;
     stack_.on_follower_gnss(g, t);
     own_last_p_ = std::make_pair(fix.itow_ms, p_m);
     ++n_.own_fixes;
@@ -249,7 +282,13 @@ TickResult OnboardCore::tick(micros_t now_us) {
     send(ts_.make_request(now_us), r.to_autopilot);
     next_timesync_us_ += ts_.valid() ? 1'000'000 : 200'000;  // converge fast, then 1 Hz
   }
+  gate_.step(now_us, stack_);
   r.out = stack_.step(now_us);
+  gate_.command(now_us, r.out.gate_command, r.out.phase);
+  if (tag_) tag_->push_pose(now_us, r.out.diag.p_hat_m, q_W_B_);
+  gate_.poll(now_us, r.to_gate);
+  r.gate_state = gate_.state();
+  r.attitude = q_W_B_;
   const auto time_boot_ms = static_cast<std::uint32_t>((now_us - start_us_) / 1000);
   const auto state = seq_.state();
   const bool engaging = state == ap::Sequencer::State::Streaming ||
@@ -299,25 +338,33 @@ TickResult OnboardCore::tick(micros_t now_us) {
 
 std::string csv_header() {
   return "t_us,phase,control,link,sent,qw,qx,qy,qz,thrust,p_n,p_e,p_d,v_n,v_e,v_d,yaw,"
-         "gate_cmd,disarm,takeover,link_lost,bytes_out,fnv_out\n";
+         "gate_cmd,disarm,takeover,link_lost,bytes_out,fnv_out,gate_state,gate_frames_out,fnv_"
+         "gate\n";
 }
 
 std::string csv_line(micros_t now_us, const TickResult& r) {
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the bytes sent
   for (std::uint8_t b : r.to_autopilot) h = (h ^ b) * 1099511628211ULL;
+  std::uint64_t hg = 1469598103934665603ULL;
+  {
+    std::vector<std::uint8_t> g;
+    encode_can_frames(r.to_gate, g);
+    for (std::uint8_t b : g) hg = (hg ^ b) * 1099511628211ULL;
+  }
   const auto& d = r.out.diag;
-  char buf[640];
+  char buf[704];
   std::snprintf(
       buf, sizeof buf,
       "%lld,%s,%s,%s,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-      "%.17g,%s,%d,%d,%d,%zu,%016llx\n",
+      "%.17g,%s,%d,%d,%d,%zu,%016llx,%d,%zu,%016llx\n",
       static_cast<long long>(now_us), core::to_string(r.out.phase), core::to_string(r.out.control),
       ap::to_string(r.link_state), r.sent_setpoint ? 1 : 0, static_cast<double>(r.q[0]),
       static_cast<double>(r.q[1]), static_cast<double>(r.q[2]), static_cast<double>(r.q[3]),
       static_cast<double>(r.thrust), d.p_hat_m.x(), d.p_hat_m.y(), d.p_hat_m.z(), d.v_hat_mps.x(),
       d.v_hat_mps.y(), d.v_hat_mps.z(), d.yaw_hat_rad, core::to_string(r.out.gate_command),
       r.out.request_disarm ? 1 : 0, r.events.pilot_takeover ? 1 : 0, r.events.link_lost ? 1 : 0,
-      r.to_autopilot.size(), static_cast<unsigned long long>(h));
+      r.to_autopilot.size(), static_cast<unsigned long long>(h), static_cast<int>(r.gate_state),
+      r.to_gate.size(), static_cast<unsigned long long>(hg));
   return buf;
 }
 

@@ -19,6 +19,12 @@ const char* to_string(RecordKind k) {
       return "tick";
     case RecordKind::Config:
       return "config";
+    case RecordKind::GateRx:
+      return "gate_can";
+    case RecordKind::CameraTag:
+      return "camera_tag";
+    case RecordKind::Calibration:
+      return "calibration";
   }
   return "?";
 }

@@ -22,10 +22,22 @@
 #include <sstream>
 #include <string>
 
+#include <atomic>
+#include <mutex>
+#include <thread>
+
+#include "airdock/app/bench_csv.hpp"
 #include "airdock/app/config.hpp"
 #include "airdock/app/onboard_core.hpp"
 #include "airdock/app/raw_log.hpp"
 #include "airdock/io/transport.hpp"
+#include "gatelink/transport.hpp"
+#ifdef AIRDOCK_APP_V4L2
+#include <opencv2/imgproc.hpp>
+
+#include "airdock/io/camera_capture.hpp"
+#include "airdock/perception/tag_detector.hpp"
+#endif
 
 using namespace airdock;
 
@@ -54,6 +66,77 @@ struct Input {
   app::RecordKind kind;
   std::unique_ptr<io::ByteTransport> t;
   std::string name;
+};
+
+// Camera frames through the AprilTag detector on their own thread (grab() blocks for a frame);
+// the loop drains the corners it found as CameraTag records.
+class CameraThread {
+ public:
+  ~CameraThread() {
+    stop_ = true;
+    if (th_.joinable()) th_.join();
+  }
+  bool start(const app::OnboardConfig& c, const std::string& calib_text, std::string& err) {
+#ifdef AIRDOCK_APP_V4L2
+    auto calib = perception::parse_calibration(calib_text);
+    if (!calib) {
+      err = std::string("calibration: ") + perception::to_string(calib.error());
+      return false;
+    }
+    io::camera::CameraConfig cc;
+    cc.device = c.camera_device;
+    cc.width = c.camera_width;
+    cc.height = c.camera_height;
+    cc.fps = c.camera_fps;
+    auto cap = io::camera::CameraCapture::open(cc, now_us);
+    if (!cap) {
+      err = std::string(io::camera::to_string(cap.error())) + " (" + std::strerror(errno) + ")";
+      return false;
+    }
+    auto det = perception::TagDetector::create(perception::DetectorConfig{}, *calib);
+    if (!det) {
+      err = "the tag detector rejected its configuration";
+      return false;
+    }
+    th_ = std::thread([this, cap = std::move(*cap), det = std::move(*det)]() mutable {
+      while (!stop_) {
+        auto f = cap->grab();
+        if (!f) continue;
+        cv::Mat gray;
+        if (f->image.channels() == 3)
+          cv::cvtColor(f->image, gray, cv::COLOR_BGR2GRAY);
+        else
+          gray = f->image;
+        perception::ImageView v{gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)};
+        auto r = det->detect(v, f->capture_us, perception::RigidPose{});
+        if (!r || r->detections.empty()) continue;
+        app::TagObservation o;
+        o.t_capture_us = f->capture_us;
+        o.corners_px = r->detections.front().corners_px;
+        std::lock_guard<std::mutex> l(m_);
+        q_.push_back(o);
+      }
+    });
+    return true;
+#else
+    (void)c;
+    (void)calib_text;
+    err = "this build has no OpenCV videoio (use camera.source udp:...)";
+    return false;
+#endif
+  }
+  std::vector<app::TagObservation> drain() {
+    std::lock_guard<std::mutex> l(m_);
+    std::vector<app::TagObservation> out;
+    out.swap(q_);
+    return out;
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread th_;
+  std::mutex m_;
+  std::vector<app::TagObservation> q_;
 };
 
 int usage() {
@@ -124,10 +207,50 @@ int main(int argc, char** argv) {
     if (d.kind == app::RecordKind::AutopilotRx) ap_link = t.get();
     inputs.push_back({d.kind, std::move(t), d.name});
   }
-  if (cfg->camera_enabled)
-    std::printf(
-        "  camera       configured (%s) but the tag path is not wired into dock_onboard yet\n",
-        cfg->camera_device.c_str());
+  // Gate: gatelink's transport (SocketCAN or UDP).
+  std::unique_ptr<gatelink::Transport> gate;
+  if (!cfg->dev_gate.empty()) {
+    gatelink::TransportError ge{};
+    gate = gatelink::open_transport(cfg->dev_gate, gatelink::Side::Onboard, &ge);
+    if (!gate) {
+      std::fprintf(stderr, "dock_onboard: gate device %s: %s\n", cfg->dev_gate.c_str(),
+                   gatelink::to_string(ge));
+      return 3;
+    }
+    std::printf("  %-12s %s ok\n", "gate", gate->name().c_str());
+  } else {
+    std::printf("  %-12s none configured: the mission cannot pass preflight\n", "gate");
+  }
+  // Camera: calibration text (logged, so replay uses the same numbers), then the frame source.
+  std::string calib_text;
+  std::unique_ptr<io::ByteTransport> tag_source;
+  CameraThread camera;
+  if (cfg->camera_enabled) {
+    std::ifstream kf(cfg->camera_calibration);
+    std::stringstream ks;
+    ks << kf.rdbuf();
+    calib_text = ks.str();
+    if (!kf || calib_text.empty()) {
+      std::fprintf(stderr, "dock_onboard: camera calibration %s cannot be read\n",
+                   cfg->camera_calibration.c_str());
+      return 3;
+    }
+    if (cfg->camera_source == "v4l2") {
+      std::string err;
+      if (!camera.start(*cfg, calib_text, err)) {
+        std::fprintf(stderr, "dock_onboard: camera %s: %s\n", cfg->camera_device.c_str(),
+                     err.c_str());
+        return 3;
+      }
+      std::printf("  %-12s %s %dx%d @ %.0f Hz ok\n", "camera", cfg->camera_device.c_str(),
+                  cfg->camera_width, cfg->camera_height, cfg->camera_fps);
+    } else {
+      tag_source = open_dev("camera", cfg->camera_source);
+      if (!tag_source) return 3;
+    }
+  } else {
+    std::printf("  %-12s off: the mission cannot pass preflight (tag seen)\n", "camera");
+  }
 
   // Log.
   std::error_code ec;
@@ -145,7 +268,18 @@ int main(int argc, char** argv) {
   (void)log->write(app::RecordKind::Config, t0,
                    {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
   std::fputs(app::csv_header().c_str(), csv);
-  std::printf("  log          %s.adlog\n", base.c_str());
+  // The bench's layout and columns, so hil_tests/bench/plot.py <base>.bench reads this flight.
+  const std::string bench_dir = base + ".bench";
+  std::filesystem::create_directories(bench_dir + "/trials", ec);
+  std::FILE* bcsv = std::fopen((bench_dir + "/trials/flight.csv").c_str(), "w");
+  if (!bcsv) {
+    std::fprintf(stderr, "dock_onboard: cannot write %s/trials/flight.csv: %s\n", bench_dir.c_str(),
+                 std::strerror(errno));
+    return 5;
+  }
+  std::fputs(app::bench_csv_header().c_str(), bcsv);
+  std::printf("  log          %s.adlog (+ .csv, bench columns in %s)\n", base.c_str(),
+              bench_dir.c_str());
 
   sched_param sp{};
   sp.sched_priority = 50;
@@ -160,6 +294,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dock_onboard: the flight core rejected the configuration\n");
     return 2;
   }
+  if (!calib_text.empty()) {
+    app::Record kr{app::RecordKind::Calibration, t0,
+                   std::vector<std::uint8_t>(calib_text.begin(), calib_text.end())};
+    (void)log->write(kr.kind, kr.t_us, kr.data);
+    core.on_record(kr);
+    if (!core.camera_ready()) {
+      std::fprintf(stderr, "dock_onboard: camera calibration %s: %s\n",
+                   cfg->camera_calibration.c_str(), core.calibration_error().c_str());
+      return 2;
+    }
+  }
   const micros_t period_us = static_cast<micros_t>(1e6 / cfg->loop_rate_hz);
   const micros_t end_us = duration_s > 0 ? t0 + static_cast<micros_t>(duration_s * 1e6) : INT64_MAX;
   micros_t deadline = t0;
@@ -167,6 +312,34 @@ int main(int argc, char** argv) {
   bool heard = false;
   int rc = 0;
   std::array<std::uint8_t, 4096> buf{};
+  micros_t next_bench_us = t0;
+  bool docked = false;
+  core::MissionPhase last_phase = core::MissionPhase::kPreflight;
+  // Preflight report: each check printed when it changes, and once when the mission leaves
+  // preflight (the stack's own preflight decides; this only tells the operator why it waits).
+  std::string last_checks;
+  bool left_preflight = false;
+  auto report_preflight = [&](micros_t t, const app::TickResult& res) {
+    if (left_preflight) return;
+    const bool tag_seen = core.tag_counters() && core.tag_counters()->fused > 0 &&
+                          core.tag_last_fused_us() > t - 1'000'000;
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "preflight: rtk_fixed %s, leader_fix %s, tag_seen %s, gate_self_test %s, "
+                  "gate_config_hash %s",
+                  core.own_fix_rtk_fixed() ? "ok" : "NO", core.leader_fix_seen() ? "ok" : "NO",
+                  tag_seen ? "ok" : "NO", core.gate().self_test_ok() ? "ok" : "NO",
+                  core.gate().hash_ok() ? "ok" : "NO");
+    if (line != last_checks) {
+      last_checks = line;
+      std::printf("[%.3f] %s\n", to_seconds(t - t0), line);
+    }
+    if (res.out.phase != core::MissionPhase::kPreflight) {
+      left_preflight = true;
+      std::printf("[%.3f] preflight passed -> %s\n", to_seconds(t - t0),
+                  core::to_string(res.out.phase));
+    }
+  };
   while (!g_stop) {
     for (Input& in : inputs) {
       for (int k = 0; k < 64; ++k) {  // bounded: a flooding device cannot stall the loop
@@ -179,12 +352,46 @@ int main(int argc, char** argv) {
         core.on_record(r);
       }
     }
+    if (gate) {
+      for (int k = 0; k < 64; ++k) {
+        auto item = gate->receive(0);
+        if (!item) break;  // Timeout: nothing more now (other errors: the link counts silence)
+        if (item->kind != gatelink::RxItem::Kind::Frame) continue;
+        app::Record r{app::RecordKind::GateRx, now_us(), {}};
+        app::encode_can_frames({&item->frame, 1}, r.data);
+        (void)log->write(r.kind, r.t_us, r.data);
+        core.on_record(r);
+      }
+    }
+    auto feed_tag = [&](std::vector<std::uint8_t> bytes) {
+      app::Record r{app::RecordKind::CameraTag, now_us(), std::move(bytes)};
+      (void)log->write(r.kind, r.t_us, r.data);
+      core.on_record(r);
+    };
+    if (tag_source) {
+      for (int k = 0; k < 64; ++k) {
+        auto n = tag_source->read(buf, 0);
+        if (!n || *n == 0) break;
+        feed_tag(
+            std::vector<std::uint8_t>(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(*n)));
+      }
+    }
+    for (const auto& o : camera.drain()) feed_tag(app::encode_tag(o));
     const micros_t t = now_us();
     (void)log->write(app::RecordKind::Tick, t, {});
     app::TickResult res = core.tick(t);
     ++ticks;
     if (!res.to_autopilot.empty() && ap_link) (void)ap_link->write(res.to_autopilot);
+    if (gate)
+      for (const auto& f : res.to_gate) (void)gate->send(f);
     std::fputs(app::csv_line(t, res).c_str(), csv);
+    if (t >= next_bench_us) {
+      next_bench_us += 20'000;  // the bench's 50 Hz log rate
+      std::fputs(app::bench_csv_row(to_seconds(t - t0), res).c_str(), bcsv);
+    }
+    docked = docked || res.out.phase == core::MissionPhase::kDocked;
+    last_phase = res.out.phase;
+    report_preflight(t, res);
     for (const auto& m : res.operator_messages)
       std::printf("[%.3f] %s\n", to_seconds(t - t0), m.c_str());
     if (core.counters().heartbeats > 0 && !heard) {
@@ -215,6 +422,18 @@ int main(int argc, char** argv) {
   }
   log->flush();
   std::fclose(csv);
+  std::fclose(bcsv);
+  if (std::FILE* sf = std::fopen((bench_dir + "/summary.csv").c_str(), "w")) {
+    std::fputs(app::bench_summary_header().c_str(), sf);
+    std::fputs(app::bench_summary_row("flight", docked).c_str(), sf);
+    std::fclose(sf);
+  }
+  if (const auto* tc = core.tag_counters())
+    std::printf("camera: %llu tag observations, %llu fused, %llu rejected\n",
+                static_cast<unsigned long long>(tc->observations),
+                static_cast<unsigned long long>(tc->fused),
+                static_cast<unsigned long long>(tc->rejected));
+  std::printf("final phase %s%s\n", core::to_string(last_phase), docked ? " (docked)" : "");
   const auto& s = core.mavlink_stats();
   std::printf(
       "end: %llu ticks, %llu overruns, mavlink %llu frames, %llu lost, %llu bad crc, "

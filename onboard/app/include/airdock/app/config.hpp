@@ -57,12 +57,17 @@ struct OnboardConfig {
   std::string camera_device = "/dev/video0";
   int camera_width = 1280, camera_height = 720;
   double camera_fps = 30;
+  // v4l2: frames from camera_device through the AprilTag detector; udp:<host>:<port>: tag
+  // observations (tag_glue.hpp, 72-byte datagrams) from a simulator (SIL).
+  std::string camera_source = "v4l2";
   std::string camera_calibration;  // path (resolved)
   // devices: transport specs (see airdock/io/transport.hpp); empty = not used
   std::string dev_autopilot = "udp:0.0.0.0:14540";
   std::string dev_gnss;
   std::string dev_leader_gnss;
   std::string dev_command = "udp:127.0.0.1:14701";
+  std::string dev_gate;  // gatelink transport spec: "can:can0", "udp:47101:47100"; empty = none
+  bool gate_servo_feedback_fitted = true;  // mission.servo_feedback_fitted (gate parameter 12)
   // real-time loop
   double loop_rate_hz = 50;
   micros_t heartbeat_timeout_us = 1'500'000;

@@ -17,7 +17,11 @@
 //   "start" -> engage offboard/guided; "abort" -> autopilot hold mode, setpoints stop
 // Setpoints: the stack's when it sends; while engagement is pending and the stack is idle, a
 // level hover setpoint (current yaw, hover thrust) keeps the stream PX4 requires.
-// The gate link and the camera/tag path are not wired in here yet (see docs/io.md).
+// Gate: CAN frames from the gate (GateRx records, 13 bytes each) -> GateGlue (gatelink's
+// GateLink) -> stack.on_gate() before each step; the frames due are returned in to_gate.
+// Camera: a Calibration record (the calibration file's text) enables the tag path; CameraTag
+// records (corners + capture time) -> TagGlue -> stack.on_leader_tag(); the pose history is the
+// stack's own estimate after each step.
 // csv_header()/csv_line() give the per-tick output file both programs write; doubles are printed
 // with 17 significant digits, so equal files mean bit-identical outputs.
 #pragma once
@@ -27,7 +31,9 @@
 #include <vector>
 
 #include "airdock/app/config.hpp"
+#include "airdock/app/gate_glue.hpp"
 #include "airdock/app/raw_log.hpp"
+#include "airdock/app/tag_glue.hpp"
 #include "airdock/core/docking_stack.hpp"
 #include "airdock/io/autopilot.hpp"
 #include "airdock/io/gnss_time.hpp"
@@ -38,18 +44,22 @@ namespace airdock::app {
 
 struct TickResult {
   std::vector<std::uint8_t> to_autopilot;  // MAVLink frames to write now
+  std::vector<gatecan::CanFrame> to_gate;  // CAN frames to send to the gate now
   core::StackOutput out{};
   io::autopilot::Sequencer::Events events{};
   io::autopilot::Sequencer::State link_state = io::autopilot::Sequencer::State::WaitHeartbeat;
   bool sent_setpoint = false;
   float q[4] = {1, 0, 0, 0};
   float thrust = 0;
-  std::vector<std::string> operator_messages;  // STATUSTEXT from the autopilot, command replies
+  core::GateState gate_state = core::GateState::kUnknown;
+  core::Quat attitude = core::Quat::Identity();  // the autopilot's last reported attitude
+  std::vector<std::string> operator_messages;    // STATUSTEXT from the autopilot, command replies
 };
 
 struct CoreCounters {
   std::uint64_t imu = 0, attitude = 0, heartbeats = 0, own_fixes = 0, leader_fixes = 0, relpos = 0,
-                ubx_errors = 0, commands = 0, unknown_commands = 0;
+                ubx_errors = 0, commands = 0, unknown_commands = 0, gate_frames = 0,
+                gate_bad_records = 0;
 };
 
 class OnboardCore {
@@ -62,6 +72,14 @@ class OnboardCore {
   const CoreCounters& counters() const { return n_; }
   const io::autopilot::TimeSync& timesync() const { return ts_; }
   const core::DockingStack& stack() const { return stack_; }
+  const GateGlue& gate() const { return gate_; }
+  // Preflight facts for the report (the stack's own preflight decides).
+  bool own_fix_rtk_fixed() const { return own_fixed_; }
+  bool leader_fix_seen() const { return n_.leader_fixes + n_.relpos > 0; }
+  bool camera_ready() const { return tag_.has_value(); }
+  const std::string& calibration_error() const { return calib_error_; }
+  const TagCounters* tag_counters() const { return tag_ ? &tag_->counters() : nullptr; }
+  micros_t tag_last_fused_us() const { return tag_ ? tag_->last_fused_us() : INT64_MIN; }
 
  private:
   void on_mavlink(const io::mavlink::Frame& f, micros_t t_us);
@@ -79,6 +97,11 @@ class OnboardCore {
   io::autopilot::Sequencer seq_;
   io::autopilot::TimeSync ts_;
   io::mavlink::Sender tx_;
+  GateGlue gate_;
+  std::optional<TagGlue> tag_;
+  std::string calib_error_;
+  std::uint64_t tags_without_camera_ = 0;
+  bool own_fixed_ = false;
   io::geo::LocalNed ned_;
   io::gnss::TowClock own_tow_, leader_tow_;
   std::optional<io::ubx::NavHpposllh> own_hp_, leader_hp_;

@@ -28,7 +28,10 @@ enum class RecordKind : std::uint8_t {
   CommandRx = 4,     // operator command text ("start", "abort")
   Tick = 5,          // one real-time loop step at t_us (no payload)
   Config = 6,        // the YAML configuration the run used (first record)
-  kMax = 6
+  GateRx = 7,        // CAN frames from the gate, 13 bytes each (gate_glue.hpp)
+  CameraTag = 8,     // one tag observation: capture time + 4 corners (tag_glue.hpp)
+  Calibration = 9,   // the camera calibration file's text (after the config)
+  kMax = 9
 };
 const char* to_string(RecordKind k);
 

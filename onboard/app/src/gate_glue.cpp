@@ -1,0 +1,185 @@
+// SPDX-License-Identifier: MIT
+#include "airdock/app/gate_glue.hpp"
+
+namespace airdock::app {
+
+core::GateState to_core(gatecan::GateState g) {
+  switch (g) {
+    case gatecan::GateState::Boot:
+      return core::GateState::kBoot;
+    case gatecan::GateState::SelfTest:
+      return core::GateState::kSelfTest;
+    case gatecan::GateState::Open:
+      return core::GateState::kOpen;
+    case gatecan::GateState::Armed:
+      return core::GateState::kArmed;
+    case gatecan::GateState::Closing:
+      return core::GateState::kClosing;
+    case gatecan::GateState::Closed:
+      return core::GateState::kClosed;
+    case gatecan::GateState::Fault:
+      return core::GateState::kFault;
+    default:
+      return core::GateState::kUnknown;
+  }
+}
+
+gatecan::MissionPhase to_wire(core::MissionPhase p) {
+  switch (p) {
+    case core::MissionPhase::kPreflight:
+      return gatecan::MissionPhase::Preflight;
+    case core::MissionPhase::kArmGate:
+      return gatecan::MissionPhase::ArmGate;
+    case core::MissionPhase::kObserve:
+      return gatecan::MissionPhase::Observe;
+    case core::MissionPhase::kApproach:
+      return gatecan::MissionPhase::Approach;
+    case core::MissionPhase::kCaptured:
+    case core::MissionPhase::kRampDown:
+    case core::MissionPhase::kDocked:
+      return gatecan::MissionPhase::Docked;
+    case core::MissionPhase::kMissed:
+      return gatecan::MissionPhase::Missed;
+    case core::MissionPhase::kGoAround:
+      return gatecan::MissionPhase::GoAround;
+    case core::MissionPhase::kAbort:
+      return gatecan::MissionPhase::Abort;
+    default:
+      return gatecan::MissionPhase::Hover;
+  }
+}
+
+void GateGlue::on_frame(const gatecan::CanFrame& f, micros_t rx_us) {
+  gatelink::RxItem item;
+  item.kind = gatelink::RxItem::Kind::Frame;
+  item.frame = f;
+  item.rx_time_us = rx_us;
+  link_.on_rx(item);
+  news_ = true;
+}
+
+void GateGlue::step(micros_t now_us, core::DockingStack& stack) {
+  gatelink::LinkEvent ev;
+  while (link_.pop_event(ev)) {
+    if (ev.kind != gatelink::LinkEvent::Kind::Gate) continue;
+    const auto& g = ev.gate_event;
+    const auto arm = static_cast<std::uint8_t>(gatecan::Command::Arm);
+    switch (g.event) {
+      case gatecan::Event::Contact:
+        events_ |= core::kGateEvContact;
+        break;
+      case gatecan::Event::Closed:
+        events_ |= core::kGateEvClosed;
+        break;
+      case gatecan::Event::LatchConfirmed:
+        events_ |= core::kGateEvLatchConfirmed;
+        break;
+      case gatecan::Event::Fault:
+        events_ |= core::kGateEvFault;
+        break;
+      case gatecan::Event::CommandAck:
+        if (g.detail == arm) events_ |= core::kGateEvArmAck;
+        break;
+      case gatecan::Event::CommandReject:
+        if (g.detail == arm) events_ |= core::kGateEvArmRejected;
+        break;
+      default:
+        break;
+    }
+  }
+  if (news_ && link_.have_status()) {
+    core::GateInput in;
+    in.t_us = link_.status_rx_us();
+    in.state = to_core(link_.status().state);
+    state_ = in.state;
+    in.events = events_;
+    // The gate leaves SELF_TEST for OPEN only when its self-test passed (docs/gate.md).
+    in.self_test_ok = in.state == core::GateState::kOpen || in.state == core::GateState::kArmed ||
+                      in.state == core::GateState::kClosing || in.state == core::GateState::kClosed;
+    const auto h = link_.config_hash_ok();
+    in.config_hash_ok = h.has_value() && *h;
+    self_test_ok_ = in.self_test_ok;
+    hash_ok_ = in.config_hash_ok;
+    stack.on_gate(in);
+    events_ = 0;
+    news_ = false;
+  }
+  // Parameters are writable only while the gate is OPEN (after its self-test).
+  if (config_step_ >= 0 && config_step_ < 2 && link_.have_status() &&
+      link_.status().state == gatecan::GateState::Open) {
+    const auto& pr = link_.param_result();
+    const auto idx = config_step_ == 0 ? gatecan::ParamIndex::ServoFeedbackFitted
+                                       : gatecan::ParamIndex::LatchSwitchFitted;
+    const std::int32_t value =
+        config_step_ == 0 ? (hw_.servo_feedback_fitted ? 1 : 0) : (hw_.latch_switch_fitted ? 1 : 0);
+    if (pr.state == gatelink::ParamResult::State::Done &&
+        pr.index == static_cast<std::uint8_t>(idx)) {
+      ++config_step_;
+      if (config_step_ == 2) link_.command(gatecan::Command::RequestInfo, 0, now_us);
+    } else if (pr.state != gatelink::ParamResult::State::Pending) {
+      if (pr.state == gatelink::ParamResult::State::Failed && ++config_failures_ > 10) {
+        config_step_ = -1;  // the stack's preflight then sees a configuration hash mismatch
+      } else {
+        (void)link_.request_param_set(static_cast<std::uint8_t>(idx), value, now_us);
+      }
+    }
+  }
+}
+
+void GateGlue::command(micros_t now_us, core::GateCommand c, core::MissionPhase phase) {
+  link_.set_phase(to_wire(phase));
+  if (c == core::GateCommand::kNone) {
+    last_cmd_ = c;
+    return;
+  }
+  if (c == last_cmd_ && now_us - last_cmd_us_ < 200'000) return;
+  last_cmd_ = c;
+  last_cmd_us_ = now_us;
+  switch (c) {
+    case core::GateCommand::kArm:
+      link_.arm(now_us);
+      break;
+    case core::GateCommand::kDisarmGate:
+      link_.command(gatecan::Command::Disarm, 0, now_us);
+      break;
+    default:
+      break;  // kRelease is never sent in flight
+  }
+}
+
+void GateGlue::poll(micros_t now_us, std::vector<gatecan::CanFrame>& out) {
+  gatecan::CanFrame buf[16];
+  const std::size_t n = link_.poll(now_us, buf, 16);
+  out.insert(out.end(), buf, buf + n);
+}
+
+void encode_can_frames(std::span<const gatecan::CanFrame> frames, std::vector<std::uint8_t>& out) {
+  for (const auto& f : frames) {
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(f.id >> (8 * i)));
+    out.push_back(f.dlc);
+    out.insert(out.end(), f.data, f.data + 8);
+  }
+}
+
+std::size_t decode_can_frames(std::span<const std::uint8_t> in,
+                              std::vector<gatecan::CanFrame>& out) {
+  std::size_t bad = 0;
+  std::size_t i = 0;
+  for (; i + kCanRecordLen <= in.size(); i += kCanRecordLen) {
+    gatecan::CanFrame f;
+    f.id = static_cast<std::uint32_t>(in[i]) | static_cast<std::uint32_t>(in[i + 1]) << 8 |
+           static_cast<std::uint32_t>(in[i + 2]) << 16 |
+           static_cast<std::uint32_t>(in[i + 3]) << 24;
+    f.dlc = in[i + 4];
+    if (f.dlc > 8) {
+      ++bad;
+      continue;
+    }
+    for (int k = 0; k < 8; ++k) f.data[k] = in[i + 5 + static_cast<std::size_t>(k)];
+    out.push_back(f);
+  }
+  if (i != in.size()) ++bad;
+  return bad;
+}
+
+}  // namespace airdock::app

@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+#include "airdock/app/tag_glue.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace airdock::app {
+
+namespace {
+void put64(std::vector<std::uint8_t>& b, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+}
+std::uint64_t get64(std::span<const std::uint8_t> b, std::size_t at) {
+  std::uint64_t v = 0;
+  for (int i = 7; i >= 0; --i) v = v << 8 | b[at + static_cast<std::size_t>(i)];
+  return v;
+}
+constexpr double kTagAttitudeSigmaRad = 0.02;
+}  // namespace
+
+std::vector<std::uint8_t> encode_tag(const TagObservation& o) {
+  std::vector<std::uint8_t> b;
+  b.reserve(kTagRecordLen);
+  put64(b, static_cast<std::uint64_t>(o.t_capture_us));
+  for (const auto& c : o.corners_px) {
+    for (int k = 0; k < 2; ++k) {
+      std::uint64_t u;
+      const double v = c[k];
+      std::memcpy(&u, &v, 8);
+      put64(b, u);
+    }
+  }
+  return b;
+}
+
+std::optional<TagObservation> decode_tag(std::span<const std::uint8_t> b) {
+  if (b.size() != kTagRecordLen) return std::nullopt;
+  TagObservation o;
+  o.t_capture_us = static_cast<micros_t>(get64(b, 0));
+  for (std::size_t i = 0; i < 4; ++i) {
+    for (std::size_t k = 0; k < 2; ++k) {
+      const std::uint64_t u = get64(b, 8 + 16 * i + 8 * k);
+      double v;
+      std::memcpy(&v, &u, 8);
+      if (!std::isfinite(v)) return std::nullopt;
+      o.corners_px[i][static_cast<Eigen::Index>(k)] = v;
+    }
+  }
+  return o;
+}
+
+void TagGlue::push_pose(micros_t t_us, const core::Vec3& p_W_m, const core::Quat& q_W_B) {
+  if (!hist_.empty() && t_us <= hist_.back().t_us) return;
+  hist_.push_back({t_us, p_W_m, q_W_B});
+  while (hist_.size() > 200) hist_.pop_front();  // 4 s at 50 Hz: longer than any frame latency
+}
+
+bool TagGlue::pose_at(micros_t t, perception::RigidPose& out) const {
+  if (hist_.empty() || t < hist_.front().t_us) return false;
+  for (std::size_t i = hist_.size(); i-- > 0;) {
+    if (hist_[i].t_us > t) continue;
+    if (i + 1 < hist_.size()) {
+      const Sample& a = hist_[i];
+      const Sample& b = hist_[i + 1];
+      const double f = static_cast<double>(t - a.t_us) / static_cast<double>(b.t_us - a.t_us);
+      out.p = a.p + f * (b.p - a.p);
+      out.R = a.q.slerp(f, b.q).toRotationMatrix();
+    } else {
+      out.p = hist_[i].p;
+      out.R = hist_[i].q.toRotationMatrix();
+    }
+    return true;
+  }
+  return false;
+}
+
+void TagGlue::on_observation(const TagObservation& o, micros_t now_us, core::DockingStack& stack) {
+  ++n_.observations;
+  double side = 0.0;
+  std::array<Eigen::Vector2d, 4> xn;
+  for (std::size_t i = 0; i < 4; ++i) {
+    xn[i] = perception::undistort_to_normalized(calib_, o.corners_px[i]);
+    side = std::max(side, (o.corners_px[i] - o.corners_px[(i + 1) % 4]).norm());
+  }
+  if (side < cfg_.min_side_px) {
+    ++n_.too_small;
+    return;
+  }
+  perception::RigidPose veh;
+  if (!pose_at(o.t_capture_us, veh)) {
+    ++n_.no_pose_history;
+    return;
+  }
+  const perception::RigidPose cam = perception::camera_pose_in_world(veh, calib_);
+  perception::PosePrior prior;
+  prior.has_down = true;
+  prior.gravity_C = cam.R.transpose() * Eigen::Vector3d::UnitZ();
+  prior.down_T = cfg_.down_T;
+  perception::TagPoseParams tpp;
+  tpp.tag_size_m = cfg_.tag_size_m;
+  tpp.focal_px = calib_.fx_px;
+  tpp.corner_sigma_px = cfg_.corner_sigma_px;
+  auto pose = perception::estimate_tag_pose(xn, tpp, prior);
+  if (!pose) {
+    ++n_.pose_failed;
+    return;
+  }
+  const Eigen::Vector3d p_tag = cam.p + cam.R * pose->chosen.t_C_T;
+  const Eigen::Matrix3d cov = cam.R * pose->cov_t_C * cam.R.transpose();
+  const double s_att = pose->range_m * kTagAttitudeSigmaRad;
+  const Eigen::Vector3d sig =
+      (cov.diagonal().cwiseMax(0.0).array() + s_att * s_att).sqrt().matrix().cwiseMax(0.005);
+  if (core::is_fused(stack.on_leader_tag(o.t_capture_us, p_tag, sig, now_us))) {
+    ++n_.fused;
+    last_fused_us_ = now_us;
+  } else {
+    ++n_.rejected;
+  }
+}
+
+}  // namespace airdock::app
