@@ -176,6 +176,16 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
       cfg_.use_paper_leader ? static_cast<bool>(paper_.fit()) : leader_.initialised();
   in.leader_diverged = leader_diverged_event_;
   in.leader_last_update_us = leader_last_us_;
+  if (!cfg_.use_paper_leader && leader_.initialised() && leader_last_us_ != INT64_MIN &&
+      now_us - leader_last_us_ <= cfg_.leader_coast_max_us) {
+    // Coasting: the prediction is still usable while its covariance is small (the mission's
+    // fixed timeout then only runs from the end of the coast).
+    const auto pn = leader_.predict(now_us);
+    if (pn &&
+        std::sqrt(std::max(pn->cov_p_m2(0, 0), pn->cov_p_m2(1, 1))) <= cfg_.leader_sigma_lost_m) {
+      in.leader_last_update_us = now_us;
+    }
+  }
   in.horizon_found =
       have_search_ && now_us - last_search_us_ <= cfg_.search_period_us && search_.tf_us > now_us;
   in.plan_valid = have_plan && !cur.escape && cur.valid(now_us);

@@ -159,6 +159,16 @@ Vec3 LeaderFilter::bias_sigma_m() const {
   return b;
 }
 
+void LeaderFilter::inflate(State& st) const {
+  const double k = std::sqrt(cfg_.reject_inflation);
+  for (std::size_t a = 0; a < 3; ++a) {
+    Eigen::Vector3d dcv(k, k, 1.0);  // p v b: the bias keeps its covariance
+    st.cv[a].P = dcv.asDiagonal() * st.cv[a].P * dcv.asDiagonal();
+    Eigen::Vector4d dca(k, k, k, 1.0);  // p v a b
+    st.ca[a].P = dca.asDiagonal() * st.ca[a].P * dca.asDiagonal();
+  }
+}
+
 void LeaderFilter::propagate(State& st, double dt_s) const {
   for (std::size_t k = 0; k < 3; ++k) {
     propagate_axis<3>(st.cv[k].x, st.cv[k].P, dt_s, cfg_.q_acc_m2ps3, cfg_.q_bias_m2ps);
@@ -271,6 +281,14 @@ FusionStatus LeaderFilter::fuse(const Sample& s, airdock::micros_t now_us) {
     consecutive_rejects_ = 0;
     initialise(s);
     return finish(FusionStatus::kFusedInit);
+  }
+  if (s.t_us >= t_us_ && cfg_.inflate_after_rejects > 0 &&
+      consecutive_rejects_ + 1 >= cfg_.inflate_after_rejects && cfg_.reject_inflation > 1.0) {
+    // A run of rejects: if this sample fails the gate too, admit more uncertainty (fading
+    // memory) and gate it again against the inflated covariance.
+    State probe = s_;
+    airdock::micros_t t_probe = t_us_;
+    if (fuse_now(probe, t_probe, s, true) == FusionStatus::kRejectNis) inflate(s_);
   }
   if (s.t_us >= t_us_) {
     const State before = s_;

@@ -209,8 +209,11 @@ TEST(DockingStack, LostLeaderAbortsToHold) {
   // Run into the observation, then stop every leader measurement.
   w.run(*st, 4'000'000);
   ASSERT_EQ(st->mission().phase, MissionPhase::kObserve);
-  // Feed the follower only.
-  for (int k = 0; k < 400; ++k) {
+  // Feed the follower only. The estimate coasts on its prediction through a dropout burst
+  // (up to 2 s in the bench's radio model) and is declared lost only after the coast limit
+  // (leader_coast_max_us) plus the mission's timeout, or earlier if its sigma grows too large.
+  const airdock::micros_t silent_from = w.t;
+  for (int k = 0; k < 600; ++k) {
     w.t += 10'000;
     st->on_imu(w.plant.imu(w.t, w.rng));
     if (w.t % 100'000 == 0) st->on_follower_gnss(w.plant.fix(w.t, w.rng), w.t);
@@ -222,6 +225,9 @@ TEST(DockingStack, LostLeaderAbortsToHold) {
     st->on_vehicle(VehicleStatus{w.t, true, true});
     const StackOutput out = st->step(w.t);
     if (out.phase == MissionPhase::kAbort) {
+      EXPECT_GT(w.t - silent_from, 2'000'000) << "no coasting through a 2 s dropout";
+      EXPECT_LE(w.t - silent_from,
+                w.cfg.leader_coast_max_us + w.cfg.mission.leader_timeout_us + 20'000);
       EXPECT_EQ(out.diag.cause, AbortCause::kLeaderLost);
       EXPECT_EQ(out.control, ControlMode::kHold);
       EXPECT_TRUE(out.send_setpoint);

@@ -243,6 +243,39 @@ TEST(LeaderFilter, ReinitialisesAfterConsecutiveRejects) {
   EXPECT_EQ(f.reinit_count(), 1u);
 }
 
+// A speed change the CV model did not expect (the operator sets a new trolley speed; the
+// bench's ramp / swing do the same on a smaller scale): the overconfident filter rejects the
+// first fixes; fading memory (covariance inflation from the second consecutive reject) lets it
+// re-acquire the new velocity without a re-initialisation (which the mission would treat as a
+// diverged leader). Without inflation the same data forces the re-initialisation.
+TEST(LeaderFilter, FadingMemoryReacquiresASpeedChange) {
+  auto run = [](const LeaderFilterConfig& cfg, LeaderFilter& f) {
+    const Vec3 s(0.01, 0.01, 0.015);
+    double x = 0.0;
+    double v = 0.5;
+    for (int k = 0; k < 100; ++k) {  // 20 s at 5 Hz
+      const airdock::micros_t t = static_cast<airdock::micros_t>(k) * 200'000;
+      if (k == 60) v = 1.0;  // abrupt +0.5 m/s
+      if (k > 0) x += v * 0.2;
+      f.fuse_gnss(t, Vec3(x, 0, -5) + cfg.r_antenna_P_m, s, t);
+    }
+    return v;
+  };
+  LeaderFilterConfig cfg;
+  cfg.use_ca_model = false;
+  LeaderFilter fading(cfg);
+  const double v = run(cfg, fading);
+  EXPECT_EQ(fading.reinit_count(), 0u);
+  const auto pr = fading.predict(fading.state_time_us());
+  ASSERT_TRUE(pr);
+  EXPECT_NEAR(pr->v_mps.x(), v, 0.05);
+  LeaderFilterConfig no_fade = cfg;
+  no_fade.inflate_after_rejects = 0;
+  LeaderFilter stiff(no_fade);
+  run(no_fade, stiff);
+  EXPECT_GE(stiff.reinit_count(), 1u);
+}
+
 TEST(LeaderFilter, PredictErrors) {
   LeaderFilter f;
   EXPECT_EQ(f.predict(0).error(), PredictError::kNotInitialised);

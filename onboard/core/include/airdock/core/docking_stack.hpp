@@ -43,6 +43,12 @@ struct DockingStackConfig {
   airdock::micros_t search_period_us = 200'000;
   bool estimate_hover_thrust = true;  // HoverThrustEstimator while holding
   double descent_slip_mps = 0.3;      // kRampDown: faster descent = load not on the bar
+  // Leader coasting (our filter only): while no measurement is fused (tag out of view, GNSS
+  // dropout burst, rejects) the estimate is predicted on its path; the leader counts as lost
+  // only once the predicted horizontal position sigma at now exceeds leader_sigma_lost_m or
+  // nothing was fused for leader_coast_max_us (mission.leader_timeout_us applies after that).
+  double leader_sigma_lost_m = 0.15;
+  airdock::micros_t leader_coast_max_us = 3'000'000;
 };
 
 enum class StackError : std::uint8_t { kLqrDesign = 0, kBadConfig };

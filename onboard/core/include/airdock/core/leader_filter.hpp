@@ -59,14 +59,20 @@ enum class MotionModel : std::uint8_t { kConstantVelocity = 0, kConstantAccelera
 struct LeaderFilterConfig {
   // Defaults for the zipline (constant lateral speed, slow sag): the prediction sigma at 5 s is
   // ~2 cm (CV). A bobbing / towed platform needs larger values (bench-tuned, see docs/core.md).
-  double q_acc_m2ps3 = 2e-5;                    // CV model: white-acceleration spectral density
-  double q_jerk_m2ps5 = 1e-5;                   // CA model: white-jerk spectral density
-  double q_bias_m2ps = 1e-5;                    // GNSS-vision bias random walk
-  double init_sigma_v_mps = 2.0;                // prior on velocity at initialisation
-  double init_sigma_a_mps2 = 1.0;               // prior on acceleration (CA)
-  double init_sigma_bias_m = 0.3;               // prior on the GNSS-vision bias
-  double nis_gate = 16.27;                      // chi-square 3 dof, 99.9 %
-  int max_consecutive_rejects = 10;             // then re-initialise (diverged)
+  double q_acc_m2ps3 = 2e-5;         // CV model: white-acceleration spectral density
+  double q_jerk_m2ps5 = 1e-5;        // CA model: white-jerk spectral density
+  double q_bias_m2ps = 1e-5;         // GNSS-vision bias random walk
+  double init_sigma_v_mps = 2.0;     // prior on velocity at initialisation
+  double init_sigma_a_mps2 = 1.0;    // prior on acceleration (CA)
+  double init_sigma_bias_m = 0.3;    // prior on the GNSS-vision bias
+  double nis_gate = 16.27;           // chi-square 3 dof, 99.9 %
+  int max_consecutive_rejects = 10;  // then re-initialise (diverged)
+  // Fading memory: from the inflate_after_rejects-th consecutive chi-square reject on, the
+  // motion states' covariance (p, v, a; not the bias) is scaled by reject_inflation before the
+  // sample is gated again. Outliers are rare (RTK: ~0.4 % of fixes), so a run of rejects means
+  // the model is overconfident (trolley ramp, swing), not that every fix is wrong.
+  int inflate_after_rejects = 2;
+  double reject_inflation = 4.0;                // variance factor (sigma x2) per inflating reject
   airdock::micros_t max_delay_us = 500'000;     // older captures are rejected (PX4 VTE: 500 ms)
   airdock::micros_t max_future_us = 5'000;      // allowed clock skew into the future
   airdock::micros_t max_ahead_us = 30'000'000;  // predict() refuses further than this
@@ -162,6 +168,7 @@ class LeaderFilter final : public LeaderPredictor {
   FusionStatus fuse_now(State& st, airdock::micros_t& t_st, const Sample& s, bool gate);
   void initialise(const Sample& s);
   void propagate(State& st, double dt_s) const;
+  void inflate(State& st) const;  // fading memory after a run of rejects
   Vec3 lever(LeaderSource src) const;
 
   LeaderFilterConfig cfg_;
