@@ -13,3 +13,13 @@ add_executable(dock_sil src/dock_sil.cpp)
 target_link_libraries(dock_sil PRIVATE airdock_bench airdock_app airdock_gate_host airdock_gatelink
   airdock_camera airdock_world airdock_io)
 airdock_warnings(dock_sil)
+
+if(AIRDOCK_TESTS)
+  # dock_onboard, unchanged, against dock_sil in real time (about 23 s of wall time).
+  add_test(NAME sil_dock_onboard
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/sil_dock.sh $<TARGET_FILE:dock_sil>
+                   $<TARGET_FILE:dock_onboard> $<TARGET_FILE:dock_replay>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/../bench/scenarios/tests/stationary.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/sil-test)
+  set_tests_properties(sil_dock_onboard PROPERTIES LABELS "bench" TIMEOUT 90 RUN_SERIAL TRUE)
+endif()

@@ -16,11 +16,14 @@
 //              world's strain gauge, over gatelink's UDP CAN transport (gate receives on BASE+5,
 //              sends to BASE+6; dock_onboard uses devices.gate "udp:BASE+6:BASE+5").
 // The world's NED origin is the --origin geodetic point (dock_onboard's origin must match).
+// --write-vehicle PATH writes the simulated vehicle's and platform's measured geometry as
+// dock_onboard config sections (vehicle, mission, geometry), what a real vehicle's config holds.
 // --write-calibration PATH writes the simulated camera's calibration (the bench camera: 640x480,
 // 90 deg, pitched up 20 deg) for dock_onboard's camera.calibration.
 // This is issue 8's `dock_bench --serve`, built as its own program while hil_tests/bench belongs
 // to another engineer; it uses only airdock_bench's scenario loader and can be folded in.
-// Exit: 0 after --duration-s, 2 bad arguments or scenario, 3 a socket cannot be opened.
+// Exit: 0 the gate captured the bar, 1 it did not (by --duration-s), 2 bad arguments or
+// scenario, 3 a socket cannot be opened.
 #include <time.h>
 
 #include <cerrno>
@@ -149,7 +152,7 @@ int usage() {
 
 int main(int argc, char** argv) {
   if (argc < 2) return usage();
-  std::string scenario_path = argv[1], calib_out;
+  std::string scenario_path = argv[1], calib_out, vehicle_out;
   double duration_s = 60.0;
   int base = 24800;
   io::geo::Geodetic origin{40.82 * std::numbers::pi / 180.0, -96.70 * std::numbers::pi / 180.0,
@@ -164,6 +167,8 @@ int main(int argc, char** argv) {
       origin.lat_rad = std::atof(argv[++i]) * std::numbers::pi / 180.0;
       origin.lon_rad = std::atof(argv[++i]) * std::numbers::pi / 180.0;
       origin.h_m = std::atof(argv[++i]);
+    } else if (a == "--write-vehicle" && i + 1 < argc) {
+      vehicle_out = argv[++i];
     } else if (a == "--write-calibration" && i + 1 < argc) {
       calib_out = argv[++i];
     } else {
@@ -182,6 +187,39 @@ int main(int argc, char** argv) {
     return 2;
   }
   const bench::Scenario& s = *sc;
+  if (!vehicle_out.empty()) {
+    // The same numbers the bench gives its in-process stack (trial.cpp stack_config()).
+    const auto& z = s.world.zipline;
+    const auto& g = s.world.gate;
+    const Vector3d acr(-std::sin(z.line_heading_rad), std::cos(z.line_heading_rad), 0.0);
+    const Vector3d v_eps =
+        -s.mission.v_eps_across_mps * acr + Vector3d(0, 0, -s.mission.v_eps_up_mps);
+    auto v3 = [](const Vector3d& v) {
+      char b[96];
+      std::snprintf(b, sizeof b, "[%.6f, %.6f, %.6f]", v.x(), v.y(), v.z());
+      return std::string(b);
+    };
+    std::FILE* f = std::fopen(vehicle_out.c_str(), "w");
+    if (!f) {
+      std::fprintf(stderr, "dock_sil: cannot write %s: %s\n", vehicle_out.c_str(),
+                   std::strerror(errno));
+      return 2;
+    }
+    constexpr double kDeg = 180.0 / std::numbers::pi;
+    std::fprintf(f, "vehicle: {autopilot: px4, hover_thrust: %.6f}\n",
+                 1.0 / s.world.follower.thrust_to_weight);
+    std::fprintf(f, "mission: {bar_yaw_deg: %.6f, max_attempts: %d}\n",
+                 (z.line_heading_rad + z.bar_yaw_rel_line_rad) * kDeg, s.mission.max_attempts);
+    std::fprintf(f,
+                 "geometry: {gnss_antenna_b_m: %s, gate_b_m: %s, gate_yaw_offset_deg: %.6f,\n"
+                 "           leader_antenna_p_m: %s, leader_marker_p_m: %s,\n"
+                 "           contact_velocity_mps: %s}\n",
+                 v3(s.follower_antenna_b).c_str(), v3(g.r_gate_b).c_str(),
+                 -g.channel_yaw_b_rad * kDeg,
+                 v3(Vector3d(0.0, 0.0, -(z.hang_length_m + z.antenna_height_m))).c_str(),
+                 v3(z.marker_offset_p).c_str(), v3(v_eps).c_str());
+    std::fclose(f);
+  }
   auto ned = io::geo::LocalNed::make(origin);
   if (!ned) return usage();
 
@@ -273,6 +311,9 @@ int main(int argc, char** argv) {
   micros_t next_hb = 0, next_pos = 0;
   std::array<std::uint8_t, 2048> buf{};
   bool captured = false;
+  double min_dist = 1e9;  // closest approach of the capture point to the bar (truth)
+  Vector3d min_err = Vector3d::Zero();
+  micros_t min_t = 0;
   std::printf("dock_sil: %s seed %llu, MAVLink udp:127.0.0.1:%d, UBX %d/%d, tags %d, gate %d/%d\n",
               s.name.c_str(), static_cast<unsigned long long>(s.seed), base, base + 2, base + 3,
               base + 4, base + 5, base + 6);
@@ -349,6 +390,11 @@ int main(int argc, char** argv) {
     const auto& F = T.follower;
     const auto& L = T.leader;
     captured = captured || T.contact.captured;
+    if (const Vector3d e = T.gate_point_ned - L.bar_ned; e.norm() < min_dist) {
+      min_dist = e.norm();
+      min_err = e;
+      min_t = t;
+    }
     leader_gnss.sample(t, L.antenna_ned, L.antenna_vel_ned);
     const Vector3d ant = F.p_ned + F.q_W_B * s.follower_antenna_b;
     const Vector3d ant_v = F.v_ned + F.q_W_B * F.w_b.cross(s.follower_antenna_b);
@@ -460,5 +506,7 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(tags_sent), static_cast<unsigned long long>(can_tx),
       static_cast<unsigned long long>(can_rx), dist, captured ? "CAPTURED" : "not captured",
       F.p_ned.x(), F.p_ned.y(), F.p_ned.z());
-  return 0;
+  std::printf("dock_sil: closest approach %.3f m at %.2f s (gate - bar NED %.3f %.3f %.3f)\n",
+              min_dist, to_seconds(min_t), min_err.x(), min_err.y(), min_err.z());
+  return captured ? 0 : 1;
 }

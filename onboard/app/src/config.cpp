@@ -53,6 +53,29 @@ class Section {
     }
     return d;
   }
+  // [x, y, z], each in [lo, hi].
+  core::Vec3 vec3(const std::string& key, const core::Vec3& def, double lo, double hi) {
+    const auto ov = get(key, true);
+    if (!ov) return def;
+    const YAML::Node& v = *ov;
+    if (!v.IsSequence() || v.size() != 3)
+      fail(ConfigErrc::BadType, where(key) + ": expected [x, y, z]");
+    core::Vec3 out = def;
+    for (std::size_t i = 0; i < 3 && v.IsSequence() && v.size() == 3; ++i) {
+      double d = 0;
+      if (!v[i].IsScalar() || !YAML::convert<double>::decode(v[i], d) || !std::isfinite(d)) {
+        fail(ConfigErrc::BadType, where(key) + ": expected numbers in [x, y, z]");
+        return def;
+      }
+      if (d < lo || d > hi) {
+        std::ostringstream st;
+        st << where(key) << ": " << d << " is outside [" << lo << ", " << hi << "]";
+        fail(ConfigErrc::OutOfRange, st.str());
+      }
+      out[static_cast<Eigen::Index>(i)] = d;
+    }
+    return out;
+  }
   long integer(const std::string& key, std::optional<long> def, long lo, long hi) {
     const auto ov = get(key, def.has_value());
     if (!ov) return *def;
@@ -134,7 +157,7 @@ OnboardConfig parse(const YAML::Node& root) {
   OnboardConfig c;
   if (!root.IsMap()) fail(ConfigErrc::BadType, "the file must be a YAML mapping of sections");
   const std::set<std::string> sections{"vehicle", "limits",  "mission", "geofence", "origin",
-                                       "camera",  "devices", "loop",    "log"};
+                                       "camera",  "devices", "loop",    "log",      "geometry"};
   for (const auto& kv : root) {
     const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
     if (!sections.count(k)) fail(ConfigErrc::UnknownKey, k + ": unknown section");
@@ -185,6 +208,21 @@ OnboardConfig parse(const YAML::Node& root) {
   c.stack.use_paper_leader = m.choice("leader_estimator", "filter", {"filter", "paper"}) == "paper";
   m.finish();
 
+  // Measured on the vehicle and the platform (frames: body FRD, platform P as the core's).
+  Section ge(root, "geometry", false);
+  c.stack.ekf.r_antenna_B_m = ge.vec3("gnss_antenna_b_m", c.stack.ekf.r_antenna_B_m, -2.0, 2.0);
+  c.stack.planner.gate.r_gate_B_m = ge.vec3("gate_b_m", c.stack.planner.gate.r_gate_B_m, -2.0, 2.0);
+  c.stack.planner.gate.gate_yaw_offset_rad =
+      ge.num("gate_yaw_offset_deg", c.stack.planner.gate.gate_yaw_offset_rad / kDeg, -180.0,
+             180.0) *
+      kDeg;
+  c.stack.leader.r_antenna_P_m =
+      ge.vec3("leader_antenna_p_m", c.stack.leader.r_antenna_P_m, -10.0, 10.0);
+  c.stack.leader.r_marker_P_m =
+      ge.vec3("leader_marker_p_m", c.stack.leader.r_marker_P_m, -10.0, 10.0);
+  c.stack.planner.v_eps_mps = ge.vec3("contact_velocity_mps", c.stack.planner.v_eps_mps, -3.0, 3.0);
+  ge.finish();
+
   Section o(root, "origin", true);
   c.origin.lat_rad = o.num("lat_deg", std::nullopt, -90.0, 90.0) * kDeg;
   c.origin.lon_rad = o.num("lon_deg", std::nullopt, -180.0, 180.0) * kDeg;
@@ -230,6 +268,7 @@ OnboardConfig parse(const YAML::Node& root) {
   c.dev_leader_gnss = d.str("leader_gnss", "");
   c.dev_command = d.str("command", "udp:127.0.0.1:14701");
   c.dev_gate = d.str("gate", "");
+  c.gnss_latency_min_us = secs(d.num("gnss_latency_min_s", 0.0, 0.0, 1.0));
   d.finish();
   // gatelink's transport specs (onboard/gatelink/include/gatelink/transport.hpp).
   if (!c.dev_gate.empty() && c.dev_gate != "udp" && c.dev_gate.rfind("udp:", 0) != 0 &&

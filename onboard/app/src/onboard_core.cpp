@@ -209,7 +209,7 @@ void OnboardCore::on_ubx(const ubx::Frame& f, micros_t t, bool leader) {
       return;
     const auto r = rel->rel_pos_ned_m();
     tow.observe(rel->itow_ms, t);
-    const micros_t tc = tow.to_local_us(rel->itow_ms).value_or(t);
+    const micros_t tc = tow.to_local_us(rel->itow_ms).value_or(t) - cfg_.gnss_latency_min_us;
     const Vec3 sigma(rel->acc_n_01mm * 1e-4, rel->acc_e_01mm * 1e-4, rel->acc_d_01mm * 1e-4);
     stack_.on_leader_gnss(tc, own_last_p_->second - Vec3(r[0], r[1], r[2]),
                           sigma.cwiseMax(Vec3::Constant(0.005)), t);
@@ -226,7 +226,9 @@ void OnboardCore::on_ubx(const ubx::Frame& f, micros_t t, bool leader) {
   // clock map when it exists (short serial latency), not through the radio link's (its minimum
   // latency would bias every leader capture time late).
   const io::gnss::TowClock& clock = (leader && own_tow_.valid()) ? own_tow_ : tow;
-  const micros_t tc = clock.to_local_us(fix.itow_ms).value_or(t);
+  // The lower envelope of rx - iTOW holds the least latency a fix ever had: the receiver's and
+  // link's known minimum (gnss_latency_min_s) is what it cannot see.
+  const micros_t tc = clock.to_local_us(fix.itow_ms).value_or(t) - cfg_.gnss_latency_min_us;
   const auto p = ned_.to_ned({fix.lat_rad, fix.lon_rad, fix.height_m});
   const Vec3 p_m(p[0], p[1], p[2]);
   // hAcc is a horizontal (2-axis) accuracy: per axis ~ hAcc / sqrt(2); floor 5 mm.

@@ -66,6 +66,9 @@ struct OnboardConfig {
   std::string dev_gnss;
   std::string dev_leader_gnss;
   std::string dev_command = "udp:127.0.0.1:14701";
+  // Least latency of a fix from its epoch to our receive (receiver + link), measured once: the
+  // iTOW clock map sees only latency above it (devices.gnss_latency_min_s).
+  micros_t gnss_latency_min_us = 0;
   std::string dev_gate;  // gatelink transport spec: "can:can0", "udp:47101:47100"; empty = none
   bool gate_servo_feedback_fitted = true;  // mission.servo_feedback_fitted (gate parameter 12)
   // real-time loop
