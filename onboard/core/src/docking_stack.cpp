@@ -201,7 +201,12 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
     // The bar carries the weight if the follower does not sink while its thrust goes down.
     const auto bar = lead.predict(now_us);
     const double v_rel = ekf_.v_mps().z() - (bar ? bar->v_mps.z() : 0.0);
-    in.load_slipping = v_rel > cfg_.descent_slip_mps || ekf_.p_m().z() - ramp_d0_m_ > 0.15;
+    const double dt = last_step_us_ == INT64_MIN
+                          ? 0.0
+                          : std::max(0.0, airdock::to_seconds(now_us - last_step_us_));
+    const double alpha = cfg_.slip_filter_tau_s > 0.0 ? dt / (cfg_.slip_filter_tau_s + dt) : 1.0;
+    v_rel_lp_mps_ += alpha * (v_rel - v_rel_lp_mps_);
+    in.load_slipping = v_rel_lp_mps_ > cfg_.descent_slip_mps || ekf_.p_m().z() - ramp_d0_m_ > 0.15;
     in.load_on_bar = !in.load_slipping;
   }
 
@@ -210,6 +215,7 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   const MissionOutput& mo = ms.out;
   if (ms.state.phase == MissionPhase::kRampDown && prev_phase_ != MissionPhase::kRampDown) {
     ramp_d0_m_ = ekf_.p_m().z();
+    v_rel_lp_mps_ = 0.0;  // captured: the follower moved with the bar
   }
 
   // The reference the vehicle is following now (for continuity of the next plan).
@@ -276,7 +282,13 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
     ref = hold_plan_.sample(now_us);
   } else {
     have_hold_ = false;
-    if (mode == ControlMode::kTrack || mode == ControlMode::kEscape) ref = plan.sample(now_us);
+    if (mode == ControlMode::kTrack || mode == ControlMode::kEscape) {
+      ref = plan.sample(now_us);
+      if (cfg_.ff_lead_us > 0) {
+        // Compensate the attitude-loop lag (plan.sample holds the end state past tf).
+        ref.a_mps2 = plan.sample(now_us + cfg_.ff_lead_us).a_mps2;
+      }
+    }
   }
 
   const double th = hover_.hover_thrust();

@@ -43,11 +43,20 @@ struct DockingStackConfig {
   airdock::micros_t search_period_us = 200'000;
   bool estimate_hover_thrust = true;  // HoverThrustEstimator while holding
   double descent_slip_mps = 0.3;      // kRampDown: faster descent = load not on the bar
+  // The relative descent rate is low-passed (first order, this time constant) before the slip
+  // test: the captured follower + platform bounce on the string (~2 Hz, up to 0.3 m/s) while
+  // the weight moves onto the bar; a 2 Hz bounce passes at ~0.26 of its amplitude, a real slip
+  // (sustained sinking) passes within ~tau. The 0.15 m sink limit is unfiltered.
+  double slip_filter_tau_s = 0.3;
   // Leader coasting (our filter only): while no measurement is fused (tag out of view, GNSS
   // dropout burst, rejects) the estimate is predicted on its path; the leader counts as lost
   // only once the predicted horizontal position sigma at now exceeds leader_sigma_lost_m or
   // nothing was fused for leader_coast_max_us (mission.leader_timeout_us applies after that).
   double leader_sigma_lost_m = 0.15;
+  // Acceleration feed-forward lead: the autopilot's attitude loop (PX4 MC_ROLL_P 6.5: tau
+  // ~0.15 s) plus the motor lag delay the acceleration a command produces, so the tracked plan's
+  // a_ref is taken this much ahead (position and velocity references stay at now).
+  airdock::micros_t ff_lead_us = 150'000;
   airdock::micros_t leader_coast_max_us = 3'000'000;
 };
 
@@ -169,6 +178,7 @@ class DockingStack {
   airdock::micros_t last_step_us_ = INT64_MIN;
   double ramp_scale_ = 1.0;
   double ramp_d0_m_ = 0.0;
+  double v_rel_lp_mps_ = 0.0;  // low-passed relative descent rate (kRampDown)
   std::uint32_t leader_reinits_seen_ = 0;
   bool leader_diverged_event_ = false;
   bool controlling_ = false;  // the last step sent a setpoint
