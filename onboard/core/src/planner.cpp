@@ -82,9 +82,13 @@ RefState Plan::sample(airdock::micros_t t_us) const {
     const RefState end = prim.sample(prim.T_s);
     if (escape) {
       r.p_m = end.p_m;
+    } else if (tau <= prim.T_s + rise_s) {
+      // Terminal rise into the bar: straight, constant velocity.
+      r.p_m = end.p_m + v_rise_mps * (tau - prim.T_s);
+      r.v_mps = v_rise_mps;
     } else {
       // Beyond T_f: move on with the bar's predicted velocity (no acceleration).
-      r.p_m = end.p_m + aim.v_mps * (tau - prim.T_s);
+      r.p_m = end.p_m + v_rise_mps * rise_s + aim.v_mps * (tau - prim.T_s - rise_s);
       r.v_mps = aim.v_mps;
     }
   }
@@ -153,19 +157,33 @@ Expected<Plan, PlanError> Planner::build_to(airdock::micros_t now_us, airdock::m
   const Vec3 v_f = aim.v_mps + cfg_.v_eps_mps;
   Mat3 R_f = rot_z(plan.yaw_ref_rad);
   Primitive3 prim;
-  for (int pass = 0; pass < 3; ++pass) {
+  const double rise =
+      std::clamp(T - cfg_.rise_min_prim_s, 0.0, std::max(0.0, cfg_.terminal_rise_s));
+  const double Tp = T - rise;  // primitive duration
+  if (rise > 0.0) {
+    // Zero acceleration at the start of the rise: level attitude at the gate's yaw.
     const Vec3 p_f = aim.p_m - R_f * cfg_.gate.r_gate_B_m;
-    auto pr = min_jerk_free_acc(from.p_m, from.v_mps, from.a_mps2, p_f, v_f, T);
+    auto pr =
+        min_jerk_full(from.p_m, from.v_mps, from.a_mps2, p_f - v_f * rise, v_f, Vec3::Zero(), Tp);
     if (!pr) return unexpected(PlanError::kBadInput);
     prim = *pr;
-    R_f = attitude_for(prim.acc(T) - gravity_ned(), plan.yaw_ref_rad);
+  } else {
+    for (int pass = 0; pass < 3; ++pass) {
+      const Vec3 p_f = aim.p_m - R_f * cfg_.gate.r_gate_B_m;
+      auto pr = min_jerk_free_acc(from.p_m, from.v_mps, from.a_mps2, p_f, v_f, T);
+      if (!pr) return unexpected(PlanError::kBadInput);
+      prim = *pr;
+      R_f = attitude_for(prim.acc(T) - gravity_ned(), plan.yaw_ref_rad);
+    }
   }
   plan.prim = prim;
-  plan.p_gate_f_m = prim.pos(T) + R_f * cfg_.gate.r_gate_B_m;
+  plan.rise_s = rise;
+  plan.v_rise_mps = v_f;
+  plan.p_gate_f_m = prim.pos(Tp) + v_f * rise + R_f * cfg_.gate.r_gate_B_m;
 
   plan.input = check_input(prim, cfg_.limits);
   if (!is_feasible(plan.input)) return unexpected(PlanError::kInputInfeasible);
-  if (!(prim.acc(T).norm() <= cfg_.terminal_acc_max_mps2)) {
+  if (!(prim.acc(Tp).norm() <= cfg_.terminal_acc_max_mps2)) {
     return unexpected(PlanError::kInputInfeasible);
   }
   // Ground and "no overflight" (the gate point stays under the bar's highest predicted point;

@@ -54,8 +54,21 @@ TEST(Planner, AimsTheGateCapturePointAtTheBar) {
   // The gate point (CoM + R_W_B(T_f) r_gate) meets the bar; terminal velocity = bar + v_eps.
   EXPECT_LT((p->p_gate_f_m - bar.p_m).norm(), 1e-3);
   EXPECT_LT((p->prim.vel(p->prim.T_s) - (bar.v_mps + cfg.v_eps_mps)).norm(), 1e-9);
-  // The CoM is below the bar by about the gate height.
-  EXPECT_NEAR(p->prim.pos(p->prim.T_s).z() - bar.p_m.z(), -cfg.gate.r_gate_B_m.z(), 0.01);
+  // The CoM is below the bar by about the gate height at T_f.
+  EXPECT_NEAR(p->sample(tf).p_m.z() - bar.p_m.z(), -cfg.gate.r_gate_B_m.z(), 0.01);
+  // Terminal rise: the primitive ends terminal_rise_s before T_f, level (zero acceleration),
+  // with the capture point v_eps * rise below the bar's predicted point (under the rims), and
+  // the reference then rises straight into the bar at bar velocity + v_eps.
+  ASSERT_NEAR(p->rise_s, cfg.terminal_rise_s, 1e-12);
+  const airdock::micros_t t_rise = tf - airdock::from_seconds(p->rise_s);
+  const RefState r0 = p->sample(t_rise);
+  const LeaderPrediction bar0 = *lead.predict(t_rise);
+  EXPECT_LT(r0.a_mps2.norm(), 1e-9);
+  const Vec3 gate0 = r0.p_m + rot_z(p->yaw_ref_rad) * cfg.gate.r_gate_B_m;
+  EXPECT_LT((gate0 - (bar0.p_m - cfg.v_eps_mps * p->rise_s)).norm(), 1e-3);
+  EXPECT_GT(gate0.z() - bar0.p_m.z(), 0.06);  // below the 6 cm rims
+  const RefState mid = p->sample(t_rise + airdock::from_seconds(p->rise_s / 2));
+  EXPECT_LT((mid.v_mps - (bar.v_mps + cfg.v_eps_mps)).norm(), 1e-12);
   EXPECT_TRUE(is_feasible(p->input));
   EXPECT_TRUE(is_feasible(p->position));
   EXPECT_EQ(p->valid_until_us, cfg.validity_us);

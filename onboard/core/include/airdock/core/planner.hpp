@@ -74,6 +74,15 @@ struct PlannerConfig {
   // |a(T_f)| bound: at contact the follower should be nearly level and steady (a free terminal
   // acceleration grows quickly for short horizons); a plan above it is kInputInfeasible.
   double terminal_acc_max_mps2 = 2.5;
+  // Terminal rise: the primitive ends terminal_rise_s before T_f at the point from which the
+  // gate reaches the bar moving with the bar's velocity + v_eps (relative to the bar: straight
+  // up, v_eps_up * terminal_rise_s below it, i.e. below the channel's rims), with zero
+  // acceleration; the last terminal_rise_s are that straight segment. A free-acceleration
+  // primitive straight to the bar arrives on a diagonal, so with a few cm of across error the
+  // bar lands on the rim (bench: prop strikes at across -0.072 m). Shortened when less than
+  // rise_min_prim_s + terminal_rise_s remain (0: the plan of Mueller et al., Eq. 24).
+  double terminal_rise_s = 1.0;
+  double rise_min_prim_s = 0.5;
   // Horizon search.
   double T_min_s = 2.0;
   double T_max_s = 12.0;
@@ -111,6 +120,8 @@ struct Plan {
   airdock::micros_t valid_until_us = 0;
   LeaderPrediction aim{};          // the bar's predicted state at tf (approaches)
   Vec3 p_gate_f_m = Vec3::Zero();  // where the capture point is planned to be at tf
+  double rise_s = 0.0;             // terminal straight segment: prim ends rise_s before tf
+  Vec3 v_rise_mps = Vec3::Zero();  // its (constant) velocity, bar velocity + v_eps
   double yaw_ref_rad = 0.0;
   InputFeasibility input = InputFeasibility::kIndeterminable;
   PositionFeasibility position = PositionFeasibility::kIndeterminable;
