@@ -82,13 +82,14 @@ RefState Plan::sample(airdock::micros_t t_us) const {
     const RefState end = prim.sample(prim.T_s);
     if (escape) {
       r.p_m = end.p_m;
-    } else if (tau <= prim.T_s + rise_s) {
-      // Terminal rise into the bar: straight, constant velocity.
+    } else if (tau <= prim.T_s + rise_s + post_rise_s) {
+      // Terminal rise into the bar (and the bounded overshoot past T_f): constant velocity.
       r.p_m = end.p_m + v_rise_mps * (tau - prim.T_s);
       r.v_mps = v_rise_mps;
     } else {
-      // Beyond T_f: move on with the bar's predicted velocity (no acceleration).
-      r.p_m = end.p_m + v_rise_mps * rise_s + aim.v_mps * (tau - prim.T_s - rise_s);
+      // Then move on with the bar's predicted velocity (no acceleration).
+      const double tr = rise_s + post_rise_s;
+      r.p_m = end.p_m + v_rise_mps * tr + aim.v_mps * (tau - prim.T_s - tr);
       r.v_mps = aim.v_mps;
     }
   }
@@ -179,6 +180,8 @@ Expected<Plan, PlanError> Planner::build_to(airdock::micros_t now_us, airdock::m
   plan.prim = prim;
   plan.rise_s = rise;
   plan.v_rise_mps = v_f;
+  const double v_eps = cfg_.v_eps_mps.norm();
+  plan.post_rise_s = v_eps > 1e-3 ? std::max(0.0, cfg_.rise_overshoot_m) / v_eps : 0.0;
   plan.p_gate_f_m = prim.pos(Tp) + v_f * rise + R_f * cfg_.gate.r_gate_B_m;
 
   plan.input = check_input(prim, cfg_.limits);
@@ -341,7 +344,12 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
     if (p) top = std::min(top, p->p_m.z());
   }
   // The CoM stays below the bar's path (never over it); never asks more than where it is now.
-  const double under_d = std::min(top + cfg_.escape_clearance_m, from.p_m.z());
+  // A follower that was rising into the bar cannot stop at once: the bound above it allows
+  // the braking climb v_up^2 / (2 * 2 m/s^2) + 2 cm (else a miss after the terminal rise has
+  // no feasible escape), but never more than the bar's height + clearance allows anyway.
+  const double v_up = std::max(0.0, -from.v_mps.z());
+  const double brake_climb_m = v_up * v_up / (2.0 * 2.0) + 0.02;
+  const double under_d = std::min(top + cfg_.escape_clearance_m, from.p_m.z() - brake_climb_m);
   const HalfPlane ground{Vec3(0.0, 0.0, cfg_.ground_d_m - cfg_.ground_clearance_m),
                          Vec3(0.0, 0.0, -1.0)};
   const HalfPlane under{Vec3(0.0, 0.0, under_d), Vec3(0.0, 0.0, 1.0)};
@@ -391,7 +399,12 @@ Plan Planner::hold_plan(airdock::micros_t now_us, const RefState& from) const {
   const Vec3 p = from.p_m.allFinite() ? from.p_m : Vec3::Zero();
   const Vec3 v = from.v_mps.allFinite() ? from.v_mps : Vec3::Zero();
   const Vec3 a = from.a_mps2.allFinite() ? from.a_mps2 : Vec3::Zero();
-  auto pr = min_jerk_full(p, v, a, p + v * (T / 2.0), Vec3::Zero(), Vec3::Zero(), T);
+  Vec3 stop = p + v * (T / 2.0);
+  // Never climb on: an upward velocity (e.g. rising into the bar when the mission aborts) is
+  // braked towards a point as far below as it would have carried the vehicle above, so the
+  // hold cannot take the rotors up through the bar (bench: prop strikes after aborts).
+  if (v.z() < 0.0) stop.z() = p.z() - v.z() * (T / 2.0);
+  auto pr = min_jerk_full(p, v, a, stop, Vec3::Zero(), Vec3::Zero(), T);
   if (pr) plan.prim = *pr;
   const double yaw0 = std::isfinite(from.yaw_rad) ? from.yaw_rad : 0.0;
   auto yaw = min_jerk_full(AxisState{yaw0, 0.0, 0.0}, yaw0, 0.0, 0.0, 1.0);

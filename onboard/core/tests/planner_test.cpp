@@ -76,7 +76,12 @@ TEST(Planner, AimsTheGateCapturePointAtTheBar) {
   EXPECT_NEAR(wrap_pi(p->yaw_ref_rad - std::numbers::pi / 2), 0.0, 1e-12);
   const RefState end = p->sample(tf);
   EXPECT_NEAR(end.yaw_rad, p->yaw_ref_rad, 1e-9);
-  // After T_f the reference moves on with the bar.
+  // After T_f the rise goes on until the capture point is rise_overshoot_m past the predicted
+  // bar (the bar bobs; contact must happen), then the reference moves on with the bar.
+  const RefState over = p->sample(tf + airdock::from_seconds(p->post_rise_s));
+  const Vec3 gate_over = over.p_m + rot_z(p->yaw_ref_rad) * cfg.gate.r_gate_B_m;
+  const LeaderPrediction bar_over = *lead.predict(tf + airdock::from_seconds(p->post_rise_s));
+  EXPECT_NEAR((gate_over - bar_over.p_m).norm(), cfg.rise_overshoot_m, 1e-3);
   const RefState after = p->sample(tf + 500'000);
   EXPECT_LT((after.v_mps - bar.v_mps).norm(), 1e-12);
 }
@@ -239,6 +244,22 @@ TEST(Planner, ZiplineFenceKeepsBetweenThePolesAndUnderTheString) {
   FakeLeader lead;  // its bar moves east from e = 0: the plan stays inside
   EXPECT_TRUE(Planner(cfg).build_approach(0, 8'000'000, hover_at(Vec3(8, -1, -4)), lead));
   EXPECT_TRUE(zipline_fence(Vec3::Zero(), Vec3(0, 0, -3), -7, 0.5).empty());  // degenerate
+}
+
+// A hold that starts while rising (an abort during the terminal rise) brakes and settles
+// below its start: it never carries the rotors up through the bar.
+TEST(Planner, HoldPlanNeverClimbsOn) {
+  Planner pl;
+  RefState r = hover_at(Vec3(0, 0, -3));
+  r.v_mps = Vec3(0.3, 0.0, -0.3);  // rising at 0.3 m/s
+  const Plan h = pl.hold_plan(0, r);
+  double highest = 0.0;
+  for (int k = 0; k <= 300; ++k) {
+    highest = std::max(highest, -(h.sample(k * 10'000).p_m.z() - r.p_m.z()));
+  }
+  EXPECT_LT(highest, 0.1);  // braking climb only (was 0.3 m: the stop point 1 s ahead)
+  EXPECT_GT(h.sample(3'000'000).p_m.z(), r.p_m.z());    // ends below the start
+  EXPECT_NEAR(h.sample(3'000'000).p_m.x(), 0.3, 1e-9);  // horizontal braking unchanged
 }
 
 TEST(Planner, BadInput) {

@@ -83,6 +83,12 @@ struct PlannerConfig {
   // rise_min_prim_s + terminal_rise_s remain (0: the plan of Mueller et al., Eq. 24).
   double terminal_rise_s = 1.0;
   double rise_min_prim_s = 0.5;
+  // After T_f the rise continues (bar velocity + v_eps) until the capture point is this far
+  // past the bar's predicted point, then moves with the bar: the bar bobs on the string
+  // (~2 cm at 0.7 Hz) and the prediction has cm errors, so stopping exactly at the prediction
+  // leaves the floor short of the bar (bench: misses with the gate 4 cm below it, no contact).
+  // The rotor plane stays > 5 cm below the bar (gate floor 0.1 m above the rotors).
+  double rise_overshoot_m = 0.04;
   // Horizon search.
   double T_min_s = 2.0;
   double T_max_s = 12.0;
@@ -122,6 +128,7 @@ struct Plan {
   Vec3 p_gate_f_m = Vec3::Zero();  // where the capture point is planned to be at tf
   double rise_s = 0.0;             // terminal straight segment: prim ends rise_s before tf
   Vec3 v_rise_mps = Vec3::Zero();  // its (constant) velocity, bar velocity + v_eps
+  double post_rise_s = 0.0;        // the rise continues this long after tf (overshoot)
   double yaw_ref_rad = 0.0;
   InputFeasibility input = InputFeasibility::kIndeterminable;
   PositionFeasibility position = PositionFeasibility::kIndeterminable;
