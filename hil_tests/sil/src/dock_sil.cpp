@@ -208,8 +208,11 @@ int main(int argc, char** argv) {
     constexpr double kDeg = 180.0 / std::numbers::pi;
     std::fprintf(f, "vehicle: {autopilot: px4, hover_thrust: %.6f}\n",
                  1.0 / s.world.follower.thrust_to_weight);
-    std::fprintf(f, "mission: {bar_yaw_deg: %.6f, max_attempts: %d}\n",
-                 (z.line_heading_rad + z.bar_yaw_rel_line_rad) * kDeg, s.mission.max_attempts);
+    std::fprintf(f,
+                 "mission: {bar_yaw_deg: %.6f, max_attempts: %d, horizon_s: %.6f, "
+                 "observation_s: %.6f}\n",
+                 (z.line_heading_rad + z.bar_yaw_rel_line_rad) * kDeg, s.mission.max_attempts,
+                 std::max(0.0, s.mission.horizon_s), std::max(0.0, s.mission.observation_s));
     std::fprintf(f,
                  "geometry: {gnss_antenna_b_m: %s, gate_b_m: %s, gate_yaw_offset_deg: %.6f,\n"
                  "           leader_antenna_p_m: %s, leader_marker_p_m: %s,\n"

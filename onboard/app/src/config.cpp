@@ -202,6 +202,23 @@ OnboardConfig parse(const YAML::Node& root) {
   c.stack.planner.T_max_s = m.num("horizon_max_s", 12.0, 1.0, 60.0);
   if (c.stack.planner.T_max_s <= c.stack.planner.T_min_s)
     fail(ConfigErrc::OutOfRange, "mission.horizon_max_s must exceed mission.horizon_min_s");
+  // The paper's fixed windows (optional): a fixed horizon replaces the horizon search, a fixed
+  // observation time replaces the prediction-covariance test (as the bench's scenarios do).
+  const double fixed_h = m.num("horizon_s", 0.0, 0.0, 60.0);
+  if (fixed_h > 0.0) {
+    c.stack.planner.T_min_s = fixed_h;
+    c.stack.planner.T_max_s = fixed_h;
+    c.stack.planner.n_candidates = 1;
+  }
+  const double fixed_obs = m.num("observation_s", 0.0, 0.0, 600.0);
+  if (fixed_obs > 0.0) {
+    c.stack.mission.observe_min_us = secs(fixed_obs);
+    if (c.stack.mission.observe_max_us <= c.stack.mission.observe_min_us)
+      c.stack.mission.observe_max_us = c.stack.mission.observe_min_us + secs(1.0);
+    c.stack.planner.sigma_across_max_m = 1e3;
+    c.stack.planner.sigma_along_max_m = 1e3;
+    c.stack.planner.sigma_vert_max_m = 1e3;
+  }
   c.stack.bar_yaw_rad = m.num("bar_yaw_deg", 0.0, -360.0, 360.0) * kDeg;
   c.stack.mission.latch_switch_fitted = m.flag("latch_switch_fitted", true);
   c.gate_servo_feedback_fitted = m.flag("servo_feedback_fitted", true);
