@@ -32,7 +32,8 @@ EOC
 "$SIL" "$SCENARIO" --duration-s 22 --base-port 24810 > sil.txt 2>&1 &
 SIL_PID=$!
 sleep 0.3
-( sleep 3; echo start > /dev/udp/127.0.0.1/24817 ) &
+( for _ in $(seq 100); do grep -q "realtime" onboard.txt 2>/dev/null && break; sleep 0.05; done
+  sleep 2.5; echo start > /dev/udp/127.0.0.1/24817 ) &
 "$ONBOARD" onboard.yaml --duration-s 20 > onboard.txt 2>&1
 RC=$?
 wait $SIL_PID

@@ -47,7 +47,11 @@ check no-autopilot 4 "no heartbeat from the autopilot" "$ONBOARD" "$WORK/good.ya
 rm -rf "$WORK/logs"
 "$FAKE" 24540 24580 4 > "$WORK/fake.txt" 2>&1 &
 fake=$!
-( sleep 0.5; echo start > /dev/udp/127.0.0.1/24701 ) &
+# "start" once dock_onboard has opened its devices (its report says so; a busy machine may take
+# longer than 0.5 s to load the program), then 0.5 s later.
+rm -f "$WORK/onboard.txt"
+( for _ in $(seq 100); do grep -q "realtime" "$WORK/onboard.txt" 2>/dev/null && break; sleep 0.05; done
+  sleep 0.5; echo start > /dev/udp/127.0.0.1/24701 ) &
 "$ONBOARD" "$WORK/good.yaml" --duration-s 8 > "$WORK/onboard.txt" 2>&1
 rc=$?
 wait $fake; frc=$?

@@ -148,6 +148,8 @@ int usage() {
 
 int main(int argc, char** argv) {
   if (argc < 2) return usage();
+  // Line-buffered even into a file: the operator (and the tests) see each report line at once.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const std::string config_path = argv[1];
   double duration_s = 0;
   bool check_only = false;
