@@ -18,9 +18,9 @@ endif()
 airdock_warnings(dock_gate)
 
 if(AIRDOCK_TESTS)
-  airdock_gtest(gatelink_transport_test LABEL gatelink SOURCES test/transport_test.cpp
+  airdock_gtest(gatelink_transport_test LABEL onboard SOURCES test/transport_test.cpp
                 LIBS airdock_gatelink)
-  airdock_gtest(gatelink_link_test LABEL gatelink SOURCES test/link_test.cpp LIBS airdock_gatelink)
+  airdock_gtest(gatelink_link_test LABEL onboard SOURCES test/link_test.cpp LIBS airdock_gatelink)
   # The link against the gate emulator as its own process: over UDP here (label gate), over
   # SocketCAN vcan0 inside the QEMU VM (gatelink_vm_tests, run by hil_tests/vm, label vm).
   if(TARGET dock_gate_emulator AND NOT CMAKE_CROSSCOMPILING)
