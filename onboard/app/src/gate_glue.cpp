@@ -3,52 +3,6 @@
 
 namespace airdock::app {
 
-core::GateState to_core(gatecan::GateState g) {
-  switch (g) {
-    case gatecan::GateState::Boot:
-      return core::GateState::kBoot;
-    case gatecan::GateState::SelfTest:
-      return core::GateState::kSelfTest;
-    case gatecan::GateState::Open:
-      return core::GateState::kOpen;
-    case gatecan::GateState::Armed:
-      return core::GateState::kArmed;
-    case gatecan::GateState::Closing:
-      return core::GateState::kClosing;
-    case gatecan::GateState::Closed:
-      return core::GateState::kClosed;
-    case gatecan::GateState::Fault:
-      return core::GateState::kFault;
-    default:
-      return core::GateState::kUnknown;
-  }
-}
-
-gatecan::MissionPhase to_wire(core::MissionPhase p) {
-  switch (p) {
-    case core::MissionPhase::kPreflight:
-      return gatecan::MissionPhase::Preflight;
-    case core::MissionPhase::kArmGate:
-      return gatecan::MissionPhase::ArmGate;
-    case core::MissionPhase::kObserve:
-      return gatecan::MissionPhase::Observe;
-    case core::MissionPhase::kApproach:
-      return gatecan::MissionPhase::Approach;
-    case core::MissionPhase::kCaptured:
-    case core::MissionPhase::kRampDown:
-    case core::MissionPhase::kDocked:
-      return gatecan::MissionPhase::Docked;
-    case core::MissionPhase::kMissed:
-      return gatecan::MissionPhase::Missed;
-    case core::MissionPhase::kGoAround:
-      return gatecan::MissionPhase::GoAround;
-    case core::MissionPhase::kAbort:
-      return gatecan::MissionPhase::Abort;
-    default:
-      return gatecan::MissionPhase::Hover;
-  }
-}
-
 void GateGlue::on_frame(const gatecan::CanFrame& f, micros_t rx_us) {
   gatelink::RxItem item;
   item.kind = gatelink::RxItem::Kind::Frame;
@@ -90,7 +44,7 @@ void GateGlue::step(micros_t now_us, core::DockingStack& stack) {
   if (news_ && link_.have_status()) {
     core::GateInput in;
     in.t_us = link_.status_rx_us();
-    in.state = to_core(link_.status().state);
+    in.state = core::gate_state_from_wire(link_.status().state);
     state_ = in.state;
     in.events = events_;
     // The gate leaves SELF_TEST for OPEN only when its self-test passed (docs/gate.md).
@@ -127,7 +81,7 @@ void GateGlue::step(micros_t now_us, core::DockingStack& stack) {
 }
 
 void GateGlue::command(micros_t now_us, core::GateCommand c, core::MissionPhase phase) {
-  link_.set_phase(to_wire(phase));
+  link_.set_phase(core::mission_phase_to_wire(phase));
   if (c == core::GateCommand::kNone) {
     last_cmd_ = c;
     return;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "airdock/core/docking_stack.hpp"
+#include "airdock/core/gate_wire.hpp"
 #include "gatecan/e2e.hpp"
 #include "gatelink/link.hpp"
 
@@ -64,8 +65,5 @@ void encode_can_frames(std::span<const gatecan::CanFrame> frames, std::vector<st
 // Decodes whole 13-byte frames; a trailing partial frame or a DLC above 8 is ignored (counted).
 std::size_t decode_can_frames(std::span<const std::uint8_t> in,
                               std::vector<gatecan::CanFrame>& out);
-
-core::GateState to_core(gatecan::GateState g);
-gatecan::MissionPhase to_wire(core::MissionPhase p);
 
 }  // namespace airdock::app
