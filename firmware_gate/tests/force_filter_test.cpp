@@ -43,5 +43,25 @@ TEST(ForceFilter, SpikeRemovedSlowLoadTracked) {
   EXPECT_NEAR(f.baseline_n(), 2.0f, 0.2f);
 }
 
+TEST(ForceFilter, HeldBaselineDoesNotFollowASlowRamp) {
+  // 4.5 N/s for 1.3 s (a stalled push on the arm): the free baseline follows it (lag rate * tau
+  // = 0.45 N), the held one stays at the value it had when the hold began.
+  for (bool hold : {false, true}) {
+    ForceFilter f;
+    ForceFilterConfig c;
+    c.hold_baseline = hold;
+    f.reset();
+    float y = 0.0f;
+    for (int i = 0; i < 104; ++i) y = f.update(4.5f * 0.0125f * static_cast<float>(i), 0.0125f, c);
+    if (hold) {
+      EXPECT_FLOAT_EQ(f.baseline_n(), 0.0f);
+      EXPECT_GT(y, 5.5f);
+    } else {
+      EXPECT_LT(y, 0.6f);
+      EXPECT_GT(f.baseline_n(), 5.0f);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace airdock::gate

@@ -130,6 +130,16 @@ enum class StatusFlag : std::uint8_t {
   ResumedClosed = 5,  // CLOSED restored from backup registers after a reset
 };
 
+// OnboardHeartbeat.flags bits.
+enum class HeartbeatFlag : std::uint8_t {
+  OffboardEngaged = 0,
+  VehicleArmed = 1,
+  // The follower is in its terminal rise: a straight, constant-velocity climb into the bar
+  // (no manoeuvre loads on the gauge arm by construction). The gate holds its force baseline and
+  // adds a lower contact threshold while this is set in a fresh heartbeat (docs/gate.md).
+  TerminalRise = 2,
+};
+
 // ResetCause bits (GateInfo page ResetCause, Event::Boot).
 enum class ResetCause : std::uint32_t {
   PowerOn = 1u << 0,
@@ -188,7 +198,7 @@ struct GateCommand {               // 0x0C0, payload 6
 };
 struct OnboardHeartbeat {                        // 0x0D0, payload 6
   MissionPhase phase = MissionPhase::Preflight;  // byte 2
-  std::uint8_t flags = 0;                        // byte 3, bit0: offboard engaged, bit1: armed
+  std::uint8_t flags = 0;                        // byte 3, HeartbeatFlag bits
   std::uint32_t onboard_time_ms = 0;             // bytes 4..7, onboard monotonic clock, ms (wraps)
 };
 struct ParamSet {             // 0x0E0, payload 6

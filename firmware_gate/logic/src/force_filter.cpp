@@ -23,7 +23,7 @@ float ForceFilter::update(float force_n, float dt_s, const ForceFilterConfig& cf
   median_n_ = median3(window_[0], window_[1], window_[2]);
   const float signal = median_n_ - baseline_n_;
   const float abs_signal = signal < 0.0f ? -signal : signal;
-  if (abs_signal < cfg.freeze_above_n && dt_s > 0.0f) {
+  if (!cfg.hold_baseline && abs_signal < cfg.freeze_above_n && dt_s > 0.0f) {
     // Exact discretisation would be 1 - exp(-dt/tau); dt/tau clamped to 1 is within 1 % for the
     // sample periods we run (dt/tau <= 0.125) and costs no expf on the MCU.
     float alpha = dt_s / cfg.baseline_tau_s;

@@ -119,6 +119,8 @@ class Stepper {
       s_.heartbeat_seen = true;
       s_.last_heartbeat_us = in_.now_us;
       s_.mission_phase = in_.mission_phase;
+      s_.terminal_flag = (in_.heartbeat_flags & kHeartbeatTerminalRise) != 0;
+      if (s_.terminal_flag) s_.terminal_hb_us = in_.now_us;
       if ((s_.faults & fault::kHeartbeatLost) != 0) {
         s_.faults = static_cast<std::uint16_t>(s_.faults & ~fault::kHeartbeatLost);
         push(EventType::kHeartbeatRestored, 0);
@@ -168,9 +170,20 @@ class Stepper {
       s_.faults |= fault::kLoadCellStuck;
     }
     s_.force_n = cfg_.scale_n_per_count * static_cast<float>(c - s_.tare_counts);
+    update_terminal();
     ForceFilterConfig fc = cfg_.filter;
     fc.freeze_above_n = cfg_.threshold_n;
+    fc.hold_baseline = s_.terminal;
     s_.filtered_n = s_.filter.update(s_.force_n, dt_s, fc);
+  }
+
+  // Terminal mode: ARMED, and the latest heartbeat carried the flag and is fresh. Evaluated
+  // before each sample is filtered, so the baseline is held from the first sample of the rise.
+  void update_terminal() {
+    const bool on = s_.state == State::kArmed && s_.terminal_flag &&
+                    in_.now_us - s_.terminal_hb_us <= cfg_.terminal_hold_us;
+    if (!on) s_.terminal_over_count = 0;
+    s_.terminal = on;
   }
 
   void ack(CommandType t) {
@@ -189,6 +202,7 @@ class Stepper {
     s_.tare_counts = ring_mean(s_);
     s_.filter.reset();
     s_.over_count = 0;
+    s_.terminal_over_count = 0;
     return true;
   }
 
@@ -315,7 +329,14 @@ class Stepper {
         } else {
           s_.over_count = 0;
         }
-        if (s_.over_count >= cfg_.debounce_samples) {
+        if (s_.terminal && s_.filtered_n >= cfg_.terminal_threshold_n) {
+          if (s_.terminal_over_count < 0xFF) ++s_.terminal_over_count;
+        } else {
+          s_.terminal_over_count = 0;
+        }
+        if (s_.over_count >= cfg_.debounce_samples ||
+            (s_.terminal && s_.terminal_over_count >= cfg_.terminal_debounce_samples)) {
+          s_.contact_path = s_.over_count >= cfg_.debounce_samples ? 1 : 2;
           sat_inc(s_.contacts);
           o_.push(Event{EventType::kContact, now,
                         static_cast<std::int32_t>(s_.filtered_n * 1000.0f), CommandType::kNone,

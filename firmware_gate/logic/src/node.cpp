@@ -6,9 +6,15 @@ namespace airdock::gate {
 namespace gc = airdock::gatecan;
 using gc::ParamIndex;
 
+static_assert(kHeartbeatTerminalRise ==
+                  1u << static_cast<unsigned>(gc::HeartbeatFlag::TerminalRise),
+              "the logic's terminal-rise bit is the wire's");
+
 void config_from_params(const gc::ParamValues& p, Config& c) {
   c.threshold_n = static_cast<float>(p.get(ParamIndex::ContactThreshold_mN)) * 1.0e-3f;
   c.debounce_samples = static_cast<std::uint8_t>(p.get(ParamIndex::DebounceSamples));
+  // Terminal-rise threshold: half the contact threshold (1 N by default; docs/gate.md).
+  c.terminal_threshold_n = 0.5f * c.threshold_n;
   // The filter's only tunable corner is the manoeuvre-load baseline (the contact path is a
   // median of three, fixed at one sample of delay): tau = 1 / (2 pi f_c).
   const float fc_hz = static_cast<float>(p.get(ParamIndex::FilterCutoff_dHz)) * 0.1f;
@@ -239,6 +245,7 @@ void GateNode::receive_frames(Inputs& in) {
         if (auto m = gc::decode<gc::OnboardHeartbeat>(f)) {
           in.heartbeat = true;
           in.mission_phase = static_cast<std::uint8_t>(m->phase);
+          in.heartbeat_flags = m->flags;
         }
         break;
       case gc::MsgId::ParamSet:

@@ -77,6 +77,7 @@ struct Bench {
   bool use_forced_counts = false;
   bool heartbeat_on = true;
   std::uint8_t phase = 5;
+  std::uint8_t hb_flags = 0;  // heartbeat flags (kHeartbeatTerminalRise)
   micros_t next_hb_us = 0;
   bool boot_latched = false;
   bool has_feedback = false;
@@ -112,6 +113,7 @@ struct Bench {
       next_hb_us = now_us + 100'000;
       in.heartbeat = true;
       in.mission_phase = phase;
+      in.heartbeat_flags = hb_flags;
     }
     in.has_feedback = has_feedback;
     in.feedback_deg = feedback_deg;
@@ -128,6 +130,11 @@ struct Bench {
   }
   void run_ms(int ms) {
     for (int i = 0; i < ms; ++i) tick();
+  }
+  // The onboard side sends a heartbeat at once when its flags change (gatelink).
+  void set_hb_flags(std::uint8_t f) {
+    hb_flags = f;
+    next_hb_us = now_us;
   }
   // Boots, passes self-test, and arms with the right hash.
   bool to_armed() {
@@ -580,6 +587,168 @@ void no_false_close_fast_adc(VectorCtx& ctx) {
   }
 }
 
+// ---- Terminal rise (heartbeat flag kHeartbeatTerminalRise): held baseline, 1 N path.
+
+// Hover vibration as in Trace (0.6 N at 150-180 Hz, drifting) and noise, plus what is left of the
+// manoeuvre loads in the straight constant-velocity rise: the tracking loop's corrections,
+// +-1 m/s^2 at 1-2 Hz on a 0.2 kg effective arm = +-0.2 N (the bench's arm is 0.03 kg).
+struct TerminalTrace {
+  explicit TerminalTrace(std::uint32_t seed, float vib_amp_n = 0.6f) : rng{seed}, vib(vib_amp_n) {
+    vib_hz = 150.0f + 30.0f * rng.uniform();
+    f1 = 1.5f + 0.5f * rng.uniform();
+  }
+  XorShift rng;
+  float vib;
+  float vib_hz, f1;
+  float at(micros_t t_us) {
+    const float t = static_cast<float>(t_us % 100'000'000) * 1.0e-6f;
+    constexpr float kTwoPi = 6.2831853f;
+    const float v =
+        vib * std::sin(kTwoPi * vib_hz * t) * (0.8f + 0.2f * std::sin(kTwoPi * 0.7f * t));
+    const float residual = 0.2f * std::sin(kTwoPi * f1 * t);
+    const float noise = 0.03f * (rng.uniform() + rng.uniform() + rng.uniform());
+    return v + residual + noise;
+  }
+};
+
+// Finding 1 (bench paper-s01): the bar rests on the arm while the follower's disturbance estimate
+// integrates the stall, the force grows 0.5 -> 6.3 N over 1.3 s (~4.5 N/s). The normal path's
+// baseline (tau 0.1 s, 30 N/s) follows it with a lag of rate * tau = 0.45 N: never a contact. With
+// the terminal flag the baseline is held and the 1 N path fires ~0.25 s into the ramp.
+void terminal_slow_ramp_detected(VectorCtx& ctx) {
+  for (int with_flag = 0; with_flag <= 1; ++with_flag) {
+    for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+      Bench b(ctx);
+      GV_CHECK(b.to_armed());
+      TerminalTrace tr(seed * 31337u);
+      if (with_flag == 1) b.set_hb_flags(kHeartbeatTerminalRise);
+      const micros_t t0 = b.now_us;
+      while (b.now_us - t0 < 500'000) {  // 0.5 s of the rise before the touch
+        b.force_n = tr.at(b.now_us - t0);
+        b.tick();
+      }
+      GV_CHECK(b.s.state == State::kArmed);
+      GV_CHECK(b.s.terminal == (with_flag == 1));
+      const micros_t ramp_at = b.now_us;
+      while (b.s.state == State::kArmed && b.now_us - ramp_at < 1'300'000) {
+        b.force_n =
+            tr.at(b.now_us - t0) + 0.5f + 4.5f * static_cast<float>(b.now_us - ramp_at) * 1e-6f;
+        b.tick();
+      }
+      if (with_flag == 0) {
+        GV_CHECK(b.s.state == State::kArmed);  // the problem: 6.3 N on the arm, gate still open
+        GV_CHECK(b.log.count(EventType::kContact) == 0);
+      } else {
+        GV_CHECK(b.s.state == State::kClosing);
+        const Event* c = b.log.find(EventType::kContact);
+        GV_CHECK(c != nullptr);
+        GV_CHECK(b.s.contact_path == 2);
+        // 1 N reached 0.11 s into the ramp (0.5 N + 4.5 N/s), +1 sample median, +0.2 N
+        // residual/vibration margin and sampling: within 0.25 s.
+        GV_CHECK(c->t_us - ramp_at <= 250'000);
+      }
+    }
+  }
+}
+
+// Finding 2 (bench paper-s03): the light bar bounces off the floor, 1.4-2 N for ~50 ms (half a
+// period of the 0.8 kg platform on the 3000 N/m arm), too short and too low for the normal path
+// (2 N for two samples after the median). Vibration as the bench's world (0.3 N at hover).
+void terminal_light_touch_detected(VectorCtx& ctx) {
+  constexpr float kPeakN = 1.8f;
+  constexpr micros_t kTouchUs = 50'000;
+  for (int with_flag = 0; with_flag <= 1; ++with_flag) {
+    for (micros_t offset = 0; offset < 12'500; offset += 2'500) {  // phase to the HX711 samples
+      Bench b(ctx);
+      GV_CHECK(b.to_armed());
+      TerminalTrace tr(static_cast<std::uint32_t>(offset) + 7u, 0.3f);
+      if (with_flag == 1) b.set_hb_flags(kHeartbeatTerminalRise);
+      const micros_t t0 = b.now_us;
+      const micros_t touch_at = t0 + 400'000 + offset;
+      while (b.now_us - t0 < 700'000) {
+        float f = tr.at(b.now_us - t0);
+        if (b.now_us >= touch_at && b.now_us < touch_at + kTouchUs) {
+          f += kPeakN * std::sin(3.14159265f * static_cast<float>(b.now_us - touch_at) /
+                                 static_cast<float>(kTouchUs));
+        }
+        b.force_n = f;
+        b.tick();
+      }
+      if (with_flag == 0) {
+        GV_CHECK(b.log.count(EventType::kContact) == 0);  // the normal path misses it
+      } else {
+        const Event* c = b.log.find(EventType::kContact);
+        GV_CHECK(c != nullptr);
+        GV_CHECK(c->t_us - touch_at <= kTouchUs + 12'500);  // before the bar has left
+        GV_CHECK(b.s.state == State::kClosed);
+      }
+    }
+  }
+}
+
+// 20 s of terminal flag over hover vibration and the rise's residual loads: no contact; then a
+// real 6 N contact still closes after the normal path's delay (3 samples) or sooner.
+void terminal_no_false_close(VectorCtx& ctx) {
+  const micros_t periods[] = {12'500, 1'000};
+  for (micros_t period : periods) {
+    for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+      Bench b(ctx, period);
+      b.cfg.debounce_samples = period <= 1'000 ? 3 : 2;
+      GV_CHECK(b.to_armed());
+      b.set_hb_flags(kHeartbeatTerminalRise);
+      TerminalTrace tr(seed * 7919u + static_cast<std::uint32_t>(period));
+      const micros_t t0 = b.now_us;
+      while (b.now_us - t0 < 20'000'000) {
+        b.force_n = tr.at(b.now_us - t0);
+        b.tick();
+      }
+      GV_CHECK(b.s.terminal);
+      GV_CHECK(b.s.state == State::kArmed);
+      GV_CHECK(b.log.count(EventType::kContact) == 0);
+      const micros_t contact_at = b.now_us;
+      while (b.s.state == State::kArmed && b.now_us - contact_at < 500'000) {
+        b.force_n = tr.at(b.now_us - t0) + 6.0f;
+        b.tick();
+      }
+      GV_CHECK(b.s.state == State::kClosing);
+      GV_CHECK(b.log.find(EventType::kContact)->t_us - contact_at <=
+               (b.cfg.debounce_samples + 2) * period);
+    }
+  }
+}
+
+// The terminal mode lasts only while fresh heartbeats carry the flag and the gate is ARMED: it
+// ends at once with a heartbeat without it, terminal_hold_us after the last one with it; then
+// manoeuvre loads go into the baseline again (a 1.5 N climb load does not close the gate).
+void terminal_mode_ends_with_flag_or_heartbeat(VectorCtx& ctx) {
+  Bench b(ctx);
+  b.set_hb_flags(kHeartbeatTerminalRise);
+  b.run_ms(300);
+  GV_CHECK(b.s.state == State::kOpen);
+  GV_CHECK(!b.s.terminal);  // not armed: never terminal
+  b.tick(Command{CommandType::kArm, kHash});
+  b.run_ms(50);
+  GV_CHECK(b.s.terminal);
+  b.set_hb_flags(0);  // rise over: the go-around's manoeuvre loads follow
+  b.run_ms(20);
+  GV_CHECK(!b.s.terminal);
+  b.force_n = 1.5f;  // sustained manoeuvre load below the normal threshold
+  b.run_ms(1000);
+  GV_CHECK(b.s.state == State::kArmed);
+  GV_CHECK(b.log.count(EventType::kContact) == 0);
+  GV_CHECK(b.s.filter.baseline_n() > 1.3f);
+  // Flag on, then the heartbeat falls silent: terminal ends terminal_hold_us after it.
+  b.set_hb_flags(kHeartbeatTerminalRise);
+  b.run_ms(5);
+  GV_CHECK(b.s.terminal);
+  b.heartbeat_on = false;
+  const micros_t silent_at = b.now_us;
+  while (b.s.terminal && b.now_us - silent_at < 1'000'000) b.tick();
+  GV_CHECK(!b.s.terminal);
+  GV_CHECK(b.now_us - silent_at <= static_cast<micros_t>(b.cfg.terminal_hold_us) + 13'000);
+  GV_CHECK(b.now_us - silent_at >= static_cast<micros_t>(b.cfg.terminal_hold_us) - 13'000);
+}
+
 }  // namespace
 
 const Vector kVectors[] = {
@@ -603,6 +772,10 @@ const Vector kVectors[] = {
     {"time_beyond_32_bits", time_beyond_32_bits},
     {"no_false_close_hx711", no_false_close_hx711},
     {"no_false_close_fast_adc", no_false_close_fast_adc},
+    {"terminal_slow_ramp_detected", terminal_slow_ramp_detected},
+    {"terminal_light_touch_detected", terminal_light_touch_detected},
+    {"terminal_no_false_close", terminal_no_false_close},
+    {"terminal_mode_ends_with_flag_or_heartbeat", terminal_mode_ends_with_flag_or_heartbeat},
 };
 const std::size_t kNumVectors = sizeof(kVectors) / sizeof(kVectors[0]);
 

@@ -149,8 +149,9 @@ void GateLoop::deliver_to_stack(micros_t t_us, core::DockingStack& stack) {
   }
 }
 
-void GateLoop::command(micros_t t_us, core::GateCommand c, core::MissionPhase phase) {
-  link_->set_phase(core::mission_phase_to_wire(phase));
+void GateLoop::command(micros_t t_us, core::GateCommand c, core::MissionPhase phase,
+                       bool terminal_rise) {
+  link_->set_phase(core::mission_phase_to_wire(phase), core::heartbeat_flags(terminal_rise));
   if (c == core::GateCommand::kNone) {
     last_cmd_ = c;
     return;

@@ -445,7 +445,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
         if (out.request_disarm) a.thrust_norm = 0.0;  // forced disarm: motors stop
         sp_queue.emplace_back(t + kSetpointDelayUs, a);
       }
-      gate.command(t, out.gate_command, out.phase);
+      gate.command(t, out.gate_command, out.phase, out.terminal_rise);
       prev_phase = phase;
       phase = out.phase;
       if (phase != prev_phase) {

@@ -80,8 +80,9 @@ void GateGlue::step(micros_t now_us, core::DockingStack& stack) {
   }
 }
 
-void GateGlue::command(micros_t now_us, core::GateCommand c, core::MissionPhase phase) {
-  link_.set_phase(core::mission_phase_to_wire(phase));
+void GateGlue::command(micros_t now_us, core::GateCommand c, core::MissionPhase phase,
+                       bool terminal_rise) {
+  link_.set_phase(core::mission_phase_to_wire(phase), core::heartbeat_flags(terminal_rise));
   if (c == core::GateCommand::kNone) {
     last_cmd_ = c;
     return;

@@ -286,7 +286,7 @@ TickResult OnboardCore::tick(micros_t now_us) {
   }
   gate_.step(now_us, stack_);
   r.out = stack_.step(now_us);
-  gate_.command(now_us, r.out.gate_command, r.out.phase);
+  gate_.command(now_us, r.out.gate_command, r.out.phase, r.out.terminal_rise);
   if (tag_) tag_->push_pose(now_us, r.out.diag.p_hat_m, q_W_B_);
   gate_.poll(now_us, r.to_gate);
   r.gate_state = gate_.state();

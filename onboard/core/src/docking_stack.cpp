@@ -189,7 +189,10 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   in.horizon_found =
       have_search_ && now_us - last_search_us_ <= cfg_.search_period_us && search_.tf_us > now_us;
   in.plan_valid = have_plan && !cur.escape && cur.valid(now_us);
-  in.plan_tf_us = have_plan ? cur.tf_us : 0;
+  // For an approach the miss is counted from the end of the rise's bounded overshoot (the
+  // capture grace then is the time the floor presses on the bar at the overshoot).
+  in.plan_tf_us =
+      have_plan ? cur.tf_us + (cur.escape ? 0 : airdock::from_seconds(cur.post_rise_s)) : 0;
   in.escape_plan_ok = have_plan && cur.escape && cur.valid(now_us);
   in.gate_state = gate_.state;
   in.gate_events = gate_events_;
@@ -312,6 +315,15 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   out.gate_command = mo.gate == GateCommand::kRelease ? GateCommand::kNone : mo.gate;
   out.request_disarm = mode == ControlMode::kDisarm;
   out.phase = mission_.phase;
+  if (mission_.phase == MissionPhase::kApproach && mode == ControlMode::kTrack && plan_ok &&
+      !plan.escape) {
+    const airdock::micros_t rise_from =
+        plan.tf_us - airdock::from_seconds(std::max(0.0, cfg_.planner.terminal_rise_s));
+    const airdock::micros_t rise_to = plan.tf_us + airdock::from_seconds(plan.post_rise_s) +
+                                      cfg_.mission.capture_grace_us - cfg_.terminal_flag_lead_us;
+    out.terminal_rise =
+        cfg_.planner.terminal_rise_s > 0.0 && now_us >= rise_from && now_us < rise_to;
+  }
   prev_phase_ = mission_.phase;
 
   // Diagnostics.

@@ -285,7 +285,10 @@ ReplanStatus Planner::replan(airdock::micros_t now_us, const LeaderPredictor& le
     // accelerations; the plan is followed as it is, and stays valid to T_f + coast.
     if (!plan_.frozen) {
       plan_.frozen = true;
-      plan_.valid_until_us = std::max(plan_.valid_until_us, plan_.tf_us + cfg_.coast_us);
+      // (The bounded overshoot runs after tf: coast from its end.)
+      plan_.valid_until_us =
+          std::max(plan_.valid_until_us,
+                   plan_.tf_us + airdock::from_seconds(plan_.post_rise_s) + cfg_.coast_us);
     }
     return ReplanStatus::kFrozen;
   }

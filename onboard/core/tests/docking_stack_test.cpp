@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <deque>
 #include <numbers>
+#include <vector>
 
 #include "mini_plant.hpp"
 
@@ -42,6 +43,15 @@ struct World {
   bool disarm = false;
   bool limits_ok = true;
   bool shifted = false;
+  bool gate_never_closes = false;  // the gate stays armed (a contact it does not feel)
+  struct StepRecord {
+    airdock::micros_t t;
+    MissionPhase phase;
+    bool terminal;
+    airdock::micros_t tf_us;  // current approach plan's tf (0: none / escape)
+    double post_rise_s;
+  };
+  std::vector<StepRecord> steps;
 
   Vec3 bar(airdock::micros_t tt) const {
     const double s = airdock::to_seconds(tt);
@@ -104,8 +114,8 @@ struct World {
         // usable length, and at the bar's height (within 3 cm).
         const Vec3 gp = plant.p + plant.R() * cfg.planner.gate.r_gate_B_m;
         const Vec3 rel = gp - b;
-        if (gate == GateState::kArmed && std::abs(rel.x()) < 0.047 && std::abs(rel.y()) < 0.2 &&
-            std::abs(rel.z()) < 0.03) {
+        if (!gate_never_closes && gate == GateState::kArmed && std::abs(rel.x()) < 0.047 &&
+            std::abs(rel.y()) < 0.2 && std::abs(rel.z()) < 0.03) {
           gate = GateState::kClosed;
           g.state = gate;
           g.events = kGateEvContact | kGateEvClosed | kGateEvLatchConfirmed;
@@ -135,6 +145,9 @@ struct World {
               out.diag.p_hat_m.x(), out.diag.p_hat_m.y(), out.diag.p_hat_m.z(), plant.p.x(),
               plant.p.y(), plant.p.z());
         }
+        const bool approach_plan = out.diag.have_plan && !out.diag.plan.escape;
+        steps.push_back({t, out.phase, out.terminal_rise, approach_plan ? out.diag.plan.tf_us : 0,
+                         approach_plan ? out.diag.plan.post_rise_s : 0.0});
         send = out.send_setpoint;
         if (send) sp = out.setpoint;
         limits_ok = limits_ok && (!send || (sp.thrust_norm >= cfg.attitude.thrust_min - 1e-12 &&
@@ -235,6 +248,43 @@ TEST(DockingStack, LostLeaderAbortsToHold) {
     }
   }
   FAIL() << "no abort on a lost leader";
+}
+
+// The gate's terminal-rise flag: on only while an approach is tracked, from the nominal start
+// of the straight rise (tf - terminal_rise_s), off terminal_flag_lead_us before the mission
+// declares the miss (tf + post-rise + capture grace), never during the go-around; the miss
+// itself comes only after the rise's bounded overshoot and the grace.
+TEST(DockingStack, TerminalRiseFlagCoversTheRiseAndEndsBeforeTheGoAround) {
+  World w;
+  w.gate_never_closes = true;
+  w.cfg.mission.max_attempts = 1;
+  auto st = DockingStack::create(w.cfg);
+  ASSERT_TRUE(st);
+  w.run(*st, 40'000'000);
+  ASSERT_GE(st->mission().attempt, 1);
+  bool seen_on = false;
+  airdock::micros_t first_on = -1, last_on = -1, missed_at = -1, tf = 0;
+  double post = 0.0;
+  for (const auto& r : w.steps) {
+    if (r.terminal) {
+      EXPECT_EQ(r.phase, MissionPhase::kApproach) << airdock::to_seconds(r.t);
+      if (!seen_on) first_on = r.t;
+      seen_on = true;
+      last_on = r.t;
+      tf = r.tf_us;
+      post = r.post_rise_s;
+    }
+    if (missed_at < 0 && seen_on && r.phase != MissionPhase::kApproach) missed_at = r.t;
+  }
+  ASSERT_TRUE(seen_on);
+  ASSERT_GT(missed_at, 0);
+  EXPECT_GT(post, 0.0);
+  EXPECT_GE(first_on, tf - airdock::from_seconds(w.cfg.planner.terminal_rise_s));
+  EXPECT_LE(first_on, tf - airdock::from_seconds(w.cfg.planner.terminal_rise_s) + 10'000);
+  // Miss after tf + overshoot + grace; the flag went off at least the lead before it.
+  EXPECT_GT(missed_at, tf + airdock::from_seconds(post) + w.cfg.mission.capture_grace_us);
+  EXPECT_LE(last_on, missed_at - w.cfg.terminal_flag_lead_us);
+  EXPECT_GE(last_on, missed_at - w.cfg.terminal_flag_lead_us - 20'000);
 }
 
 TEST(DockingStack, BadInputsAreRejected) {

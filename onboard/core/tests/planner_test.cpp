@@ -161,15 +161,18 @@ TEST(Planner, ReplanFreezesBlendsAndKeepsTheLastValidPlan) {
   EXPECT_EQ(pl.replan(t_blend, lead), ReplanStatus::kBlended);
   const Vec3 full = lead.predict(tf)->p_m;
   EXPECT_NEAR(pl.current().aim.p_m.x(), full.x() - 0.025, 1e-9);
-  // In the freeze window nothing changes, and the plan stays valid to T_f + coast.
+  // In the freeze window nothing changes, and the plan stays valid to the end of the rise's
+  // overshoot (T_f + post_rise) + coast.
   const std::uint32_t id2 = pl.current().id;
   lead.p0.x() += 0.05;
   const airdock::micros_t t_freeze = tf - airdock::from_seconds(0.5 * cfg.freeze_s);
   EXPECT_EQ(pl.replan(t_freeze, lead), ReplanStatus::kFrozen);
   EXPECT_EQ(pl.current().id, id2);
   EXPECT_TRUE(pl.current().frozen);
-  EXPECT_TRUE(pl.current().valid(tf + cfg.coast_us));
-  EXPECT_FALSE(pl.current().valid(tf + cfg.coast_us + 1));
+  const airdock::micros_t rise_end = tf + airdock::from_seconds(pl.current().post_rise_s);
+  EXPECT_GT(rise_end, tf);
+  EXPECT_TRUE(pl.current().valid(rise_end + cfg.coast_us));
+  EXPECT_FALSE(pl.current().valid(rise_end + cfg.coast_us + 1));
 }
 
 TEST(Planner, PlanExpiresWithoutReplans) {

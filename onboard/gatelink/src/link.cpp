@@ -44,6 +44,9 @@ void GateLink::set_expected_params(const gc::ParamValues& p) {
 }
 
 void GateLink::set_phase(gc::MissionPhase phase, std::uint8_t flags) {
+  // A change of the flags (the terminal rise begins or ends) goes out at the next poll rather
+  // than on the 10 Hz grid: the gate's contact path depends on it.
+  if (flags != phase_flags_) heartbeat_now_ = true;
   phase_ = phase;
   phase_flags_ = flags;
 }
@@ -283,7 +286,9 @@ std::size_t GateLink::poll(micros_t now_us, gc::CanFrame* out, std::size_t cap) 
     push({LinkEvent::Kind::SilenceStarted, now_us, {}, false, 0, 0});
   }
 
-  if (cfg_.send_heartbeat && now_us >= next_heartbeat_us_ && n < cap) {
+  if (cfg_.send_heartbeat && (now_us >= next_heartbeat_us_ || heartbeat_now_) && n < cap) {
+    if (heartbeat_now_) next_heartbeat_us_ = now_us;  // the 10 Hz grid restarts from here
+    heartbeat_now_ = false;
     gc::OnboardHeartbeat hb;
     hb.phase = phase_;
     hb.flags = phase_flags_;
@@ -317,7 +322,7 @@ std::size_t GateLink::poll(micros_t now_us, gc::CanFrame* out, std::size_t cap) 
 
 micros_t GateLink::next_deadline_us() const {
   micros_t d = cfg_.send_heartbeat ? next_heartbeat_us_ : INT64_MAX;
-  if (!cmd_queue_.empty() || param_send_now_) return 0;
+  if (!cmd_queue_.empty() || param_send_now_ || (cfg_.send_heartbeat && heartbeat_now_)) return 0;
   if (param_.state == ParamResult::State::Pending) d = std::min(d, param_next_us_);
   if (!silent_)
     d = std::min(d, (ever_heard_ ? last_heard_us_ : start_us_) + cfg_.silence_timeout_us);

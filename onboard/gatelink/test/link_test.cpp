@@ -54,6 +54,35 @@ TEST(GateLink, HeartbeatAt10HzWithPhaseAndFreshCounters) {
   EXPECT_EQ(beats, 10);
 }
 
+// A change of the heartbeat flags (the terminal rise starts or ends: the gate's contact path
+// depends on it) goes out at the next poll, not on the 10 Hz grid; the grid restarts from there.
+TEST(GateLink, HeartbeatSentAtOnceWhenTheFlagsChange) {
+  GateLink l;
+  l.set_phase(gc::MissionPhase::Approach, 0);
+  std::vector<std::pair<micros_t, std::uint8_t>> beats;
+  for (micros_t t = 0; t < 1'000'000; t += 1'000) {
+    if (t == 234'000) l.set_phase(gc::MissionPhase::Approach, 4);
+    if (t == 250'000) l.set_phase(gc::MissionPhase::Approach, 4);  // unchanged: no extra beat
+    if (t == 567'000) l.set_phase(gc::MissionPhase::Approach, 0);
+    for (const auto& f : poll_all(l, t)) {
+      auto hb = gc::decode<gc::OnboardHeartbeat>(f);
+      ASSERT_TRUE(hb.has_value());
+      beats.emplace_back(t, hb->flags);
+    }
+  }
+  ASSERT_EQ(beats.size(), 12u);
+  EXPECT_EQ(beats[0], (std::pair<micros_t, std::uint8_t>{0, 0}));
+  EXPECT_EQ(beats[2], (std::pair<micros_t, std::uint8_t>{200'000, 0}));
+  EXPECT_EQ(beats[3], (std::pair<micros_t, std::uint8_t>{234'000, 4}));
+  EXPECT_EQ(beats[4], (std::pair<micros_t, std::uint8_t>{334'000, 4}));
+  EXPECT_EQ(beats[6], (std::pair<micros_t, std::uint8_t>{534'000, 4}));
+  EXPECT_EQ(beats[7], (std::pair<micros_t, std::uint8_t>{567'000, 0}));
+  EXPECT_EQ(beats[11], (std::pair<micros_t, std::uint8_t>{967'000, 0}));
+  // The deadline tells the caller's loop to poll at once after a change.
+  l.set_phase(gc::MissionPhase::Approach, 4);
+  EXPECT_EQ(l.next_deadline_us(), 0);
+}
+
 TEST(GateLink, ListenOnlySendsNoHeartbeat) {
   LinkConfig cfg;
   cfg.send_heartbeat = false;

@@ -9,6 +9,11 @@
 //    order low-pass with time constant baseline_tau_s, its rate limited to baseline_slew_nps so a
 //    contact step is not absorbed before the debounce completes, and frozen while the contact
 //    signal is above the threshold (a bar pressing on the arm is not a manoeuvre load).
+//  - hold_baseline: the baseline does not move at all. The gate logic sets it while the follower
+//    reports its terminal rise (a straight constant-velocity climb: no manoeuvre loads by
+//    construction), so a contact that builds up slowly - the bar resting on the arm while the
+//    follower's disturbance estimate integrates the stall, a few N/s - is not absorbed into the
+//    baseline as the 0.1 s low-pass would absorb it.
 // No allocation, no I/O, deterministic; float only (the Cortex-M4F FPU is single precision).
 #pragma once
 
@@ -20,6 +25,7 @@ struct ForceFilterConfig {
   float baseline_tau_s = 0.10f;     // low-pass time constant of the manoeuvre-load baseline
   float baseline_slew_nps = 30.0f;  // max baseline rate, N/s
   float freeze_above_n = 2.0f;      // baseline frozen while |contact signal| >= this (threshold)
+  bool hold_baseline = false;       // baseline held (terminal rise), whatever the signal
 };
 
 class ForceFilter {

@@ -18,6 +18,14 @@
 //  - ARMED: force = scale * (counts - tare); ForceFilter; contact when the filtered force is >=
 //    threshold for debounce_samples consecutive samples. The servo is commanded closed in the
 //    same step and a CONTACT event carries the gate timestamp.
+//    Terminal rise: while the last heartbeat (at most terminal_hold_us old) carries
+//    HeartbeatFlag::TerminalRise, the follower climbs straight into the bar at constant velocity,
+//    so the gauge sees no manoeuvre load: the filter's baseline is held at its value from the
+//    start of the rise, and a second path declares contact when the filtered force is >=
+//    terminal_threshold_n for terminal_debounce_samples samples (a median of three above it
+//    means two raw samples agree). It catches a slow, growing push (the baseline cannot follow
+//    it) and a light touch (a 1-2 N bounce of the light bar). The terminal mode ends with the
+//    flag, with the heartbeat's freshness, or on leaving ARMED; the normal path runs throughout.
 //  - CLOSING: CLOSED after the travel time (travel_time_us plus one PWM period, the time the
 //    new pulse width needs to take effect), or earlier when servo feedback reads the closed
 //    position; feedback that has not arrived by twice the travel time + 50 ms is kServoPosition
@@ -105,6 +113,14 @@ struct Config {
   float threshold_n = 2.0f;
   std::uint8_t debounce_samples = 2;  // consecutive samples >= threshold
   ForceFilterConfig filter{};
+  // Terminal-rise path (see ARMED above). 1 N: twice the worst hover vibration left after the
+  // median (0.3-0.6 N) plus noise, half the normal threshold; the light bar's bounces on the
+  // floor reach 1.4-5 N (bench), the stalled push grows by ~4.5 N/s.
+  float terminal_threshold_n = 1.0f;
+  std::uint8_t terminal_debounce_samples = 1;
+  // The flag counts only this long after the heartbeat that carried it (10 Hz heartbeat: two
+  // periods and some bus delay); a lost "rise over" heartbeat cannot keep the gate sensitive.
+  std::uint32_t terminal_hold_us = 250'000;
   std::uint16_t servo_open_us = 1000;
   std::uint16_t servo_closed_us = 2000;
   std::uint16_t servo_period_us = 20000;  // 20000 (50 Hz analog) or 3003 (333 Hz digital)
@@ -128,6 +144,9 @@ struct Config {
 [[nodiscard]] micros_t travel_time_us(const Config& c);
 
 constexpr std::uint8_t kTareSamples = 16;
+// Inputs::heartbeat_flags bit of the terminal rise (= gatecan::HeartbeatFlag::TerminalRise; the
+// logic does not depend on the wire header, node.cpp checks the two agree).
+constexpr std::uint8_t kHeartbeatTerminalRise = 1u << 2;
 
 struct Inputs {
   micros_t now_us = 0;
@@ -140,14 +159,16 @@ struct Inputs {
   bool latch_switch_closed = false;
   bool heartbeat = false;  // a valid onboard heartbeat arrived this step
   std::uint8_t mission_phase = 0;
-  bool can_bus_off = false;   // bxCAN error state right now
-  bool driver_fault = false;  // a driver poll timed out this step
+  std::uint8_t heartbeat_flags = 0;  // gatecan::HeartbeatFlag bits of that heartbeat
+  bool can_bus_off = false;          // bxCAN error state right now
+  bool driver_fault = false;         // a driver poll timed out this step
   Command command{};
 };
 
 enum class EventType : std::uint8_t {
   kNone,
   kContact,         // t_us = detection time, value = filtered force (mN)
+                    // (GateState::contact_path says which path fired)
   kClosed,          // value = contact-to-closed latency (us)
   kLatchConfirmed,  // t_us = switch time
   kFault,           // value = new fault/warning bits
@@ -201,6 +222,12 @@ struct GateState {
   float force_n = 0.0f;     // calibrated, tared
   float filtered_n = 0.0f;  // filter output
   std::uint8_t over_count = 0;
+  // Terminal rise (heartbeat flag): active now, last heartbeat that carried it, its counter.
+  bool terminal = false;
+  bool terminal_flag = false;
+  micros_t terminal_hb_us = 0;
+  std::uint8_t terminal_over_count = 0;
+  std::uint8_t contact_path = 0;  // 1: normal threshold, 2: terminal path (last contact)
   // Closing / closed.
   micros_t contact_us = 0;
   micros_t closed_us = 0;

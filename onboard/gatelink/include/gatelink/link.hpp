@@ -157,6 +157,7 @@ class GateLink {
 
   gatecan::MissionPhase phase_ = gatecan::MissionPhase::Preflight;
   std::uint8_t phase_flags_ = 0;
+  bool heartbeat_now_ = false;  // flags changed: send a heartbeat at the next poll
   micros_t next_heartbeat_us_ = 0;
   bool started_ = false;
   micros_t start_us_ = 0;

@@ -42,7 +42,8 @@ class GateLoop {
   // Moves frames both ways and hands the link's news to the stack.
   void deliver_to_stack(micros_t t_us, core::DockingStack& stack);
   // The stack's request of this control step.
-  void command(micros_t t_us, core::GateCommand c, core::MissionPhase phase);
+  void command(micros_t t_us, core::GateCommand c, core::MissionPhase phase,
+               bool terminal_rise = false);
 
   [[nodiscard]] double closed_fraction() const;  // servo: 0 open .. 1 closed
   [[nodiscard]] core::GateState state() const { return state_; }

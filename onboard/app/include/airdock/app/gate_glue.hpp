@@ -36,7 +36,8 @@ class GateGlue {
   explicit GateGlue(const GateHardware& hw) : hw_(hw) {}
   void on_frame(const gatecan::CanFrame& f, micros_t rx_us);
   void step(micros_t now_us, core::DockingStack& stack);
-  void command(micros_t now_us, core::GateCommand c, core::MissionPhase phase);
+  void command(micros_t now_us, core::GateCommand c, core::MissionPhase phase,
+               bool terminal_rise = false);
   void poll(micros_t now_us, std::vector<gatecan::CanFrame>& out);
 
   core::GateState state() const { return state_; }

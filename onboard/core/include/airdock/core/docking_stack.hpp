@@ -58,6 +58,13 @@ struct DockingStackConfig {
   // a_ref is taken this much ahead (position and velocity references stay at now).
   airdock::micros_t ff_lead_us = 150'000;
   airdock::micros_t leader_coast_max_us = 3'000'000;
+  // Terminal-rise flag for the gate (StackOutput::terminal_rise, gatecan::HeartbeatFlag::
+  // TerminalRise): set from the nominal start of the rise (tf - planner.terminal_rise_s) while
+  // the approach is tracked, cleared this long before the mission declares the miss (tf +
+  // post-rise + mission.capture_grace_us), so that the gate has left its sensitive mode before
+  // the go-around's first manoeuvre even if one heartbeat is lost (10 Hz, sent at once on a
+  // change).
+  airdock::micros_t terminal_flag_lead_us = 150'000;
 };
 
 enum class StackError : std::uint8_t { kLqrDesign = 0, kBadConfig };
@@ -112,6 +119,9 @@ struct StackOutput {
   GateCommand gate_command = GateCommand::kNone;
   bool request_disarm = false;  // kDocked: forced disarm (PX4 needs the force code)
   MissionPhase phase = MissionPhase::kPreflight;
+  // The follower is in its straight constant-velocity terminal rise (see
+  // DockingStackConfig::terminal_flag_lead_us): goes into the gate heartbeat's flags.
+  bool terminal_rise = false;
   StackDiagnostics diag{};
 };
 

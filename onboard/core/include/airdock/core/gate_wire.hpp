@@ -58,4 +58,12 @@ inline gatecan::MissionPhase mission_phase_to_wire(MissionPhase p) {
   }
 }
 
+// The heartbeat's flags byte: the terminal rise (StackOutput::terminal_rise) as
+// gatecan::HeartbeatFlag::TerminalRise.
+inline std::uint8_t heartbeat_flags(bool terminal_rise) {
+  return terminal_rise ? static_cast<std::uint8_t>(
+                             1u << static_cast<unsigned>(gatecan::HeartbeatFlag::TerminalRise))
+                       : std::uint8_t{0};
+}
+
 }  // namespace airdock::core
