@@ -82,7 +82,7 @@ TEST(Planner, AimsTheGateCapturePointAtTheBar) {
   const Vec3 gate_over = over.p_m + rot_z(p->yaw_ref_rad) * cfg.gate.r_gate_B_m;
   const LeaderPrediction bar_over = *lead.predict(tf + airdock::from_seconds(p->post_rise_s));
   EXPECT_NEAR((gate_over - bar_over.p_m).norm(), cfg.rise_overshoot_m, 1e-3);
-  const RefState after = p->sample(tf + 500'000);
+  const RefState after = p->sample(tf + airdock::from_seconds(p->post_rise_s) + 100'000);
   EXPECT_LT((after.v_mps - bar.v_mps).norm(), 1e-12);
 }
 

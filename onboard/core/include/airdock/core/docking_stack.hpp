@@ -64,7 +64,7 @@ struct DockingStackConfig {
   // post-rise + mission.capture_grace_us), so that the gate has left its sensitive mode before
   // the go-around's first manoeuvre even if one heartbeat is lost (10 Hz, sent at once on a
   // change).
-  airdock::micros_t terminal_flag_lead_us = 150'000;
+  airdock::micros_t terminal_flag_lead_us = 50'000;
 };
 
 enum class StackError : std::uint8_t { kLqrDesign = 0, kBadConfig };

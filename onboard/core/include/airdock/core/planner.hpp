@@ -88,7 +88,7 @@ struct PlannerConfig {
   // (~2 cm at 0.7 Hz) and the prediction has cm errors, so stopping exactly at the prediction
   // leaves the floor short of the bar (bench: misses with the gate 4 cm below it, no contact).
   // The rotor plane stays > 5 cm below the bar (gate floor 0.1 m above the rotors).
-  double rise_overshoot_m = 0.04;
+  double rise_overshoot_m = 0.06;
   // Horizon search.
   double T_min_s = 2.0;
   double T_max_s = 12.0;
