@@ -111,7 +111,7 @@ struct MissionConfig {
   airdock::micros_t observe_max_us = 30'000'000;
   airdock::micros_t capture_grace_us = 500'000;  // after tf, before declaring a miss
   airdock::micros_t latch_timeout_us = 1'500'000;
-  airdock::micros_t ramp_us = 2'000'000;        // thrust ramp duration
+  airdock::micros_t ramp_us = 1'000'000;        // thrust ramp duration
   airdock::micros_t gate_timeout_us = 500'000;  // gate status silence (status at 50 Hz)
   airdock::micros_t leader_timeout_us = 1'500'000;
   airdock::micros_t own_fix_timeout_us = 1'000'000;
