@@ -7,6 +7,8 @@
 // median's one-sample delay, debounce - 1 more) + one 1 kHz loop period + one PWM period (the
 // new pulse starts with the next period) + servo dead time + travel (60 deg at 0.08 s/60 deg).
 // The step is applied at 16 phases across a sample period; worst and mean are printed.
+// Terminal rise (heartbeats with HeartbeatFlag::TerminalRise): the 1 N path needs one sample
+// less (terminal debounce 1), and it also closes on a light 1.5 N step the normal path ignores.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -24,6 +26,8 @@ struct Case {
   LoadCellKind kind;
   std::uint16_t servo_hz;
   std::int32_t debounce;
+  bool terminal = false;  // heartbeats carry HeartbeatFlag::TerminalRise
+  float step_n = 8.0f;
 };
 
 struct Result {
@@ -45,9 +49,10 @@ Result measure(const Case& c) {
   o.hal.servo.s_per_60deg = 0.08f;
   Result r{};
   const micros_t period = fast ? 1'000 : 12'500;
-  r.budget_ms = ((c.debounce + 1) * period + 1'000 + o.hal.servo.period_us +
-                 o.hal.servo.dead_time_us + 80'000) /
-                1000.0;
+  const std::int32_t samples = c.terminal ? 1 + 1 : c.debounce + 1;
+  r.budget_ms =
+      (samples * period + 1'000 + o.hal.servo.period_us + o.hal.servo.dead_time_us + 80'000) /
+      1000.0;
   double sum = 0.0;
   const int phases = 16;
   for (int ph = 0; ph < phases; ++ph) {
@@ -67,14 +72,27 @@ Result measure(const Case& c) {
     set(gc::ParamIndex::DebounceSamples, c.debounce);
     g.run_for(100'000);
     g.push_rx(tx.make(gc::GateCommand{gc::Command::Arm, 0, g.node().config().config_hash}));
-    g.run_for(200'000 + (ph * period) / phases);
+    const std::uint8_t flags =
+        c.terminal ? static_cast<std::uint8_t>(
+                         1u << static_cast<unsigned>(gc::HeartbeatFlag::TerminalRise))
+                   : std::uint8_t{0};
+    int since_hb = 0;
+    auto step_with_heartbeat = [&] {
+      if (since_hb++ % 100 == 0) {  // 10 Hz, as gatelink sends it
+        g.push_rx(tx.make(gc::OnboardHeartbeat{gc::MissionPhase::Approach, flags, 0}));
+      }
+      g.step();
+    };
+    const micros_t t_armed = g.now_us();
+    while (g.now_us() - t_armed < 200'000 + (ph * period) / phases) step_with_heartbeat();
     EXPECT_EQ(g.node().state().state, State::kArmed) << c.name;
+    EXPECT_EQ(g.node().state().terminal, c.terminal) << c.name;
     const micros_t t_step = g.now_us();
-    g.set_force_n(8.0f);
+    g.set_force_n(c.step_n);
     micros_t t_detect = 0;
     while (g.servo_angle_deg() < g.hal().servo.options().travel_deg - 0.5f &&
            g.now_us() - t_step < 1'000'000) {
-      g.step();
+      step_with_heartbeat();
       if (t_detect == 0 && g.node().state().state == State::kClosing) {
         t_detect = g.now_us();
         // The pulse was applied in the detecting iteration (before the clock advanced).
@@ -90,8 +108,13 @@ Result measure(const Case& c) {
 }
 
 TEST(Latency, ContactToClosedBudget) {
-  const Case cases[] = {{"HX711 80 Hz + 50 Hz servo", LoadCellKind::kHx711_80Hz, 50, 2},
-                        {"fast ADC 1 kHz + 333 Hz servo", LoadCellKind::kFastAdc1kHz, 333, 3}};
+  const Case cases[] = {
+      {"HX711 80 Hz + 50 Hz servo", LoadCellKind::kHx711_80Hz, 50, 2},
+      {"fast ADC 1 kHz + 333 Hz servo", LoadCellKind::kFastAdc1kHz, 333, 3},
+      {"HX711 + 50 Hz, terminal rise", LoadCellKind::kHx711_80Hz, 50, 2, true},
+      {"fast ADC + 333 Hz, terminal rise", LoadCellKind::kFastAdc1kHz, 333, 3, true},
+      {"HX711 + 50 Hz, terminal, 1.5 N", LoadCellKind::kHx711_80Hz, 50, 2, true, 1.5f},
+      {"fast ADC + 333 Hz, terminal, 1.5 N", LoadCellKind::kFastAdc1kHz, 333, 3, true, 1.5f}};
   std::printf("contact-to-closed latency (force step -> servo at 60 deg, 16 step phases)\n");
   std::printf("%-32s %10s %10s %10s\n", "front end", "budget ms", "worst ms", "mean ms");
   for (const Case& c : cases) {
