@@ -190,6 +190,8 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
       have_search_ && now_us - last_search_us_ <= cfg_.search_period_us && search_.tf_us > now_us;
   in.plan_valid = have_plan && !cur.escape && cur.valid(now_us);
   in.plan_tf_us = have_plan ? cur.tf_us : 0;
+  in.plan_rise_end_us =
+      have_plan && !cur.escape ? cur.tf_us + airdock::from_seconds(cur.post_rise_s) : 0;
   in.escape_plan_ok = have_plan && cur.escape && cur.valid(now_us);
   in.gate_state = gate_.state;
   in.gate_events = gate_events_;
@@ -233,7 +235,7 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   if (mo.run_horizon_search && ekf_.initialised() &&
       (last_search_us_ == INT64_MIN || now_us - last_search_us_ >= cfg_.search_period_us)) {
     last_search_us_ = now_us;
-    auto hc = planner_.search_horizon(now_us, current_ref(), lead);
+    auto hc = planner_.search_horizon(now_us, current_ref(), lead, mission_.attempt > 0);
     have_search_ = static_cast<bool>(hc);
     if (hc) {
       search_ = *hc;

@@ -138,6 +138,21 @@ namespace {
 bool stale(airdock::micros_t last, airdock::micros_t now, airdock::micros_t timeout) {
   return last == INT64_MIN || now - last > timeout;
 }
+
+airdock::micros_t observe_min(const MissionState& s, const MissionConfig& cfg) {
+  return s.attempt > 0 ? std::min(cfg.reobserve_min_us, cfg.observe_min_us) : cfg.observe_min_us;
+}
+
+// When the approach counts as missed: the gate is at its highest (the rise past tf ends) and
+// the bar is not there (no contact) -> soon after; with a contact the gate gets capture_grace
+// after tf to close.
+airdock::micros_t miss_deadline(const MissionState& s, const MissionInputs& in,
+                                const MissionConfig& cfg) {
+  const airdock::micros_t rise_end = std::max(in.plan_tf_us, in.plan_rise_end_us);
+  const airdock::micros_t no_contact = rise_end + cfg.miss_margin_us;
+  if (!s.attempt_contact) return no_contact;
+  return std::max(no_contact, in.plan_tf_us + cfg.capture_grace_us);
+}
 }  // namespace
 
 MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
@@ -150,7 +165,8 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
     s.started_us = now;
     s.phase_since_us = now;
   }
-  if (in.gate_events & kGateEvContact) s.contact = true;
+  if (in.gate_events & kGateEvContact) s.contact = s.attempt_contact = true;
+  if (in.gate_state == GateState::kClosing) s.attempt_contact = true;
   if ((in.gate_events & kGateEvClosed) || in.gate_state == GateState::kClosed) s.gate_closed = true;
   if ((in.gate_events & kGateEvLatchConfirmed) || (!cfg.latch_switch_fitted && s.gate_closed)) {
     s.latch_confirmed = true;
@@ -206,7 +222,9 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
   const airdock::micros_t in_phase = now - s.phase_since_us;
   switch (s.phase) {
     case MissionPhase::kPreflight: {
-      const bool tag_seen = !stale(in.tag_last_seen_us, now, cfg.tag_recent_us);
+      const bool tag_seen = !stale(in.tag_last_seen_us, now, cfg.tag_recent_us) ||
+                            (!leader_lost && in.leader_last_update_us != INT64_MIN &&
+                             !stale(in.tag_last_seen_us, now, cfg.tag_seen_max_age_us));
       const bool ready = in.rtk_fixed && !own_fix_lost && tag_seen && in.gate_self_test_ok &&
                          in.gate_config_hash_ok && in.offboard_active && in.armed && !gate_silent &&
                          !gate_fault &&
@@ -233,9 +251,10 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
         abort_with(AbortCause::kGateFault);  // closed on nothing: cannot dock any more
       } else if (in.gate_state == GateState::kOpen) {
         go(MissionPhase::kArmGate);  // the gate lost its armed state (e.g. reset): re-arm
-      } else if (in.horizon_found && in_phase >= cfg.observe_min_us) {
+      } else if (in.horizon_found && in_phase >= observe_min(s, cfg)) {
         go(MissionPhase::kApproach);
         ++s.attempt;
+        s.attempt_contact = false;
         o.start_approach = true;
       } else if (in_phase > cfg.observe_max_us) {
         abort_with(AbortCause::kNoFeasiblePlan);
@@ -245,8 +264,10 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       if (s.gate_closed) {
         go(MissionPhase::kCaptured);
       } else if (!in.plan_valid) {
-        abort_with(AbortCause::kPlanExpired);
-      } else if (now > in.plan_tf_us + cfg.capture_grace_us) {
+        // No valid replan any more (e.g. a leader estimate that jumped): go around and retry
+        // rather than abort and brake next to the bar.
+        go(MissionPhase::kMissed);
+      } else if (now > miss_deadline(s, in, cfg)) {
         go(MissionPhase::kMissed);
       }
       break;
@@ -314,7 +335,7 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
     case MissionPhase::kObserve:
       o.control = ControlMode::kHold;
       o.run_leader_estimation = true;
-      o.run_horizon_search = t_in >= cfg.observe_min_us;
+      o.run_horizon_search = t_in >= observe_min(s, cfg);
       break;
     case MissionPhase::kApproach:
       // start_approach: the caller adopts the new plan before acting on control.

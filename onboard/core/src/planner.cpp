@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace airdock::core {
@@ -71,18 +72,90 @@ bool finite_ref(const RefState& r) {
          std::isfinite(r.yaw_rad) && std::isfinite(r.yaw_rate_rps);
 }
 
+// Signed distance from q to an axis-aligned box (centre c, half extents h); < 0 inside.
+double box_sd(const Vec3& q, const Vec3& c, const Vec3& h) {
+  const Vec3 d = (q - c).cwiseAbs() - h;
+  return d.cwiseMax(0.0).norm() + std::min(d.maxCoeff(), 0.0);
+}
+
+// Signed distance from q to a cylinder about z (centre c, radius r, half height h).
+double cyl_sd(const Vec3& q, const Vec3& c, double r, double h) {
+  const Vec3 l = q - c;
+  const double dr = std::hypot(l.x(), l.y()) - r;
+  const double dz = std::abs(l.z()) - h;
+  return std::hypot(std::max(dr, 0.0), std::max(dz, 0.0)) + std::min(std::max(dr, dz), 0.0);
+}
+
 }  // namespace
+
+Mat3 attitude_for_force(const Vec3& f_mps2, double yaw_rad) {
+  return attitude_for(f_mps2, yaw_rad);
+}
+
+double body_bar_clearance(const Vec3& p_com_m, const Mat3& R_W_B, const Vec3& bar_centre_m,
+                          const Vec3& bar_axis, const BodyGeometry& b, const GateGeometry& gate) {
+  const BodyClearance c = body_bar_clearances(p_com_m, R_W_B, bar_centre_m, bar_axis, b, gate);
+  return std::min(c.disc_m, c.gate_m);
+}
+
+BodyClearance body_bar_clearances(const Vec3& p_com_m, const Mat3& R_W_B, const Vec3& bar_centre_m,
+                                  const Vec3& bar_axis, const BodyGeometry& b,
+                                  const GateGeometry& gate) {
+  // Gate frame G in the body: x along the channel, y across, z down, origin at the gate floor.
+  const Mat3 R_B_G = rot_z(-gate.gate_yaw_offset_rad);
+  const double wall_half = 0.5 * (b.channel_outer_half_m - b.channel_inner_half_m);
+  const double wall_y = 0.5 * (b.channel_outer_half_m + b.channel_inner_half_m);
+  const Vec3 wall_h(b.channel_half_length_m, wall_half, 0.5 * b.channel_depth_m);
+  const Mat3 R_B_W = R_W_B.transpose();
+  double disc = 1e300;
+  double walls = 1e300;
+  constexpr int kN = 10;  // bar samples: 2 kN + 1 points, 2.5 cm apart for a 0.5 m bar
+  for (int i = -kN; i <= kN; ++i) {
+    const Vec3 x_W = bar_centre_m + bar_axis * (b.bar_half_length_m * i / kN);
+    const Vec3 q_B = R_B_W * (x_W - p_com_m);
+    disc =
+        std::min(disc, cyl_sd(q_B, b.rotor_centre_B_m, b.rotor_radius_m, b.rotor_half_thickness_m));
+    const Vec3 q_G = R_B_G.transpose() * (q_B - gate.r_gate_B_m);
+    // The walls. Between them below the rim tops (in the channel, or under the floor, which
+    // would be inside the airframe: the estimate is off there) only a sideways motion closes on
+    // a wall: the horizontal distance to the inner faces. Under a wall's own footprint, below
+    // the floor, the bar would be inside the frame: only the disc counts for it.
+    const bool in_column = std::abs(q_G.x()) < b.channel_half_length_m;
+    const double ay = std::abs(q_G.y());
+    if (in_column && ay < b.channel_inner_half_m && q_G.z() > -b.channel_depth_m) {
+      walls = std::min(walls, b.channel_inner_half_m - ay);
+    } else if (!(in_column && ay < b.channel_outer_half_m && q_G.z() > 0.0)) {
+      walls = std::min(walls, box_sd(q_G, Vec3(0.0, wall_y, -0.5 * b.channel_depth_m), wall_h));
+      walls = std::min(walls, box_sd(q_G, Vec3(0.0, -wall_y, -0.5 * b.channel_depth_m), wall_h));
+    }
+  }
+  return BodyClearance{disc - b.bar_half_width_m, walls - b.bar_half_width_m};
+}
+
+RefState Plan::sample_escape(double tau) const {
+  RefState r;
+  if (tau <= prim.T_s) {
+    r = prim.sample(tau);
+  } else if (!staged) {
+    r.p_m = prim.pos(prim.T_s);
+  } else if (tau <= prim.T_s + prim2.T_s) {
+    r = prim2.sample(tau - prim.T_s);
+  } else {
+    r.p_m = prim2.pos(prim2.T_s);
+  }
+  return r;
+}
 
 RefState Plan::sample(airdock::micros_t t_us) const {
   const double tau = std::max(0.0, airdock::to_seconds(t_us - t0_us));
   RefState r;
-  if (tau <= prim.T_s) {
+  if (escape) {
+    r = sample_escape(tau);
+  } else if (tau <= prim.T_s) {
     r = prim.sample(tau);
   } else {
     const RefState end = prim.sample(prim.T_s);
-    if (escape) {
-      r.p_m = end.p_m;
-    } else if (tau <= prim.T_s + rise_s + post_rise_s) {
+    if (tau <= prim.T_s + rise_s + post_rise_s) {
       // Terminal rise into the bar (and the bounded overshoot past T_f): constant velocity.
       r.p_m = end.p_m + v_rise_mps * (tau - prim.T_s);
       r.v_mps = v_rise_mps;
@@ -204,27 +277,71 @@ Expected<Plan, PlanError> Planner::build_to(airdock::micros_t now_us, airdock::m
   return plan;
 }
 
+BodyClearance Planner::min_keepout(const Plan& plan, double t_from_s, double t_to_s,
+                                   const LeaderPredictor& leader) const {
+  const Vec3 axis(std::cos(bar_yaw_rad_), std::sin(bar_yaw_rad_), 0.0);
+  const double dt = std::max(1e-3, cfg_.keepout_sample_s);
+  // At most 200 samples (long approach primitives: ~5 cm of travel between samples).
+  const int n = std::clamp(static_cast<int>(std::ceil((t_to_s - t_from_s) / dt)), 1, 200);
+  BodyClearance best{std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::infinity()};
+  for (int k = 0; k <= n; ++k) {
+    const double tau = t_from_s + (t_to_s - t_from_s) * k / n;
+    const airdock::micros_t t = plan.t0_us + airdock::from_seconds(tau);
+    const auto bar = leader.predict(t);
+    if (!bar) continue;
+    const RefState r = plan.sample(t);
+    const Mat3 R = attitude_for(r.a_mps2 - gravity_ned(), r.yaw_rad);
+    const BodyClearance c = body_bar_clearances(r.p_m, R, bar->p_m, axis, cfg_.body, cfg_.gate);
+    best.disc_m = std::min(best.disc_m, c.disc_m);
+    best.gate_m = std::min(best.gate_m, c.gate_m);
+  }
+  return best;
+}
+
+bool Planner::approach_keepout(Plan& plan, const LeaderPredictor& leader) const {
+  // Over the primitive (until the terminal rise): the rotor disc may not come closer to the
+  // bar's predicted path than approach_keepout_m, or than it is at the primitive's start or end
+  // (a retry may start near it). The gate's walls are left to the terminal rise's design: the
+  // rise starts with the rims a few cm under the bar.
+  // Inside the terminal window (the rise already shortened) the gate is at the bar by design:
+  // the terminal rise's own rules apply there.
+  if (!(cfg_.approach_keepout_m > 0.0) || plan.rise_s < cfg_.terminal_rise_s - 1e-6) return true;
+  const double T = plan.prim.T_s;
+  const double c0 = min_keepout(plan, 0.0, 0.0, leader).disc_m;
+  const double c1 = min_keepout(plan, T, T, leader).disc_m;
+  const double need = std::min({cfg_.approach_keepout_m, c0, c1}) - 1e-3;
+  plan.keepout_m = min_keepout(plan, 0.0, T, leader).disc_m;
+  plan.keepout_ok = plan.keepout_m >= need;
+  if (!plan.keepout_ok) plan.position = PositionFeasibility::kInfeasible;
+  return plan.keepout_ok;
+}
+
 Expected<Plan, PlanError> Planner::build_approach(airdock::micros_t now_us, airdock::micros_t tf_us,
                                                   const RefState& from,
                                                   const LeaderPredictor& leader) const {
   auto aim = leader.predict(tf_us);
   if (!aim) return unexpected(PlanError::kNoPrediction);
-  return build_to(now_us, tf_us, from, *aim, highest_bar_d(now_us, tf_us, leader));
+  auto plan = build_to(now_us, tf_us, from, *aim, highest_bar_d(now_us, tf_us, leader));
+  if (plan && !approach_keepout(*plan, leader)) return unexpected(PlanError::kPositionInfeasible);
+  return plan;
 }
 
 Expected<HorizonChoice, PlanError> Planner::search_horizon(airdock::micros_t now_us,
                                                            const RefState& from,
-                                                           const LeaderPredictor& leader) const {
+                                                           const LeaderPredictor& leader,
+                                                           bool retry) const {
   HorizonChoice out;
-  const int n = std::max(1, cfg_.n_candidates);
+  const int n = std::max(1, retry ? cfg_.retry_n_candidates : cfg_.n_candidates);
+  const double T_lo = retry ? cfg_.retry_T_min_s : cfg_.T_min_s;
+  const double T_hi = retry ? std::max(cfg_.retry_T_min_s, cfg_.retry_T_max_s) : cfg_.T_max_s;
   const Vec3 e_along(std::cos(bar_yaw_rad_), std::sin(bar_yaw_rad_), 0.0);
   const Vec3 e_across(-std::sin(bar_yaw_rad_), std::cos(bar_yaw_rad_), 0.0);
   auto now_pred = leader.predict(now_us);
   if (!now_pred) return unexpected(PlanError::kNoPrediction);
   bool any_prediction = false;
   for (int k = 0; k < n; ++k) {
-    const double T =
-        n == 1 ? cfg_.T_min_s : cfg_.T_min_s + (cfg_.T_max_s - cfg_.T_min_s) * k / (n - 1);
+    const double T = n == 1 ? T_lo : T_lo + (T_hi - T_lo) * k / (n - 1);
     const airdock::micros_t tf = now_us + airdock::from_seconds(T);
     auto aim = leader.predict(tf);
     if (!aim) continue;
@@ -244,7 +361,7 @@ Expected<HorizonChoice, PlanError> Planner::search_horizon(airdock::micros_t now
     auto mid = leader.predict(now_us + (tf - now_us) / 2);
     if (mid) top = std::min(top, mid->p_m.z());
     auto plan = build_to(now_us, tf, from, *aim, top);
-    if (plan) {
+    if (plan && approach_keepout(*plan, leader)) {
       out.T_s = T;
       out.tf_us = tf;
       out.index = k;
@@ -307,6 +424,7 @@ ReplanStatus Planner::replan(airdock::micros_t now_us, const LeaderPredictor& le
   const RefState from = plan_.sample(now_us);
   auto p = build_to(now_us, plan_.tf_us, from, aim, highest_bar_d(now_us, plan_.tf_us, leader));
   if (!p) return fail(p.error());
+  if (!approach_keepout(*p, leader)) return fail(PlanError::kPositionInfeasible);
   const std::uint32_t id = next_id_++;
   plan_ = *p;
   plan_.id = id;
@@ -337,11 +455,16 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
   Vec3 away = off.norm() > 0.05 ? Vec3(off.normalized()) : Vec3(-path.y(), path.x(), 0.0);
   // Also fall back behind the bar: relative to it the follower drops back along -path.
   away = (away - 0.5 * path).normalized();
-  const Vec3 target = from.p_m + away * cfg_.escape_back_m + Vec3(0.0, 0.0, cfg_.escape_drop_m);
+  // Bar heights over the next seconds: highest (for the plane the CoM stays under) and lowest
+  // (stage 1 drops below it).
   double top = bar ? bar_p.z() : from.p_m.z();
-  for (int k = 1; k <= 4; ++k) {
-    auto p = leader.predict(now_us + airdock::from_seconds(1.0 * k));
-    if (p) top = std::min(top, p->p_m.z());
+  double low = top;
+  for (int k = 1; k <= 8; ++k) {
+    auto p = leader.predict(now_us + airdock::from_seconds(0.5 * k));
+    if (p) {
+      top = std::min(top, p->p_m.z());
+      low = std::max(low, p->p_m.z());
+    }
   }
   // The CoM stays below the bar's path (never over it); never asks more than where it is now.
   // A follower that was rising into the bar cannot stop at once: the bound above it allows
@@ -353,38 +476,89 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
   const HalfPlane ground{Vec3(0.0, 0.0, cfg_.ground_d_m - cfg_.ground_clearance_m),
                          Vec3(0.0, 0.0, -1.0)};
   const HalfPlane under{Vec3(0.0, 0.0, under_d), Vec3(0.0, 0.0, 1.0)};
+  // Stage 1 ends escape_drop_first_m below the bar's lowest point (or where it is, if lower).
+  const double z1 = std::max(from.p_m.z(), (bar ? low : from.p_m.z()) + cfg_.escape_drop_first_m);
+  const double z2 = std::max(z1, from.p_m.z() + cfg_.escape_drop_m);
   PlanError err = PlanError::kInputInfeasible;
-  for (double T : cfg_.escape_T_s) {
-    auto pr =
-        min_jerk_full(from.p_m, from.v_mps, from.a_mps2, target, Vec3::Zero(), Vec3::Zero(), T);
-    if (!pr) {
-      err = PlanError::kBadInput;
-      continue;
+  Plan best;
+  double best_deficit = 0.0;
+  bool have_best = false;
+  for (double T2 : cfg_.escape_T_s) {
+    for (double T1 : cfg_.escape_drop_T_s) {
+      // Stage 1: level drop, keeping the horizontal offset to the bar (moving with it).
+      Vec3 p1 = from.p_m;
+      Vec3 v1 = Vec3::Zero();
+      if (bar) {
+        auto b1 = leader.predict(now_us + airdock::from_seconds(T1));
+        if (b1) {
+          p1 += b1->p_m - bar_p;
+          v1 = b1->v_mps;
+        }
+      }
+      p1.z() = z1;
+      v1.z() = 0.0;
+      auto s1 = min_jerk_full(from.p_m, from.v_mps, from.a_mps2, p1, v1, Vec3::Zero(), T1);
+      // Stage 2: back off and down, to rest.
+      Vec3 p2 = p1 + away * cfg_.escape_back_m;
+      p2.z() = z2;
+      auto s2 = min_jerk_full(p1, v1, Vec3::Zero(), p2, Vec3::Zero(), Vec3::Zero(), T2);
+      if (!s1 || !s2) {
+        err = PlanError::kBadInput;
+        continue;
+      }
+      Plan plan;
+      plan.escape = true;
+      plan.staged = true;
+      plan.prim = *s1;
+      plan.prim2 = *s2;
+      plan.t0_us = now_us;
+      plan.tf_us = now_us + airdock::from_seconds(T1 + T2);
+      plan.yaw_ref_rad = from.yaw_rad;
+      auto yaw = min_jerk_full(AxisState{from.yaw_rad, from.yaw_rate_rps, 0.0}, from.yaw_rad, 0.0,
+                               0.0, std::min(T1 + T2, 1.0));
+      if (yaw) plan.yaw = *yaw;
+      plan.input = check_input(plan.prim, cfg_.limits);
+      if (is_feasible(plan.input)) plan.input = check_input(plan.prim2, cfg_.limits);
+      if (!is_feasible(plan.input)) {
+        err = PlanError::kInputInfeasible;
+        continue;
+      }
+      plan.position = PositionFeasibility::kFeasible;
+      for (const Primitive3* pr : {&plan.prim, &plan.prim2}) {
+        if (is_feasible(plan.position)) plan.position = check_half_plane(*pr, ground);
+        if (is_feasible(plan.position)) plan.position = check_half_plane(*pr, under);
+        if (is_feasible(plan.position)) plan.position = check_half_planes(*pr, cfg_.geofence);
+      }
+      if (!is_feasible(plan.position)) {
+        err = PlanError::kPositionInfeasible;
+        continue;
+      }
+      // Body keep-out over both stages: never closer to the bar than margin or than at start.
+      // Per solid: never closer than the margin, or than at the start if already closer.
+      const BodyClearance c0 = min_keepout(plan, 0.0, 0.0, leader);
+      const BodyClearance cm = min_keepout(plan, 0.0, T1 + T2, leader);
+      const double m = cfg_.escape_keepout_m;
+      const double deficit =
+          std::max(std::min(m, c0.disc_m) - cm.disc_m, std::min(m, c0.gate_m) - cm.gate_m);
+      plan.keepout_m = std::min(cm.disc_m, cm.gate_m);
+      plan.keepout_ok = deficit <= 5e-3;  // 5 mm: the drift a velocity mismatch leaves
+      plan.p_gate_f_m = p2;
+      plan.valid_until_us = plan.tf_us + cfg_.coast_us;
+      if (plan.keepout_ok) {
+        adopt(plan);
+        return plan_;
+      }
+      if (!have_best || deficit < best_deficit) {
+        best = plan;
+        best_deficit = deficit;
+        have_best = true;
+      }
     }
-    Plan plan;
-    plan.escape = true;
-    plan.prim = *pr;
-    plan.t0_us = now_us;
-    plan.tf_us = now_us + airdock::from_seconds(T);
-    plan.yaw_ref_rad = from.yaw_rad;
-    auto yaw = min_jerk_full(AxisState{from.yaw_rad, from.yaw_rate_rps, 0.0}, from.yaw_rad, 0.0,
-                             0.0, std::min(T, 1.0));
-    if (yaw) plan.yaw = *yaw;
-    plan.input = check_input(plan.prim, cfg_.limits);
-    if (!is_feasible(plan.input)) {
-      err = PlanError::kInputInfeasible;
-      continue;
-    }
-    plan.position = check_half_plane(plan.prim, ground);
-    if (is_feasible(plan.position)) plan.position = check_half_plane(plan.prim, under);
-    if (is_feasible(plan.position)) plan.position = check_half_planes(plan.prim, cfg_.geofence);
-    if (!is_feasible(plan.position)) {
-      err = PlanError::kPositionInfeasible;
-      continue;
-    }
-    plan.p_gate_f_m = target;
-    plan.valid_until_us = plan.tf_us + cfg_.coast_us;
-    adopt(plan);
+  }
+  if (have_best) {
+    // No candidate keeps the full clearance: fly the one that keeps the most (braking in place
+    // would keep the body where it is, next to the bar).
+    adopt(best);
     return plan_;
   }
   last_error_ = err;

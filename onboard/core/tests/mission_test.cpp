@@ -156,6 +156,124 @@ TEST(Mission, MissGoAroundAndBoundedRetries) {
   }
 }
 
+// An approach plan that expires (no valid replan: e.g. a leader estimate that jumped) is a miss:
+// go around and retry, never an abort next to the bar.
+TEST(Mission, ExpiredApproachPlanGoesAroundInsteadOfAborting) {
+  Sim sim;
+  to_approach(sim);
+  sim.t += 100'000;
+  MissionInputs in = approach_inputs(sim.t, sim.t + 5'000'000);
+  in.plan_valid = false;
+  EXPECT_EQ(sim.step(in), MissionPhase::kMissed);
+  EXPECT_EQ(sim.s.cause, AbortCause::kNone);
+  EXPECT_TRUE(sim.last.plan_escape);
+  EXPECT_NE(sim.last.control, ControlMode::kTrack);
+  sim.t += 10'000;
+  in = healthy(sim.t);
+  in.gate_state = GateState::kArmed;
+  in.escape_plan_ok = true;
+  in.plan_tf_us = sim.t + 3'000'000;
+  EXPECT_EQ(sim.step(in), MissionPhase::kGoAround);
+}
+
+// Without a contact the miss is declared at the end of the plan's rise + miss_margin; with a
+// contact (or the gate closing) the gate gets capture_grace after tf to close.
+TEST(Mission, MissIsRecognisedAtTheRiseEndWithoutContact) {
+  for (const bool touched : {false, true}) {
+    Sim sim;
+    sim.cfg.capture_grace_us = 800'000;
+    to_approach(sim);
+    const airdock::micros_t tf = sim.t + 3'000'000;
+    const airdock::micros_t rise_end = tf + 300'000;
+    auto in_at = [&](airdock::micros_t t) {
+      MissionInputs in = approach_inputs(t, tf);
+      in.plan_rise_end_us = rise_end;
+      return in;
+    };
+    if (touched) {
+      sim.t = tf - 50'000;
+      MissionInputs in = in_at(sim.t);
+      in.gate_events = kGateEvContact;
+      EXPECT_EQ(sim.step(in), MissionPhase::kApproach);
+    }
+    sim.t = rise_end + sim.cfg.miss_margin_us;
+    EXPECT_EQ(sim.step(in_at(sim.t)), MissionPhase::kApproach) << touched;
+    sim.t += 10'000;
+    EXPECT_EQ(sim.step(in_at(sim.t)), touched ? MissionPhase::kApproach : MissionPhase::kMissed)
+        << touched;
+    if (touched) {
+      sim.t = tf + sim.cfg.capture_grace_us + 10'000;
+      EXPECT_EQ(sim.step(in_at(sim.t)), MissionPhase::kMissed);
+    }
+  }
+  // A contact of an earlier attempt does not extend this one's wait; the gate closing does.
+  Sim sim;
+  sim.cfg.capture_grace_us = 800'000;
+  to_approach(sim);
+  sim.s.contact = true;
+  const airdock::micros_t tf = sim.t + 3'000'000;
+  sim.t = tf + sim.cfg.miss_margin_us + 10'000;
+  MissionInputs in = approach_inputs(sim.t, tf);
+  in.gate_state = GateState::kClosing;
+  EXPECT_EQ(sim.step(in), MissionPhase::kApproach);
+  EXPECT_TRUE(sim.s.attempt_contact);
+}
+
+// Retries re-observe for reobserve_min_us only (the leader estimate kept running), so a retry
+// fits in the mission's time.
+TEST(Mission, RetryReobservesShortly) {
+  Sim sim;
+  sim.cfg.observe_min_us = 10'000'000;
+  sim.cfg.reobserve_min_us = 1'000'000;
+  to_approach(sim);
+  const airdock::micros_t tf = sim.t + 5'000'000;
+  sim.t = tf + sim.cfg.capture_grace_us + sim.cfg.miss_margin_us + 1;
+  EXPECT_EQ(sim.step(approach_inputs(sim.t, tf)), MissionPhase::kMissed);
+  sim.t += 10'000;
+  MissionInputs in = healthy(sim.t);
+  in.gate_state = GateState::kArmed;
+  in.escape_plan_ok = true;
+  in.plan_tf_us = sim.t + 3'000'000;
+  EXPECT_EQ(sim.step(in), MissionPhase::kGoAround);
+  sim.t += 3'000'000;
+  in = healthy(sim.t);
+  in.gate_state = GateState::kArmed;
+  in.escape_plan_ok = true;
+  in.plan_tf_us = sim.t;
+  EXPECT_EQ(sim.step(in), MissionPhase::kObserve);
+  const airdock::micros_t t_obs = sim.t;
+  in = healthy(sim.t + 500'000);
+  in.gate_state = GateState::kArmed;
+  in.horizon_found = true;
+  sim.t = in.now_us;
+  EXPECT_EQ(sim.step(in), MissionPhase::kObserve);  // not before reobserve_min
+  EXPECT_FALSE(sim.last.run_horizon_search);
+  sim.t = t_obs + sim.cfg.reobserve_min_us;
+  in = healthy(sim.t);
+  in.gate_state = GateState::kArmed;
+  in.horizon_found = true;
+  EXPECT_EQ(sim.step(in), MissionPhase::kApproach);
+  EXPECT_EQ(sim.s.attempt, 2);
+  EXPECT_FALSE(sim.s.attempt_contact);
+}
+
+// Preflight: a tag seen a few seconds ago is enough while the leader estimate is live (a moving
+// leader can leave the camera's view before the hand-over), not when it is not.
+TEST(Mission, PreflightAcceptsAnOlderTagSightingWhileTheLeaderIsTracked) {
+  for (const bool leader_live : {true, false}) {
+    Sim sim;
+    MissionInputs in = healthy(5'000'000);
+    in.tag_last_seen_us = 5'000'000 - 3'000'000;  // 3 s ago: older than tag_recent_us
+    if (!leader_live) in.leader_last_update_us = 5'000'000 - 3'000'000;
+    EXPECT_EQ(sim.step(in), leader_live ? MissionPhase::kArmGate : MissionPhase::kPreflight);
+    // Never a sighting older than tag_seen_max_age_us.
+    Sim old;
+    in = healthy(20'000'000);
+    in.tag_last_seen_us = 20'000'000 - sim.cfg.tag_seen_max_age_us - 1;
+    EXPECT_EQ(old.step(in), MissionPhase::kPreflight);
+  }
+}
+
 struct AbortCase {
   const char* name;
   void (*mutate)(MissionInputs&);
@@ -168,7 +286,6 @@ TEST(Mission, EveryAbortCauseDuringTheApproach) {
        AbortCause::kLeaderLost},
       {"leader diverged", [](MissionInputs& in) { in.leader_diverged = true; },
        AbortCause::kLeaderDiverged},
-      {"plan expired", [](MissionInputs& in) { in.plan_valid = false; }, AbortCause::kPlanExpired},
       {"gate fault", [](MissionInputs& in) { in.gate_events = kGateEvFault; },
        AbortCause::kGateFault},
       {"gate fault state", [](MissionInputs& in) { in.gate_state = GateState::kFault; },

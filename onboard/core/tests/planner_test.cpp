@@ -210,15 +210,24 @@ TEST(Planner, GoAroundStaysUnderTheBarsPathAndStops) {
   auto e = pl.plan_escape(t, from, lead);
   ASSERT_TRUE(e) << to_string(e.error());
   EXPECT_TRUE(e->escape);
+  EXPECT_TRUE(e->staged);
+  EXPECT_TRUE(e->keepout_ok);
   EXPECT_TRUE(is_feasible(e->input));
-  const double T = e->prim.T_s;
-  EXPECT_LT(e->prim.vel(T).norm(), 1e-9);
+  const double T = e->duration_s();
+  EXPECT_NEAR(airdock::to_seconds(e->tf_us - e->t0_us), T, 1e-6);
+  EXPECT_LT(e->sample(e->tf_us).v_mps.norm(), 1e-9);
   for (int i = 0; i <= 1000; ++i) {
-    const double tt = T * i / 1000.0;
-    EXPECT_GE(e->prim.pos(tt).z(), bar.p_m.z() + 0.1 - 1e-9);  // below the bar's height
+    const airdock::micros_t ti = t + airdock::from_seconds(T * i / 1000.0);
+    EXPECT_GE(e->sample(ti).p_m.z(), bar.p_m.z() + 0.1 - 1e-9);  // below the bar's height
   }
+  // Stage 1 drops straight (relative to the bar) to escape_drop_first_m below it.
+  const airdock::micros_t t1 = t + airdock::from_seconds(e->prim.T_s);
+  const Vec3 rel0 = from.p_m - bar.p_m;
+  const Vec3 rel1 = e->sample(t1).p_m - lead.predict(t1)->p_m;
+  EXPECT_LT((rel1 - rel0).head<2>().norm(), 0.01);
+  EXPECT_NEAR(rel1.z(), pl.config().escape_drop_first_m, 1e-6);
   // It ends away from the bar's path (across it) and lower.
-  const Vec3 end = e->prim.pos(T);
+  const Vec3 end = e->sample(e->tf_us).p_m;
   EXPECT_GT(end.z(), from.p_m.z() + 0.9);
   EXPECT_GT(std::abs(end.x() - bar.p_m.x()), 1.0);
   EXPECT_TRUE(pl.current().escape);

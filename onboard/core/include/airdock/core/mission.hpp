@@ -7,11 +7,19 @@
 //   kPreflight (RTK fixed, tag seen, gate self-test passed, gate configuration hash matches,
 //   vehicle in offboard/guided) -> kArmGate (ARM sent until the gate reports ARMED) ->
 //   kObserve (leader estimation; ends when the planner's horizon search succeeds and at least
-//   observe_min_us elapsed) -> kApproach (tracking, replanning) -> kCaptured (gate CLOSED) ->
+//   observe_min_us elapsed, reobserve_min_us on a retry: the leader estimate has run all along)
+//   -> kApproach (tracking, replanning) -> kCaptured (gate CLOSED) ->
 //   kRampDown (latch confirmed: thrust ramps down while the load must stay on the bar) ->
 //   kDocked (disarm requested; terminal)
-//   | kApproach -> kMissed (tf + capture_grace passed, gate not closed) -> kGoAround (escape
-//   plan) -> kObserve (re-observe, attempt + 1) ... bounded by max_attempts -> kAbort.
+//   | kApproach -> kMissed -> kGoAround (escape plan) -> kObserve (re-observe, attempt + 1) ...
+//   bounded by max_attempts -> kAbort. A miss is declared when the bar is not where the gate is:
+//   no contact in this attempt (no contact event, gate not closing) by the end of the plan's
+//   rise (plan_rise_end_us, else tf) + miss_margin_us; with a contact, when tf + capture_grace
+//   (and rise end + miss margin) passed without the gate closing; or when the approach plan
+//   expired (no valid replan: go around and retry instead of aborting next to the bar).
+// Preflight's "tag seen": within tag_recent_us, or within tag_seen_max_age_us while the leader
+// estimate is live (a moving leader may leave the camera's view before the hand-over; GNSS
+// tracks it meanwhile and the camera chain was proven on its tag).
 // Aborts (kAbort, terminal, safe hover, or idle if the pilot took over), with a cause: leader
 // estimate lost or diverging, no feasible plan (none found within observe_max_us, or the
 // escape could not be planned), plan expired while it was to be followed, gate fault, gate
@@ -108,6 +116,9 @@ struct MissionConfig {
   airdock::micros_t preflight_timeout_us = 120'000'000;
   airdock::micros_t arm_timeout_us = 2'000'000;
   airdock::micros_t observe_min_us = 2'000'000;
+  airdock::micros_t reobserve_min_us = 1'000'000;  // retries: the estimate is already running
+  airdock::micros_t miss_margin_us = 100'000;      // no contact by the rise's end + this: missed
+  airdock::micros_t tag_seen_max_age_us = 10'000'000;  // preflight, leader estimate live
   airdock::micros_t observe_max_us = 30'000'000;
   airdock::micros_t capture_grace_us = 500'000;  // after tf, before declaring a miss
   airdock::micros_t latch_timeout_us = 1'500'000;
@@ -135,10 +146,11 @@ struct MissionInputs {
   bool leader_diverged = false;
   airdock::micros_t leader_last_update_us = INT64_MIN;
   // Planner.
-  bool horizon_found = false;        // search_horizon succeeded at this step
-  bool plan_valid = false;           // the current plan is valid at now_us
-  airdock::micros_t plan_tf_us = 0;  // end of the current plan
-  bool escape_plan_ok = false;       // an escape plan exists and is valid
+  bool horizon_found = false;              // search_horizon succeeded at this step
+  bool plan_valid = false;                 // the current plan is valid at now_us
+  airdock::micros_t plan_tf_us = 0;        // end of the current plan
+  airdock::micros_t plan_rise_end_us = 0;  // approach: end of the rise past tf (0: tf)
+  bool escape_plan_ok = false;             // an escape plan exists and is valid
   // Gate.
   GateState gate_state = GateState::kUnknown;
   std::uint8_t gate_events = 0;  // GateEventBits since the last step
@@ -158,7 +170,8 @@ struct MissionState {
   int attempt = 0;                           // approaches started
   bool gate_closed = false;                  // sticky: CLOSED seen (never released here)
   bool latch_confirmed = false;
-  bool contact = false;
+  bool contact = false;          // sticky: a contact event seen (any attempt)
+  bool attempt_contact = false;  // a contact event (or the gate closing) in this attempt
   airdock::micros_t last_gate_cmd_us = INT64_MIN;
 };
 

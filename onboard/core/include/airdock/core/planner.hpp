@@ -20,15 +20,31 @@
 // - Validity: a plan is valid until valid_until_us = last successful (re)plan + validity_us; a
 //   plan that enters the freeze window is valid until tf + coast_us. Plan::valid(now) says if
 //   it may be followed; nothing in airdock follows an expired plan.
-// - plan_escape(): go-around after a miss: from the reference state to a point escape_drop_m
-//   lower and escape_back_m away from the bar's path (horizontally, on the follower's side),
-//   with zero terminal velocity and acceleration; checked against the input limits, the ground,
-//   the geofence and a plane escape_clearance_m below the bar's lowest predicted height (the CoM
-//   stays under the path: never over the bar). Durations escape_T_s are tried in order.
+// - plan_escape(): go-around after a miss, in two stages (drop first, then back off):
+//   stage 1 (escape_drop_T_s) drops level, moving with the bar horizontally, until the CoM is
+//   escape_drop_first_m below the bar's lowest predicted point (the gate's rims and the rotor
+//   disc leave the bar downwards, with no tilt that would lift the disc's edge into it); stage 2
+//   (escape_T_s) backs off escape_back_m away from the bar's path (horizontally, on the
+//   follower's side) and down to escape_drop_m in all, to rest. Checked against the input
+//   limits, the ground, the geofence, a plane escape_clearance_m below the bar's highest
+//   predicted height (the CoM never over the bar) and the body keep-out (below). Durations are
+//   tried shortest first; if no candidate keeps the body's clearance, the input-feasible one
+//   with the largest clearance is flown (better than braking where it is) and reported by
+//   Plan::keepout_ok = false.
+// - Body keep-out (body_bar_clearance): the bar (a 2 w square segment, half length L) must stay
+//   clear of the rotor disc (a cylinder around the rotor plane) and of the gate's walls, with the
+//   attitude the plan's acceleration asks for (thrust along a - g) and the bar's predicted position
+//   at every sample (escape_sample_s). The required clearance is min(margin, clearance at the
+//   plan's start [, at the approach primitive's end]): a plan may start with the bar in the channel
+//   (clearance 0) but never bring any part closer.
 // Position constraints of approach plans: the ground (ground_d_m - ground_clearance_m), the
-// geofence planes (including the zipline's poles and string, given by the caller), and the
+// geofence planes (including the zipline's poles and string, given by the caller), the
 // keep-out above the bar's path (the gate point may not rise above the bar's highest predicted
-// point minus overflight_tol_m: cannot pass over the bar).
+// point minus overflight_tol_m: cannot pass over the bar), and the body keep-out below the
+// bar's path over the primitive (until the terminal rise; the rotor disc): approach_keepout_m.
+// - Retries (search_horizon(..., retry = true)): the horizon is searched in
+//   [retry_T_min_s, retry_T_max_s] whatever the first attempt's horizon was, so that a retry
+//   fits the mission's time (the leader estimate has converged by then).
 #pragma once
 
 #include <cstdint>
@@ -65,6 +81,21 @@ const char* to_string(ReplanStatus s);
 struct GateGeometry {
   Vec3 r_gate_B_m = Vec3(0.0, 0.0, -0.15);  // capture point from the CoM, body FRD (above)
   double gate_yaw_offset_rad = 0.0;         // body yaw minus bar heading when aligned
+};
+
+// The vehicle's body around the bar (body FRD, from the CoM; measured on the airframe). The
+// defaults are the bench vehicle's: arms 0.225 m + 10-inch props, rotor plane 4 cm above the CoM,
+// a U channel 0.115 m wide inside with 15 mm walls 6 cm high, 0.4 m long, along gate_axis.
+struct BodyGeometry {
+  Vec3 rotor_centre_B_m = Vec3(0.0, 0.0, -0.04);
+  double rotor_radius_m = 0.35;
+  double rotor_half_thickness_m = 0.03;
+  double channel_inner_half_m = 0.0575;  // opening / 2
+  double channel_outer_half_m = 0.0725;  // opening / 2 + wall
+  double channel_depth_m = 0.06;         // floor to rim top
+  double channel_half_length_m = 0.2;
+  double bar_half_width_m = 0.01;   // the bar: 20 mm square
+  double bar_half_length_m = 0.25;  // 0.5 m long
 };
 
 struct PlannerConfig {
@@ -112,15 +143,31 @@ struct PlannerConfig {
   double escape_drop_m = 1.0;
   double escape_back_m = 2.0;
   double escape_clearance_m = 0.1;  // CoM this far below the bar's highest predicted point
-  std::vector<double> escape_T_s{2.0, 3.0, 4.0, 6.0};
+  std::vector<double> escape_T_s{2.0, 3.0, 4.0, 6.0};  // stage 2 (back off) durations
+  // Stage 1 (drop): the CoM ends this far below the bar's lowest predicted point: the rims' top
+  // is 0.20 m above the CoM, the disc's edge rises 0.35 sin(tilt) at the tilt of stage 2.
+  double escape_drop_first_m = 0.45;
+  std::vector<double> escape_drop_T_s{0.8, 1.0, 1.3, 1.8};
+  // Body keep-out: clearance of the bar to the rotor disc / gate (see body_bar_clearance).
+  BodyGeometry body{};
+  double escape_keepout_m = 0.06;  // the bench's vertical tracking + prediction error ~ 5 cm
+  // Rotor disc vs the bar over the approach primitive (before the terminal rise).
+  double approach_keepout_m = 0.06;
+  double keepout_sample_s = 0.02;
+  // Retry horizons (attempt >= 2): searched over this range, shortest feasible first.
+  double retry_T_min_s = 4.0;
+  double retry_T_max_s = 7.0;
+  int retry_n_candidates = 31;
 };
 
 struct Plan {
   std::uint32_t id = 0;
   bool escape = false;
   bool frozen = false;
-  Primitive3 prim{};  // CoM, primitive time 0 at t0_us
-  MinJerkAxis yaw{};  // yaw (rad) over [0, yaw.T], then held
+  Primitive3 prim{};    // CoM, primitive time 0 at t0_us (escapes: stage 1, the drop)
+  Primitive3 prim2{};   // escapes: stage 2 (back off), from t0_us + prim.T_s
+  bool staged = false;  // prim2 follows prim (two-stage escape)
+  MinJerkAxis yaw{};    // yaw (rad) over [0, yaw.T], then held
   airdock::micros_t t0_us = 0;
   airdock::micros_t tf_us = 0;  // end of the primitive (= T_f for approaches)
   airdock::micros_t valid_until_us = 0;
@@ -132,12 +179,38 @@ struct Plan {
   double yaw_ref_rad = 0.0;
   InputFeasibility input = InputFeasibility::kIndeterminable;
   PositionFeasibility position = PositionFeasibility::kIndeterminable;
+  double keepout_m = 1e9;  // smallest body-bar clearance over the checked span (m)
+  bool keepout_ok = true;  // the body keep-out held (escapes may fly a best-effort one)
 
   bool valid(airdock::micros_t now_us) const { return now_us <= valid_until_us; }
   // Reference at time t: the primitive (clamped); after tf the terminal velocity is held with
   // zero acceleration for approaches (moving with the bar) and the end point for escapes.
   RefState sample(airdock::micros_t t_us) const;
+  double duration_s() const { return staged ? prim.T_s + prim2.T_s : prim.T_s; }
+
+ private:
+  RefState sample_escape(double tau) const;
 };
+
+// R_W_B whose thrust axis produces specific force f (NED, a - g) with heading yaw (as g_kin).
+Mat3 attitude_for_force(const Vec3& f_mps2, double yaw_rad);
+
+// Signed clearance (m) between the bar and the vehicle's body (rotor disc, gate walls) for a CoM
+// at p_com with attitude R_W_B: the smallest distance from the bar's axis (sampled along its
+// length) to those solids minus the bar's half width; < 0 when they intersect. The gate floor
+// is not a keep-out (the bar is meant to rest on it); a bar point under the floor inside the
+// channel's footprint is checked against the disc only (it cannot be there: estimate error).
+// bar_axis: unit vector along the bar (world). The gate channel lies along
+// rot_z(-gate.gate_yaw_offset_rad) * x_B, its floor at gate.r_gate_B_m.
+double body_bar_clearance(const Vec3& p_com_m, const Mat3& R_W_B, const Vec3& bar_centre_m,
+                          const Vec3& bar_axis, const BodyGeometry& body, const GateGeometry& gate);
+struct BodyClearance {
+  double disc_m = 0.0;  // to the rotor disc
+  double gate_m = 0.0;  // to the gate's walls
+};
+BodyClearance body_bar_clearances(const Vec3& p_com_m, const Mat3& R_W_B, const Vec3& bar_centre_m,
+                                  const Vec3& bar_axis, const BodyGeometry& body,
+                                  const GateGeometry& gate);
 
 struct HorizonChoice {
   double T_s = 0.0;
@@ -166,8 +239,15 @@ class Planner {
   Expected<Plan, PlanError> build_approach(airdock::micros_t now_us, airdock::micros_t tf_us,
                                            const RefState& from,
                                            const LeaderPredictor& leader) const;
+  // retry: a later attempt (horizons in [retry_T_min_s, retry_T_max_s]).
   Expected<HorizonChoice, PlanError> search_horizon(airdock::micros_t now_us, const RefState& from,
-                                                    const LeaderPredictor& leader) const;
+                                                    const LeaderPredictor& leader,
+                                                    bool retry = false) const;
+  // Smallest body-bar clearances (disc, gate) of a plan over plan time [t_from_s, t_to_s],
+  // sampled every keepout_sample_s (at most 200 samples; the bar at its predicted position at
+  // each sample); +inf without a prediction.
+  BodyClearance min_keepout(const Plan& plan, double t_from_s, double t_to_s,
+                            const LeaderPredictor& leader) const;
   // Adopt a plan (from build_approach / search_horizon) as the current one.
   void adopt(const Plan& p);
   Expected<Plan, PlanError> start_approach(airdock::micros_t now_us, airdock::micros_t tf_us,
@@ -190,6 +270,9 @@ class Planner {
                                      const RefState& from, const LeaderPrediction& aim,
                                      double top_bar_d_m) const;
   double yaw_reference(double current_yaw_rad) const;
+  // The body keep-out over an approach primitive; sets plan.keepout_m / keepout_ok (and
+  // position = kInfeasible when it fails).
+  bool approach_keepout(Plan& plan, const LeaderPredictor& leader) const;
   double highest_bar_d(airdock::micros_t now_us, airdock::micros_t tf_us,
                        const LeaderPredictor& leader) const;
 
