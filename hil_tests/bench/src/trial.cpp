@@ -67,15 +67,15 @@ enum : std::uint64_t {
 
 constexpr micros_t kControlPeriodUs = 10'000;  // the onboard loop at 100 Hz
 constexpr micros_t kSetpointDelayUs = 10'000;  // MAVLink serial link + autopilot scheduling
-// What the onboard side assumes about its attitude estimate when it places the tag in the world:
-// the camera-only covariance ignores it, but an attitude error of sigma_att moves the tag by
-// range * sigma_att. 0.02 rad (~1 deg, the autopilot's heading accuracy class) is what an
-// integrator would configure; the world's actual errors are in world::ImuParams.
-constexpr double kTagAttitudeSigmaRad = 0.02;
-
-Eigen::Vector3d tag_sigma(const Eigen::Matrix3d& cov_W, double range_m) {
-  const double s_att = range_m * kTagAttitudeSigmaRad;
-  return (cov_W.diagonal().cwiseMax(0.0).array() + s_att * s_att).sqrt().matrix().cwiseMax(0.005);
+// The tag's own (detection) sigma, world axes. What the onboard side assumes about its attitude
+// estimate when it places the tag in the world (~0.5 deg roll/pitch, ~1 deg yaw: an error that
+// moves the tag by delta_theta x range, across the line of sight only, and slowly) is no longer
+// added here as an isotropic range * 0.02 rad: the leader filter models it with the geometry
+// and its correlation (core::LeaderFilterConfig::vision_att_sigma_rad, docs/core.md). The
+// isotropic term also swamped the along-line-of-sight axis, where attitude errors do not move
+// the tag. The world's actual errors are in world::ImuParams.
+Eigen::Vector3d tag_sigma(const Eigen::Matrix3d& cov_W, double /*range_m*/) {
+  return cov_W.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseMax(0.005);
 }
 
 // Camera on the follower: forward, pitched up 20 deg to see the tag above the bar from below it;
@@ -437,7 +437,9 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
       next_ctrl += kControlPeriodUs;
       stack.on_vehicle(core::VehicleStatus{t, offboard, true});
       out = stack.step(t);
-      poses.push(t, out.diag.p_hat_m, last_att);
+      // Only an initialised own estimate can place a tag in the world (before it p_hat is 0 and
+      // the first frames put the tag metres off).
+      if (stack.ekf().initialised()) poses.push(t, out.diag.p_hat_m, last_att);
       if (out.send_setpoint && offboard) {
         world::AttitudeTarget a;
         a.q_W_Bsp = out.setpoint.q_W_B;

@@ -63,13 +63,20 @@ FusionStatus DockingStack::on_leader_gnss(airdock::micros_t t_capture_us, const 
 
 FusionStatus DockingStack::on_leader_tag(airdock::micros_t t_capture_us, const Vec3& p_tag_m,
                                          const Vec3& sigma_m, airdock::micros_t now_us) {
+  // The tag's world position was computed with the vehicle's own pose at the capture time
+  // (DESIGN.md §6 Perception): before this stack had an own-position estimate that pose was
+  // meaningless (the bench's first frames place the tag metres off), and one such sample
+  // initialises the filter and corrupts its GNSS-vision bias for the whole mission.
+  if (!ekf_.initialised() || t_capture_us < ekf_ready_us_) return FusionStatus::kRejectBadInput;
   if (p_tag_m.allFinite()) tag_last_us_ = std::max(tag_last_us_, t_capture_us);
   if (cfg_.use_paper_leader) {
     if (!paper_.add_camera(t_capture_us, p_tag_m)) return FusionStatus::kRejectBadInput;
     leader_last_us_ = std::max(leader_last_us_, now_us);
     return FusionStatus::kFusedCurrent;
   }
-  const FusionStatus s = leader_.fuse_vision(t_capture_us, p_tag_m, sigma_m, now_us);
+  // The camera is within ~0.1 m of the own position estimate (and moved < 0.1 m during the
+  // frame's latency): plenty for the lever of an attitude error of a degree.
+  const FusionStatus s = leader_.fuse_vision(t_capture_us, p_tag_m, sigma_m, now_us, ekf_.p_m());
   if (is_fused(s)) leader_last_us_ = std::max(leader_last_us_, now_us);
   return s;
 }
@@ -107,6 +114,7 @@ EkfUpdate DockingStack::on_follower_gnss(const GnssFix& fix, airdock::micros_t n
     ekf_.initialise(fix.t_capture_us, fix.p_m, fix.has_velocity ? fix.v_mps : Vec3::Zero(),
                     yaw_of(ekf_.R_W_B()));
     own_fix_last_us_ = now_us;
+    ekf_ready_us_ = now_us;
     return EkfUpdate::kFused;
   }
   const EkfUpdate u = ekf_.update_gnss(fix, now_us);

@@ -116,6 +116,7 @@ void LeaderFilter::reset() {
   diverged_ = false;
   reinits_ = 0;
   consecutive_rejects_ = 0;
+  src_rejects_.fill(0);
   t_us_ = 0;
   s_ = State{};
   hist_n_ = 0;
@@ -161,10 +162,14 @@ Vec3 LeaderFilter::bias_sigma_m() const {
 
 void LeaderFilter::inflate(State& st) const {
   const double k = std::sqrt(cfg_.reject_inflation);
+  const double b_max = cfg_.init_sigma_bias_m * cfg_.init_sigma_bias_m;
   for (std::size_t a = 0; a < 3; ++a) {
-    Eigen::Vector3d dcv(k, k, 1.0);  // p v b: the bias keeps its covariance
+    // The bias is scaled as well, but never beyond its prior.
+    const double kb_cv = std::clamp(std::sqrt(b_max / std::max(st.cv[a].P(2, 2), 1e-30)), 1.0, k);
+    Eigen::Vector3d dcv(k, k, kb_cv);  // p v b
     st.cv[a].P = dcv.asDiagonal() * st.cv[a].P * dcv.asDiagonal();
-    Eigen::Vector4d dca(k, k, k, 1.0);  // p v a b
+    const double kb_ca = std::clamp(std::sqrt(b_max / std::max(st.ca[a].P(3, 3), 1e-30)), 1.0, k);
+    Eigen::Vector4d dca(k, k, k, kb_ca);  // p v a b
     st.ca[a].P = dca.asDiagonal() * st.ca[a].P * dca.asDiagonal();
   }
 }
@@ -261,12 +266,15 @@ FusionStatus LeaderFilter::fuse(const Sample& s, airdock::micros_t now_us) {
   auto finish = [&](FusionStatus r) {
     report_.status = r;
     ++counters_.n[static_cast<std::size_t>(s.src)][static_cast<std::size_t>(r)];
+    auto& run = src_rejects_[static_cast<std::size_t>(s.src)];
     if (is_fused(r)) {
       consecutive_rejects_ = 0;
+      run = 0;
       auto& last = last_fused_us_[static_cast<std::size_t>(s.src)];
       last = std::max(last, s.t_us);
     } else if (r == FusionStatus::kRejectNis || r == FusionStatus::kRejectCov) {
       ++consecutive_rejects_;
+      ++run;
     }
     return r;
   };
@@ -279,13 +287,19 @@ FusionStatus LeaderFilter::fuse(const Sample& s, airdock::micros_t now_us) {
       ++reinits_;
     }
     consecutive_rejects_ = 0;
+    src_rejects_.fill(0);
     initialise(s);
     return finish(FusionStatus::kFusedInit);
   }
   if (s.t_us >= t_us_ && cfg_.inflate_after_rejects > 0 &&
-      consecutive_rejects_ + 1 >= cfg_.inflate_after_rejects && cfg_.reject_inflation > 1.0) {
-    // A run of rejects: if this sample fails the gate too, admit more uncertainty (fading
-    // memory) and gate it again against the inflated covariance.
+      src_rejects_[static_cast<std::size_t>(s.src)] + 1 >= cfg_.inflate_after_rejects &&
+      cfg_.reject_inflation > 1.0) {
+    // A run of rejects of this source: if this sample fails the gate too, admit more
+    // uncertainty (fading memory) and gate it again against the inflated covariance. The run is
+    // counted per source: GNSS rejected again and again while the tag keeps fusing (or the
+    // reverse) means the two disagree, i.e. the GNSS-vision bias is wrong, so the bias is
+    // inflated too (up to its prior); a global count would be reset by the other source's
+    // accepted samples and leave the filter rejecting one source for the whole mission.
     State probe = s_;
     airdock::micros_t t_probe = t_us_;
     if (fuse_now(probe, t_probe, s, true) == FusionStatus::kRejectNis) inflate(s_);
@@ -357,6 +371,24 @@ FusionStatus LeaderFilter::fuse_gnss(airdock::micros_t t_capture_us, const Vec3&
 FusionStatus LeaderFilter::fuse_vision(airdock::micros_t t_capture_us, const Vec3& p_tag_m,
                                        const Vec3& sigma_m, airdock::micros_t now_us) {
   return fuse(Sample{t_capture_us, LeaderSource::kVision, p_tag_m, sigma_m.cwiseAbs2()}, now_us);
+}
+
+Vec3 LeaderFilter::vision_attitude_variance(const Vec3& r) const {
+  if (!(cfg_.vision_att_corr_factor > 0.0) || !r.allFinite()) return Vec3::Zero();
+  // e = delta_theta x r = -[r]x delta_theta; Cov(e) = [r]x Sigma [r]x^T with Sigma diagonal.
+  const Vec3 s2 = cfg_.vision_att_sigma_rad.cwiseAbs2();
+  const Vec3 r2 = r.cwiseAbs2();
+  const Vec3 var(s2.y() * r2.z() + s2.z() * r2.y(), s2.x() * r2.z() + s2.z() * r2.x(),
+                 s2.x() * r2.y() + s2.y() * r2.x());
+  return cfg_.vision_att_corr_factor * var;
+}
+
+FusionStatus LeaderFilter::fuse_vision(airdock::micros_t t_capture_us, const Vec3& p_tag_m,
+                                       const Vec3& sigma_m, airdock::micros_t now_us,
+                                       const Vec3& p_camera_m) {
+  if (!p_camera_m.allFinite()) return fuse_vision(t_capture_us, p_tag_m, sigma_m, now_us);
+  const Vec3 r = sigma_m.cwiseAbs2() + vision_attitude_variance(p_tag_m - p_camera_m);
+  return fuse(Sample{t_capture_us, LeaderSource::kVision, p_tag_m, r}, now_us);
 }
 
 Expected<LeaderPrediction, PredictError> LeaderFilter::predict(airdock::micros_t t_us) const {

@@ -237,6 +237,27 @@ TEST(DockingStack, LostLeaderAbortsToHold) {
   FAIL() << "no abort on a lost leader";
 }
 
+// A tag is placed in the world with the vehicle's own pose at its capture: before the own EKF
+// has a position (or for a frame captured before it had one) that pose is meaningless, and one
+// such sample used to initialise the leader filter metres off (the bench's first frames).
+TEST(DockingStack, TagBeforeTheOwnEstimateIsRejected) {
+  DockingStack st;
+  const Vec3 tag(8.5, 0.0, -3.35);
+  EXPECT_EQ(st.on_leader_tag(10'000, tag, Vec3::Constant(0.01), 50'000),
+            FusionStatus::kRejectBadInput);
+  EXPECT_FALSE(st.leader_filter().initialised());
+  GnssFix f;
+  f.t_capture_us = 100'000;
+  f.p_m = Vec3(8.5, 5.0, -2.0);
+  ASSERT_EQ(st.on_follower_gnss(f, 200'000), EkfUpdate::kFused);  // initialises the EKF
+  // Captured before the estimate existed (the frame's latency overlaps the first fix).
+  EXPECT_EQ(st.on_leader_tag(180'000, tag, Vec3::Constant(0.01), 220'000),
+            FusionStatus::kRejectBadInput);
+  EXPECT_FALSE(st.leader_filter().initialised());
+  EXPECT_TRUE(is_fused(st.on_leader_tag(210'000, tag, Vec3::Constant(0.01), 250'000)));
+  EXPECT_TRUE(st.leader_filter().initialised());
+}
+
 TEST(DockingStack, BadInputsAreRejected) {
   DockingStack st;
   EXPECT_EQ(st.on_leader_tag(0, Vec3(std::nan(""), 0, 0), Vec3::Constant(0.01), 0),

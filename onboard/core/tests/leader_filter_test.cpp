@@ -133,7 +133,11 @@ TEST(LeaderFilter, OutOfSequenceFusionEqualsInOrderFusion) {
     const airdock::micros_t t = 1'000'000 + k * 50'000;
     ms.push_back({t, k % 2 == 1, tr.pos(airdock::to_seconds(t)) + rng.gauss3(0.02)});
   }
-  LeaderFilter a, b;
+  // The samples carry no lever arms (bar = tag = antenna); with the default tag offset the two
+  // sources would disagree by 0.2 m, more than the default GNSS-vision bias prior admits.
+  LeaderFilterConfig cfg;
+  cfg.r_marker_P_m = Vec3::Zero();
+  LeaderFilter a(cfg), b(cfg);
   for (const M& m : ms) {
     if (m.gnss)
       a.fuse_gnss(m.t, m.z, Vec3::Constant(0.02), m.t);
@@ -172,6 +176,7 @@ TEST(LeaderFilter, EstimatesBiasAndCoastsOnGnss) {
   LeaderFilterConfig cfg;
   cfg.r_marker_P_m = Vec3(0, 0, -0.2);  // tag 0.2 m above the bar
   cfg.r_antenna_P_m = Vec3(0.1, 0, -0.3);
+  cfg.init_sigma_bias_m = 0.3;  // a platform whose GNSS-vision offset is not known a priori
   LeaderFilter f(cfg);
   f.set_platform_yaw(0.5);
   const Mat3 R = rot_z(0.5);
@@ -360,6 +365,121 @@ TEST(LeaderFilter, BeatsThePaperBaselineOnTheSameData) {
   EXPECT_LT(med_o, 0.5 * med_p);
   EXPECT_LT(med_o, e_paper_lever[e_paper_lever.size() / 2]);
   EXPECT_LT(p90_o, p90_p);
+}
+
+// The vision error model's geometry: an attitude error delta_theta moves the tag by
+// delta_theta x r, so a tag 5 m away along +y gets the yaw error along x, the roll error along
+// z, and nothing along the line of sight (y) from roll or yaw.
+TEST(LeaderFilter, VisionAttitudeVarianceIsAcrossTheLineOfSight) {
+  LeaderFilterConfig cfg;
+  cfg.vision_att_sigma_rad = Vec3(0.008, 0.008, 0.02);
+  cfg.vision_att_corr_factor = 1.0;
+  const LeaderFilter f(cfg);
+  const Vec3 v = f.vision_attitude_variance(Vec3(0.0, 5.0, 0.0));
+  EXPECT_NEAR(v.x(), 0.02 * 0.02 * 25.0, 1e-12);    // yaw x range
+  EXPECT_NEAR(v.y(), 0.0, 1e-12);                   // along the line of sight
+  EXPECT_NEAR(v.z(), 0.008 * 0.008 * 25.0, 1e-12);  // roll x range
+  cfg.vision_att_corr_factor = 150.0;
+  EXPECT_NEAR(LeaderFilter(cfg).vision_attitude_variance(Vec3(0.0, 5.0, 0.0)).x(), 150.0 * v.x(),
+              1e-12);
+  cfg.vision_att_corr_factor = 0.0;  // disabled
+  EXPECT_EQ(LeaderFilter(cfg).vision_attitude_variance(Vec3(0.0, 5.0, 0.0)), Vec3::Zero());
+}
+
+// Finding 3 of the bench (paper-s01/s07): a stationary bar watched from 5 m by a camera whose
+// yaw estimate is 1.4 deg off. The tag then sits ~12 cm along the bar from the truth, frame
+// after frame, while the RTK antenna is right. The old treatment (isotropic range * 0.02 rad
+// sigma, white, a loose 0.3 m GNSS-vision bias prior) follows the tag and learns a wrong bias;
+// the attitude-error model keeps the estimate on the GNSS at range, then trusts the tag close
+// in (where the same error moves it by < 1 cm) and coasts on GNSS with a right bias.
+TEST(LeaderFilter, CameraAttitudeErrorDoesNotBiasTheEstimate) {
+  const Vec3 bar(8.5, 0.0, -3.15);
+  LeaderFilterConfig cfg;
+  cfg.r_marker_P_m = Vec3(0, 0, -0.2);
+  cfg.r_antenna_P_m = Vec3(0, 0, -0.65);
+  LeaderFilterConfig old_cfg = cfg;
+  old_cfg.init_sigma_bias_m = 0.3;
+  old_cfg.vision_att_corr_factor = 0.0;
+  std::vector<double> e_new_far, e_old_far, e_new_end, e_old_end;
+  for (int r = 0; r < 20; ++r) {
+    test::Rng rng(static_cast<std::uint32_t>(500 + r));
+    LeaderFilter ours(cfg), old(old_cfg);
+    const double yaw_err = (r % 2 ? 1.0 : -1.0) * rng.uni(0.02, 0.03);
+    const Mat3 R_err = rot_z(yaw_err);
+    const Vec3 tag = bar + cfg.r_marker_P_m;
+    auto step = [&](airdock::micros_t t, const Vec3& cam, bool tag_in_view) {
+      if (t % 200'000 == 0) {  // RTK 5 Hz, 1 cm
+        const Vec3 z = bar + cfg.r_antenna_P_m + rng.gauss3(0.01);
+        ours.fuse_gnss(t, z, Vec3::Constant(0.01), t);
+        old.fuse_gnss(t, z, Vec3::Constant(0.01), t);
+      }
+      if (tag_in_view && t % 33'000 == 0) {  // 30 Hz, 1 cm detection noise, rotated about cam
+        const Vec3 z = cam + R_err * (tag - cam) + rng.gauss3(0.01);
+        const double range = (z - cam).norm();
+        ours.fuse_vision(t, z, Vec3::Constant(0.01), t, cam);
+        old.fuse_vision(t, z, Vec3::Constant(std::hypot(0.01, 0.02 * range)), t);
+      }
+    };
+    airdock::micros_t t = 0;
+    for (; t <= 8'000'000; t += 1000) step(t, bar + Vec3(0.0, 5.0, 1.0), true);  // observe at 5 m
+    e_new_far.push_back((ours.predict(t)->p_m - bar).norm());
+    e_old_far.push_back((old.predict(t)->p_m - bar).norm());
+    // Approach to 0.6 m in 3 s, then the tag leaves the view for the last 2 s (GNSS only).
+    const airdock::micros_t t0 = t;
+    for (; t <= t0 + 5'000'000; t += 1000) {
+      const double f = std::min(1.0, airdock::to_seconds(t - t0) / 3.0);
+      const Vec3 cam = bar + (1.0 - f) * Vec3(0.0, 5.0, 1.0) + f * Vec3(0.0, 0.6, 0.1);
+      step(t, cam, t - t0 < 3'000'000);
+    }
+    e_new_end.push_back((ours.predict(t)->p_m - bar).norm());
+    e_old_end.push_back((old.predict(t)->p_m - bar).norm());
+  }
+  auto med = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  std::printf(
+      "camera yaw error 1.1-1.7 deg: at 5 m old %.3f new %.3f m; coasting at the end old "
+      "%.3f new %.3f m (medians)\n",
+      med(e_old_far), med(e_new_far), med(e_old_end), med(e_new_end));
+  EXPECT_GT(med(e_old_far), 0.07);  // the finding: ~10 cm along the line at range
+  EXPECT_LT(med(e_new_far), 0.025);
+  EXPECT_LT(med(e_new_end), 0.02);
+  EXPECT_LT(med(e_new_end), 0.5 * med(e_old_end));
+}
+
+// One source rejected again and again while the other keeps fusing: the per-source run of
+// rejects inflates the motion states and the GNSS-vision bias (up to its prior) until the
+// GNSS is accepted again. A single global run would be reset by every accepted tag and leave
+// the GNSS rejected for the rest of the mission (seen on the bench: paper-m13, 700+ NIS).
+TEST(LeaderFilter, RecoversWhenOneSourceKeepsBeingRejected) {
+  test::Rng rng(77);
+  LeaderFilterConfig cfg;
+  cfg.r_marker_P_m = Vec3::Zero();
+  LeaderFilter f(cfg);
+  const Vec3 bar(1.0, 2.0, -3.0);
+  airdock::micros_t t = 0;
+  for (; t < 3'000'000; t += 33'000) {
+    f.fuse_vision(t, bar + rng.gauss3(0.005), Vec3::Constant(0.005), t);
+    if ((t / 33'000) % 6 == 0) f.fuse_gnss(t, bar + rng.gauss3(0.01), Vec3::Constant(0.01), t);
+  }
+  // The GNSS now reads 6 cm off (3 sigma of the bias prior): rejected at first, then accepted.
+  const Vec3 offset(0.06, 0.0, 0.0);
+  int n_gnss = 0, first_fused = -1;
+  for (; t < 8'000'000; t += 33'000) {
+    f.fuse_vision(t, bar + rng.gauss3(0.005), Vec3::Constant(0.005), t);
+    if ((t / 33'000) % 6 == 0) {
+      const FusionStatus s =
+          f.fuse_gnss(t, bar + offset + rng.gauss3(0.01), Vec3::Constant(0.01), t);
+      if (is_fused(s) && first_fused < 0) first_fused = n_gnss;
+      ++n_gnss;
+    }
+  }
+  EXPECT_GE(first_fused, 0) << "GNSS never accepted again";
+  EXPECT_LE(first_fused, 6);
+  EXPECT_FALSE(f.diverged());
+  EXPECT_NEAR(f.bias_m().x(), 0.06, 0.02);
+  EXPECT_LT((f.predict(t)->p_m - bar).norm(), 0.02);  // the tag stays the reference
 }
 
 }  // namespace

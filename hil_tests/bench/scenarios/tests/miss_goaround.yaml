@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 name: test-miss-goaround
 description: >-
-  bench test - a 6 m/s gust across the bar hits 0.6 s before the planned contact (T_f = 12.0 s),
+  bench test - an 8 m/s gust across the bar hits 0.6 s before the planned contact (T_f = 12.0 s),
   too late for any replan: the follower misses, flies the go-around and holds a hover clear of the
   platform (one attempt only)
 seed: 14
@@ -10,6 +10,6 @@ expect: missed_hover
 leader: {speed_mps: 0.0, start_s_m: 8.5}
 follower:
   start: {along_m: 0.0, across_m: 4.0, below_m: 1.0}
-wind: {mean_mps: 0.5, from_deg: 0, gust_at_s: 11.4, gust_peak_mps: 6.0, gust_duration_s: 1.2,
+wind: {mean_mps: 0.5, from_deg: 0, gust_at_s: 11.4, gust_peak_mps: 8.0, gust_duration_s: 1.2,
        gust_from_deg: 90}
 mission: {observation_s: 4.0, horizon_s: 7.0, handover_s: 1.0, max_attempts: 1}

@@ -164,6 +164,7 @@ class DockingStack {
   VehicleStatus vehicle_{};
   airdock::micros_t tag_last_us_ = INT64_MIN;
   airdock::micros_t own_fix_last_us_ = INT64_MIN;
+  airdock::micros_t ekf_ready_us_ = INT64_MAX;  // receive time of the fix that initialised the EKF
   bool rtk_fixed_ = false;
   airdock::micros_t leader_last_us_ = INT64_MIN;
   // Control state.

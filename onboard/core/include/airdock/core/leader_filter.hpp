@@ -15,6 +15,14 @@
 //   The vision frame is the reference because the follower flies in it (its camera measures the
 //   bar relative to itself); when the tag is out of view the filter coasts on GNSS, corrected by
 //   the last bias estimate (last_fused_us(kVision) tells since when).
+//   Vision error model: the tag's world position is p_cam + R_W_C(est) t_C_T, so the follower's
+//   attitude error delta_theta moves it by delta_theta x r (r = camera -> tag): 10 cm at 5 m
+//   for 1 deg of yaw, across the line of sight only, and slowly varying. Fused as white noise
+//   at 30 Hz that error is averaged "away" and pulls the estimate (and the GNSS-vision bias
+//   learnt from it) by 10-15 cm at range (the bench's paper-s01/s07: 10-14 cm along the line
+//   during the whole observation, still 7 cm at contact). So with the camera position given,
+//   fuse_vision adds that geometric variance, inflated for the correlation: far away the GNSS
+//   (RTK vs RTK: the bias prior is a few cm) carries the estimate, close in the tag does.
 // Fusion at capture time: the filter state lives at the newest fused capture time. A sample
 // newer than that is fused directly (kFusedCurrent); an older one (out of sequence, within
 // max_delay_us and within the history) is fused by restoring the snapshot before it and
@@ -59,12 +67,15 @@ enum class MotionModel : std::uint8_t { kConstantVelocity = 0, kConstantAccelera
 struct LeaderFilterConfig {
   // Defaults for the zipline (constant lateral speed, slow sag): the prediction sigma at 5 s is
   // ~2 cm (CV). A bobbing / towed platform needs larger values (bench-tuned, see docs/core.md).
-  double q_acc_m2ps3 = 2e-5;         // CV model: white-acceleration spectral density
-  double q_jerk_m2ps5 = 1e-5;        // CA model: white-jerk spectral density
-  double q_bias_m2ps = 1e-5;         // GNSS-vision bias random walk
-  double init_sigma_v_mps = 2.0;     // prior on velocity at initialisation
-  double init_sigma_a_mps2 = 1.0;    // prior on acceleration (CA)
-  double init_sigma_bias_m = 0.3;    // prior on the GNSS-vision bias
+  double q_acc_m2ps3 = 2e-5;       // CV model: white-acceleration spectral density
+  double q_jerk_m2ps5 = 1e-5;      // CA model: white-jerk spectral density
+  double q_bias_m2ps = 1e-5;       // GNSS-vision bias random walk
+  double init_sigma_v_mps = 2.0;   // prior on velocity at initialisation
+  double init_sigma_a_mps2 = 1.0;  // prior on acceleration (CA)
+  // Prior on the GNSS-vision bias. Both receivers are RTK on one base (1 cm + wander each):
+  // the leader antenna vs the bar in the follower's frame differ by ~1.4 cm per axis. A loose
+  // prior (it was 0.3 m) let the bias absorb the tag's attitude-induced error at range.
+  double init_sigma_bias_m = 0.02;
   double nis_gate = 16.27;           // chi-square 3 dof, 99.9 %
   int max_consecutive_rejects = 10;  // then re-initialise (diverged)
   // Fading memory: from the inflate_after_rejects-th consecutive chi-square reject on, the
@@ -80,6 +91,15 @@ struct LeaderFilterConfig {
   bool use_ca_model = true;                     // false: CV only
   Vec3 r_antenna_P_m = Vec3::Zero();            // GNSS antenna relative to the bar, platform frame
   Vec3 r_marker_P_m = Vec3(0.0, 0.0, -0.2);     // tag relative to the bar (tag 0.2 m above)
+  // The follower's attitude error as it places the tag in the world (vision model, see the
+  // header): 1-sigma of the autopilot's roll, pitch (~0.5 deg) and yaw (~1 deg, RTK-dual or mag
+  // class) estimate errors, world axes. The error wanders slowly (autopilot EKF, seconds), so
+  // its effect on consecutive frames is one error, not independent noise: its variance is
+  // multiplied by vision_att_corr_factor (~ the number of frames within the error's correlation
+  // time that the filter would otherwise average). 0 disables the model (then the caller's
+  // sigma is all there is).
+  Vec3 vision_att_sigma_rad = Vec3(0.008, 0.008, 0.02);
+  double vision_att_corr_factor = 150.0;
 };
 
 struct FusionCounters {
@@ -115,6 +135,14 @@ class LeaderFilter final : public LeaderPredictor {
                          const Vec3& sigma_m, airdock::micros_t now_us);
   FusionStatus fuse_vision(airdock::micros_t t_capture_us, const Vec3& p_tag_m, const Vec3& sigma_m,
                            airdock::micros_t now_us);
+  // As above, with the camera's world position at the capture: the attitude-error model then
+  // adds the per-axis variance of delta_theta x (p_tag - p_camera) (the detection's own sigma
+  // is the caller's). A non-finite p_camera_m falls back to the call above.
+  FusionStatus fuse_vision(airdock::micros_t t_capture_us, const Vec3& p_tag_m, const Vec3& sigma_m,
+                           airdock::micros_t now_us, const Vec3& p_camera_m);
+  // Per-axis variance (m^2) the attitude-error model adds to a tag seen along r = p_tag - p_cam
+  // (the diagonal of [r]x diag(sigma_theta^2) [r]x^T, times the correlation factor).
+  Vec3 vision_attitude_variance(const Vec3& r_cam_to_tag_m) const;
 
   bool initialised() const { return init_; }
   // True once after re-initialisation caused by consecutive rejects (cleared by reset()).
@@ -178,6 +206,7 @@ class LeaderFilter final : public LeaderPredictor {
   bool diverged_ = false;
   std::uint32_t reinits_ = 0;
   int consecutive_rejects_ = 0;
+  std::array<int, 2> src_rejects_{};  // consecutive chi-square rejects per source
   airdock::micros_t t_us_ = 0;
   State s_{};
   std::array<Slot, kHistory> hist_{};
