@@ -18,6 +18,7 @@ add_library(airdock_bench
   src/can_port.cpp
   src/gate_loop.cpp
   src/trial.cpp
+  src/setup.cpp
   src/report.cpp)
 target_include_directories(airdock_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_bench PUBLIC airdock_world airdock_core airdock_camera
@@ -30,6 +31,13 @@ target_compile_definitions(dock_bench PRIVATE
   AIRDOCK_BENCH_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
   AIRDOCK_BENCH_PLOT="${CMAKE_CURRENT_SOURCE_DIR}/plot.py")
 airdock_warnings(dock_bench)
+if(TARGET airdock_app AND TARGET airdock_io)
+  # dock_bench serve: the SIL server for dock_onboard (docs/sil.md); needs the onboard app's
+  # lock-step protocol and tag datagrams and the MAVLink/UBX adapters.
+  target_sources(dock_bench PRIVATE src/serve.cpp)
+  target_link_libraries(dock_bench PRIVATE airdock_app airdock_io)
+  target_compile_definitions(dock_bench PRIVATE AIRDOCK_BENCH_SERVE=1)
+endif()
 
 if(AIRDOCK_TESTS)
   airdock_gtest(bench_unit_test LABEL bench

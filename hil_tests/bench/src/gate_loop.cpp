@@ -6,9 +6,8 @@
 #include "gatelink/link.hpp"
 
 namespace airdock::bench {
-namespace {
 
-gate::host::GateHostOptions host_options(const Scenario& s) {
+gate::host::GateHostOptions gate_host_options(const Scenario& s) {
   gate::host::GateHostOptions o;
   o.bench_build = false;  // the flight build: it refuses injected load-cell frames
   // The gate's default configuration (its default calibration matches this load cell):
@@ -25,15 +24,21 @@ gate::host::GateHostOptions host_options(const Scenario& s) {
   return o;
 }
 
-}  // namespace
+double servo_closed_fraction(gate::host::GateHost& g) {
+  const float travel = g.hal().servo.options().travel_deg;
+  if (travel <= 0.0f) return 0.0;
+  // Within half a degree of the end stop the arm is over the channel: closed.
+  const float a = g.servo_angle_deg();
+  return a >= travel - 0.5f ? 1.0 : static_cast<double>(a / travel);
+}
 
 GateLoop::GateLoop(const Scenario& s, const CanPortConfig& can, world::Rng up_rng,
                    world::Rng down_rng)
-    : host_(std::make_unique<gate::host::GateHost>(host_options(s))),
+    : host_(std::make_unique<gate::host::GateHost>(gate_host_options(s))),
       link_(std::make_unique<gatelink::GateLink>()),
       up_(can, up_rng),
       down_(can, down_rng),
-      gate_offset_us_(host_options(s).start_us),
+      gate_offset_us_(gate_host_options(s).start_us),
       fault_(s.fault.gate),
       fault_us_(from_seconds(s.fault.time_s)) {}
 
@@ -172,11 +177,7 @@ void GateLoop::command(micros_t t_us, core::GateCommand c, core::MissionPhase ph
 }
 
 double GateLoop::closed_fraction() const {
-  const float travel = host_->hal().servo.options().travel_deg;
-  if (travel <= 0.0f) return 0.0;
-  // Within half a degree of the end stop the arm is over the channel: closed.
-  const float a = host_->servo_angle_deg();
-  return a >= travel - 0.5f ? 1.0 : static_cast<double>(a / travel);
+  return servo_closed_fraction(*host_);
 }
 
 std::uint32_t GateLoop::can_lost() const {

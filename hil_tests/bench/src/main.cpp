@@ -3,7 +3,11 @@
 //   dock_bench run SCENARIO.yaml [--camera rendered|geometric] [--estimator ours|paper] --out DIR
 //   dock_bench campaign SET [--trials N] [--seed S] [--jobs J] [--camera ...] [--estimator ...]
 //              [--no-logs] [--no-plots] --out DIR
+//   dock_bench serve SCENARIO.yaml [--duration-s S] [--base-port P] [--realtime] [--start-at-s T]
+//              [--origin LAT LON H] [--write-config FILE [--config-only]]   (also: --serve)
 // SET: paper | montecarlo | envelope | stress | tests, or a campaign / scenario file.
+// serve: the SIL server (serve.hpp, docs/sil.md): the scenario's simulated vehicle behind
+// MAVLink/UBX/tag/CAN sockets for dock_onboard; its exit status is serve()'s.
 // The last line printed is the verdict: "docked N/M ...". Exit status 0 when the run completed
 // (whatever the verdict), 2 on bad input (scenario errors are printed with file, key and line).
 #include <CLI/CLI.hpp>
@@ -17,6 +21,9 @@
 
 #include "airdock/bench/campaign.hpp"
 #include "airdock/bench/report.hpp"
+#ifdef AIRDOCK_BENCH_SERVE
+#include "airdock/bench/serve.hpp"
+#endif
 
 #ifndef AIRDOCK_BENCH_SCENARIOS
 #define AIRDOCK_BENCH_SCENARIOS "hil_tests/bench/scenarios"
@@ -95,7 +102,38 @@ int main(int argc, char** argv) {
   camp->add_option("--seed", seed, "re-seed every trial from S (0: the files' own seeds)");
   camp->add_option("--jobs", jobs, "worker threads (default: the number of cores)");
   add_common(camp);
+#ifdef AIRDOCK_BENCH_SERVE
+  ServeOptions so;
+  std::vector<double> origin;
+  auto* srv = app.add_subcommand("serve", "serve a scenario's simulated vehicle to dock_onboard");
+  srv->add_option("SCENARIO", so.scenario, "scenario YAML file")->required();
+  srv->add_option("--duration-s", so.duration_s, "simulated seconds")->capture_default_str();
+  srv->add_option("--base-port", so.base_port, "first of the ten loopback ports")
+      ->capture_default_str();
+  srv->add_flag("--realtime", so.realtime, "real time on CLOCK_MONOTONIC instead of lock-step");
+  srv->add_option("--start-at-s", so.start_at_s,
+                  "send the operator's start at this simulated time (default: the scenario's "
+                  "handover_s; < 0: never)");
+  srv->add_option("--origin", origin, "NED origin: LAT_DEG LON_DEG H_M")->expected(3);
+  srv->add_option("--write-config", so.write_config,
+                  "write dock_onboard's config for this scenario and these ports");
+  srv->add_flag("--config-only", so.config_only, "write the config and exit");
+  srv->add_option("--truth-log", so.truth_log, "write the world's truth (CSV, 100 Hz)");
+  // The spelling: dock_bench --serve SCENARIO ...
+  std::vector<char*> args(argv, argv + argc);
+  if (argc > 1 && std::string(argv[1]) == "--serve") args[1] = const_cast<char*>("serve");
+  CLI11_PARSE(app, argc, args.data());
+  if (srv->parsed()) {
+    if (origin.size() == 3) {
+      so.origin_lat_deg = origin[0];
+      so.origin_lon_deg = origin[1];
+      so.origin_h_m = origin[2];
+    }
+    return serve(so);
+  }
+#else
   CLI11_PARSE(app, argc, argv);
+#endif
 
   RunOptions ro;
   ro.trial.camera = camera == "rendered" ? CameraMode::kRendered : CameraMode::kGeometric;

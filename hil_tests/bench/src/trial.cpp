@@ -14,6 +14,7 @@
 
 #include "airdock/bench/can_port.hpp"
 #include "airdock/bench/gate_loop.hpp"
+#include "airdock/bench/setup.hpp"
 #include "airdock/camera/synthetic_camera.hpp"
 #include "airdock/core/docking_stack.hpp"
 #include "airdock/perception/tag_detector.hpp"
@@ -52,21 +53,7 @@ using Eigen::Matrix3d;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
-// Rng stream ids of the bench's consumers (the world uses 1 and 2).
-enum : std::uint64_t {
-  kStreamLeaderGnss = 10,
-  kStreamFollowerGnss,
-  kStreamImu,
-  kStreamGauge,
-  kStreamCamera,
-  kStreamCanUp,
-  kStreamCanDown,
-  kStreamCamNoise,
-  kStreamAutopilot,
-};
-
 constexpr micros_t kControlPeriodUs = 10'000;  // the onboard loop at 100 Hz
-constexpr micros_t kSetpointDelayUs = 10'000;  // MAVLink serial link + autopilot scheduling
 // What the onboard side assumes about its attitude estimate when it places the tag in the world:
 // the camera-only covariance ignores it, but an attitude error of sigma_att moves the tag by
 // range * sigma_att. 0.02 rad (~1 deg, the autopilot's heading accuracy class) is what an
@@ -76,22 +63,6 @@ constexpr double kTagAttitudeSigmaRad = 0.02;
 Eigen::Vector3d tag_sigma(const Eigen::Matrix3d& cov_W, double range_m) {
   const double s_att = range_m * kTagAttitudeSigmaRad;
   return (cov_W.diagonal().cwiseMax(0.0).array() + s_att * s_att).sqrt().matrix().cwiseMax(0.005);
-}
-
-// Camera on the follower: forward, pitched up 20 deg to see the tag above the bar from below it;
-// 0.10 m ahead of and 0.05 m above the CoM. 640x480, 90 deg horizontal field of view (the
-// perception issue's camera). Assumed mount; calibrated (not guessed) on the real vehicle.
-perception::CameraCalibration bench_calibration() {
-  perception::CameraCalibration c = perception::pinhole(640, 480, 90.0 * std::numbers::pi / 180.0);
-  const double a = 20.0 * std::numbers::pi / 180.0;
-  const Vector3d z_c(std::cos(a), 0.0, -std::sin(a));
-  const Vector3d x_c(0.0, 1.0, 0.0);
-  const Vector3d y_c = z_c.cross(x_c);
-  c.R_F_C.col(0) = x_c;
-  c.R_F_C.col(1) = y_c;
-  c.R_F_C.col(2) = z_c;
-  c.t_F_C = Vector3d(0.10, 0.0, -0.05);
-  return c;
 }
 
 double percentile(std::vector<float> v, double q) {
@@ -149,40 +120,6 @@ struct PendingFrame {
   camera::Twist cam_twist, tag_twist;
 };
 
-core::DockingStackConfig stack_config(const Scenario& s, const TrialOptions& opt) {
-  core::DockingStackConfig c;
-  const auto& z = s.world.zipline;
-  const auto& g = s.world.gate;
-  c.use_paper_leader = opt.estimator == Estimator::kPaper;
-  // What the vehicle knows about the platform (measured on the real one): the antenna on the
-  // trolley above the pivot, the tag 0.2 m above the bar.
-  c.leader.r_antenna_P_m = Vector3d(0.0, 0.0, -(z.hang_length_m + z.antenna_height_m));
-  c.leader.r_marker_P_m = z.marker_offset_p;
-  c.ekf.r_antenna_B_m = s.follower_antenna_b;
-  c.planner.gate.r_gate_B_m = g.r_gate_b;
-  c.planner.gate.gate_yaw_offset_rad = -g.channel_yaw_b_rad;
-  c.bar_yaw_rad = z.line_heading_rad + z.bar_yaw_rel_line_rad;
-  const Vector3d across(-std::sin(z.line_heading_rad), std::cos(z.line_heading_rad), 0.0);
-  c.planner.v_eps_mps =
-      -s.mission.v_eps_across_mps * across + Vector3d(0, 0, -s.mission.v_eps_up_mps);
-  c.planner.ground_d_m = 0.0;
-  if (s.mission.horizon_s > 0.0) {
-    c.planner.T_min_s = s.mission.horizon_s;
-    c.planner.T_max_s = s.mission.horizon_s;
-    c.planner.n_candidates = 1;
-  }
-  if (s.mission.observation_s > 0.0) {
-    // The paper's fixed observation window: it ends at observation_s, whatever the covariance.
-    c.mission.observe_min_us = from_seconds(s.mission.observation_s);
-    c.planner.sigma_across_max_m = 1e3;
-    c.planner.sigma_along_max_m = 1e3;
-    c.planner.sigma_vert_max_m = 1e3;
-  }
-  c.mission.max_attempts = s.mission.max_attempts;
-  c.attitude.hover_thrust = 1.0 / s.world.follower.thrust_to_weight;  // nominal, then estimated
-  return c;
-}
-
 }  // namespace
 
 namespace {
@@ -202,23 +139,9 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   world::Rng root(s.seed);
 
   world::World w(s.world, s.seed);
-  const auto& zl = w.zipline();
-  const Vector3d across(-std::sin(zl.params().line_heading_rad),
-                        std::cos(zl.params().line_heading_rad), 0.0);
-  const Vector3d bar0 = w.truth().leader.bar_ned;
-  const Vector3d gate0 = bar0 + s.start.along_m * zl.line_dir() + s.start.across_m * across +
-                         Vector3d(0, 0, s.start.below_m);
-  // Face the bar: nose towards -across (the channel, along body y, then lies along the bar).
-  const double yaw0 = std::atan2(-across.y(), -across.x());
-  const Quaterniond q0(Eigen::AngleAxisd(yaw0, Vector3d::UnitZ()));
-  const Vector3d start = gate0 - q0 * s.world.gate.r_gate_b;
-  w.reset_follower(start, yaw0);
-
-  world::Gnss leader_gnss(s.leader_gnss, root.stream(kStreamLeaderGnss));
-  world::Gnss follower_gnss(s.follower_gnss, root.stream(kStreamFollowerGnss));
-  world::Imu imu(s.imu, root.stream(kStreamImu));
-  world::StrainGauge gauge(s.gauge, root.stream(kStreamGauge));
-  world::CameraClock cam_clock(s.camera, root.stream(kStreamCamera));
+  const auto [start, yaw0, q0] = place_follower(s, w);
+  Sensors sensors(s, root);
+  auto& [leader_gnss, follower_gnss, imu, gauge, cam_clock] = sensors;
   world::Rng ap_rng = root.stream(kStreamAutopilot);
   // The autopilot's own position error in POSCTL (its EKF on the same RTK): a few cm.
   const Vector3d ap_err(ap_rng.normal(0, 0.02), ap_rng.normal(0, 0.02), ap_rng.normal(0, 0.03));
@@ -226,13 +149,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   // Camera and detector.
   const perception::CameraCalibration calib = bench_calibration();
   perception::DetectorConfig dcfg;
-  camera::PlatformGeometry pg;
-  pg.tag_size_m = dcfg.tag_size_m;
-  pg.bar_centre_T = dcfg.bar_offset_T;
-  pg.a_frame_height_m = zl.params().hang_length_m;
-  camera::ImageEffects fx;
-  fx.seed = root.stream(kStreamCamNoise).next_u64();
-  auto cam_e = camera::SyntheticCamera::create(calib, pg, fx);
+  auto cam_e = make_camera(calib, w, root);
   std::unique_ptr<perception::TagDetector> detector;
   if (opt.camera == CameraMode::kRendered) {
     auto d = perception::TagDetector::create(dcfg, calib);
@@ -330,14 +247,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
     const auto& L = T.leader;
 
     // ---- sensors
-    leader_gnss.sample(t, L.antenna_ned, L.antenna_vel_ned);
-    const Vector3d ant = F.p_ned + F.q_W_B * s.follower_antenna_b;
-    const Vector3d ant_v = F.v_ned + F.q_W_B * F.w_b.cross(s.follower_antenna_b);
-    follower_gnss.sample(t, ant, ant_v);
-    imu.sample(t, w.follower().specific_force_b(), F.w_b, F.q_W_B);
-    const double thrust_ratio = F.thrust_n / (s.world.follower.mass_kg * 9.80665);
-    const double gauge_n = gauge.force_n(to_seconds(t), T.contact.gauge_force_n,
-                                         w.follower().specific_force_b(), thrust_ratio);
+    const double gauge_n = sensors.sample(s, w);
     gate.step(t, gauge, gauge_n);
 
     while (auto fx1 = leader_gnss.pop(t)) {

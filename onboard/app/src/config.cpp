@@ -275,6 +275,7 @@ OnboardConfig parse(const YAML::Node& root) {
   if (c.camera_source != "v4l2" && c.camera_source.rfind("udp:", 0) != 0)
     fail(ConfigErrc::BadType, "camera.source: '" + c.camera_source +
                                   "' is not v4l2 or udp:<host>:<port> (tag corner datagrams)");
+  c.camera_corner_sigma_px = cam.num("corner_sigma_px", 0.5, 0.01, 20.0);
   c.camera_calibration =
       cam.str("calibration", c.camera_enabled ? std::nullopt : std::optional<std::string>(""));
   cam.finish();
@@ -285,6 +286,7 @@ OnboardConfig parse(const YAML::Node& root) {
   c.dev_leader_gnss = d.str("leader_gnss", "");
   c.dev_command = d.str("command", "udp:127.0.0.1:14701");
   c.dev_gate = d.str("gate", "");
+  c.dev_clock = d.str("clock", "");
   c.gnss_latency_min_us = secs(d.num("gnss_latency_min_s", 0.0, 0.0, 1.0));
   d.finish();
   // gatelink's transport specs (onboard/gatelink/include/gatelink/transport.hpp).
@@ -295,7 +297,7 @@ OnboardConfig parse(const YAML::Node& root) {
   for (const auto& [key, spec] :
        {std::pair{"devices.autopilot", c.dev_autopilot}, std::pair{"devices.gnss", c.dev_gnss},
         std::pair{"devices.leader_gnss", c.dev_leader_gnss},
-        std::pair{"devices.command", c.dev_command}}) {
+        std::pair{"devices.command", c.dev_command}, std::pair{"devices.clock", c.dev_clock}}) {
     if (!spec.empty() && spec.rfind("serial:", 0) != 0 && spec.rfind("udp:", 0) != 0)
       fail(ConfigErrc::BadType,
            std::string(key) + ": '" + spec +
@@ -306,7 +308,11 @@ OnboardConfig parse(const YAML::Node& root) {
   c.loop_rate_hz = lp.num("rate_hz", 50.0, 10.0, 500.0);
   c.heartbeat_timeout_us = secs(lp.num("heartbeat_timeout_s", 1.5, 0.2, 10.0));
   c.autopilot_wait_us = secs(lp.num("autopilot_wait_s", 10.0, 0.0, 600.0));
+  c.sim_clock = lp.choice("clock", "realtime", {"realtime", "sim"}) == "sim";
   lp.finish();
+  if (c.sim_clock && c.dev_clock.rfind("udp:", 0) != 0)
+    fail(ConfigErrc::BadType,
+         "loop.clock: sim needs devices.clock: udp:<host>:<port>[:<host>:<port>] (the simulator)");
 
   Section lg(root, "log", false);
   c.log_dir = lg.str("dir", "logs");
@@ -364,7 +370,9 @@ std::string summary(const OnboardConfig& c) {
     << (c.dev_leader_gnss.empty() ? "-" : c.dev_leader_gnss) << ", command " << c.dev_command
     << ", gate " << (c.dev_gate.empty() ? "-" : c.dev_gate) << "\n"
     << "origin lat " << c.origin.lat_rad / kDeg << " lon " << c.origin.lon_rad / kDeg << " h "
-    << c.origin.h_m << " m; loop " << c.loop_rate_hz << " Hz; log " << c.log_dir << "\n"
+    << c.origin.h_m << " m; loop " << c.loop_rate_hz << " Hz"
+    << (c.sim_clock ? " on the simulator's clock (" + c.dev_clock + ")" : "") << "; log "
+    << c.log_dir << "\n"
     << "limits tilt " << c.stack.attitude.tilt_max_rad / kDeg << " deg thrust ["
     << c.stack.attitude.thrust_min << ", " << c.stack.attitude.thrust_max << "] hover "
     << c.stack.attitude.hover_thrust << "; camera " << (c.camera_enabled ? c.camera_device : "off");

@@ -88,7 +88,9 @@ void OnboardCore::on_record(const Record& r) {
     case RecordKind::Calibration: {
       auto c = perception::parse_calibration(std::string(r.data.begin(), r.data.end()));
       if (c) {
-        tag_.emplace(*c, TagGlueConfig{});
+        TagGlueConfig tc;
+        tc.corner_sigma_px = cfg_.camera_corner_sigma_px;
+        tag_.emplace(*c, tc);
         calib_error_.clear();
       } else {
         calib_error_ = perception::to_string(c.error());
@@ -232,7 +234,7 @@ void OnboardCore::on_ubx(const ubx::Frame& f, micros_t t, bool leader) {
   const auto p = ned_.to_ned({fix.lat_rad, fix.lon_rad, fix.height_m});
   const Vec3 p_m(p[0], p[1], p[2]);
   // hAcc is a horizontal (2-axis) accuracy: per axis ~ hAcc / sqrt(2); floor 5 mm.
-  const double sh = std::max(fix.h_acc_m / std::numbers::sqrt2, 0.005);
+  const double sh = std::max(fix.h_acc_m, 0.005);
   const double sv = std::max(fix.v_acc_m, 0.005);
   if (leader) {
     stack_.on_leader_gnss(tc, p_m, Vec3(sh, sh, sv), t);
@@ -243,7 +245,7 @@ void OnboardCore::on_ubx(const ubx::Frame& f, micros_t t, bool leader) {
     g.p_m = p_m;
     g.v_mps = Vec3(fix.vel_ned_mps[0], fix.vel_ned_mps[1], fix.vel_ned_mps[2]);
     g.sigma_p_m = Vec3(sh, sh, sv);
-    g.sigma_v_mps = Vec3::Constant(std::max(fix.s_acc_mps, 0.01));
+    g.sigma_v_mps = Vec3::Constant(std::max(1.5 * fix.s_acc_mps, 0.01));
     g.rtk_fixed = fix.carr_soln == ubx::CarrierSolution::Fixed;
     own_fixed_ = g.rtk_fixed;
     stack_.on_follower_gnss(g, t);

@@ -7,6 +7,9 @@
 // with its receive time (<log.dir>/onboard-<t>.adlog) and every tick's outputs go to the matching
 // .csv; dock_replay reproduces that .csv from the .adlog.
 // Operator commands arrive as text datagrams on devices.command ("start", "abort").
+// loop.clock: sim runs the same loop on a simulator's clock (SIL lock-step, loop_clock.hpp): the
+// deadlines are counted in simulated time, inputs are read as the simulator announces them and
+// stamped with its time, so a SIL run is deterministic; the mission logic is the same code.
 // Exit status: 0 normal end (duration or SIGINT/SIGTERM), 2 bad config, 3 device cannot be opened,
 // 4 no autopilot / autopilot lost, 5 log cannot be written.
 #include <sched.h>
@@ -18,7 +21,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -28,6 +33,7 @@
 
 #include "airdock/app/bench_csv.hpp"
 #include "airdock/app/config.hpp"
+#include "airdock/app/loop_clock.hpp"
 #include "airdock/app/onboard_core.hpp"
 #include "airdock/app/raw_log.hpp"
 #include "airdock/io/transport.hpp"
@@ -48,18 +54,10 @@ void on_signal(int) {
   g_stop = 1;
 }
 
+// The loop's clock: CLOCK_MONOTONIC, or the simulator's time in lock-step (loop.clock: sim).
+micros_t g_sim_now_us = -1;
 micros_t now_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<micros_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
-}
-
-void sleep_until(micros_t t_us) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_us / 1'000'000);
-  ts.tv_nsec = static_cast<long>((t_us % 1'000'000) * 1000);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR && !g_stop) {
-  }
+  return g_sim_now_us >= 0 ? g_sim_now_us : app::monotonic_us();
 }
 
 struct Input {
@@ -137,6 +135,101 @@ class CameraThread {
   std::thread th_;
   std::mutex m_;
   std::vector<app::TagObservation> q_;
+};
+
+// The companion's side of the lock-step protocol (loop_clock.hpp). wait_until() acknowledges
+// the last tick with the outputs written since, then takes the simulator's ticks, reading exactly
+// the inputs each announces (stamped with the tick's time), until the simulated time
+// reaches the deadline; the inputs are returned in the order read. A simulator silent for kSilentMs
+// is an error (the caller exits 4).
+class SimLink {
+ public:
+  static constexpr int kSilentMs = 10'000;
+  struct Input {
+    app::SimChannel ch;
+    micros_t t_us;
+    std::vector<std::uint8_t> data;
+  };
+  SimLink(io::ByteTransport& clock, std::array<io::ByteTransport*, app::kSimChannels> in,
+          gatelink::Transport* gate)
+      : clock_(clock), in_(in), gate_(gate) {}
+  void note_autopilot_write() { ++ack_.to_autopilot; }
+  void note_gate_send() { ++ack_.to_gate; }
+  // The companion leaves: the simulator stops waiting for it.
+  void bye() { (void)send_ack(g_sim_now_us, std::numeric_limits<micros_t>::max()); }
+  bool wait_until(micros_t deadline_us, std::vector<Input>& ingest, std::string& err) {
+    for (;;) {
+      if (g_sim_now_us >= deadline_us) return true;
+      std::optional<app::SimTick> tick;
+      // Before the first tick the ack is the hello, repeated until a simulator answers.
+      const bool hello = g_sim_now_us == app::kSimHello;
+      for (int waited_ms = 0; !tick;) {
+        if (waited_ms == 0 || hello) {
+          if (!send_ack(g_sim_now_us, deadline_us) && !hello) {
+            err = "cannot write to the simulator's clock socket";
+            return false;
+          }
+        }
+        const int wait_ms = hello ? 100 : kSilentMs;
+        auto n = clock_.read(buf_, wait_ms);
+        if (n && *n > 0) {
+          tick = app::decode_sim_tick({buf_.data(), *n});
+          continue;
+        }
+        waited_ms += wait_ms;
+        if (waited_ms >= kSilentMs) {
+          err = "the simulator's clock is silent";
+          return false;
+        }
+      }
+      g_sim_now_us = tick->t_us;
+      for (std::size_t ch = 0; ch < app::kSimChannels; ++ch) {
+        for (std::uint32_t k = 0; k < tick->sent[ch]; ++k) {
+          if (!read_one(static_cast<app::SimChannel>(ch), ingest)) {
+            err = "an input the simulator announced did not arrive (channel " + std::to_string(ch) +
+                  ")";
+            return false;
+          }
+        }
+      }
+    }
+  }
+
+ private:
+  bool send_ack(micros_t t, micros_t wake) {
+    ack_.t_us = t;
+    ack_.wake_us = wake;
+    const bool ok = clock_.write(app::encode(ack_)).has_value();
+    ack_.to_autopilot = ack_.to_gate = 0;
+    return ok;
+  }
+  bool read_one(app::SimChannel ch, std::vector<Input>& ingest) {
+    if (ch == app::SimChannel::Gate) {
+      if (!gate_) return false;
+      for (;;) {
+        auto item = gate_->receive(static_cast<std::int64_t>(kSilentMs) * 1000);
+        if (!item) return false;
+        if (item->kind != gatelink::RxItem::Kind::Frame) continue;
+        std::vector<std::uint8_t> b;
+        app::encode_can_frames({&item->frame, 1}, b);
+        ingest.push_back({ch, g_sim_now_us, std::move(b)});
+        return true;
+      }
+    }
+    io::ByteTransport* t = in_[static_cast<std::size_t>(ch)];
+    if (!t) return false;
+    auto n = t->read(buf_, kSilentMs);
+    if (!n || *n == 0) return false;
+    ingest.push_back(
+        {ch, g_sim_now_us,
+         std::vector<std::uint8_t>(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(*n))});
+    return true;
+  }
+  io::ByteTransport& clock_;
+  std::array<io::ByteTransport*, app::kSimChannels> in_;
+  gatelink::Transport* gate_;
+  app::SimAck ack_;
+  std::array<std::uint8_t, 4096> buf_{};
 };
 
 int usage() {
@@ -254,6 +347,34 @@ int main(int argc, char** argv) {
     std::printf("  %-12s off: the mission cannot pass preflight (tag seen)\n", "camera");
   }
 
+  // Lock-step: the simulator's clock and the inputs it announces (loop.clock: sim).
+  std::unique_ptr<io::ByteTransport> clock_link;
+  std::optional<SimLink> sim;
+  std::vector<SimLink::Input> sim_inputs;
+  if (cfg->sim_clock) {
+    clock_link = open_dev("clock", cfg->dev_clock);
+    if (!clock_link) return 3;
+    std::array<io::ByteTransport*, app::kSimChannels> in{};
+    for (Input& i : inputs) {
+      const app::SimChannel ch = i.kind == app::RecordKind::AutopilotRx ? app::SimChannel::Autopilot
+                                 : i.kind == app::RecordKind::GnssRx    ? app::SimChannel::Gnss
+                                 : i.kind == app::RecordKind::LeaderGnssRx
+                                     ? app::SimChannel::LeaderGnss
+                                     : app::SimChannel::Command;
+      in[static_cast<std::size_t>(ch)] = i.t.get();
+    }
+    in[static_cast<std::size_t>(app::SimChannel::Camera)] = tag_source.get();
+    sim.emplace(*clock_link, in, gate.get());
+    std::string err;
+    if (!sim->wait_until(0, sim_inputs, err)) {
+      std::fprintf(stderr, "dock_onboard: simulator clock %s: %s\n", cfg->dev_clock.c_str(),
+                   err.c_str());
+      return 4;
+    }
+    std::printf("  %-12s lock-step with the simulator at t = %.3f s\n", "clock",
+                to_seconds(g_sim_now_us - app::kSimEpochUs));
+  }
+
   // Log.
   std::error_code ec;
   std::filesystem::create_directories(cfg->log_dir, ec);
@@ -285,7 +406,8 @@ int main(int argc, char** argv) {
 
   sched_param sp{};
   sp.sched_priority = 50;
-  std::printf("  realtime     %s\n", sched_setscheduler(0, SCHED_FIFO, &sp) == 0
+  std::printf("  realtime     %s\n", sim ? "no (the simulator's clock)"
+                                     : sched_setscheduler(0, SCHED_FIFO, &sp) == 0
                                          ? "SCHED_FIFO 50"
                                          : "not permitted (normal scheduling)");
 
@@ -342,8 +464,22 @@ int main(int argc, char** argv) {
                   core::to_string(res.out.phase));
     }
   };
+  // Lock-step inputs: logged and fed in the order read, each with its tick's time.
+  auto feed_sim_inputs = [&]() {
+    for (SimLink::Input& in : sim_inputs) {
+      static constexpr app::RecordKind kKind[app::kSimChannels] = {
+          app::RecordKind::AutopilotRx, app::RecordKind::GnssRx, app::RecordKind::LeaderGnssRx,
+          app::RecordKind::CameraTag,   app::RecordKind::GateRx, app::RecordKind::CommandRx};
+      app::Record r{kKind[static_cast<std::size_t>(in.ch)], in.t_us, std::move(in.data)};
+      (void)log->write(r.kind, r.t_us, r.data);
+      core.on_record(r);
+    }
+    sim_inputs.clear();
+  };
   while (!g_stop) {
+    feed_sim_inputs();
     for (Input& in : inputs) {
+      if (sim) break;                 // lock-step: only what the simulator announced (fed above)
       for (int k = 0; k < 64; ++k) {  // bounded: a flooding device cannot stall the loop
         auto n = in.t->read(buf, 0);
         if (!n || *n == 0) break;
@@ -354,7 +490,7 @@ int main(int argc, char** argv) {
         core.on_record(r);
       }
     }
-    if (gate) {
+    if (gate && !sim) {
       for (int k = 0; k < 64; ++k) {
         auto item = gate->receive(0);
         if (!item) break;  // Timeout: nothing more now (other errors: the link counts silence)
@@ -370,7 +506,7 @@ int main(int argc, char** argv) {
       (void)log->write(r.kind, r.t_us, r.data);
       core.on_record(r);
     };
-    if (tag_source) {
+    if (tag_source && !sim) {
       for (int k = 0; k < 64; ++k) {
         auto n = tag_source->read(buf, 0);
         if (!n || *n == 0) break;
@@ -383,9 +519,11 @@ int main(int argc, char** argv) {
     (void)log->write(app::RecordKind::Tick, t, {});
     app::TickResult res = core.tick(t);
     ++ticks;
-    if (!res.to_autopilot.empty() && ap_link) (void)ap_link->write(res.to_autopilot);
+    if (!res.to_autopilot.empty() && ap_link && ap_link->write(res.to_autopilot) && sim)
+      sim->note_autopilot_write();
     if (gate)
-      for (const auto& f : res.to_gate) (void)gate->send(f);
+      for (const auto& f : res.to_gate)
+        if (gate->send(f) && sim) sim->note_gate_send();
     std::fputs(app::csv_line(t, res).c_str(), csv);
     if (t >= next_bench_us) {
       next_bench_us += 20'000;  // the bench's 50 Hz log rate
@@ -420,8 +558,18 @@ int main(int argc, char** argv) {
       ++overruns;
       deadline = after;
     }
-    sleep_until(deadline);
+    if (sim) {
+      std::string err;
+      if (!sim->wait_until(deadline, sim_inputs, err)) {
+        std::fprintf(stderr, "dock_onboard: simulator clock: %s\n", err.c_str());
+        rc = 4;
+        break;
+      }
+    } else {
+      app::sleep_until_us(deadline, &g_stop);
+    }
   }
+  if (sim) sim->bye();
   log->flush();
   std::fclose(csv);
   std::fclose(bcsv);

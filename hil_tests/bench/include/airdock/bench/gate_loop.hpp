@@ -23,12 +23,19 @@
 
 namespace airdock::gate::host {
 class GateHost;
-}
+struct GateHostOptions;
+}  // namespace airdock::gate::host
 namespace airdock::gatelink {
 class GateLink;
 }
 
 namespace airdock::bench {
+
+// The gate firmware's host options for a scenario (the configuration above); the SIL server
+// (serve.cpp) runs the same gate behind UDP CAN.
+gate::host::GateHostOptions gate_host_options(const Scenario& s);
+// The servo's closed fraction as the world's contact model takes it: 0 open .. 1 closed.
+double servo_closed_fraction(gate::host::GateHost& g);
 
 class GateLoop {
  public:

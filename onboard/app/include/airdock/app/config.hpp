@@ -61,6 +61,8 @@ struct OnboardConfig {
   // observations (tag_glue.hpp, 72-byte datagrams) from a simulator (SIL).
   std::string camera_source = "v4l2";
   std::string camera_calibration;  // path (resolved)
+  // Corner noise the tag pose covariance assumes (px); the detector's, measured on the camera.
+  double camera_corner_sigma_px = 0.5;
   // devices: transport specs (see airdock/io/transport.hpp); empty = not used
   std::string dev_autopilot = "udp:0.0.0.0:14540";
   std::string dev_gnss;
@@ -71,8 +73,13 @@ struct OnboardConfig {
   micros_t gnss_latency_min_us = 0;
   std::string dev_gate;  // gatelink transport spec: "can:can0", "udp:47101:47100"; empty = none
   bool gate_servo_feedback_fitted = true;  // mission.servo_feedback_fitted (gate parameter 12)
+  // Lock-step simulator link (loop.clock sim): its SimTick/SimAck datagrams (loop_clock.hpp).
+  std::string dev_clock;
   // real-time loop
   double loop_rate_hz = 50;
+  // realtime: CLOCK_MONOTONIC, absolute deadlines by clock_nanosleep. sim: the simulator's
+  // clock (SIL lock-step, loop_clock.hpp); the same loop with its deadlines counted in sim time.
+  bool sim_clock = false;
   micros_t heartbeat_timeout_us = 1'500'000;
   micros_t autopilot_wait_us = 10'000'000;  // preflight: wait this long for a heartbeat
   // logs

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// airdock::bench::serve: the SIL server (`dock_bench serve`, docs/sil.md). Runs a scenario's
+// simulated vehicle - the same world, sensors, noise streams, camera and gate firmware as the
+// in-process trial (setup.hpp) - and exposes it on loopback as the real peers would, so that
+// dock_onboard, unchanged, flies it. Ports from base P:
+//   P+0  <- MAVLink 2 to the companion (as PX4 SITL sends to 14540): HEARTBEAT 2 Hz (PX4 custom
+//           mode, armed), ATTITUDE_QUATERNION + HIGHRES_IMU at the IMU rate, LOCAL_POSITION_NED
+//           50 Hz, TIMESYNC replies (simulated time since boot), COMMAND_ACK;
+//   P+1  -> MAVLink from the companion: SET_ATTITUDE_TARGET (followed in OFFBOARD after the
+//           bench's setpoint link delay), COMMAND_LONG DO_SET_MODE (OFFBOARD only with a live
+//           setpoint stream, as PX4), ARM_DISARM; offboard loss after 0.5 s -> position hold;
+//   P+2  <- UBX NAV-PVT + NAV-HPPOSLLH of the follower's receiver (RTK status, the epoch's iTOW);
+//   P+3  <- UBX NAV-PVT of the leader's receiver, relayed;
+//   P+4  <- tag observations (onboard/app tag_glue.hpp datagrams): capture time on the
+//           companion's clock and the corners the scenario's camera sees (geometric mode);
+//   P+5/6   the gate firmware on its host HAL over gatelink UDP CAN (gate receives on P+5);
+//   P+7  <- the operator's "start" at start_at_s (the companion's devices.command);
+//   P+8/9   lock-step clock (airdock/app/loop_clock.hpp): the companion binds P+8, we bind P+9.
+// Time: lock-step by default (the companion's loop.clock sim; deterministic for a seed), or real
+// time on CLOCK_MONOTONIC (realtime = true; the companion's loop.clock realtime).
+// write_config writes a complete dock_onboard config for this scenario and these ports: the
+// numbers of stack_config() (what the in-process trial gives its stack) and the camera
+// calibration next to it.
+// truth_log: t_us on the companion's clock, follower position/velocity (NED m, m/s), bar, gate
+// point (NED m) - the truth to set beside dock_onboard's per-tick CSV (same t_us in lock-step).
+// Returns the process exit status: 0 the gate captured the bar, 1 it did not, 2 bad options or
+// scenario, 3 a socket cannot be opened, 4 the companion never came or went silent.
+#pragma once
+
+#include <limits>
+#include <string>
+
+namespace airdock::bench {
+
+struct ServeOptions {
+  std::string scenario;
+  double duration_s = 60.0;  // simulated
+  int base_port = 24800;
+  double origin_lat_deg = 40.82, origin_lon_deg = -96.70, origin_h_m = 350.0;
+  bool realtime = false;
+  // The operator's "start" (simulated time): NaN = the scenario's handover_s (when the bench's
+  // pilot hands over); < 0: never.
+  double start_at_s = std::numeric_limits<double>::quiet_NaN();
+  std::string write_config;  // "" = none; else dock_onboard YAML (+ <stem>-camera.yaml)
+  bool config_only = false;  // write the config and return
+  std::string truth_log;     // "" = none; else the world's truth at 100 Hz (CSV, header line)
+};
+
+int serve(const ServeOptions& o);
+
+}  // namespace airdock::bench
