@@ -32,6 +32,22 @@ double servo_closed_fraction(gate::host::GateHost& g) {
   return a >= travel - 0.5f ? 1.0 : static_cast<double>(a / travel);
 }
 
+bool apply_gate_fault(gate::host::GateHost& g, GateFault f) {
+  switch (f) {
+    case GateFault::kLoadCellDisconnected:
+      g.hal().loadcell.set_connected(false);
+      return false;
+    case GateFault::kLoadCellStuck:
+      g.hal().loadcell.set_stuck(true);
+      return false;
+    case GateFault::kGateSilent:
+      return true;
+    case GateFault::kNone:
+      return false;
+  }
+  return false;
+}
+
 GateLoop::GateLoop(const Scenario& s, const CanPortConfig& can, world::Rng up_rng,
                    world::Rng down_rng)
     : host_(std::make_unique<gate::host::GateHost>(gate_host_options(s))),
@@ -47,19 +63,7 @@ GateLoop::~GateLoop() = default;
 void GateLoop::step(micros_t t_us, const world::StrainGauge& /*gauge*/, double force_n) {
   if (!fault_applied_ && fault_ != GateFault::kNone && t_us >= fault_us_) {
     fault_applied_ = true;
-    switch (fault_) {
-      case GateFault::kLoadCellDisconnected:
-        host_->hal().loadcell.set_connected(false);
-        break;
-      case GateFault::kLoadCellStuck:
-        host_->hal().loadcell.set_stuck(true);
-        break;
-      case GateFault::kGateSilent:
-        hung_ = true;
-        break;
-      case GateFault::kNone:
-        break;
-    }
+    hung_ = apply_gate_fault(*host_, fault_);
   }
   if (hung_) return;  // the MCU hangs: no loop, no frames (its servo holds its position)
   host_->set_force_n(static_cast<float>(force_n));

@@ -352,6 +352,7 @@ int serve(const ServeOptions& o) {
   Vector3d min_err = Vector3d::Zero();
   micros_t min_t = 0;
   int rc_err = 0;
+  bool fault_applied = false, gate_hung = false;
   while (!g_stop && w.now_us() < t_end && !companion_gone) {
     const micros_t now = w.now_us();
     // ---- companion -> autopilot (lock-step: exactly what the last ack announced)
@@ -440,8 +441,15 @@ int serve(const ServeOptions& o) {
                    L.bar_ned.y(), L.bar_ned.z(), T.gate_point_ned.x(), T.gate_point_ned.y(),
                    T.gate_point_ned.z());
     const double gauge_n = sensors.sample(s, w);
-    gate.set_force_n(static_cast<float>(gauge_n));
-    gate.run_until(t + go.start_us);
+    // The scenario's gate fault, as the in-process trial's gate loop injects it.
+    if (!fault_applied && s.fault.gate != GateFault::kNone && t >= from_seconds(s.fault.time_s)) {
+      fault_applied = true;
+      gate_hung = apply_gate_fault(gate, s.fault.gate);
+    }
+    if (!gate_hung) {
+      gate.set_force_n(static_cast<float>(gauge_n));
+      gate.run_until(t + go.start_us);
+    }
 
     // Real time: wait for the wall clock before anything of time t leaves.
     if (o.realtime) app::sleep_until_us(t0 + t, &g_stop);
@@ -527,7 +535,7 @@ int serve(const ServeOptions& o) {
     }
     // Gate <-> companion over UDP CAN.
     gatecan::CanFrame cf;
-    while (gate.pop_tx(cf)) {
+    while (!gate_hung && gate.pop_tx(cf)) {
       if (gate_can->send(cf)) {
         ++can_tx;
         count(SimChannel::Gate);
@@ -537,7 +545,7 @@ int serve(const ServeOptions& o) {
       for (int k = 0; k < 64; ++k) {
         auto item = gate_can->receive(0);
         if (!item) break;
-        if (item->kind == gatelink::RxItem::Kind::Frame) {
+        if (item->kind == gatelink::RxItem::Kind::Frame && !gate_hung) {
           gate.push_rx(item->frame);
           ++can_rx;
         }

@@ -36,6 +36,8 @@ namespace airdock::bench {
 gate::host::GateHostOptions gate_host_options(const Scenario& s);
 // The servo's closed fraction as the world's contact model takes it: 0 open .. 1 closed.
 double servo_closed_fraction(gate::host::GateHost& g);
+// Injects the scenario's gate fault; true when the gate MCU hangs (no loop, no frames from then).
+bool apply_gate_fault(gate::host::GateHost& g, GateFault f);
 
 class GateLoop {
  public:
