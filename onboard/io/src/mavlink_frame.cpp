@@ -15,6 +15,8 @@ std::uint16_t crc16(std::span<const std::uint8_t> bytes, std::uint16_t crc) {
 namespace {
 template <typename T, std::size_t N>
 constexpr MessageInfo info(const char* name, const std::array<FieldDef, N>& fields) {
+  // The message's wire() list covers exactly its full payload.
+  static_assert(wire_len<T>() == T::kMaxLen);
   return MessageInfo{T::kId, name, crc_extra_of(name, fields),
                      static_cast<std::uint8_t>(base_len_of(fields)), T::kMaxLen};
 }

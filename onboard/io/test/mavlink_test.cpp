@@ -317,7 +317,7 @@ TEST(MavlinkFrame, SignedFramesAreAcceptedAndFlagged) {
 TEST(MavlinkFrame, MavlinkV1FramesDecode) {
   // Build a v1 HEARTBEAT by hand: FE len seq sys comp msgid payload crc.
   Payload p{};
-  Heartbeat{3, 2, 3, 0x51, 4, 3}.pack(p);
+  pack(Heartbeat{3, 2, 3, 0x51, 4, 3}, p);
   std::vector<std::uint8_t> b = {0xFE, 9, 17, 1, 1, 0};
   b.insert(b.end(), p.begin(), p.begin() + 9);
   std::uint16_t crc = crc16(std::span<const std::uint8_t>(b).subspan(1));

@@ -6,7 +6,9 @@
 // order), given by the k<Name>Fields tables that also derive CRC_EXTRA at compile time
 // (static_asserts in mavlink_messages.cpp; the interop test checks them against node-mavlink).
 //
-// Contract: pack() writes the full (untruncated) payload of max_len bytes into a zeroed buffer;
+// Each message's wire() names its fields once, in wire order (its k<Name>Fields table, then the
+// extensions); pack() / unpack() walk that list for every message alike.
+// Contract: pack() writes the full (untruncated) payload of kMaxLen bytes into a zeroed buffer;
 // unpack() reads a zero-filled 255-byte payload (Frame::payload), so a truncated payload or a
 // missing extension reads as zero, as the protocol specifies. No allocation, no errors: every byte
 // pattern is a valid field value (floats may be NaN/inf; consumers validate ranges).
@@ -14,9 +16,11 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <span>
 #include <string_view>
+#include <type_traits>
 
 #include "airdock/io/mavlink_frame.hpp"
 
@@ -86,8 +90,10 @@ struct Heartbeat {
   std::uint32_t custom_mode = 0;
   std::uint8_t system_status = 0;  // MAV_STATE
   std::uint8_t mavlink_version = 3;
-  void pack(Payload& p) const;
-  static Heartbeat unpack(const Payload& p);
+  // Wire order: kHeartbeatFields, then the extensions.
+  static constexpr void wire(auto& m, auto& io) {
+    io(m.custom_mode, m.type, m.autopilot, m.base_mode, m.system_status, m.mavlink_version);
+  }
 };
 
 // ---- ATTITUDE (#30): Euler angles of body FRD w.r.t. local NED.
@@ -104,8 +110,10 @@ struct Attitude {
   std::uint32_t time_boot_ms = 0;                     // ms
   float roll = 0, pitch = 0, yaw = 0;                 // rad
   float rollspeed = 0, pitchspeed = 0, yawspeed = 0;  // rad/s
-  void pack(Payload& p) const;
-  static Attitude unpack(const Payload& p);
+  // Wire order: kAttitudeFields, then the extensions.
+  static constexpr void wire(auto& m, auto& io) {
+    io(m.time_boot_ms, m.roll, m.pitch, m.yaw, m.rollspeed, m.pitchspeed, m.yawspeed);
+  }
 };
 
 // ---- ATTITUDE_QUATERNION (#31): q = (w, x, y, z), body FRD -> local NED.
@@ -124,8 +132,11 @@ struct AttitudeQuaternion {
   float q1 = 1, q2 = 0, q3 = 0, q4 = 0;
   float rollspeed = 0, pitchspeed = 0, yawspeed = 0;  // rad/s
   std::array<float, 4> repr_offset_q{};               // extension
-  void pack(Payload& p) const;
-  static AttitudeQuaternion unpack(const Payload& p);
+  // Wire order: kAttitudeQuaternionFields, then the extensions.
+  static constexpr void wire(auto& m, auto& io) {
+    io(m.time_boot_ms, m.q1, m.q2, m.q3, m.q4, m.rollspeed, m.pitchspeed, m.yawspeed,
+       m.repr_offset_q);
+  }
 };
 
 // ---- LOCAL_POSITION_NED (#32): the autopilot's local NED estimate, m and m/s.
@@ -142,8 +153,10 @@ struct LocalPositionNed {
   std::uint32_t time_boot_ms = 0;
   float x = 0, y = 0, z = 0;     // m
   float vx = 0, vy = 0, vz = 0;  // m/s
-  void pack(Payload& p) const;
-  static LocalPositionNed unpack(const Payload& p);
+  // Wire order: kLocalPositionNedFields, then the extensions.
+  static constexpr void wire(auto& m, auto& io) {
+    io(m.time_boot_ms, m.x, m.y, m.z, m.vx, m.vy, m.vz);
+  }
 };
 
 // ---- SCALED_IMU (#26): milli-g, mrad/s, mgauss; temperature cdegC (extension).
@@ -165,8 +178,11 @@ struct ScaledImu {
   std::int16_t xgyro = 0, ygyro = 0, zgyro = 0;  // mrad/s
   std::int16_t xmag = 0, ymag = 0, zmag = 0;     // mgauss
   std::int16_t temperature = 0;                  // cdegC, extension
-  void pack(Payload& p) const;
-  static ScaledImu unpack(const Payload& p);
+  // Wire order: kScaledImuFields, then the extensions.
+  static constexpr void wire(auto& m, auto& io) {
+    io(m.time_boot_ms, m.xacc, m.yacc, m.zacc, m.xgyro, m.ygyro, m.zgyro, m.xmag, m.ymag, m.zmag,
+       m.temperature);
+  }
 };
 
 // ---- HIGHRES_IMU (#105): SI units (m/s^2, rad/s, gauss, hPa, m, degC), body FRD.
@@ -197,8 +213,11 @@ struct HighresImu {
   float temperature = 0;                      // degC
   std::uint16_t fields_updated = 0;           // HIGHRES_IMU_UPDATED_FLAGS
   std::uint8_t id = 0;                        // extension
-  void pack(Payload& p) const;
-  static HighresImu unpack(const Payload& p);
+  // Wire order: kHighresImuFields, then the extensions.
+  static constexpr void wire(auto& m, auto& io) {
+    io(m.time_usec, m.xacc, m.yacc, m.zacc, m.xgyro, m.ygyro, m.zgyro, m.xmag, m.ymag, m.zmag,
+       m.abs_pressure, m.diff_pressure, m.pressure_alt, m.temperature, m.fields_updated, m.id);
+  }
 };
 
 // ---- TIMESYNC (#111): tc1 = 0 in a request; the responder fills tc1 with its time. ns.
@@ -209,8 +228,10 @@ struct Timesync {
   std::int64_t tc1 = 0;                                  // ns
   std::int64_t ts1 = 0;                                  // ns
   std::uint8_t target_system = 0, target_component = 0;  // extensions
-  void pack(Payload& p) const;
-  static Timesync unpack(const Payload& p);
+  // Wire order: kTimesyncFields, then the extensions.
+  static constexpr void wire(auto& m, auto& io) {
+    io(m.tc1, m.ts1, m.target_system, m.target_component);
+  }
 };
 
 // ---- COMMAND_LONG (#76).
@@ -232,8 +253,10 @@ struct CommandLong {
   std::uint16_t command = 0;  // MAV_CMD
   std::uint8_t confirmation = 0;
   std::array<float, 7> param{};  // param1..param7
-  void pack(Payload& p) const;
-  static CommandLong unpack(const Payload& p);
+  // Wire order: kCommandLongFields, then the extensions.
+  static constexpr void wire(auto& m, auto& io) {
+    io(m.param, m.command, m.target_system, m.target_component, m.confirmation);
+  }
 };
 
 // ---- COMMAND_ACK (#77).
@@ -247,8 +270,10 @@ struct CommandAck {
   std::uint8_t progress = 0;  // extensions from here
   std::int32_t result_param2 = 0;
   std::uint8_t target_system = 0, target_component = 0;
-  void pack(Payload& p) const;
-  static CommandAck unpack(const Payload& p);
+  // Wire order: kCommandAckFields, then the extensions.
+  static constexpr void wire(auto& m, auto& io) {
+    io(m.command, m.result, m.progress, m.result_param2, m.target_system, m.target_component);
+  }
 };
 
 // ---- STATUSTEXT (#253): text is NUL-terminated only when shorter than 50 chars.
@@ -261,8 +286,8 @@ struct Statustext {
   std::array<char, 50> text{};
   std::uint16_t id = 0;  // extensions
   std::uint8_t chunk_seq = 0;
-  void pack(Payload& p) const;
-  static Statustext unpack(const Payload& p);
+  // Wire order: kStatustextFields, then the extensions.
+  static constexpr void wire(auto& m, auto& io) { io(m.severity, m.text, m.id, m.chunk_seq); }
   // Copies at most 50 chars of s; returns the message.
   static Statustext make(std::uint8_t severity, std::string_view s);
   std::string_view view() const;  // up to the first NUL or 50 chars
@@ -289,8 +314,11 @@ struct SetAttitudeTarget {
   float body_roll_rate = 0, body_pitch_rate = 0, body_yaw_rate = 0;  // rad/s
   float thrust = 0;                                                  // 0..1
   std::array<float, 3> thrust_body{};                                // extension
-  void pack(Payload& p) const;
-  static SetAttitudeTarget unpack(const Payload& p);
+  // Wire order: kSetAttitudeTargetFields, then the extensions.
+  static constexpr void wire(auto& m, auto& io) {
+    io(m.time_boot_ms, m.q, m.body_roll_rate, m.body_pitch_rate, m.body_yaw_rate, m.thrust,
+       m.target_system, m.target_component, m.type_mask, m.thrust_body);
+  }
 };
 
 // ---- ATTITUDE_TARGET (#83): the autopilot's echo of the attitude setpoint it is tracking.
@@ -309,22 +337,116 @@ struct AttitudeTarget {
   std::array<float, 4> q{1, 0, 0, 0};
   float body_roll_rate = 0, body_pitch_rate = 0, body_yaw_rate = 0;
   float thrust = 0;
-  void pack(Payload& p) const;
-  static AttitudeTarget unpack(const Payload& p);
+  // Wire order: kAttitudeTargetFields, then the extensions.
+  static constexpr void wire(auto& m, auto& io) {
+    io(m.time_boot_ms, m.q, m.body_roll_rate, m.body_pitch_rate, m.body_yaw_rate, m.thrust,
+       m.type_mask);
+  }
 };
+
+namespace wire_detail {
+template <typename T>
+struct is_array : std::false_type {};
+template <typename T, std::size_t N>
+struct is_array<std::array<T, N>> : std::true_type {};
+// A field's bits, little-endian on the wire (explicit shifts: right on any host byte order).
+template <typename T>
+constexpr std::uint64_t to_bits(T v) {
+  if constexpr (std::is_same_v<T, float>)
+    return std::bit_cast<std::uint32_t>(v);
+  else if constexpr (std::is_same_v<T, double>)
+    return std::bit_cast<std::uint64_t>(v);
+  else
+    return static_cast<std::uint64_t>(static_cast<std::make_unsigned_t<T>>(v));
+}
+template <typename T>
+constexpr T from_bits(std::uint64_t b) {
+  if constexpr (std::is_same_v<T, float>)
+    return std::bit_cast<float>(static_cast<std::uint32_t>(b));
+  else if constexpr (std::is_same_v<T, double>)
+    return std::bit_cast<double>(b);
+  else
+    return static_cast<T>(static_cast<std::make_unsigned_t<T>>(b));
+}
+// The three walks over a wire() list: write, read, count bytes.
+struct Writer {
+  std::uint8_t* p;
+  std::size_t at = 0;
+  template <typename T>
+  constexpr void one(const T& v) {
+    if constexpr (is_array<T>::value) {
+      for (const auto& e : v) one(e);
+    } else {
+      const std::uint64_t b = to_bits(v);
+      for (std::size_t i = 0; i < sizeof(T); ++i) p[at++] = static_cast<std::uint8_t>(b >> (8 * i));
+    }
+  }
+  template <typename... T>
+  constexpr void operator()(const T&... v) {
+    (one(v), ...);
+  }
+};
+struct Reader {
+  const std::uint8_t* p;
+  std::size_t at = 0;
+  template <typename T>
+  constexpr void one(T& v) {
+    if constexpr (is_array<T>::value) {
+      for (auto& e : v) one(e);
+    } else {
+      std::uint64_t b = 0;
+      for (std::size_t i = sizeof(T); i-- > 0;) b = (b << 8) | p[at + i];
+      at += sizeof(T);
+      v = from_bits<T>(b);
+    }
+  }
+  template <typename... T>
+  constexpr void operator()(T&... v) {
+    (one(v), ...);
+  }
+};
+struct Counter {
+  std::size_t at = 0;
+  template <typename... T>
+  constexpr void operator()(const T&... v) {
+    ((at += sizeof(v)), ...);  // std::array<T, N> has no padding: N * sizeof(T)
+  }
+};
+}  // namespace wire_detail
+
+template <typename T>
+void pack(const T& m, Payload& p) {
+  wire_detail::Writer w{p.data()};
+  T::wire(m, w);
+}
+template <typename T>
+T unpack(const Payload& p) {
+  T m{};
+  wire_detail::Reader r{p.data()};
+  T::wire(m, r);
+  return m;
+}
+// Bytes the wire() list covers (static_asserted equal to kMaxLen for every message).
+template <typename T>
+constexpr std::size_t wire_len() {
+  T m{};
+  wire_detail::Counter c;
+  T::wire(m, c);
+  return c.at;
+}
 
 // Encodes message m as a MAVLink 2 frame into out; returns its length (0 if out is too small).
 template <typename T>
 std::size_t encode(const T& m, const FrameHeader& h, std::span<std::uint8_t> out) {
   Payload p{};
-  m.pack(p);
+  pack(m, p);
   return encode_frame(h, T::kId, std::span<const std::uint8_t>(p.data(), T::kMaxLen), out);
 }
 // Decodes a parsed frame as message T (WrongMessage when its msgid is another one).
 template <typename T>
 Expected<T, FrameError> decode(const Frame& f) {
   if (f.msgid != T::kId) return unexpected(FrameError::WrongMessage);
-  return T::unpack(f.payload);
+  return unpack<T>(f.payload);
 }
 
 // Stateful sender of one component: keeps the sequence number (wraps at 256).
