@@ -353,6 +353,8 @@ int serve(const ServeOptions& o) {
   micros_t min_t = 0;
   int rc_err = 0;
   bool fault_applied = false, gate_hung = false;
+  micros_t crash_t = -1;
+  const char* crash_what = "";
   while (!g_stop && w.now_us() < t_end && !companion_gone) {
     const micros_t now = w.now_us();
     // ---- companion -> autopilot (lock-step: exactly what the last ack announced)
@@ -429,6 +431,11 @@ int serve(const ServeOptions& o) {
     const auto& F = T.follower;
     const auto& L = T.leader;
     captured = captured || T.contact.captured;
+    // A crash as run_trial judges it (the world flies on; the summary reports the first).
+    if (crash_t < 0 && (T.contact.prop_strike || (F.ground_contact && F.v_ned.norm() > 0.5))) {
+      crash_t = t;
+      crash_what = T.contact.prop_strike ? "prop strike" : "ground contact";
+    }
     if (const Vector3d e = T.gate_point_ned - L.bar_ned; e.norm() < min_dist) {
       min_dist = e.norm();
       min_err = e;
@@ -574,12 +581,14 @@ int serve(const ServeOptions& o) {
   std::printf(
       "dock_bench serve: closest approach %.4f m at %.2f s (gate - bar NED %.4f %.4f %.4f)\n",
       min_dist, to_seconds(min_t), min_err.x(), min_err.y(), min_err.z());
+  if (crash_t >= 0)
+    std::printf("dock_bench serve: CRASH: %s at %.2f s\n", crash_what, to_seconds(crash_t));
   if (rc_err != 0) {
     std::fprintf(stderr, "dock_bench serve: the companion went silent at %.3f s\n",
                  to_seconds(w.now_us()));
     return rc_err;
   }
-  return captured ? 0 : 1;
+  return captured && crash_t < 0 ? 0 : 1;
 }
 
 }  // namespace airdock::bench

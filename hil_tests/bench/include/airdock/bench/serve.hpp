@@ -23,7 +23,8 @@
 // calibration next to it.
 // truth_log: t_us on the companion's clock, follower position/velocity (NED m, m/s), bar, gate
 // point (NED m) - the truth to set beside dock_onboard's per-tick CSV (same t_us in lock-step).
-// Returns the process exit status: 0 the gate captured the bar, 1 it did not, 2 bad options or
+// A crash (prop strike, or ground contact faster than 0.5 m/s: run_trial's test) is reported.
+// Returns the process exit status: 0 the gate captured the bar (no crash), 1 it did not, 2 bad options or
 // scenario, 3 a socket cannot be opened, 4 the companion never came or went silent.
 #pragma once
 
