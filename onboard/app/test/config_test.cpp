@@ -86,3 +86,27 @@ TEST(Config, EachMistakeHasItsOwnError) {
 TEST(Config, LoadResolvesPathsAndChecksTheCalibrationFile) {
   EXPECT_EQ(load_config("/nonexistent/airdock.yaml").error().code, ConfigErrc::FileMissing);
 }
+
+TEST(Config, LockStepClockNeedsTheSimulatorsSocket) {
+  const std::string base = R"(
+vehicle: {autopilot: px4}
+origin: {lat_deg: 40.82, lon_deg: -96.70, height_m: 350}
+camera: {corner_sigma_px: 0.3}
+)";
+  auto rt = parse_config(base + "devices: {autopilot: \"udp:0.0.0.0:14540\"}\n");
+  ASSERT_TRUE(rt) << rt.error().message;
+  EXPECT_FALSE(rt->sim_clock);  // real time unless asked
+  EXPECT_DOUBLE_EQ(rt->camera_corner_sigma_px, 0.3);
+  auto sim = parse_config(base +
+                          "devices: {autopilot: \"udp:0.0.0.0:14540\", clock: "
+                          "\"udp:127.0.0.1:24818:127.0.0.1:24819\"}\nloop: {clock: sim}\n");
+  ASSERT_TRUE(sim) << sim.error().message;
+  EXPECT_TRUE(sim->sim_clock);
+  EXPECT_EQ(sim->dev_clock, "udp:127.0.0.1:24818:127.0.0.1:24819");
+  const auto no_dev =
+      err(base + "devices: {autopilot: \"udp:0.0.0.0:14540\"}\nloop: {clock: sim}\n");
+  EXPECT_EQ(no_dev.code, ConfigErrc::BadType);
+  EXPECT_NE(no_dev.message.find("devices.clock"), std::string::npos) << no_dev.message;
+  EXPECT_EQ(err(base + "devices: {autopilot: \"udp:0.0.0.0:14540\"}\nloop: {clock: wall}\n").code,
+            ConfigErrc::OutOfRange);
+}
