@@ -112,8 +112,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   srv->add_flag("--realtime", so.realtime, "real time on CLOCK_MONOTONIC instead of lock-step");
   srv->add_option("--start-at-s", so.start_at_s,
-                  "send the operator's start at this simulated time (default: the scenario's "
-                  "handover_s; < 0: never)");
+                  "send the operator's start at this simulated time (default: 1 s before the "
+                  "scenario's handover_s, so OFFBOARD engages at it; < 0: never)");
   srv->add_option("--origin", origin, "NED origin: LAT_DEG LON_DEG H_M")->expected(3);
   srv->add_option("--write-config", so.write_config,
                   "write dock_onboard's config for this scenario and these ports");

@@ -342,7 +342,8 @@ int serve(const ServeOptions& o) {
   }
   const micros_t t0 = app::monotonic_us();
   const micros_t t_end = from_seconds(o.duration_s);
-  const double start_at_s = std::isnan(o.start_at_s) ? s.mission.handover_s : o.start_at_s;
+  const double start_at_s =
+      std::isnan(o.start_at_s) ? std::max(0.0, s.mission.handover_s - kEngageLeadS) : o.start_at_s;
   const micros_t t_start_cmd =
       start_at_s >= 0.0 ? from_seconds(start_at_s) : std::numeric_limits<micros_t>::max();
   bool start_sent = false;

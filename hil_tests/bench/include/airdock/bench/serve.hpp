@@ -24,8 +24,8 @@
 // truth_log: t_us on the companion's clock, follower position/velocity (NED m, m/s), bar, gate
 // point (NED m) - the truth to set beside dock_onboard's per-tick CSV (same t_us in lock-step).
 // A crash (prop strike, or ground contact faster than 0.5 m/s: run_trial's test) is reported.
-// Returns the process exit status: 0 the gate captured the bar (no crash), 1 it did not, 2 bad options or
-// scenario, 3 a socket cannot be opened, 4 the companion never came or went silent.
+// Returns the process exit status: 0 the gate captured the bar (no crash), 1 it did not, 2 bad
+// options or scenario, 3 a socket cannot be opened, 4 the companion never came or went silent.
 #pragma once
 
 #include <limits>
@@ -39,13 +39,17 @@ struct ServeOptions {
   int base_port = 24800;
   double origin_lat_deg = 40.82, origin_lon_deg = -96.70, origin_h_m = 350.0;
   bool realtime = false;
-  // The operator's "start" (simulated time): NaN = the scenario's handover_s (when the bench's
-  // pilot hands over); < 0: never.
+  // The operator's "start" (simulated time): NaN = kEngageLeadS before the scenario's handover_s,
+  // so that OFFBOARD engages when the in-process bench's pilot hands over; < 0: never.
   double start_at_s = std::numeric_limits<double>::quiet_NaN();
   std::string write_config;  // "" = none; else dock_onboard YAML (+ <stem>-camera.yaml)
   bool config_only = false;  // write the config and return
   std::string truth_log;     // "" = none; else the world's truth at 100 Hz (CSV, header line)
 };
+
+// dock_onboard's time from "start" to OFFBOARD engaged: PX4's 0.5 s of setpoint stream, then
+// DO_SET_MODE, its ack and the heartbeat that shows the mode (measured: 1.01 s in lock-step).
+constexpr double kEngageLeadS = 1.0;
 
 int serve(const ServeOptions& o);
 
