@@ -144,7 +144,7 @@ class CameraThread {
 // is an error (the caller exits 4).
 class SimLink {
  public:
-  static constexpr int kSilentMs = 10'000;
+  static constexpr int kSilentMs = 10'000, kPollMs = 100;
   struct Input {
     app::SimChannel ch;
     micros_t t_us;
@@ -163,20 +163,24 @@ class SimLink {
       std::optional<app::SimTick> tick;
       // Before the first tick the ack is the hello, repeated until a simulator answers.
       const bool hello = g_sim_now_us == app::kSimHello;
+      // The ack is sent once (a stray datagram on the clock port must not repeat it); the hello
+      // every 100 ms until a simulator answers. SIGINT/SIGTERM end the wait (the loop then ends).
+      bool acked = false;
       for (int waited_ms = 0; !tick;) {
-        if (waited_ms == 0 || hello) {
+        if (!acked || hello) {
           if (!send_ack(g_sim_now_us, deadline_us) && !hello) {
             err = "cannot write to the simulator's clock socket";
             return false;
           }
+          acked = true;
         }
-        const int wait_ms = hello ? 100 : kSilentMs;
-        auto n = clock_.read(buf_, wait_ms);
+        auto n = clock_.read(buf_, kPollMs);
         if (n && *n > 0) {
           tick = app::decode_sim_tick({buf_.data(), *n});
           continue;
         }
-        waited_ms += wait_ms;
+        if (g_stop) return true;
+        waited_ms += kPollMs;
         if (waited_ms >= kSilentMs) {
           err = "the simulator's clock is silent";
           return false;
