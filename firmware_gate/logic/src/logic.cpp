@@ -175,6 +175,20 @@ class Stepper {
     fc.freeze_above_n = cfg_.threshold_n;
     fc.hold_baseline = s_.terminal;
     s_.filtered_n = s_.filter.update(s_.force_n, dt_s, fc);
+    if (s_.state == State::kArmed && !s_.terminal) {
+      // Envelope of the median force (tared, before the baseline: a slow alias of the
+      // vibration or a manoeuvre load widens it, so it is conservative): each side follows the
+      // signal at once outwards and relaxes towards it with vib_decay_s.
+      const float x = s_.filter.median_n();
+      float k = cfg_.vib_decay_s > 0.0f ? dt_s / cfg_.vib_decay_s : 1.0f;
+      if (k > 1.0f) k = 1.0f;
+      s_.env_hi_n = x > s_.env_hi_n ? x : s_.env_hi_n + (x - s_.env_hi_n) * k;
+      s_.env_lo_n = x < s_.env_lo_n ? x : s_.env_lo_n + (x - s_.env_lo_n) * k;
+      float th = cfg_.terminal_vib_factor * (s_.env_hi_n - s_.env_lo_n);
+      if (th > cfg_.terminal_threshold_n) th = cfg_.terminal_threshold_n;
+      if (th < cfg_.terminal_threshold_min_n) th = cfg_.terminal_threshold_min_n;
+      s_.terminal_threshold_n = th;
+    }
   }
 
   // Terminal mode: ARMED, and the latest heartbeat carried the flag and is fresh. Evaluated
@@ -203,6 +217,13 @@ class Stepper {
     s_.filter.reset();
     s_.over_count = 0;
     s_.terminal_over_count = 0;
+    // Until the gate has measured the vibration, the terminal path uses its full threshold.
+    const float half = cfg_.terminal_vib_factor > 0.0f
+                           ? 0.5f * cfg_.terminal_threshold_n / cfg_.terminal_vib_factor
+                           : 0.0f;
+    s_.env_hi_n = half;
+    s_.env_lo_n = -half;
+    s_.terminal_threshold_n = cfg_.terminal_threshold_n;
     return true;
   }
 
@@ -329,7 +350,7 @@ class Stepper {
         } else {
           s_.over_count = 0;
         }
-        if (s_.terminal && s_.filtered_n >= cfg_.terminal_threshold_n) {
+        if (s_.terminal && s_.filtered_n >= s_.terminal_threshold_n) {
           if (s_.terminal_over_count < 0xFF) ++s_.terminal_over_count;
         } else {
           s_.terminal_over_count = 0;

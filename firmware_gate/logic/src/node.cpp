@@ -13,8 +13,10 @@ static_assert(kHeartbeatTerminalRise ==
 void config_from_params(const gc::ParamValues& p, Config& c) {
   c.threshold_n = static_cast<float>(p.get(ParamIndex::ContactThreshold_mN)) * 1.0e-3f;
   c.debounce_samples = static_cast<std::uint8_t>(p.get(ParamIndex::DebounceSamples));
-  // Terminal-rise threshold: half the contact threshold (1 N by default; docs/gate.md).
+  // Terminal-rise threshold: at most half the contact threshold (1 N by default), at least a
+  // quarter (0.5 N), by the measured vibration in between (docs/gate.md).
   c.terminal_threshold_n = 0.5f * c.threshold_n;
+  c.terminal_threshold_min_n = 0.25f * c.threshold_n;
   // The filter's only tunable corner is the manoeuvre-load baseline (the contact path is a
   // median of three, fixed at one sample of delay): tau = 1 / (2 pi f_c).
   const float fc_hz = static_cast<float>(p.get(ParamIndex::FilterCutoff_dHz)) * 0.1f;

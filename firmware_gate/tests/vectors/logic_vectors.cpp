@@ -593,19 +593,24 @@ void no_false_close_fast_adc(VectorCtx& ctx) {
 // manoeuvre loads in the straight constant-velocity rise: the tracking loop's corrections,
 // +-1 m/s^2 at 1-2 Hz on a 0.2 kg effective arm = +-0.2 N (the bench's arm is 0.03 kg).
 struct TerminalTrace {
-  explicit TerminalTrace(std::uint32_t seed, float vib_amp_n = 0.6f) : rng{seed}, vib(vib_amp_n) {
+  // vib_hz_n > 0: that blade-pass frequency (the bench's world: 110 Hz) instead of 150-180 Hz.
+  explicit TerminalTrace(std::uint32_t seed, float vib_amp_n = 0.6f, float residual_n = 0.2f,
+                         float vib_hz_n = 0.0f)
+      : rng{seed}, vib(vib_amp_n), res(residual_n) {
     vib_hz = 150.0f + 30.0f * rng.uniform();
+    if (vib_hz_n > 0.0f) vib_hz = vib_hz_n + 2.0f * rng.uniform();
     f1 = 1.5f + 0.5f * rng.uniform();
   }
   XorShift rng;
   float vib;
+  float res;
   float vib_hz, f1;
   float at(micros_t t_us) {
     const float t = static_cast<float>(t_us % 100'000'000) * 1.0e-6f;
     constexpr float kTwoPi = 6.2831853f;
     const float v =
         vib * std::sin(kTwoPi * vib_hz * t) * (0.8f + 0.2f * std::sin(kTwoPi * 0.7f * t));
-    const float residual = 0.2f * std::sin(kTwoPi * f1 * t);
+    const float residual = res * std::sin(kTwoPi * f1 * t);
     const float noise = 0.03f * (rng.uniform() + rng.uniform() + rng.uniform());
     return v + residual + noise;
   }
@@ -749,6 +754,62 @@ void terminal_mode_ends_with_flag_or_heartbeat(VectorCtx& ctx) {
   GV_CHECK(b.now_us - silent_at >= static_cast<micros_t>(b.cfg.terminal_hold_us) - 13'000);
 }
 
+// The terminal threshold follows the vibration measured while ARMED: 1 N right after the tare
+// and on a rough airframe (0.6 N after the median), down to ~2.5 x the peak on a quiet one
+// (the bench's world: 0.3 N at 110 Hz at hover, a 0.03 kg arm: +-0.03 N of residual loads), never
+// below 0.5 N, frozen in the rise. There a 0.9 N touch for 60 ms is caught (the normal path and a
+// 1 N terminal path miss it), and 20 s of the rise over the same airframe never close.
+void terminal_threshold_adapts_to_vibration(VectorCtx& ctx) {
+  {
+    Bench b(ctx);
+    GV_CHECK(b.to_armed());
+    GV_CHECK(b.s.terminal_threshold_n == b.cfg.terminal_threshold_n);
+    TerminalTrace rough(99u, 0.6f, 0.2f);
+    const micros_t t0 = b.now_us;
+    while (b.now_us - t0 < 3'000'000) {
+      b.force_n = rough.at(b.now_us - t0);
+      b.tick();
+    }
+    GV_CHECK(b.s.terminal_threshold_n == b.cfg.terminal_threshold_n);  // rough: stays at 1 N
+  }
+  for (int with_flag = 0; with_flag <= 1; ++with_flag) {
+    for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+      Bench b(ctx);
+      GV_CHECK(b.to_armed());
+      TerminalTrace quiet(seed * 4099u, 0.3f, 0.03f, 110.0f);
+      const micros_t t0 = b.now_us;
+      while (b.now_us - t0 < 3'000'000) {  // hover and approach before the rise
+        b.force_n = quiet.at(b.now_us - t0);
+        b.tick();
+      }
+      const float th = b.s.terminal_threshold_n;
+      GV_CHECK(th < 0.9f);
+      GV_CHECK(th >= b.cfg.terminal_threshold_min_n);
+      if (with_flag == 1) b.set_hb_flags(kHeartbeatTerminalRise);
+      const micros_t rise_at = b.now_us;
+      const micros_t touch_at = rise_at + 20'000'000 + 3'000 * seed;
+      while (b.now_us - rise_at < 20'300'000 && b.s.state == State::kArmed) {
+        float f = quiet.at(b.now_us - t0);
+        if (b.now_us >= touch_at && b.now_us < touch_at + 60'000) {
+          f += 0.9f * std::sin(3.14159265f * static_cast<float>(b.now_us - touch_at) / 60'000.0f);
+        }
+        b.force_n = f;
+        b.tick();
+        if (b.now_us < touch_at) GV_CHECK(b.log.count(EventType::kContact) == 0);
+      }
+      if (with_flag == 0) {
+        GV_CHECK(b.log.count(EventType::kContact) == 0);
+      } else {
+        GV_CHECK(b.s.terminal_threshold_n == th);  // frozen in the rise
+        const Event* c = b.log.find(EventType::kContact);
+        GV_CHECK(c != nullptr);
+        GV_CHECK(c->t_us >= touch_at);
+        GV_CHECK(c->t_us - touch_at <= 60'000 + 12'500);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 const Vector kVectors[] = {
@@ -776,6 +837,7 @@ const Vector kVectors[] = {
     {"terminal_light_touch_detected", terminal_light_touch_detected},
     {"terminal_no_false_close", terminal_no_false_close},
     {"terminal_mode_ends_with_flag_or_heartbeat", terminal_mode_ends_with_flag_or_heartbeat},
+    {"terminal_threshold_adapts_to_vibration", terminal_threshold_adapts_to_vibration},
 };
 const std::size_t kNumVectors = sizeof(kVectors) / sizeof(kVectors[0]);
 

@@ -23,7 +23,8 @@
 //    so the gauge sees no manoeuvre load: the filter's baseline is held at its value from the
 //    start of the rise, and a second path declares contact when the filtered force is >=
 //    terminal_threshold_n for terminal_debounce_samples samples (a median of three above it
-//    means two raw samples agree). It catches a slow, growing push (the baseline cannot follow
+//    means two raw samples agree); that threshold adapts to the vibration measured while ARMED
+//    (Config::terminal_vib_factor). It catches a slow, growing push (the baseline cannot follow
 //    it) and a light touch (a 1-2 N bounce of the light bar). The terminal mode ends with the
 //    flag, with the heartbeat's freshness, or on leaving ARMED; the normal path runs throughout.
 //  - CLOSING: CLOSED after the travel time (travel_time_us plus one PWM period, the time the
@@ -118,6 +119,16 @@ struct Config {
   // floor reach 1.4-5 N (bench), the stalled push grows by ~4.5 N/s.
   float terminal_threshold_n = 1.0f;
   std::uint8_t terminal_debounce_samples = 1;
+  // The terminal threshold comes down to terminal_vib_factor x the peak-to-peak envelope of
+  // the (median-filtered, tared) force the gate has seen while ARMED (envelope relaxing with
+  // vib_decay_s, set to the full threshold at tare, frozen in the rise), never below
+  // terminal_threshold_min_n. The held baseline lies inside that envelope, so in the rise
+  // vibration and loads of the same size stay below 1/factor of the threshold. A quiet
+  // airframe (the bench's world: ~0.3 N peak-to-peak after the median) gets 0.5 N, a rough one
+  // (0.6 N vibration, manoeuvre loads) keeps 1 N.
+  float terminal_threshold_min_n = 0.5f;
+  float terminal_vib_factor = 1.5f;
+  float vib_decay_s = 2.0f;
   // The flag counts only this long after the heartbeat that carried it (10 Hz heartbeat: two
   // periods and some bus delay); a lost "rise over" heartbeat cannot keep the gate sensitive.
   std::uint32_t terminal_hold_us = 250'000;
@@ -227,7 +238,10 @@ struct GateState {
   bool terminal_flag = false;
   micros_t terminal_hb_us = 0;
   std::uint8_t terminal_over_count = 0;
-  std::uint8_t contact_path = 0;  // 1: normal threshold, 2: terminal path (last contact)
+  float env_hi_n = 0.0f;  // envelope of the median force while ARMED, not terminal (N)
+  float env_lo_n = 0.0f;
+  float terminal_threshold_n = 0.0f;  // the terminal path's threshold now (see Config)
+  std::uint8_t contact_path = 0;      // 1: normal threshold, 2: terminal path (last contact)
   // Closing / closed.
   micros_t contact_us = 0;
   micros_t closed_us = 0;
