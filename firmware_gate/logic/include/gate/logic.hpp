@@ -114,9 +114,8 @@ struct Config {
   float threshold_n = 2.0f;
   std::uint8_t debounce_samples = 2;  // consecutive samples >= threshold
   ForceFilterConfig filter{};
-  // Terminal-rise path (see ARMED above). 1 N: twice the worst hover vibration left after the
-  // median (0.3-0.6 N) plus noise, half the normal threshold; the light bar's bounces on the
-  // floor reach 1.4-5 N (bench), the stalled push grows by ~4.5 N/s.
+  // Terminal-rise path (see ARMED above): at most half the normal threshold; the light bar's
+  // bounces on the floor reach 1.4-5 N (bench), the stalled push grows by ~4.5 N/s.
   float terminal_threshold_n = 1.0f;
   std::uint8_t terminal_debounce_samples = 1;
   // The terminal threshold comes down to terminal_vib_factor x the peak-to-peak envelope of
