@@ -13,8 +13,9 @@ static_assert(kHeartbeatTerminalRise ==
 void config_from_params(const gc::ParamValues& p, Config& c) {
   c.threshold_n = static_cast<float>(p.get(ParamIndex::ContactThreshold_mN)) * 1.0e-3f;
   c.debounce_samples = static_cast<std::uint8_t>(p.get(ParamIndex::DebounceSamples));
-  // Terminal-rise threshold: at most half the contact threshold (1 N by default), at least a
-  // quarter (0.5 N), by the measured vibration in between (docs/gate.md).
+  // Terminal-rise threshold: at most half the contact threshold, at least a quarter (1.5 and
+  // 0.75 N with the parameter's default 3 N), by the measured vibration in between
+  // (docs/gate.md).
   c.terminal_threshold_n = 0.5f * c.threshold_n;
   c.terminal_threshold_min_n = 0.25f * c.threshold_n;
   // The filter's only tunable corner is the manoeuvre-load baseline (the contact path is a
