@@ -98,14 +98,20 @@ double body_bar_clearance(const Vec3& p_com_m, const Mat3& R_W_B, const Vec3& ba
   return std::min(c.disc_m, c.gate_m);
 }
 
-BodyClearance body_bar_clearances(const Vec3& p_com_m, const Mat3& R_W_B, const Vec3& bar_centre_m,
-                                  const Vec3& bar_axis, const BodyGeometry& b,
-                                  const GateGeometry& gate) {
+BodyClearance body_bar_clearances(const Vec3& p_com_m, const Mat3& R_W_B,
+                                  const Vec3& bar_centre_m, const Vec3& bar_axis,
+                                  const BodyGeometry& b, const GateGeometry& gate) {
   // Gate frame G in the body: x along the channel, y across, z down, origin at the gate floor.
   const Mat3 R_B_G = rot_z(-gate.gate_yaw_offset_rad);
+  // The walls run from the rim tops down to the rotor slab (the channel's sides, the gauge
+  // arm's mount and the frame under them): a bar beside the gate below the floor is as far from
+  // them as it is sideways, so dropping past it (retracing the rise) keeps the clearance.
+  const double col_bottom =
+      std::max(0.0, (b.rotor_centre_B_m.z() - b.rotor_half_thickness_m) - gate.r_gate_B_m.z());
   const double wall_half = 0.5 * (b.channel_outer_half_m - b.channel_inner_half_m);
   const double wall_y = 0.5 * (b.channel_outer_half_m + b.channel_inner_half_m);
-  const Vec3 wall_h(b.channel_half_length_m, wall_half, 0.5 * b.channel_depth_m);
+  const Vec3 wall_h(b.channel_half_length_m, wall_half, 0.5 * (col_bottom + b.channel_depth_m));
+  const double wall_z = 0.5 * (col_bottom - b.channel_depth_m);
   const Mat3 R_B_W = R_W_B.transpose();
   double disc = 1e300;
   double walls = 1e300;
@@ -113,20 +119,18 @@ BodyClearance body_bar_clearances(const Vec3& p_com_m, const Mat3& R_W_B, const 
   for (int i = -kN; i <= kN; ++i) {
     const Vec3 x_W = bar_centre_m + bar_axis * (b.bar_half_length_m * i / kN);
     const Vec3 q_B = R_B_W * (x_W - p_com_m);
-    disc =
-        std::min(disc, cyl_sd(q_B, b.rotor_centre_B_m, b.rotor_radius_m, b.rotor_half_thickness_m));
+    disc = std::min(disc, cyl_sd(q_B, b.rotor_centre_B_m, b.rotor_radius_m,
+                                 b.rotor_half_thickness_m));
     const Vec3 q_G = R_B_G.transpose() * (q_B - gate.r_gate_B_m);
-    // The walls. Between them below the rim tops (in the channel, or under the floor, which
-    // would be inside the airframe: the estimate is off there) only a sideways motion closes on
-    // a wall: the horizontal distance to the inner faces. Under a wall's own footprint, below
-    // the floor, the bar would be inside the frame: only the disc counts for it.
-    const bool in_column = std::abs(q_G.x()) < b.channel_half_length_m;
+    // Between the walls below the rim tops (in the channel; under the floor it would be inside
+    // the airframe: the estimate is off there) only a sideways motion closes on a wall.
     const double ay = std::abs(q_G.y());
-    if (in_column && ay < b.channel_inner_half_m && q_G.z() > -b.channel_depth_m) {
+    if (std::abs(q_G.x()) < b.channel_half_length_m && ay < b.channel_inner_half_m &&
+        q_G.z() > -b.channel_depth_m && q_G.z() < col_bottom) {
       walls = std::min(walls, b.channel_inner_half_m - ay);
-    } else if (!(in_column && ay < b.channel_outer_half_m && q_G.z() > 0.0)) {
-      walls = std::min(walls, box_sd(q_G, Vec3(0.0, wall_y, -0.5 * b.channel_depth_m), wall_h));
-      walls = std::min(walls, box_sd(q_G, Vec3(0.0, -wall_y, -0.5 * b.channel_depth_m), wall_h));
+    } else {
+      walls = std::min(walls, box_sd(q_G, Vec3(0.0, wall_y, wall_z), wall_h));
+      walls = std::min(walls, box_sd(q_G, Vec3(0.0, -wall_y, wall_z), wall_h));
     }
   }
   return BodyClearance{disc - b.bar_half_width_m, walls - b.bar_half_width_m};
@@ -479,6 +483,11 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
   // Stage 1 ends escape_drop_first_m below the bar's lowest point (or where it is, if lower).
   const double z1 = std::max(from.p_m.z(), (bar ? low : from.p_m.z()) + cfg_.escape_drop_first_m);
   const double z2 = std::max(z1, from.p_m.z() + cfg_.escape_drop_m);
+  // A follower still moving relative to the bar at the miss (rising into it, drifting across)
+  // cannot stop at once: the clearance may shrink by its braking distance at 2 m/s^2 plus 0.1 s
+  // of reaction (the primitive starts at zero jerk) and 5 mm, no more.
+  const double v_rel = (from.v_mps - bar_v).norm();
+  const double keepout_tol = 0.005 + v_rel * v_rel / (2.0 * 2.0) + 0.1 * v_rel;
   PlanError err = PlanError::kInputInfeasible;
   Plan best;
   double best_deficit = 0.0;
@@ -541,7 +550,7 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
       const double deficit =
           std::max(std::min(m, c0.disc_m) - cm.disc_m, std::min(m, c0.gate_m) - cm.gate_m);
       plan.keepout_m = std::min(cm.disc_m, cm.gate_m);
-      plan.keepout_ok = deficit <= 5e-3;  // 5 mm: the drift a velocity mismatch leaves
+      plan.keepout_ok = deficit <= keepout_tol;
       plan.p_gate_f_m = p2;
       plan.valid_until_us = plan.tf_us + cfg_.coast_us;
       if (plan.keepout_ok) {

@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+
+#include "test_util.hpp"
 
 namespace airdock::core {
 namespace {
@@ -281,6 +284,191 @@ TEST(Planner, BadInput) {
   EXPECT_EQ(pl.replan(0, lead), ReplanStatus::kNoPlan);
   const Plan h = pl.hold_plan(0, bad);
   EXPECT_TRUE(h.sample(1'000'000).p_m.allFinite());
+}
+
+// The body model: the bar resting on the gate floor, inside the channel, next to the disc; and
+// a tilt that lifts the disc's edge into a bar that is clear of a level disc.
+TEST(Planner, BodyBarClearanceOfTheDiscAndTheRims) {
+  const PlannerConfig cfg;  // gate along body x (offset 0), floor 0.15 m above the CoM
+  const BodyGeometry& b = cfg.body;
+  const Vec3 x(1, 0, 0);
+  const Mat3 I = Mat3::Identity();
+  const double floor_z = cfg.gate.r_gate_B_m.z();
+  // On the floor, centred: the walls' inner faces are opening/2 - w/2 away.
+  BodyClearance c =
+      body_bar_clearances(Vec3::Zero(), I, Vec3(0, 0, floor_z - 0.01), x, b, cfg.gate);
+  EXPECT_NEAR(c.gate_m, b.channel_inner_half_m - b.bar_half_width_m, 1e-9);
+  EXPECT_NEAR(c.disc_m,
+              -floor_z + 0.01 - (-b.rotor_centre_B_m.z() + b.rotor_half_thickness_m) -
+                  b.bar_half_width_m,
+              1e-9);
+  // 3 cm across: closer to one wall.
+  c = body_bar_clearances(Vec3::Zero(), I, Vec3(0, 0.03, floor_z - 0.01), x, b, cfg.gate);
+  EXPECT_NEAR(c.gate_m, b.channel_inner_half_m - 0.03 - b.bar_half_width_m, 1e-9);
+  // Resting on a rim top: touching.
+  c = body_bar_clearances(Vec3::Zero(), I,
+                          Vec3(0, 0.065, floor_z - b.channel_depth_m - b.bar_half_width_m), x, b,
+                          cfg.gate);
+  EXPECT_NEAR(c.gate_m, 0.0, 1e-9);
+  // In the rotor plane 0.2 m away: inside the disc.
+  EXPECT_LT(body_bar_clearance(Vec3::Zero(), I, Vec3(0, 0.2, b.rotor_centre_B_m.z()), x, b,
+                               cfg.gate),
+            0.0);
+  // 0.15 m above the CoM, 0.3 m to the side: clear of a level disc by 7 cm; a 0.3 rad roll one
+  // way lifts the disc's edge 0.3 sin(0.3) = 9 cm into it, the other way lowers it.
+  const Vec3 side_bar(0, 0.3, -0.15);
+  const double level = body_bar_clearances(Vec3::Zero(), I, side_bar, x, b, cfg.gate).disc_m;
+  EXPECT_NEAR(level, 0.15 - 0.07 - 0.01, 1e-9);
+  const Mat3 Rp = Eigen::AngleAxisd(0.3, Vec3::UnitX()).toRotationMatrix();
+  const Mat3 Rm = Eigen::AngleAxisd(-0.3, Vec3::UnitX()).toRotationMatrix();
+  const double cp = body_bar_clearances(Vec3::Zero(), Rp, side_bar, x, b, cfg.gate).disc_m;
+  const double cm = body_bar_clearances(Vec3::Zero(), Rm, side_bar, x, b, cfg.gate).disc_m;
+  EXPECT_LT(std::min(cp, cm), 0.0);
+  EXPECT_GT(std::max(cp, cm), level);
+}
+
+// The go-around never brings the rotor disc or the rims closer to the bar (its predicted path)
+// than the keep-out margin, or than they were at the miss, over a sampled set of miss
+// geometries (the bar in the channel, beside the gate up to 12 cm across with the gate from 6 cm
+// below to 6 cm above it, or above the rims; 15 cm along; rising up to 0.2 m/s and drifting
+// 0.1 m/s across; the bar moving 0-0.65 m/s), less the braking distance of that relative speed. The clearance is recomputed here from the
+// plan's reference (attitude from its acceleration) every 10 ms. A single diagonal back-off
+// (the previous design) violates it in most of the same geometries.
+TEST(Planner, GoAroundKeepsTheRotorDiscAndRimsClearOfTheBar) {
+  test::Rng rng(7);
+  int n_ok = 0, n_diag_bad = 0;
+  double worst = 1e9;
+  const int n = 150;
+  for (int i = 0; i < n; ++i) {
+    Planner pl;
+    const double bar_yaw = std::numbers::pi / 2;  // bar along east, moving east
+    pl.set_bar_yaw(bar_yaw);
+    FakeLeader lead;
+    lead.v = Vec3(0.0, rng.uni(0.0, 0.65), 0.0);
+    const airdock::micros_t t = 8'000'000;
+    const LeaderPrediction bar = *lead.predict(t);
+    // Physically possible geometries: the bar in the channel (on or above the floor), beside
+    // the gate (outside its walls, from 6 cm above to 6 cm below the floor) or above the rims.
+    const BodyGeometry& bg = pl.config().body;
+    const double w = bg.bar_half_width_m;
+    double gate_above = 0.0, across = 0.0;  // gate point above the bar; bar across the gate
+    const double side = rng.uni(0.0, 1.0) < 0.5 ? -1.0 : 1.0;
+    switch (i % 3) {
+      case 0:
+        across = rng.uni(-(bg.channel_inner_half_m - w), bg.channel_inner_half_m - w);
+        gate_above = rng.uni(-0.06, -w);
+        break;
+      case 1:
+        across = side * rng.uni(bg.channel_outer_half_m + w + 0.002, 0.12);
+        gate_above = rng.uni(-0.06, 0.06);
+        break;
+      default:
+        across = rng.uni(-0.12, 0.12);
+        gate_above = rng.uni(-0.10, -(bg.channel_depth_m + w));
+        break;
+    }
+    const Vec3 off(across, rng.uni(-0.15, 0.15), 0.0);
+    RefState from = hover_at(bar.p_m + off + Vec3(0, 0, -pl.config().gate.r_gate_B_m.z()) -
+                                 Vec3(0, 0, gate_above),
+                             bar_yaw);
+    from.v_mps = bar.v_mps + Vec3(rng.uni(-0.1, 0.1), 0.0, -rng.uni(0.0, 0.2));
+    auto e = pl.plan_escape(t, from, lead);
+    ASSERT_TRUE(e) << to_string(e.error());
+    n_ok += e->keepout_ok;
+    const Vec3 axis(std::cos(bar_yaw), std::sin(bar_yaw), 0.0);
+    auto clearance = [&](const RefState& r, airdock::micros_t ti) {
+      const Mat3 R = attitude_for_force(r.a_mps2 - gravity_ned(), r.yaw_rad);
+      return body_bar_clearances(r.p_m, R, lead.predict(ti)->p_m, axis, pl.config().body,
+                                 pl.config().gate);
+    };
+    const BodyClearance c0 = clearance(e->sample(t), t);
+    const double m = pl.config().escape_keepout_m;
+    double deficit = -1e9;
+    for (double tau = 0.0; tau <= e->duration_s(); tau += 0.01) {
+      const airdock::micros_t ti = t + airdock::from_seconds(tau);
+      const BodyClearance c = clearance(e->sample(ti), ti);
+      deficit = std::max({deficit, std::min(m, c0.disc_m) - c.disc_m,
+                          std::min(m, c0.gate_m) - c.gate_m});
+    }
+    worst = std::min(worst, -deficit);
+    // Less the braking distance of the relative velocity at the miss (it cannot stop at once).
+    const double vr = (from.v_mps - bar.v_mps).norm();
+    const double tol = 0.006 + vr * vr / 4.0 + 0.1 * vr;
+    EXPECT_LE(deficit, tol) << "geometry " << i;
+    // The previous design: one primitive straight to the back-off point in 2 s.
+    const Vec3 target = e->sample(e->tf_us).p_m;
+    auto diag = min_jerk_full(from.p_m, from.v_mps, from.a_mps2, target, Vec3::Zero(),
+                              Vec3::Zero(), 2.0);
+    ASSERT_TRUE(diag);
+    double diag_deficit = -1e9;
+    for (double tau = 0.0; tau <= 2.0; tau += 0.01) {
+      const airdock::micros_t ti = t + airdock::from_seconds(tau);
+      RefState r = diag->sample(tau);
+      r.yaw_rad = bar_yaw;
+      const BodyClearance c = clearance(r, ti);
+      diag_deficit = std::max({diag_deficit, std::min(m, c0.disc_m) - c.disc_m,
+                               std::min(m, c0.gate_m) - c.gate_m});
+    }
+    n_diag_bad += diag_deficit > tol;
+  }
+  EXPECT_EQ(n_ok, n);
+  EXPECT_GT(n_diag_bad, n / 2);
+  std::printf("go-around keep-out: %d/%d clear (largest shrink %.4f m); diagonal back-off "
+              "violates %d/%d\n",
+              n_ok, n, -worst, n_diag_bad, n);
+}
+
+// The approach's keep-out: a primitive that brakes hard next to the bar tilts the disc's edge
+// up into it; with the keep-out the plan is refused, without it accepted.
+TEST(Planner, ApproachKeepsTheRotorDiscUnderTheBarsPath) {
+  FakeLeader lead;
+  lead.v = Vec3(0.0, 0.5, 0.0);
+  PlannerConfig off_cfg;
+  off_cfg.approach_keepout_m = 0.0;
+  Planner off(off_cfg);
+  off.set_bar_yaw(std::numbers::pi / 2);
+  Planner on;
+  on.set_bar_yaw(std::numbers::pi / 2);
+  const airdock::micros_t t0 = 2'000'000;
+  const LeaderPrediction bar = *lead.predict(t0);
+  // Just under the bar's height (the gate 3 cm below it), 0.6 m across, flying at it.
+  RefState from = hover_at(bar.p_m + Vec3(0.6, 0.0, 0.18), std::numbers::pi / 2);
+  from.v_mps = Vec3(-2.0, 0.5, 0.0);
+  int refused = 0;
+  for (double T : {2.6, 3.0, 3.5, 4.0}) {
+    const airdock::micros_t tf = t0 + airdock::from_seconds(T);
+    auto p_off = off.build_approach(t0, tf, from, lead);
+    if (!p_off) continue;
+    const double c = on.min_keepout(*p_off, 0.0, p_off->prim.T_s, lead).disc_m;
+    auto p_on = on.build_approach(t0, tf, from, lead);
+    if (c < on.config().approach_keepout_m - 1e-3) {
+      ASSERT_FALSE(p_on) << T;
+      EXPECT_EQ(p_on.error(), PlanError::kPositionInfeasible);
+      ++refused;
+    } else {
+      EXPECT_TRUE(p_on) << T;
+    }
+  }
+  EXPECT_GT(refused, 0);
+}
+
+// A retry searches its own horizon range, whatever the first attempt's (fixed) horizon was.
+TEST(Planner, RetrySearchesTheRetryHorizons) {
+  PlannerConfig cfg;
+  cfg.T_min_s = cfg.T_max_s = 9.5;  // the paper's fixed horizon
+  cfg.n_candidates = 1;
+  cfg.sigma_across_max_m = cfg.sigma_along_max_m = cfg.sigma_vert_max_m = 1e3;
+  Planner pl(cfg);
+  pl.set_bar_yaw(std::numbers::pi / 2);
+  FakeLeader lead;
+  const RefState from = hover_at(Vec3(8, -1, -4), std::numbers::pi / 2);
+  auto first = pl.search_horizon(0, from, lead);
+  ASSERT_TRUE(first);
+  EXPECT_NEAR(first->T_s, 9.5, 1e-9);
+  auto retry = pl.search_horizon(0, from, lead, true);
+  ASSERT_TRUE(retry);
+  EXPECT_GE(retry->T_s, cfg.retry_T_min_s - 1e-9);
+  EXPECT_LE(retry->T_s, cfg.retry_T_max_s + 1e-9);
 }
 
 }  // namespace

@@ -36,7 +36,8 @@
 //   attitude the plan's acceleration asks for (thrust along a - g) and the bar's predicted position
 //   at every sample (escape_sample_s). The required clearance is min(margin, clearance at the
 //   plan's start [, at the approach primitive's end]): a plan may start with the bar in the channel
-//   (clearance 0) but never bring any part closer.
+//   (clearance 0) but never bring any part closer (escapes: per solid, less the braking
+//   distance of the follower's velocity relative to the bar).
 // Position constraints of approach plans: the ground (ground_d_m - ground_clearance_m), the
 // geofence planes (including the zipline's poles and string, given by the caller), the
 // keep-out above the bar's path (the gate point may not rise above the bar's highest predicted
@@ -147,16 +148,18 @@ struct PlannerConfig {
   // Stage 1 (drop): the CoM ends this far below the bar's lowest predicted point: the rims' top
   // is 0.20 m above the CoM, the disc's edge rises 0.35 sin(tilt) at the tilt of stage 2.
   double escape_drop_first_m = 0.45;
-  std::vector<double> escape_drop_T_s{0.8, 1.0, 1.3, 1.8};
+  std::vector<double> escape_drop_T_s{0.6, 0.8, 1.0, 1.3, 1.8};
   // Body keep-out: clearance of the bar to the rotor disc / gate (see body_bar_clearance).
   BodyGeometry body{};
   double escape_keepout_m = 0.06;  // the bench's vertical tracking + prediction error ~ 5 cm
   // Rotor disc vs the bar over the approach primitive (before the terminal rise).
   double approach_keepout_m = 0.06;
   double keepout_sample_s = 0.02;
-  // Retry horizons (attempt >= 2): searched over this range, shortest feasible first.
-  double retry_T_min_s = 4.0;
-  double retry_T_max_s = 7.0;
+  // Retry horizons (attempt >= 2): searched over this range, shortest feasible first. Bench
+  // (Monte Carlo 200): retry_T_min 4 s docks 118, 5 s 126, 6 s 122 (the third attempt no
+  // longer fits the 45 s trial).
+  double retry_T_min_s = 5.0;
+  double retry_T_max_s = 8.0;
   int retry_n_candidates = 31;
 };
 
@@ -197,9 +200,10 @@ Mat3 attitude_for_force(const Vec3& f_mps2, double yaw_rad);
 
 // Signed clearance (m) between the bar and the vehicle's body (rotor disc, gate walls) for a CoM
 // at p_com with attitude R_W_B: the smallest distance from the bar's axis (sampled along its
-// length) to those solids minus the bar's half width; < 0 when they intersect. The gate floor
-// is not a keep-out (the bar is meant to rest on it); a bar point under the floor inside the
-// channel's footprint is checked against the disc only (it cannot be there: estimate error).
+// length) to those solids minus the bar's half width; < 0 when they intersect. The walls run
+// from the rim tops down to the rotor slab (the frame under them); between them (in the channel,
+// or under the floor, where the bar cannot be: estimate error) the clearance is the sideways
+// distance to their inner faces. The gate floor is no keep-out (the bar is meant to rest on it).
 // bar_axis: unit vector along the bar (world). The gate channel lies along
 // rot_z(-gate.gate_yaw_offset_rad) * x_B, its floor at gate.r_gate_B_m.
 double body_bar_clearance(const Vec3& p_com_m, const Mat3& R_W_B, const Vec3& bar_centre_m,
