@@ -98,9 +98,9 @@ double body_bar_clearance(const Vec3& p_com_m, const Mat3& R_W_B, const Vec3& ba
   return std::min(c.disc_m, c.gate_m);
 }
 
-BodyClearance body_bar_clearances(const Vec3& p_com_m, const Mat3& R_W_B,
-                                  const Vec3& bar_centre_m, const Vec3& bar_axis,
-                                  const BodyGeometry& b, const GateGeometry& gate) {
+BodyClearance body_bar_clearances(const Vec3& p_com_m, const Mat3& R_W_B, const Vec3& bar_centre_m,
+                                  const Vec3& bar_axis, const BodyGeometry& b,
+                                  const GateGeometry& gate) {
   // Gate frame G in the body: x along the channel, y across, z down, origin at the gate floor.
   const Mat3 R_B_G = rot_z(-gate.gate_yaw_offset_rad);
   // The walls run from the rim tops down to the rotor slab (the channel's sides, the gauge
@@ -119,8 +119,8 @@ BodyClearance body_bar_clearances(const Vec3& p_com_m, const Mat3& R_W_B,
   for (int i = -kN; i <= kN; ++i) {
     const Vec3 x_W = bar_centre_m + bar_axis * (b.bar_half_length_m * i / kN);
     const Vec3 q_B = R_B_W * (x_W - p_com_m);
-    disc = std::min(disc, cyl_sd(q_B, b.rotor_centre_B_m, b.rotor_radius_m,
-                                 b.rotor_half_thickness_m));
+    disc =
+        std::min(disc, cyl_sd(q_B, b.rotor_centre_B_m, b.rotor_radius_m, b.rotor_half_thickness_m));
     const Vec3 q_G = R_B_G.transpose() * (q_B - gate.r_gate_B_m);
     // Between the walls below the rim tops (in the channel; under the floor it would be inside
     // the airframe: the estimate is off there) only a sideways motion closes on a wall.
@@ -457,8 +457,11 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
   off.z() = 0.0;
   off -= path * path.dot(off);
   Vec3 away = off.norm() > 0.05 ? Vec3(off.normalized()) : Vec3(-path.y(), path.x(), 0.0);
-  // Also fall back behind the bar: relative to it the follower drops back along -path.
-  away = (away - 0.5 * path).normalized();
+  // And ahead along the bar's travel (45 deg): the bar then comes towards the follower while it
+  // re-observes (the tag stays in the camera's view, the retry intercepts it head-on). Bench,
+  // Monte Carlo 200: behind (-0.5 path) 126 docked, across only 134, +0.5 path 139, +1.0 143
+  // (500 trials: +0.5 337, +1.0 341).
+  away = (away + 1.0 * path).normalized();
   // Bar heights over the next seconds: highest (for the plane the CoM stays under) and lowest
   // (stage 1 drops below it).
   double top = bar ? bar_p.z() : from.p_m.z();
@@ -472,16 +475,21 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
   }
   // The CoM stays below the bar's path (never over it); never asks more than where it is now.
   // A follower that was rising into the bar cannot stop at once: the bound above it allows
-  // the braking climb v_up^2 / (2 * 2 m/s^2) + 2 cm (else a miss after the terminal rise has
-  // no feasible escape), but never more than the bar's height + clearance allows anyway.
+  // the braking climb v_up^2 / (2 * 2 m/s^2) + 0.1 s v_up + 2 cm (else a miss after the
+  // terminal rise has no feasible escape), but never more than the bar's height + clearance
+  // allows anyway.
   const double v_up = std::max(0.0, -from.v_mps.z());
-  const double brake_climb_m = v_up * v_up / (2.0 * 2.0) + 0.02;
+  const double brake_climb_m = v_up * v_up / (2.0 * 2.0) + 0.1 * v_up + 0.02;
   const double under_d = std::min(top + cfg_.escape_clearance_m, from.p_m.z() - brake_climb_m);
   const HalfPlane ground{Vec3(0.0, 0.0, cfg_.ground_d_m - cfg_.ground_clearance_m),
                          Vec3(0.0, 0.0, -1.0)};
   const HalfPlane under{Vec3(0.0, 0.0, under_d), Vec3(0.0, 0.0, 1.0)};
   // Stage 1 ends escape_drop_first_m below the bar's lowest point (or where it is, if lower).
-  const double z1 = std::max(from.p_m.z(), (bar ? low : from.p_m.z()) + cfg_.escape_drop_first_m);
+  // Never more than the whole go-around's drop: a bar predicted to fall further (a leader
+  // estimate that jumped) would make every candidate infeasible and leave only the hold.
+  const double z1 =
+      std::min(std::max(from.p_m.z(), (bar ? low : from.p_m.z()) + cfg_.escape_drop_first_m),
+               from.p_m.z() + std::max(cfg_.escape_drop_m, cfg_.escape_drop_first_m));
   const double z2 = std::max(z1, from.p_m.z() + cfg_.escape_drop_m);
   // A follower still moving relative to the bar at the miss (rising into it, drifting across)
   // cannot stop at once: the clearance may shrink by its braking distance at 2 m/s^2 plus 0.1 s

@@ -233,6 +233,8 @@ TEST(Planner, GoAroundStaysUnderTheBarsPathAndStops) {
   const Vec3 end = e->sample(e->tf_us).p_m;
   EXPECT_GT(end.z(), from.p_m.z() + 0.9);
   EXPECT_GT(std::abs(end.x() - bar.p_m.x()), 1.0);
+  // Ahead along the bar's travel (east): the bar comes towards it while it re-observes.
+  EXPECT_GT(end.y() - bar.p_m.y(), 1.0);
   EXPECT_TRUE(pl.current().escape);
   EXPECT_TRUE(pl.current().valid(e->tf_us));
 }
@@ -298,10 +300,10 @@ TEST(Planner, BodyBarClearanceOfTheDiscAndTheRims) {
   BodyClearance c =
       body_bar_clearances(Vec3::Zero(), I, Vec3(0, 0, floor_z - 0.01), x, b, cfg.gate);
   EXPECT_NEAR(c.gate_m, b.channel_inner_half_m - b.bar_half_width_m, 1e-9);
-  EXPECT_NEAR(c.disc_m,
-              -floor_z + 0.01 - (-b.rotor_centre_B_m.z() + b.rotor_half_thickness_m) -
-                  b.bar_half_width_m,
-              1e-9);
+  EXPECT_NEAR(
+      c.disc_m,
+      -floor_z + 0.01 - (-b.rotor_centre_B_m.z() + b.rotor_half_thickness_m) - b.bar_half_width_m,
+      1e-9);
   // 3 cm across: closer to one wall.
   c = body_bar_clearances(Vec3::Zero(), I, Vec3(0, 0.03, floor_z - 0.01), x, b, cfg.gate);
   EXPECT_NEAR(c.gate_m, b.channel_inner_half_m - 0.03 - b.bar_half_width_m, 1e-9);
@@ -311,9 +313,9 @@ TEST(Planner, BodyBarClearanceOfTheDiscAndTheRims) {
                           cfg.gate);
   EXPECT_NEAR(c.gate_m, 0.0, 1e-9);
   // In the rotor plane 0.2 m away: inside the disc.
-  EXPECT_LT(body_bar_clearance(Vec3::Zero(), I, Vec3(0, 0.2, b.rotor_centre_B_m.z()), x, b,
-                               cfg.gate),
-            0.0);
+  EXPECT_LT(
+      body_bar_clearance(Vec3::Zero(), I, Vec3(0, 0.2, b.rotor_centre_B_m.z()), x, b, cfg.gate),
+      0.0);
   // 0.15 m above the CoM, 0.3 m to the side: clear of a level disc by 7 cm; a 0.3 rad roll one
   // way lifts the disc's edge 0.3 sin(0.3) = 9 cm into it, the other way lowers it.
   const Vec3 side_bar(0, 0.3, -0.15);
@@ -331,9 +333,9 @@ TEST(Planner, BodyBarClearanceOfTheDiscAndTheRims) {
 // than the keep-out margin, or than they were at the miss, over a sampled set of miss
 // geometries (the bar in the channel, beside the gate up to 12 cm across with the gate from 6 cm
 // below to 6 cm above it, or above the rims; 15 cm along; rising up to 0.2 m/s and drifting
-// 0.1 m/s across; the bar moving 0-0.65 m/s), less the braking distance of that relative speed. The clearance is recomputed here from the
-// plan's reference (attitude from its acceleration) every 10 ms. A single diagonal back-off
-// (the previous design) violates it in most of the same geometries.
+// 0.1 m/s across; the bar moving 0-0.65 m/s), less the braking distance of that relative speed. The
+// clearance is recomputed here from the plan's reference (attitude from its acceleration) every 10
+// ms. A single diagonal back-off (the previous design) violates it in most of the same geometries.
 TEST(Planner, GoAroundKeepsTheRotorDiscAndRimsClearOfTheBar) {
   test::Rng rng(7);
   int n_ok = 0, n_diag_bad = 0;
@@ -368,9 +370,9 @@ TEST(Planner, GoAroundKeepsTheRotorDiscAndRimsClearOfTheBar) {
         break;
     }
     const Vec3 off(across, rng.uni(-0.15, 0.15), 0.0);
-    RefState from = hover_at(bar.p_m + off + Vec3(0, 0, -pl.config().gate.r_gate_B_m.z()) -
-                                 Vec3(0, 0, gate_above),
-                             bar_yaw);
+    RefState from = hover_at(
+        bar.p_m + off + Vec3(0, 0, -pl.config().gate.r_gate_B_m.z()) - Vec3(0, 0, gate_above),
+        bar_yaw);
     from.v_mps = bar.v_mps + Vec3(rng.uni(-0.1, 0.1), 0.0, -rng.uni(0.0, 0.2));
     auto e = pl.plan_escape(t, from, lead);
     ASSERT_TRUE(e) << to_string(e.error());
@@ -387,8 +389,8 @@ TEST(Planner, GoAroundKeepsTheRotorDiscAndRimsClearOfTheBar) {
     for (double tau = 0.0; tau <= e->duration_s(); tau += 0.01) {
       const airdock::micros_t ti = t + airdock::from_seconds(tau);
       const BodyClearance c = clearance(e->sample(ti), ti);
-      deficit = std::max({deficit, std::min(m, c0.disc_m) - c.disc_m,
-                          std::min(m, c0.gate_m) - c.gate_m});
+      deficit =
+          std::max({deficit, std::min(m, c0.disc_m) - c.disc_m, std::min(m, c0.gate_m) - c.gate_m});
     }
     worst = std::min(worst, -deficit);
     // Less the braking distance of the relative velocity at the miss (it cannot stop at once).
@@ -397,8 +399,8 @@ TEST(Planner, GoAroundKeepsTheRotorDiscAndRimsClearOfTheBar) {
     EXPECT_LE(deficit, tol) << "geometry " << i;
     // The previous design: one primitive straight to the back-off point in 2 s.
     const Vec3 target = e->sample(e->tf_us).p_m;
-    auto diag = min_jerk_full(from.p_m, from.v_mps, from.a_mps2, target, Vec3::Zero(),
-                              Vec3::Zero(), 2.0);
+    auto diag =
+        min_jerk_full(from.p_m, from.v_mps, from.a_mps2, target, Vec3::Zero(), Vec3::Zero(), 2.0);
     ASSERT_TRUE(diag);
     double diag_deficit = -1e9;
     for (double tau = 0.0; tau <= 2.0; tau += 0.01) {
@@ -406,16 +408,36 @@ TEST(Planner, GoAroundKeepsTheRotorDiscAndRimsClearOfTheBar) {
       RefState r = diag->sample(tau);
       r.yaw_rad = bar_yaw;
       const BodyClearance c = clearance(r, ti);
-      diag_deficit = std::max({diag_deficit, std::min(m, c0.disc_m) - c.disc_m,
-                               std::min(m, c0.gate_m) - c.gate_m});
+      diag_deficit = std::max(
+          {diag_deficit, std::min(m, c0.disc_m) - c.disc_m, std::min(m, c0.gate_m) - c.gate_m});
     }
     n_diag_bad += diag_deficit > tol;
   }
   EXPECT_EQ(n_ok, n);
   EXPECT_GT(n_diag_bad, n / 2);
-  std::printf("go-around keep-out: %d/%d clear (largest shrink %.4f m); diagonal back-off "
-              "violates %d/%d\n",
-              n_ok, n, -worst, n_diag_bad, n);
+  std::printf(
+      "go-around keep-out: %d/%d clear (largest shrink %.4f m); diagonal back-off "
+      "violates %d/%d\n",
+      n_ok, n, -worst, n_diag_bad, n);
+}
+
+// A leader estimate that jumped (the bar predicted falling metres within seconds) must not make
+// every go-around infeasible: stage 1 drops no more than the whole go-around's drop.
+TEST(Planner, GoAroundExistsWhenTheBarIsPredictedToFallAway) {
+  Planner pl;
+  pl.set_bar_yaw(std::numbers::pi / 2);
+  FakeLeader lead;
+  lead.v = Vec3(0.3, 0.5, 2.0);  // 2 m/s downwards: metres below within the escape
+  lead.p0.z() = -6.0 - 2.0 * 8.0;  // at -6 m (6 m above the ground) at the miss
+  const airdock::micros_t t = 8'000'000;
+  const LeaderPrediction bar = *lead.predict(t);
+  RefState from = hover_at(bar.p_m + Vec3(1.2, 1.5, -0.3), std::numbers::pi / 2);
+  from.v_mps = Vec3(0.4, -0.6, -0.3);  // rising
+  auto e = pl.plan_escape(t, from, lead);
+  ASSERT_TRUE(e) << to_string(e.error());
+  EXPECT_TRUE(is_feasible(e->input));
+  EXPECT_LE(e->sample(e->tf_us).p_m.z() - from.p_m.z(),
+            std::max(pl.config().escape_drop_m, pl.config().escape_drop_first_m) + 1e-9);
 }
 
 // The approach's keep-out: a primitive that brakes hard next to the bar tilts the disc's edge

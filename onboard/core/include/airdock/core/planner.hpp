@@ -25,7 +25,8 @@
 //   escape_drop_first_m below the bar's lowest predicted point (the gate's rims and the rotor
 //   disc leave the bar downwards, with no tilt that would lift the disc's edge into it); stage 2
 //   (escape_T_s) backs off escape_back_m away from the bar's path (horizontally, on the
-//   follower's side) and down to escape_drop_m in all, to rest. Checked against the input
+//   follower's side, 45 deg ahead along the bar's travel) and down to escape_drop_m in all (stage
+//   1 never drops more than that), to rest. Checked against the input
 //   limits, the ground, the geofence, a plane escape_clearance_m below the bar's highest
 //   predicted height (the CoM never over the bar) and the body keep-out (below). Durations are
 //   tried shortest first; if no candidate keeps the body's clearance, the input-feasible one
