@@ -35,7 +35,7 @@
 // - Body keep-out (body_bar_clearance): the bar (a 2 w square segment, half length L) must stay
 //   clear of the rotor disc (a cylinder around the rotor plane) and of the gate's walls, with the
 //   attitude the plan's acceleration asks for (thrust along a - g) and the bar's predicted position
-//   at every sample (escape_sample_s). The required clearance is min(margin, clearance at the
+//   at every sample (keepout_sample_s). The required clearance is min(margin, clearance at the
 //   plan's start [, at the approach primitive's end]): a plan may start with the bar in the channel
 //   (clearance 0) but never bring any part closer (escapes: per solid, less the braking
 //   distance of the follower's velocity relative to the bar).
