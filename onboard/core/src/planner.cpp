@@ -103,9 +103,15 @@ BodyClearance body_bar_clearances(const Vec3& p_com_m, const Mat3& R_W_B, const 
                                   const GateGeometry& gate) {
   // Gate frame G in the body: x along the channel, y across, z down, origin at the gate floor.
   const Mat3 R_B_G = rot_z(-gate.gate_yaw_offset_rad);
+  // The walls run from the rim tops down to the rotor slab (the channel's sides, the gauge
+  // arm's mount and the frame under them): a bar beside the gate below the floor is as far from
+  // them as it is sideways, so dropping past it (retracing the rise) keeps the clearance.
+  const double col_bottom =
+      std::max(0.0, (b.rotor_centre_B_m.z() - b.rotor_half_thickness_m) - gate.r_gate_B_m.z());
   const double wall_half = 0.5 * (b.channel_outer_half_m - b.channel_inner_half_m);
   const double wall_y = 0.5 * (b.channel_outer_half_m + b.channel_inner_half_m);
-  const Vec3 wall_h(b.channel_half_length_m, wall_half, 0.5 * b.channel_depth_m);
+  const Vec3 wall_h(b.channel_half_length_m, wall_half, 0.5 * (col_bottom + b.channel_depth_m));
+  const double wall_z = 0.5 * (col_bottom - b.channel_depth_m);
   const Mat3 R_B_W = R_W_B.transpose();
   double disc = 1e300;
   double walls = 1e300;
@@ -116,17 +122,15 @@ BodyClearance body_bar_clearances(const Vec3& p_com_m, const Mat3& R_W_B, const 
     disc =
         std::min(disc, cyl_sd(q_B, b.rotor_centre_B_m, b.rotor_radius_m, b.rotor_half_thickness_m));
     const Vec3 q_G = R_B_G.transpose() * (q_B - gate.r_gate_B_m);
-    // The walls. Between them below the rim tops (in the channel, or under the floor, which
-    // would be inside the airframe: the estimate is off there) only a sideways motion closes on
-    // a wall: the horizontal distance to the inner faces. Under a wall's own footprint, below
-    // the floor, the bar would be inside the frame: only the disc counts for it.
-    const bool in_column = std::abs(q_G.x()) < b.channel_half_length_m;
+    // Between the walls below the rim tops (in the channel; under the floor it would be inside
+    // the airframe: the estimate is off there) only a sideways motion closes on a wall.
     const double ay = std::abs(q_G.y());
-    if (in_column && ay < b.channel_inner_half_m && q_G.z() > -b.channel_depth_m) {
+    if (std::abs(q_G.x()) < b.channel_half_length_m && ay < b.channel_inner_half_m &&
+        q_G.z() > -b.channel_depth_m && q_G.z() < col_bottom) {
       walls = std::min(walls, b.channel_inner_half_m - ay);
-    } else if (!(in_column && ay < b.channel_outer_half_m && q_G.z() > 0.0)) {
-      walls = std::min(walls, box_sd(q_G, Vec3(0.0, wall_y, -0.5 * b.channel_depth_m), wall_h));
-      walls = std::min(walls, box_sd(q_G, Vec3(0.0, -wall_y, -0.5 * b.channel_depth_m), wall_h));
+    } else {
+      walls = std::min(walls, box_sd(q_G, Vec3(0.0, wall_y, wall_z), wall_h));
+      walls = std::min(walls, box_sd(q_G, Vec3(0.0, -wall_y, wall_z), wall_h));
     }
   }
   return BodyClearance{disc - b.bar_half_width_m, walls - b.bar_half_width_m};
@@ -456,8 +460,11 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
   off.z() = 0.0;
   off -= path * path.dot(off);
   Vec3 away = off.norm() > 0.05 ? Vec3(off.normalized()) : Vec3(-path.y(), path.x(), 0.0);
-  // Also fall back behind the bar: relative to it the follower drops back along -path.
-  away = (away - 0.5 * path).normalized();
+  // And ahead along the bar's travel (45 deg): the bar then comes towards the follower while it
+  // re-observes (the tag stays in the camera's view, the retry intercepts it head-on). Bench,
+  // Monte Carlo 200: behind (-0.5 path) 126 docked, across only 134, +0.5 path 139, +1.0 143
+  // (500 trials: +0.5 337, +1.0 341).
+  away = (away + 1.0 * path).normalized();
   // Bar heights over the next seconds: highest (for the plane the CoM stays under) and lowest
   // (stage 1 drops below it).
   double top = bar ? bar_p.z() : from.p_m.z();
@@ -471,17 +478,27 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
   }
   // The CoM stays below the bar's path (never over it); never asks more than where it is now.
   // A follower that was rising into the bar cannot stop at once: the bound above it allows
-  // the braking climb v_up^2 / (2 * 2 m/s^2) + 2 cm (else a miss after the terminal rise has
-  // no feasible escape), but never more than the bar's height + clearance allows anyway.
+  // the braking climb v_up^2 / (2 * 2 m/s^2) + 0.1 s v_up + 2 cm (else a miss after the
+  // terminal rise has no feasible escape), but never more than the bar's height + clearance
+  // allows anyway.
   const double v_up = std::max(0.0, -from.v_mps.z());
-  const double brake_climb_m = v_up * v_up / (2.0 * 2.0) + 0.02;
+  const double brake_climb_m = v_up * v_up / (2.0 * 2.0) + 0.1 * v_up + 0.02;
   const double under_d = std::min(top + cfg_.escape_clearance_m, from.p_m.z() - brake_climb_m);
   const HalfPlane ground{Vec3(0.0, 0.0, cfg_.ground_d_m - cfg_.ground_clearance_m),
                          Vec3(0.0, 0.0, -1.0)};
   const HalfPlane under{Vec3(0.0, 0.0, under_d), Vec3(0.0, 0.0, 1.0)};
   // Stage 1 ends escape_drop_first_m below the bar's lowest point (or where it is, if lower).
-  const double z1 = std::max(from.p_m.z(), (bar ? low : from.p_m.z()) + cfg_.escape_drop_first_m);
+  // Never more than the whole go-around's drop: a bar predicted to fall further (a leader
+  // estimate that jumped) would make every candidate infeasible and leave only the hold.
+  const double z1 =
+      std::min(std::max(from.p_m.z(), (bar ? low : from.p_m.z()) + cfg_.escape_drop_first_m),
+               from.p_m.z() + std::max(cfg_.escape_drop_m, cfg_.escape_drop_first_m));
   const double z2 = std::max(z1, from.p_m.z() + cfg_.escape_drop_m);
+  // A follower still moving relative to the bar at the miss (rising into it, drifting across)
+  // cannot stop at once: the clearance may shrink by its braking distance at 2 m/s^2 plus 0.1 s
+  // of reaction (the primitive starts at zero jerk) and 5 mm, no more.
+  const double v_rel = (from.v_mps - bar_v).norm();
+  const double keepout_tol = 0.005 + v_rel * v_rel / (2.0 * 2.0) + 0.1 * v_rel;
   PlanError err = PlanError::kInputInfeasible;
   Plan best;
   double best_deficit = 0.0;
@@ -544,7 +561,7 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
       const double deficit =
           std::max(std::min(m, c0.disc_m) - cm.disc_m, std::min(m, c0.gate_m) - cm.gate_m);
       plan.keepout_m = std::min(cm.disc_m, cm.gate_m);
-      plan.keepout_ok = deficit <= 5e-3;  // 5 mm: the drift a velocity mismatch leaves
+      plan.keepout_ok = deficit <= keepout_tol;
       plan.p_gate_f_m = p2;
       plan.valid_until_us = plan.tf_us + cfg_.coast_us;
       if (plan.keepout_ok) {
