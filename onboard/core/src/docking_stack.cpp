@@ -326,8 +326,10 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
       !plan.escape) {
     const airdock::micros_t rise_from =
         plan.tf_us - airdock::from_seconds(std::max(0.0, cfg_.planner.terminal_rise_s));
-    const airdock::micros_t rise_to = plan.tf_us + airdock::from_seconds(plan.post_rise_s) +
-                                      cfg_.mission.capture_grace_us - cfg_.terminal_flag_lead_us;
+    // Off the lead before the mission would declare the miss (the gate leaves the sensitive
+    // mode before the follower drops away from the bar).
+    const airdock::micros_t rise_to =
+        miss_deadline(mission_, in, cfg_.mission) - cfg_.terminal_flag_lead_us;
     out.terminal_rise =
         cfg_.planner.terminal_rise_s > 0.0 && now_us >= rise_from && now_us < rise_to;
   }

@@ -143,9 +143,8 @@ airdock::micros_t observe_min(const MissionState& s, const MissionConfig& cfg) {
   return s.attempt > 0 ? std::min(cfg.reobserve_min_us, cfg.observe_min_us) : cfg.observe_min_us;
 }
 
-// When the approach counts as missed: the gate is at its highest (the rise past tf ends) and
-// the bar is not there (no contact) -> soon after; with a contact the gate gets capture_grace
-// after tf to close.
+}  // namespace
+
 airdock::micros_t miss_deadline(const MissionState& s, const MissionInputs& in,
                                 const MissionConfig& cfg) {
   const airdock::micros_t rise_end = std::max(in.plan_tf_us, in.plan_rise_end_us);
@@ -153,7 +152,6 @@ airdock::micros_t miss_deadline(const MissionState& s, const MissionInputs& in,
   if (!s.attempt_contact) return no_contact;
   return std::max(no_contact, rise_end + cfg.capture_grace_us);
 }
-}  // namespace
 
 MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
                          const MissionConfig& cfg) {

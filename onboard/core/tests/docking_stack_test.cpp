@@ -252,8 +252,9 @@ TEST(DockingStack, LostLeaderAbortsToHold) {
 
 // The gate's terminal-rise flag: on only while an approach is tracked, from the nominal start
 // of the straight rise (tf - terminal_rise_s), off terminal_flag_lead_us before the mission
-// declares the miss (tf + post-rise + capture grace), never during the go-around; the miss
-// itself comes only after the rise's bounded overshoot and the grace.
+// declares the miss (core::miss_deadline: without a contact the rise's end = tf + post-rise, +
+// the miss margin), never during the go-around; the miss itself comes only after the rise's
+// bounded overshoot.
 TEST(DockingStack, TerminalRiseFlagCoversTheRiseAndEndsBeforeTheGoAround) {
   World w;
   w.gate_never_closes = true;
@@ -281,8 +282,8 @@ TEST(DockingStack, TerminalRiseFlagCoversTheRiseAndEndsBeforeTheGoAround) {
   EXPECT_GT(post, 0.0);
   EXPECT_GE(first_on, tf - airdock::from_seconds(w.cfg.planner.terminal_rise_s));
   EXPECT_LE(first_on, tf - airdock::from_seconds(w.cfg.planner.terminal_rise_s) + 10'000);
-  // Miss after tf + overshoot + grace; the flag went off at least the lead before it.
-  EXPECT_GT(missed_at, tf + airdock::from_seconds(post) + w.cfg.mission.capture_grace_us);
+  // Miss after tf + overshoot + margin (no contact); the flag went off the lead before it.
+  EXPECT_GT(missed_at, tf + airdock::from_seconds(post) + w.cfg.mission.miss_margin_us);
   EXPECT_LE(last_on, missed_at - w.cfg.terminal_flag_lead_us);
   EXPECT_GE(last_on, missed_at - w.cfg.terminal_flag_lead_us - 20'000);
 }

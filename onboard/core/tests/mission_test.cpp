@@ -202,7 +202,7 @@ TEST(Mission, MissIsRecognisedAtTheRiseEndWithoutContact) {
     EXPECT_EQ(sim.step(in_at(sim.t)), touched ? MissionPhase::kApproach : MissionPhase::kMissed)
         << touched;
     if (touched) {
-      sim.t = tf + sim.cfg.capture_grace_us + 10'000;
+      sim.t = rise_end + sim.cfg.capture_grace_us + 10'000;
       EXPECT_EQ(sim.step(in_at(sim.t)), MissionPhase::kMissed);
     }
   }

@@ -12,6 +12,6 @@ expect: missed_hover
 leader: {speed_mps: 0.0, start_s_m: 8.5, speed2_mps: 0.8, speed2_time_s: 10.5}
 follower:
   start: {along_m: 0.0, across_m: 4.0, below_m: 1.0}
-wind: {mean_mps: 0.5, from_deg: 0, gust_at_s: 11.4, gust_peak_mps: 8.0, gust_duration_s: 1.2,
+wind: {mean_mps: 0.5, from_deg: 0, gust_at_s: 11.4, gust_peak_mps: 6.0, gust_duration_s: 1.2,
        gust_from_deg: 90}
 mission: {observation_s: 4.0, horizon_s: 7.0, handover_s: 1.0, max_attempts: 1}

@@ -194,4 +194,11 @@ struct MissionStep {
 
 MissionStep mission_step(const MissionState& s, const MissionInputs& in, const MissionConfig& cfg);
 
+// When kApproach declares the attempt missed: the end of the plan's rise (plan_rise_end_us, else
+// plan_tf_us) + miss_margin_us without a contact; with a contact in this attempt, the rise's end
+// + capture_grace_us (the gate closes on a bar it felt late in the overshoot). The stack ends the
+// gate's terminal-rise flag relative to this.
+airdock::micros_t miss_deadline(const MissionState& s, const MissionInputs& in,
+                                const MissionConfig& cfg);
+
 }  // namespace airdock::core
