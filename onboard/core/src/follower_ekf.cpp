@@ -48,7 +48,17 @@ Mat3 attitude_with_yaw(const Quat& q_W_B, double yaw_rad, double& roll, double& 
 
 }  // namespace
 
-FollowerEkf::FollowerEkf(const FollowerEkfConfig& cfg) : cfg_(cfg) {}
+FollowerEkf::FollowerEkf(const FollowerEkfConfig& cfg) : cfg_(cfg) {
+  dh_x_ << 0.0, 0.0, cfg_.dist_drag_model ? cfg_.drag_init_per_s : 0.0;
+  dh_P_ = Eigen::Vector3d(1.0, 1.0, cfg_.drag_sigma0_per_s * cfg_.drag_sigma0_per_s).asDiagonal();
+}
+
+Vec3 FollowerEkf::disturbance_mps2() const {
+  if (!cfg_.dist_drag_model) return d_;
+  const double m = cfg_.dist_max_mps2;
+  return Vec3(std::clamp(dh_x_(0) - dh_x_(2) * x_(3), -m, m),
+              std::clamp(dh_x_(1) - dh_x_(2) * x_(4), -m, m), d_.z());
+}
 
 void FollowerEkf::initialise(airdock::micros_t t_us, const Vec3& p_m, const Vec3& v_mps,
                              double yaw_rad) {
@@ -278,12 +288,37 @@ void FollowerEkf::update_disturbance(airdock::micros_t t_us, const Vec3& f_model
     d_[i] = std::clamp(d_[i] + k * (z[i] - d_[i]), -cfg_.dist_max_mps2, cfg_.dist_max_mps2);
     d_var_[i] = (1.0 - k) * p;
   }
+  if (!cfg_.dist_drag_model) return;
+  // Horizontal: z_h = d0_h - k_drag v_h + noise, two scalar updates with H = [e_i^T, -v_i].
+  dh_P_(0, 0) += q;
+  dh_P_(1, 1) += q;
+  dh_P_(2, 2) += cfg_.drag_q_per_s2 * dt;
+  for (int i = 0; i < 2; ++i) {
+    Eigen::Vector3d H = Eigen::Vector3d::Zero();
+    H(i) = 1.0;
+    H(2) = -x_(3 + i);
+    const Eigen::Vector3d PH = dh_P_ * H;
+    const double S = H.dot(PH) + r;
+    const Eigen::Vector3d K = PH / S;
+    dh_x_ += K * (z[i] - H.dot(dh_x_));
+    dh_P_ -= K * PH.transpose();
+    dh_P_ = 0.5 * (dh_P_ + dh_P_.transpose());
+  }
+  dh_x_(0) = std::clamp(dh_x_(0), -cfg_.dist_max_mps2, cfg_.dist_max_mps2);
+  dh_x_(1) = std::clamp(dh_x_(1), -cfg_.dist_max_mps2, cfg_.dist_max_mps2);
+  dh_x_(2) = std::clamp(dh_x_(2), 0.0, cfg_.drag_max_per_s);
 }
 
 void FollowerEkf::reset_disturbance() {
   d_.setZero();
   d_var_.setConstant(1.0);
   d_init_ = false;
+  // The wind part restarts; the drag coefficient is the vehicle's and is kept (with its
+  // covariance, decoupled from the restarted wind states).
+  dh_x_(0) = dh_x_(1) = 0.0;
+  const double pk = dh_P_(2, 2);
+  dh_P_.setIdentity();
+  dh_P_(2, 2) = pk;
 }
 
 }  // namespace airdock::core

@@ -163,7 +163,11 @@ TEST(FollowerEkf, HeadingUpdateAndRejections) {
 }
 
 TEST(FollowerEkf, DisturbanceEstimateConvergesToTheWind) {
-  FollowerEkf ekf;
+  // The residual accelerates the vehicle without bound here (no controller), which no drag law
+  // explains: this case tests the random-walk part alone.
+  FollowerEkfConfig cfg;
+  cfg.dist_drag_model = false;
+  FollowerEkf ekf(cfg);
   ekf.initialise(0, Vec3(0, 0, -5), Vec3::Zero(), 0.0);
   test::Rng rng(5);
   const Vec3 wind(0.0, 0.6, -0.2);  // m/s^2 not explained by the thrust model
@@ -181,6 +185,49 @@ TEST(FollowerEkf, DisturbanceEstimateConvergesToTheWind) {
   EXPECT_LT((ekf.disturbance_mps2() - wind).norm(), 0.2);
   ekf.reset_disturbance();
   EXPECT_EQ(ekf.disturbance_mps2().norm(), 0.0);
+}
+
+// Rotor drag: flying back and forth (v = 2 sin t m/s along north) in a 0.3 m/s^2 wind with a
+// drag of 0.4 /s, the residual is 0.3 - 0.4 v. The drag model learns k and follows the
+// velocity at once; the random walk alone lags it (the bench's tracking error ~0.035 s^2 x a).
+TEST(FollowerEkf, DragModelFollowsTheVelocity) {
+  const double k_true = 0.4, wind = 0.3;
+  auto run = [&](bool drag_model, double& k_out) {
+    FollowerEkfConfig cfg;
+    cfg.dist_drag_model = drag_model;
+    FollowerEkf ekf(cfg);
+    ekf.initialise(0, Vec3(0, 0, -5), Vec3::Zero(), 0.0);
+    test::Rng rng(21);
+    double se = 0.0;
+    int n = 0;
+    for (int k = 1; k <= 6000; ++k) {  // 30 s at 200 Hz
+      const double t = k * 0.005;
+      const double v = 2.0 * std::sin(t), a = 2.0 * std::cos(t);
+      ImuSample imu;
+      imu.t_us = k * 5000;
+      imu.f_B_mps2 = Vec3(a, 0.0, -kGravity_mps2) + rng.gauss3(0.3);  // level, yaw 0
+      ekf.predict(imu);
+      const Vec3 f_model(a - (wind - k_true * v), 0.0, -kGravity_mps2);  // the thrust's share
+      ekf.update_disturbance(imu.t_us, f_model);
+      if (t > 20.0) {
+        const double e = ekf.disturbance_mps2().x() - (wind - k_true * ekf.v_mps().x());
+        se += e * e;
+        ++n;
+      }
+    }
+    k_out = ekf.drag_per_s();
+    ekf.reset_disturbance();  // the wind restarts, the vehicle's drag coefficient is kept
+    EXPECT_NEAR(ekf.drag_per_s(), k_out, 1e-12);
+    return std::sqrt(se / n);
+  };
+  double k_drag = 0.0, k_rw = 0.0;
+  const double rms_drag = run(true, k_drag);
+  const double rms_rw = run(false, k_rw);
+  std::printf("disturbance rms error: drag model %.3f (k %.3f /s), random walk only %.3f m/s^2\n",
+              rms_drag, k_drag, rms_rw);
+  EXPECT_NEAR(k_drag, k_true, 0.05);
+  EXPECT_LT(rms_drag, 0.08);
+  EXPECT_LT(rms_drag, 0.5 * rms_rw);
 }
 
 }  // namespace

@@ -18,7 +18,12 @@
 //   update_disturbance(f_model_W) takes the specific force the commanded thrust should give in
 //   the world frame (R_W_B(actual attitude) * (0, 0, -T_norm g / T_hover)) and low-passes the
 //   residual R_W_B f_B - f_model_W with a per-axis random-walk Kalman filter; the controller
-//   subtracts it.
+//   subtracts it. Horizontally the residual is modelled as d0 - k_drag v (rotor drag: a
+//   multirotor's blades give a horizontal force linear in the air-relative velocity, Faessler
+//   et al. 2018, ~0.3-0.5 /s), one 3-state filter [d0_n, d0_e, k_drag] with the regressor -v:
+//   the wind part d0 wanders slowly, k_drag is a vehicle constant learnt whenever the velocity
+//   changes, and disturbance_mps2() = d0 - k_drag v follows the velocity at once instead of
+//   the random walk's ~0.3 s lag (which left ~0.035 s^2 x a_ref of tracking error).
 // No allocation after construction. Not thread-safe (one owner).
 #pragma once
 
@@ -78,6 +83,13 @@ struct FollowerEkfConfig {
   double dist_q_mps2_rts = 0.3;  // m/s^2 per sqrt(s)
   double dist_r_mps2 = 1.0;      // residual noise (vibration), m/s^2
   double dist_max_mps2 = 5.0;    // clamp of the estimate
+  // Rotor-drag coefficient in the horizontal disturbance model (1/s): prior, its sigma, its
+  // random walk and bounds. Unknown a priori (0 +- 0.3 /s), learnt in flight.
+  bool dist_drag_model = true;
+  double drag_init_per_s = 0.0;
+  double drag_sigma0_per_s = 0.3;
+  double drag_q_per_s2 = 1e-4;  // (1/s)^2 per s
+  double drag_max_per_s = 1.5;
 };
 
 class FollowerEkf {
@@ -105,8 +117,10 @@ class FollowerEkf {
   double yaw_rad() const { return x_(6); }
   const StateVec& x() const { return x_; }
   const StateMat& P() const { return P_; }
-  Vec3 disturbance_mps2() const { return d_; }
+  // The disturbance at the current velocity (horizontal: d0 - k_drag v).
+  Vec3 disturbance_mps2() const;
   Vec3 disturbance_sigma_mps2() const { return d_var_.cwiseSqrt(); }
+  double drag_per_s() const { return dh_x_(2); }  // learnt rotor-drag coefficient
   // Attitude used for the world rotation: autopilot roll/pitch with the EKF yaw.
   Mat3 R_W_B() const { return R_W_B_; }
   Vec3 last_f_W_mps2() const { return f_W_; }  // last rotated specific force (world)
@@ -146,6 +160,8 @@ class FollowerEkf {
   Vec3 f_W_ = Vec3(0.0, 0.0, -kGravity_mps2);
   Vec3 d_ = Vec3::Zero();
   Vec3 d_var_ = Vec3::Constant(1.0);
+  Eigen::Vector3d dh_x_ = Eigen::Vector3d::Zero();      // [d0_n d0_e k_drag]
+  Eigen::Matrix3d dh_P_ = Eigen::Matrix3d::Identity();  // its covariance
   airdock::micros_t d_t_us_ = 0;
   bool d_init_ = false;
   std::array<Snap, kHistory> hist_{};

@@ -37,9 +37,13 @@ double dare_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
                      const Eigen::MatrixXd& R, const Eigen::MatrixXd& P);
 
 struct LqrConfig {
-  double dt_s = 0.01;            // control period the gains are designed for
-  double q_pos = 40.0;           // weight on position error (1/m^2 scaled)
-  double q_vel = 6.0;            // weight on velocity error
+  double dt_s = 0.01;  // control period the gains are designed for
+  // Weights on position and velocity error (1/m^2, s^2/m^2 scaled; r_acc = 1). 200 / 20
+  // give k_p 13.7 /s^2, k_v 6.8 /s (damping 0.92). The bench's tracking error was mostly the
+  // attitude loop's lag (tau ~0.15 s) under the min-jerk accelerations: 40 / 6 (k_p ~6.3)
+  // tracked with p80 0.063 m, 200 / 20 with 0.049 m (docs/results/core.md).
+  double q_pos = 200.0;
+  double q_vel = 20.0;
   double r_acc = 1.0;            // weight on acceleration command
   double a_max_h_mps2 = 6.0;     // horizontal acceleration command limit
   double a_max_up_mps2 = 5.0;    // upward (-d) acceleration command limit
