@@ -281,6 +281,8 @@ FusionStatus LeaderFilter::fuse(const Sample& s, airdock::micros_t now_us) {
   if (!s.z.allFinite() || !s.r.allFinite() || !(s.r.minCoeff() > 0.0)) return finish(st);
   if (s.t_us > now_us + cfg_.max_future_us) return finish(FusionStatus::kRejectTooNew);
   if (s.t_us < now_us - cfg_.max_delay_us) return finish(FusionStatus::kRejectTooOld);
+  // Diverged: max_consecutive_rejects in a row, of all samples or of one source (the other
+  // source's accepted samples must not hide a source that disagrees for good).
   if (!init_ || consecutive_rejects_ >= cfg_.max_consecutive_rejects) {
     if (init_) {
       diverged_ = true;
@@ -291,18 +293,30 @@ FusionStatus LeaderFilter::fuse(const Sample& s, airdock::micros_t now_us) {
     initialise(s);
     return finish(FusionStatus::kFusedInit);
   }
-  if (s.t_us >= t_us_ && cfg_.inflate_after_rejects > 0 &&
+  const bool inflating =
+      cfg_.inflate_after_rejects > 0 &&
       src_rejects_[static_cast<std::size_t>(s.src)] + 1 >= cfg_.inflate_after_rejects &&
-      cfg_.reject_inflation > 1.0) {
+      cfg_.reject_inflation > 1.0;
+  constexpr int kMaxInflations = 3;
+  const int n_inflations =
+      consecutive_rejects_ < src_rejects_[static_cast<std::size_t>(s.src)] ? kMaxInflations : 1;
+  if (s.t_us >= t_us_ && inflating) {
     // A run of rejects of this source: if this sample fails the gate too, admit more
     // uncertainty (fading memory) and gate it again against the inflated covariance. The run is
     // counted per source: GNSS rejected again and again while the tag keeps fusing (or the
     // reverse) means the two disagree, i.e. the GNSS-vision bias is wrong, so the bias is
     // inflated too (up to its prior); a global count would be reset by the other source's
     // accepted samples and leave the filter rejecting one source for the whole mission.
-    State probe = s_;
-    airdock::micros_t t_probe = t_us_;
-    if (fuse_now(probe, t_probe, s, true) == FusionStatus::kRejectNis) inflate(s_);
+    // One inflation (variance x reject_inflation) per sample, so that a gross jump (metres)
+    // still exhausts max_consecutive_rejects and re-initialises (flagged as diverged); up to
+    // kMaxInflations while the other source keeps fusing in between (its updates shrink the
+    // covariance again: six tags per GNSS fix would undo one inflation each time).
+    for (int n = 0; n < n_inflations; ++n) {
+      State probe = s_;
+      airdock::micros_t t_probe = t_us_;
+      if (fuse_now(probe, t_probe, s, true) != FusionStatus::kRejectNis) break;
+      inflate(s_);
+    }
   }
   if (s.t_us >= t_us_) {
     const State before = s_;
@@ -330,10 +344,23 @@ FusionStatus LeaderFilter::fuse(const Sample& s, airdock::micros_t now_us) {
     }
   }
   if (j < 0 || slot_at(j).t_before_us > s.t_us) return finish(FusionStatus::kRejectTooOld);
-  State st_new = slot_at(j).before;
+  State base = slot_at(j).before;
+  if (inflating) {
+    // The same fading memory for a late sample, applied to the snapshot it is fused into (the
+    // GNSS, 50-150 ms late behind 40 ms tags, is nearly always out of sequence: without this a
+    // run of GNSS rejects never inflated anything).
+    for (int n = 0; n < n_inflations; ++n) {
+      State probe = base;
+      airdock::micros_t t_probe = slot_at(j).t_before_us;
+      if (fuse_now(probe, t_probe, s, true) != FusionStatus::kRejectNis) break;
+      inflate(base);
+    }
+  }
+  State st_new = base;
   airdock::micros_t t_new = slot_at(j).t_before_us;
   const FusionStatus r = fuse_now(st_new, t_new, s, true);
   if (!is_fused(r)) return finish(r);
+  slot_at(j).before = base;  // s was fused into the (possibly inflated) snapshot
   // Re-fuse the later samples on top (they were accepted before; not gated again) and rebuild
   // the chain of "before" states with s inserted at position j.
   std::array<Sample, kHistory> later{};

@@ -281,6 +281,43 @@ TEST(LeaderFilter, FadingMemoryReacquiresASpeedChange) {
   EXPECT_GE(stiff.reinit_count(), 1u);
 }
 
+// The same speed change with the GNSS 120 ms late behind 30 Hz tags seen from 5 m (the
+// bench's observation: every fix arrives out of sequence, the far tag carries little weight):
+// the fading memory must work for late samples too (it is applied to the snapshot the fix is
+// fused into), else the GNSS stays rejected while the tags keep the filter alive.
+TEST(LeaderFilter, FadingMemoryWorksForLateGnss) {
+  LeaderFilterConfig cfg;
+  cfg.use_ca_model = false;
+  cfg.r_marker_P_m = Vec3::Zero();
+  LeaderFilter f(cfg);
+  test::Rng rng(3);
+  auto x_at = [](double t) { return t < 12.0 ? 0.5 * t : 6.0 + 1.0 * (t - 12.0); };
+  const Vec3 cam_off(0.0, 5.0, 1.0);
+  std::vector<std::pair<airdock::micros_t, Vec3>> late;  // (capture, z) of pending fixes
+  int oosm = 0;
+  for (airdock::micros_t t = 0; t <= 20'000'000; t += 1000) {
+    const double ts = airdock::to_seconds(t);
+    const Vec3 bar(x_at(ts), 0.0, -5.0);
+    if (t % 200'000 == 0) late.emplace_back(t, bar + rng.gauss3(0.01));
+    while (!late.empty() && late.front().first + 120'000 <= t) {
+      const FusionStatus s =
+          f.fuse_gnss(late.front().first, late.front().second, Vec3::Constant(0.01), t);
+      oosm += s == FusionStatus::kFusedOosm;
+      late.erase(late.begin());
+    }
+    if (t % 33'000 == 0) {
+      f.fuse_vision(t, bar + rng.gauss3(0.01), Vec3::Constant(0.01), t, bar + cam_off);
+    }
+  }
+  EXPECT_GT(oosm, 50);
+  EXPECT_EQ(f.reinit_count(), 0u);
+  const auto pr = f.predict(f.state_time_us());
+  ASSERT_TRUE(pr);
+  EXPECT_NEAR(pr->v_mps.x(), 1.0, 0.05);
+  EXPECT_NEAR(pr->p_m.x(), x_at(airdock::to_seconds(f.state_time_us())), 0.03);
+  EXPECT_LE(f.counters().count(LeaderSource::kGnss, FusionStatus::kRejectNis), 10u);
+}
+
 TEST(LeaderFilter, PredictErrors) {
   LeaderFilter f;
   EXPECT_EQ(f.predict(0).error(), PredictError::kNotInitialised);
