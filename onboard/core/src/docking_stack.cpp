@@ -201,6 +201,33 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   in.plan_rise_end_us =
       have_plan && !cur.escape ? cur.tf_us + airdock::from_seconds(cur.post_rise_s) : 0;
   in.escape_plan_ok = have_plan && cur.escape && cur.valid(now_us);
+  {
+    // Terminal rise held down by something the gauge does not feel (DockingStackConfig::
+    // blocked_*): the disturbance estimate's vertical part grows downwards by more than
+    // blocked_push_mps2 over its value at the start of the rise. (The plan's own rise_s shrinks
+    // as replans inside the rise rebuild it: the window is the configured terminal rise before
+    // tf, through the overshoot.)
+    bool blocked = false;
+    const bool in_rise = mission_.phase == MissionPhase::kApproach && in.plan_valid &&
+                         cfg_.planner.terminal_rise_s > 0.0 && ekf_.initialised() &&
+                         now_us >= cur.tf_us - airdock::from_seconds(cfg_.planner.terminal_rise_s);
+    if (!in_rise) {
+      have_rise_d0_ = false;
+    } else {
+      const double d_z = ekf_.disturbance_mps2().z();
+      if (!have_rise_d0_) {
+        rise_d0_mps2_ = d_z;
+        have_rise_d0_ = true;
+      }
+      blocked = gate_.state == GateState::kArmed && d_z - rise_d0_mps2_ > cfg_.blocked_push_mps2;
+    }
+    if (!blocked) {
+      blocked_since_us_ = INT64_MIN;
+    } else if (blocked_since_us_ == INT64_MIN) {
+      blocked_since_us_ = now_us;
+    }
+    in.rise_blocked = blocked && now_us - blocked_since_us_ >= cfg_.blocked_time_us;
+  }
   in.gate_state = gate_.state;
   in.gate_events = gate_events_;
   gate_events_ = 0;

@@ -236,10 +236,13 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       break;
     }
     case MissionPhase::kArmGate:
-      if (in.gate_events & kGateEvArmRejected) {
-        abort_with(AbortCause::kArmRejected);
-      } else if (in.gate_state == GateState::kArmed || (in.gate_events & kGateEvArmAck)) {
+      // Armed wins over a reject in the same step: the link retries ARM until it hears the
+      // ACK, and the gate rejects the repeat of an ARM it has already executed (bench
+      // paper-s09, rendered camera: ACK and REJECT of the retry arrived within one 10 ms step).
+      if (in.gate_state == GateState::kArmed || (in.gate_events & kGateEvArmAck)) {
         go(MissionPhase::kObserve);
+      } else if (in.gate_events & kGateEvArmRejected) {
+        abort_with(AbortCause::kArmRejected);
       } else if (in_phase > cfg.arm_timeout_us) {
         abort_with(AbortCause::kArmTimeout);
       }
@@ -266,6 +269,9 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
         // rather than abort and brake next to the bar.
         go(MissionPhase::kMissed);
       } else if (now > miss_deadline(s, in, cfg)) {
+        go(MissionPhase::kMissed);
+      } else if (in.rise_blocked && !s.attempt_contact) {
+        // The bar is on a rim, not in the channel: drop clear now rather than push on.
         go(MissionPhase::kMissed);
       }
       break;

@@ -176,8 +176,26 @@ TEST(Mission, ExpiredApproachPlanGoesAroundInsteadOfAborting) {
   EXPECT_EQ(sim.step(in), MissionPhase::kGoAround);
 }
 
+// A rise held down without a gate contact (the bar on a rim) is a miss at once, long before the
+// rise's end; after a contact it is not (the gate is closing on a bar it felt).
+TEST(Mission, BlockedRiseWithoutContactIsAMissAtOnce) {
+  for (const bool touched : {false, true}) {
+    Sim sim;
+    to_approach(sim);
+    const airdock::micros_t tf = sim.t + 3'000'000;
+    sim.t = tf - 400'000;
+    MissionInputs in = approach_inputs(sim.t, tf);
+    if (touched) in.gate_events = kGateEvContact;
+    EXPECT_EQ(sim.step(in), MissionPhase::kApproach);
+    sim.t += 10'000;
+    in = approach_inputs(sim.t, tf);
+    in.rise_blocked = true;
+    EXPECT_EQ(sim.step(in), touched ? MissionPhase::kApproach : MissionPhase::kMissed) << touched;
+  }
+}
+
 // Without a contact the miss is declared at the end of the plan's rise + miss_margin; with a
-// contact (or the gate closing) the gate gets capture_grace after tf to close.
+// contact (or the gate closing) the gate gets capture_grace after the rise's end to close.
 TEST(Mission, MissIsRecognisedAtTheRiseEndWithoutContact) {
   for (const bool touched : {false, true}) {
     Sim sim;
@@ -341,6 +359,18 @@ TEST(Mission, PreflightArmAndObserveAborts) {
     in.gate_events = kGateEvArmRejected;
     EXPECT_EQ(sim.step(in), MissionPhase::kAbort);
     EXPECT_EQ(sim.s.cause, AbortCause::kArmRejected);
+  }
+  {  // the repeat of an executed ARM is rejected in the step its ACK arrives: armed wins
+    Sim sim;
+    sim.step(healthy(0));
+    MissionInputs in = healthy(10'000);
+    in.gate_events = kGateEvArmRejected | kGateEvArmAck;
+    EXPECT_EQ(sim.step(in), MissionPhase::kObserve);
+    Sim sim2;
+    sim2.step(healthy(0));
+    in.gate_events = kGateEvArmRejected;
+    in.gate_state = GateState::kArmed;
+    EXPECT_EQ(sim2.step(in), MissionPhase::kObserve);
   }
   {  // ARM never acknowledged
     Sim sim;

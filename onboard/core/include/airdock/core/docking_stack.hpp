@@ -65,6 +65,17 @@ struct DockingStackConfig {
   // the go-around's first manoeuvre even if one heartbeat is lost (10 Hz, sent at once on a
   // change).
   airdock::micros_t terminal_flag_lead_us = 50'000;
+  // Rise blocked (MissionInputs::rise_blocked): during the terminal rise something pushes the
+  // follower down that the gate's gauge does not feel - the disturbance estimate's vertical part
+  // has grown by more than blocked_push_mps2 (downwards) since the rise began, for
+  // blocked_time_us, with the gate still armed. That is the bar on a rim or a wall's top: the
+  // gauge arm carries nothing, the follower pushes harder and harder (and lifts the bar on its
+  // string), and when the bar slides off it shoots up past it into the rotor disc (bench
+  // paper-s08/s11: bar on the rim for 1.1 s, thrust 0.50 -> 0.75, then a prop strike). A bar on
+  // the floor is felt by the gauge (the gate's terminal path: <= 0.75 N) long before 1.5 m/s^2
+  // x 1.6 kg = 2.4 N. Declaring the miss at once drops the vehicle clear.
+  double blocked_push_mps2 = 1.5;
+  airdock::micros_t blocked_time_us = 100'000;
 };
 
 enum class StackError : std::uint8_t { kLqrDesign = 0, kBadConfig };
@@ -190,6 +201,9 @@ class DockingStack {
   double ramp_scale_ = 1.0;
   double ramp_d0_m_ = 0.0;
   double v_rel_lp_mps_ = 0.0;  // low-passed relative descent rate (kRampDown)
+  airdock::micros_t blocked_since_us_ = INT64_MIN;  // rise-blocked condition holding since
+  bool have_rise_d0_ = false;
+  double rise_d0_mps2_ = 0.0;  // vertical disturbance estimate at the start of the rise
   std::uint32_t leader_reinits_seen_ = 0;
   bool leader_diverged_event_ = false;
   bool controlling_ = false;  // the last step sent a setpoint

@@ -151,6 +151,7 @@ struct MissionInputs {
   airdock::micros_t plan_tf_us = 0;        // end of the current plan
   airdock::micros_t plan_rise_end_us = 0;  // approach: end of the rise past tf (0: tf)
   bool escape_plan_ok = false;             // an escape plan exists and is valid
+  bool rise_blocked = false;  // approach: the terminal rise is held up without a gate contact
   // Gate.
   GateState gate_state = GateState::kUnknown;
   std::uint8_t gate_events = 0;  // GateEventBits since the last step
