@@ -33,18 +33,19 @@ TEST(BenchMission, StationaryDock) {
   EXPECT_LT(std::abs(r.err_along_m), 0.2);
 }
 
-// KNOWN FAILURE, disabled so that CI stays meaningful (ctest lists it as "Disabled"): the flight
-// code does not yet dock this trial. At 916c6e8 it misses, goes around and times out during the
-// go-around. The outcome asserted here is the target; enable it again when the core docks it
-// (run: bench_mission_test --gtest_also_run_disabled_tests). See docs/results/core.md.
-TEST(BenchMission, DISABLED_MovingDockAt065) {
+// Was a known failure (disabled) until the leader filter's camera attitude-error model and the
+// tracking changes of h/estim (docs/results/core.md): it docks now.
+TEST(BenchMission, MovingDockAt065) {
   const TrialResult r = run("tests/moving_065.yaml");
   EXPECT_EQ(r.outcome, Outcome::kDocked) << why(r);
   EXPECT_NEAR(r.leader_speed_mps, 0.65, 0.05);
 }
 
-// KNOWN FAILURE, disabled as above: at 916c6e8 the approach in 5 m/s wind strikes the gate rim
-// with a 9 cm across error (a prop strike). The outcome asserted is the target.
+// KNOWN FAILURE, disabled so that CI stays meaningful (run: bench_mission_test
+// --gtest_also_run_disabled_tests): at 916c6e8 the approach in 5 m/s wind struck the gate rim
+// with a 9 cm across error; at h/estim 7de42ef the contact is 2 cm across but the follower
+// strikes the platform in the go-around (prop_strike@go_around). The outcome asserted is the
+// target.
 TEST(BenchMission, DISABLED_DockInConstant5mpsWind) {
   const TrialResult r = run("tests/wind5.yaml");
   EXPECT_EQ(r.outcome, Outcome::kDocked) << why(r);
