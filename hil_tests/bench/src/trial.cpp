@@ -54,17 +54,6 @@ using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
 constexpr micros_t kControlPeriodUs = 10'000;  // the onboard loop at 100 Hz
-// The tag's own (detection) sigma, world axes. What the onboard side assumes about its attitude
-// estimate when it places the tag in the world (~0.5 deg roll/pitch, ~1 deg yaw: an error that
-// moves the tag by delta_theta x range, across the line of sight only, and slowly) is no longer
-// added here as an isotropic range * 0.02 rad: the leader filter models it with the geometry
-// and its correlation (core::LeaderFilterConfig::vision_att_sigma_rad, docs/core.md). The
-// isotropic term also swamped the along-line-of-sight axis, where attitude errors do not move
-// the tag. The world's actual errors are in world::ImuParams.
-Eigen::Vector3d tag_sigma(const Eigen::Matrix3d& cov_W, double /*range_m*/) {
-  return cov_W.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseMax(0.005);
-}
-
 double percentile(std::vector<float> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -304,7 +293,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
         auto res = detector->detect(view, pf.t_capture_us, veh);
         if (res && !res->detections.empty()) {
           const auto& d = res->detections.front();
-          const Vector3d sig = tag_sigma(d.cov_W, d.pose.range_m);
+          const Vector3d sig = core::tag_sigma_from_cov(d.cov_W);
           if (!core::is_fused(stack.on_leader_tag(pf.t_capture_us, d.p_W_tag, sig, t))) {
             ++r.tag_rejects;
           }
@@ -333,7 +322,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
         if (!pose) continue;
         const Vector3d p_tag = cam_est.p + cam_est.R * pose->chosen.t_C_T;
         const Matrix3d cov = cam_est.R * pose->cov_t_C * cam_est.R.transpose();
-        const Vector3d sig = tag_sigma(cov, pose->range_m);
+        const Vector3d sig = core::tag_sigma_from_cov(cov);
         if (!core::is_fused(stack.on_leader_tag(pf.t_capture_us, p_tag, sig, t))) ++r.tag_rejects;
         ++r.tags_detected;
       }

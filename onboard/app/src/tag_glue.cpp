@@ -15,7 +15,6 @@ std::uint64_t get64(std::span<const std::uint8_t> b, std::size_t at) {
   for (int i = 7; i >= 0; --i) v = v << 8 | b[at + static_cast<std::size_t>(i)];
   return v;
 }
-constexpr double kTagAttitudeSigmaRad = 0.02;
 }  // namespace
 
 std::vector<std::uint8_t> encode_tag(const TagObservation& o) {
@@ -107,9 +106,7 @@ void TagGlue::on_observation(const TagObservation& o, micros_t now_us, core::Doc
   }
   const Eigen::Vector3d p_tag = cam.p + cam.R * pose->chosen.t_C_T;
   const Eigen::Matrix3d cov = cam.R * pose->cov_t_C * cam.R.transpose();
-  const double s_att = pose->range_m * kTagAttitudeSigmaRad;
-  const Eigen::Vector3d sig =
-      (cov.diagonal().cwiseMax(0.0).array() + s_att * s_att).sqrt().matrix().cwiseMax(0.005);
+  const Eigen::Vector3d sig = core::tag_sigma_from_cov(cov);
   if (core::is_fused(stack.on_leader_tag(o.t_capture_us, p_tag, sig, now_us))) {
     ++n_.fused;
     last_fused_us_ = now_us;

@@ -38,6 +38,11 @@ TEST(TagGlue, ProjectedCornersAreFusedAtTheTagsWorldPosition) {
   app::TagGlue glue(c, app::TagGlueConfig{});
   // Vehicle at rest, level, facing north; tag 4 m ahead of the camera, facing it.
   const core::Vec3 p_W(1.0, 2.0, -5.0);
+  // The stack places no tag before it has an own position (a tag is located with it).
+  core::GnssFix own;
+  own.t_capture_us = -10'000;
+  own.p_m = p_W;
+  ASSERT_EQ(stack.on_follower_gnss(own, -5'000), core::EkfUpdate::kFused);
   glue.push_pose(0, p_W, core::Quat::Identity());
   glue.push_pose(100'000, p_W, core::Quat::Identity());
   const Eigen::Vector3d t_C_T(0.2, -0.1, 4.0);

@@ -7,6 +7,10 @@
 
 namespace airdock::core {
 
+Vec3 tag_sigma_from_cov(const Eigen::Matrix3d& cov_W_m2) {
+  return cov_W_m2.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseMax(0.005);
+}
+
 const char* to_string(StackError e) {
   switch (e) {
     case StackError::kLqrDesign:

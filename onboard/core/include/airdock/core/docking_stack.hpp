@@ -78,6 +78,14 @@ struct DockingStackConfig {
   airdock::micros_t blocked_time_us = 100'000;
 };
 
+// Per-axis sigma (m, world axes) to pass to DockingStack::on_leader_tag for a detected tag, from
+// the detection's position covariance in world axes (m^2): its diagonal's square root, floored
+// at 5 mm. The follower's own attitude error is deliberately not added: the leader filter models
+// it with the camera-to-tag geometry and its correlation (LeaderFilterConfig::
+// vision_att_sigma_rad); an isotropic range x 0.02 rad term here swamped the along-sight axis
+// and was fused as white noise. One function for the bench and dock_onboard (same numbers).
+Vec3 tag_sigma_from_cov(const Eigen::Matrix3d& cov_W_m2);
+
 enum class StackError : std::uint8_t { kLqrDesign = 0, kBadConfig };
 const char* to_string(StackError e);
 
@@ -200,7 +208,7 @@ class DockingStack {
   airdock::micros_t last_step_us_ = INT64_MIN;
   double ramp_scale_ = 1.0;
   double ramp_d0_m_ = 0.0;
-  double v_rel_lp_mps_ = 0.0;  // low-passed relative descent rate (kRampDown)
+  double v_rel_lp_mps_ = 0.0;                       // low-passed relative descent rate (kRampDown)
   airdock::micros_t blocked_since_us_ = INT64_MIN;  // rise-blocked condition holding since
   bool have_rise_d0_ = false;
   double rise_d0_mps2_ = 0.0;  // vertical disturbance estimate at the start of the rise
