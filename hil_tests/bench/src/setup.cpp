@@ -34,6 +34,8 @@ core::DockingStackConfig stack_config(const Scenario& s, const TrialOptions& opt
   // trolley above the pivot, the tag 0.2 m above the bar.
   c.leader.r_antenna_P_m = Vector3d(0.0, 0.0, -(z.hang_length_m + z.antenna_height_m));
   c.leader.r_marker_P_m = z.marker_offset_p;
+  // ... and the A-frame's hang length (pivot -> bar), for the filter's pendulum model.
+  c.leader.swing_length_m = z.hang_length_m;
   c.ekf.r_antenna_B_m = s.follower_antenna_b;
   c.planner.gate.r_gate_B_m = g.r_gate_b;
   c.planner.gate.gate_yaw_offset_rad = -g.channel_yaw_b_rad;

@@ -41,12 +41,9 @@ TEST(BenchMission, MovingDockAt065) {
   EXPECT_NEAR(r.leader_speed_mps, 0.65, 0.05);
 }
 
-// KNOWN FAILURE, disabled so that CI stays meaningful (run: bench_mission_test
-// --gtest_also_run_disabled_tests): at 916c6e8 the approach in 5 m/s wind struck the gate rim
-// with a 9 cm across error; at h/estim 7de42ef the contact is 2 cm across but the follower
-// strikes the platform in the go-around (prop_strike@go_around). The outcome asserted is the
-// target.
-TEST(BenchMission, DISABLED_DockInConstant5mpsWind) {
+// The bar hangs ~5 cm downwind of the antenna: docks since the leader filter's pendulum state
+// (swing_length_m), first attempt, across 3.9 cm at contact (the gate tolerates 4.75 cm).
+TEST(BenchMission, DockInConstant5mpsWind) {
   const TrialResult r = run("tests/wind5.yaml");
   EXPECT_EQ(r.outcome, Outcome::kDocked) << why(r);
 }

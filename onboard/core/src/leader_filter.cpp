@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace airdock::core {
 
@@ -35,21 +36,79 @@ namespace {
 
 constexpr double kInitSigmaP_m = 10.0;
 constexpr double kLog2Pi = 1.8378770664093453;
+constexpr double kGravity_mps2 = 9.80665;
 
-// Transition and continuous-white-noise covariance of the CV block [p v] and CA block [p v a].
+// State layout per axis (N = 6 CV, 7 CA): kinematic block [p v (a)] of the antenna point (the
+// bar's position if it hung straight under the antenna), then b (GNSS-minus-vision receiver
+// bias), then the pendulum block [d dd f]: d = horizontal displacement of the bar from under
+// the antenna, dd its rate, f the horizontal specific force on the platform (drag / m, m/s^2).
 template <int N>
-void transition(double dt, double q_kin, double q_bias, Eigen::Matrix<double, N, N>& F,
-                Eigen::Matrix<double, N, N>& Q) {
+constexpr int kB = N - 4;
+template <int N>
+constexpr int kD = N - 3;
+
+// Pendulum parameters of one axis (wn = 0: the block is frozen, e.g. the vertical axis).
+struct Swing {
+  double wn = 0.0;       // sqrt(g / l), rad/s
+  double zeta = 0.0;     // damping ratio
+  double q_swing = 0.0;  // white specific-force noise driving dd (m^2/s^3): turbulence, gusts
+  double q_force = 0.0;  // random walk of f ((m/s^2)^2/s): the mean wind changes slowly
+  // The tag is fixed on the swinging platform, m above the bar: it moves by (l - m) / l of the
+  // bar's displacement (the lever arm subtracted from it is rotated by yaw only).
+  double kappa_vision = 1.0;
+};
+
+// exp(A) of a small fixed-size matrix: scaling and squaring with a Taylor series (no heap).
+template <int M>
+Eigen::Matrix<double, M, M> expm(const Eigen::Matrix<double, M, M>& A) {
+  const double nrm = A.cwiseAbs().rowwise().sum().maxCoeff();
+  int s = 0;
+  if (nrm > 0.25) s = std::min(60, static_cast<int>(std::ceil(std::log2(nrm / 0.25))));
+  const Eigen::Matrix<double, M, M> X = A / std::ldexp(1.0, s);
+  Eigen::Matrix<double, M, M> E = Eigen::Matrix<double, M, M>::Identity();
+  Eigen::Matrix<double, M, M> term = Eigen::Matrix<double, M, M>::Identity();
+  for (int k = 1; k <= 12; ++k) {
+    term = term * X / static_cast<double>(k);
+    E += term;
+  }
+  for (int k = 0; k < s; ++k) E = E * E;
+  return E;
+}
+
+// Linearised pendulum under a slowly varying horizontal force (small angle, pivot at rest;
+// hil_tests/world zipline: l th'' = -g th + F_h/m - damping, d = l th):
+//   d'' = -wn^2 d - 2 zeta wn d' + f + w_swing,   f' = w_force.
+// So the steady deflection is f / wn^2 and it persists in the prediction, while the swing
+// around it decays with the damping. Discretised exactly (Van Loan) for any dt.
+void swing_transition(double dt, const Swing& sw, Eigen::Matrix3d& F, Eigen::Matrix3d& Q) {
+  Eigen::Matrix3d A;
+  A << 0.0, 1.0, 0.0, -sw.wn * sw.wn, -2.0 * sw.zeta * sw.wn, 1.0, 0.0, 0.0, 0.0;
+  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
+  M.block<3, 3>(0, 0) = -A * dt;
+  M(1, 4) = sw.q_swing * dt;  // G Qc G^T
+  M(2, 5) = sw.q_force * dt;
+  M.block<3, 3>(3, 3) = A.transpose() * dt;
+  const Eigen::Matrix<double, 6, 6> E = expm<6>(M);
+  F = E.block<3, 3>(3, 3).transpose();
+  Q = F * E.block<3, 3>(0, 3);
+  Q = 0.5 * (Q + Q.transpose());
+}
+
+// Transition and continuous-white-noise covariance of the CV block [p v] and CA block [p v a],
+// the bias random walk and the pendulum block.
+template <int N>
+void transition(double dt, double q_kin, double q_bias, const Swing& sw,
+                Eigen::Matrix<double, N, N>& F, Eigen::Matrix<double, N, N>& Q) {
   F.setIdentity();
   Q.setZero();
   const double dt2 = dt * dt;
   const double dt3 = dt2 * dt;
-  if constexpr (N == 3) {  // p v b, white acceleration (q in m^2/s^3)
+  if constexpr (N == 6) {  // p v b d dd f, white acceleration (q in m^2/s^3)
     F(0, 1) = dt;
     Q(0, 0) = q_kin * dt3 / 3.0;
     Q(0, 1) = Q(1, 0) = q_kin * dt2 / 2.0;
     Q(1, 1) = q_kin * dt;
-  } else {  // p v a b, white jerk (q in m^2/s^5)
+  } else {  // p v a b d dd f, white jerk (q in m^2/s^5)
     F(0, 1) = dt;
     F(0, 2) = dt2 / 2.0;
     F(1, 2) = dt;
@@ -62,40 +121,54 @@ void transition(double dt, double q_kin, double q_bias, Eigen::Matrix<double, N,
     Q(1, 2) = Q(2, 1) = q_kin * dt2 / 2.0;
     Q(2, 2) = q_kin * dt;
   }
-  Q(N - 1, N - 1) = q_bias * std::abs(dt);
+  Q(kB<N>, kB<N>) = q_bias * std::abs(dt);
+  if (sw.wn > 0.0) {
+    Eigen::Matrix3d Fs;
+    Eigen::Matrix3d Qs;
+    swing_transition(dt, sw, Fs, Qs);
+    F.template block<3, 3>(kD<N>, kD<N>) = Fs;
+    Q.template block<3, 3>(kD<N>, kD<N>) = Qs;
+  }
 }
 
 template <int N>
 void propagate_axis(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, double dt,
-                    double q_kin, double q_bias) {
+                    double q_kin, double q_bias, const Swing& sw) {
   if (dt == 0.0) return;
   Eigen::Matrix<double, N, N> F;
   Eigen::Matrix<double, N, N> Q;
-  transition<N>(dt, q_kin, q_bias, F, Q);
+  transition<N>(dt, q_kin, q_bias, sw, F, Q);
   x = F * x;
   P = F * P * F.transpose();
   if (dt > 0.0) P += Q;
 }
 
-// Innovation of a scalar measurement z = p (+ b if with_bias).
+// Measurement row: GNSS sees the antenna point plus the receiver bias (z = p + b), vision sees
+// the bar (z = p + d).
 template <int N>
-void innovation(const Eigen::Matrix<double, N, 1>& x, const Eigen::Matrix<double, N, N>& P,
-                bool with_bias, double z, double r, double& nu, double& S) {
-  double hx = x(0);
-  double hph = P(0, 0);
-  if (with_bias) {
-    hx += x(N - 1);
-    hph += 2.0 * P(0, N - 1) + P(N - 1, N - 1);
+Eigen::Matrix<double, N, 1> h_row(bool gnss, const Swing& sw) {
+  Eigen::Matrix<double, N, 1> h = Eigen::Matrix<double, N, 1>::Zero();
+  h(0) = 1.0;
+  if (gnss) {
+    h(kB<N>) = 1.0;
+  } else {
+    h(kD<N>) = sw.kappa_vision;
   }
-  nu = z - hx;
-  S = hph + r;
+  return h;
 }
 
 template <int N>
-void update_axis(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, bool with_bias,
-                 double nu, double S) {
-  Eigen::Matrix<double, N, 1> PHt = P.col(0);
-  if (with_bias) PHt += P.col(N - 1);
+void innovation(const Eigen::Matrix<double, N, 1>& x, const Eigen::Matrix<double, N, N>& P,
+                bool gnss, const Swing& sw, double z, double r, double& nu, double& S) {
+  const Eigen::Matrix<double, N, 1> h = h_row<N>(gnss, sw);
+  nu = z - h.dot(x);
+  S = h.dot(P * h) + r;
+}
+
+template <int N>
+void update_axis(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, bool gnss,
+                 const Swing& sw, double nu, double S) {
+  const Eigen::Matrix<double, N, 1> PHt = P * h_row<N>(gnss, sw);
   const Eigen::Matrix<double, N, 1> K = PHt / S;
   x += K * nu;
   P -= K * PHt.transpose();
@@ -103,6 +176,18 @@ void update_axis(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P,
   // Cross-covariances of an unobserved state (the bias while only vision arrives) decay
   // geometrically; flush them before they become denormal (x86 denormals cost ~100x).
   P = (P.array().abs() < 1e-100).select(0.0, P);
+}
+
+Swing swing_of(const LeaderFilterConfig& c, std::size_t axis) {
+  Swing sw;
+  if (axis > 1 || !(c.swing_length_m > 0.0)) return sw;  // vertical / disabled: frozen at 0
+  sw.wn = std::sqrt(kGravity_mps2 / c.swing_length_m);
+  sw.zeta = c.swing_damping_ratio;
+  sw.q_swing = c.q_swing_m2ps3;
+  const double w2 = sw.wn * sw.wn;
+  sw.q_force = c.q_deflection_m2ps * w2 * w2;  // f = wn^2 d_steady
+  sw.kappa_vision = std::clamp(1.0 + c.r_marker_P_m.z() / c.swing_length_m, 0.05, 1.0);
+  return sw;
 }
 
 }  // namespace
@@ -150,6 +235,15 @@ Vec3 LeaderFilter::bias_m() const {
   return b;
 }
 
+Vec3 LeaderFilter::deflection_m() const {
+  Vec3 b;
+  for (int i = 0; i < 3; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    b[i] = model(i) == MotionModel::kConstantAcceleration ? s_.ca[k].x(4) : s_.cv[k].x(3);
+  }
+  return b;
+}
+
 Vec3 LeaderFilter::bias_sigma_m() const {
   Vec3 b;
   for (int i = 0; i < 3; ++i) {
@@ -165,19 +259,23 @@ void LeaderFilter::inflate(State& st) const {
   const double b_max = cfg_.init_sigma_bias_m * cfg_.init_sigma_bias_m;
   for (std::size_t a = 0; a < 3; ++a) {
     // The bias is scaled as well, but never beyond its prior.
+    // The pendulum block is left alone: its own dynamics bound it.
     const double kb_cv = std::clamp(std::sqrt(b_max / std::max(st.cv[a].P(2, 2), 1e-30)), 1.0, k);
-    Eigen::Vector3d dcv(k, k, kb_cv);  // p v b
+    Eigen::Matrix<double, 6, 1> dcv;
+    dcv << k, k, kb_cv, 1.0, 1.0, 1.0;  // p v b d dd f
     st.cv[a].P = dcv.asDiagonal() * st.cv[a].P * dcv.asDiagonal();
     const double kb_ca = std::clamp(std::sqrt(b_max / std::max(st.ca[a].P(3, 3), 1e-30)), 1.0, k);
-    Eigen::Vector4d dca(k, k, k, kb_ca);  // p v a b
+    Eigen::Matrix<double, 7, 1> dca;
+    dca << k, k, k, kb_ca, 1.0, 1.0, 1.0;  // p v a b d dd f
     st.ca[a].P = dca.asDiagonal() * st.ca[a].P * dca.asDiagonal();
   }
 }
 
 void LeaderFilter::propagate(State& st, double dt_s) const {
   for (std::size_t k = 0; k < 3; ++k) {
-    propagate_axis<3>(st.cv[k].x, st.cv[k].P, dt_s, cfg_.q_acc_m2ps3, cfg_.q_bias_m2ps);
-    propagate_axis<4>(st.ca[k].x, st.ca[k].P, dt_s, cfg_.q_jerk_m2ps5, cfg_.q_bias_m2ps);
+    const Swing sw = swing_of(cfg_, k);
+    propagate_axis<6>(st.cv[k].x, st.cv[k].P, dt_s, cfg_.q_acc_m2ps3, cfg_.q_bias_m2ps, sw);
+    propagate_axis<7>(st.ca[k].x, st.ca[k].P, dt_s, cfg_.q_jerk_m2ps5, cfg_.q_bias_m2ps, sw);
   }
 }
 
@@ -186,17 +284,32 @@ void LeaderFilter::initialise(const Sample& s) {
   const Vec3 p0 = s.z - lever(s.src);
   for (std::size_t k = 0; k < 3; ++k) {
     const int i = static_cast<int>(k);
-    s_.cv[k].x << p0[i], 0.0, 0.0;
-    s_.cv[k].P = Eigen::Vector3d(kInitSigmaP_m * kInitSigmaP_m,
-                                 cfg_.init_sigma_v_mps * cfg_.init_sigma_v_mps,
-                                 cfg_.init_sigma_bias_m * cfg_.init_sigma_bias_m)
-                     .asDiagonal();
-    s_.ca[k].x << p0[i], 0.0, 0.0, 0.0;
-    s_.ca[k].P = Eigen::Vector4d(kInitSigmaP_m * kInitSigmaP_m,
-                                 cfg_.init_sigma_v_mps * cfg_.init_sigma_v_mps,
-                                 cfg_.init_sigma_a_mps2 * cfg_.init_sigma_a_mps2,
-                                 cfg_.init_sigma_bias_m * cfg_.init_sigma_bias_m)
-                     .asDiagonal();
+    // Pendulum prior: the steady deflection f / wn^2 within init_sigma_deflection_m, the swing
+    // around it within its stationary amplitude sqrt(q_swing / (4 zeta wn^3)).
+    const Swing sw = swing_of(cfg_, k);
+    double var_d = 0.0, var_dd = 0.0, var_f = 0.0, cov_df = 0.0;
+    if (sw.wn > 0.0) {
+      const double var_sw = sw.q_swing / (4.0 * std::max(sw.zeta, 1e-3) * sw.wn * sw.wn * sw.wn);
+      const double var_defl = cfg_.init_sigma_deflection_m * cfg_.init_sigma_deflection_m;
+      cov_df = sw.wn * sw.wn * var_defl;
+      var_d = var_defl + var_sw;
+      var_dd = sw.wn * sw.wn * var_sw;
+      var_f = sw.wn * sw.wn * sw.wn * sw.wn * var_defl;
+    }
+    const double vp = kInitSigmaP_m * kInitSigmaP_m;
+    const double vv = cfg_.init_sigma_v_mps * cfg_.init_sigma_v_mps;
+    const double vb = cfg_.init_sigma_bias_m * cfg_.init_sigma_bias_m;
+    s_.cv[k].x << p0[i], 0.0, 0.0, 0.0, 0.0, 0.0;
+    Eigen::Matrix<double, 6, 1> dcv;
+    dcv << vp, vv, vb, var_d, var_dd, var_f;
+    s_.cv[k].P = dcv.asDiagonal();
+    // d and f are correlated in the prior (d ~ f / wn^2 at rest).
+    s_.cv[k].P(3, 5) = s_.cv[k].P(5, 3) = cov_df;
+    s_.ca[k].x << p0[i], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0;
+    Eigen::Matrix<double, 7, 1> dca;
+    dca << vp, vv, cfg_.init_sigma_a_mps2 * cfg_.init_sigma_a_mps2, vb, var_d, var_dd, var_f;
+    s_.ca[k].P = dca.asDiagonal();
+    s_.ca[k].P(4, 6) = s_.ca[k].P(6, 4) = cov_df;
   }
   hist_n_ = 0;
   hist_head_ = 0;
@@ -219,7 +332,7 @@ FusionStatus LeaderFilter::fuse_now(State& st, airdock::micros_t& t_st, const Sa
                                     bool gate) {
   State tmp = st;
   propagate(tmp, airdock::to_seconds(s.t_us - t_st));
-  const bool with_bias = s.src == LeaderSource::kGnss;
+  const bool gnss = s.src == LeaderSource::kGnss;
   const Vec3 zc = s.z - lever(s.src);
   double nis = 0.0;
   Vec3 nu_sel;
@@ -227,8 +340,9 @@ FusionStatus LeaderFilter::fuse_now(State& st, airdock::micros_t& t_st, const Sa
   std::array<double, 3> nu_cv{}, S_cv{}, nu_ca{}, S_ca{};
   for (std::size_t k = 0; k < 3; ++k) {
     const int i = static_cast<int>(k);
-    innovation<3>(tmp.cv[k].x, tmp.cv[k].P, with_bias, zc[i], s.r[i], nu_cv[k], S_cv[k]);
-    innovation<4>(tmp.ca[k].x, tmp.ca[k].P, with_bias, zc[i], s.r[i], nu_ca[k], S_ca[k]);
+    const Swing sw = swing_of(cfg_, k);
+    innovation<6>(tmp.cv[k].x, tmp.cv[k].P, gnss, sw, zc[i], s.r[i], nu_cv[k], S_cv[k]);
+    innovation<7>(tmp.ca[k].x, tmp.ca[k].P, gnss, sw, zc[i], s.r[i], nu_ca[k], S_ca[k]);
     if (!(S_cv[k] > 0.0) || !(S_ca[k] > 0.0) || !std::isfinite(S_cv[k]) ||
         !std::isfinite(S_ca[k])) {
       return FusionStatus::kRejectCov;
@@ -246,8 +360,9 @@ FusionStatus LeaderFilter::fuse_now(State& st, airdock::micros_t& t_st, const Sa
     if (!(nis <= cfg_.nis_gate)) return FusionStatus::kRejectNis;
   }
   for (std::size_t k = 0; k < 3; ++k) {
-    update_axis<3>(tmp.cv[k].x, tmp.cv[k].P, with_bias, nu_cv[k], S_cv[k]);
-    update_axis<4>(tmp.ca[k].x, tmp.ca[k].P, with_bias, nu_ca[k], S_ca[k]);
+    const Swing sw = swing_of(cfg_, k);
+    update_axis<6>(tmp.cv[k].x, tmp.cv[k].P, gnss, sw, nu_cv[k], S_cv[k]);
+    update_axis<7>(tmp.ca[k].x, tmp.ca[k].P, gnss, sw, nu_ca[k], S_ca[k]);
     // Exponentially weighted innovation log-likelihood of each model (model choice).
     const double f = cfg_.model_forget;
     tmp.ll_cv[k] =
@@ -427,26 +542,30 @@ Expected<LeaderPrediction, PredictError> LeaderFilter::predict(airdock::micros_t
   out.t_us = t_us;
   out.cov_p_m2.setZero();
   out.cov_v_m2ps2.setZero();
+  // The bar is the antenna point plus the pendulum displacement: p + d, v + dd, a + dd'.
   for (std::size_t k = 0; k < 3; ++k) {
     const int i = static_cast<int>(k);
+    const Swing sw = swing_of(cfg_, k);
+    auto fill = [&](const auto& x, const auto& P, int n_kin) {
+      constexpr int N = std::remove_reference_t<decltype(x)>::RowsAtCompileTime;
+      const int d = kD<N>;
+      out.p_m[i] = x(0) + x(d);
+      out.v_mps[i] = x(1) + x(d + 1);
+      const double dd2 = -sw.wn * sw.wn * x(d) - 2.0 * sw.zeta * sw.wn * x(d + 1) + x(d + 2);
+      out.a_mps2[i] = (n_kin == 3 ? x(2) : 0.0) + (sw.wn > 0.0 ? dd2 : 0.0);
+      out.cov_p_m2(i, i) = P(0, 0) + 2.0 * P(0, d) + P(d, d);
+      out.cov_v_m2ps2(i, i) = P(1, 1) + 2.0 * P(1, d + 1) + P(d + 1, d + 1);
+    };
     if (model(i) == MotionModel::kConstantAcceleration) {
-      Eigen::Vector4d x = s_.ca[k].x;
-      Eigen::Matrix4d P = s_.ca[k].P;
-      propagate_axis<4>(x, P, dt, cfg_.q_jerk_m2ps5, cfg_.q_bias_m2ps);
-      out.p_m[i] = x(0);
-      out.v_mps[i] = x(1);
-      out.a_mps2[i] = x(2);
-      out.cov_p_m2(i, i) = P(0, 0);
-      out.cov_v_m2ps2(i, i) = P(1, 1);
+      Eigen::Matrix<double, 7, 1> x = s_.ca[k].x;
+      Eigen::Matrix<double, 7, 7> P = s_.ca[k].P;
+      propagate_axis<7>(x, P, dt, cfg_.q_jerk_m2ps5, cfg_.q_bias_m2ps, sw);
+      fill(x, P, 3);
     } else {
-      Eigen::Vector3d x = s_.cv[k].x;
-      Eigen::Matrix3d P = s_.cv[k].P;
-      propagate_axis<3>(x, P, dt, cfg_.q_acc_m2ps3, cfg_.q_bias_m2ps);
-      out.p_m[i] = x(0);
-      out.v_mps[i] = x(1);
-      out.a_mps2[i] = 0.0;
-      out.cov_p_m2(i, i) = P(0, 0);
-      out.cov_v_m2ps2(i, i) = P(1, 1);
+      Eigen::Matrix<double, 6, 1> x = s_.cv[k].x;
+      Eigen::Matrix<double, 6, 6> P = s_.cv[k].P;
+      propagate_axis<6>(x, P, dt, cfg_.q_acc_m2ps3, cfg_.q_bias_m2ps, sw);
+      fill(x, P, 2);
     }
   }
   return out;

@@ -519,5 +519,59 @@ TEST(LeaderFilter, RecoversWhenOneSourceKeepsBeingRejected) {
   EXPECT_LT((f.predict(t)->p_m - bar).norm(), 0.02);  // the tag stays the reference
 }
 
+// The A-frame pendulum in a steady wind (hil_tests/world zipline): the bar hangs 5 cm downwind
+// of the antenna and swings +-2 cm about it at sqrt(g / l); the platform tilts with the swing,
+// so the tag (0.2 m above the bar, l = 0.5 m) moves by only (l - 0.2) / l of the bar's
+// displacement. The rigid lever-arm model (swing_length_m = 0) must explain the GNSS-vision
+// difference with its bias (prior 2 cm) and maps the tag back with an untilted lever arm; the
+// pendulum state carries the deflection and the tag's reduced motion.
+double pendulum_bar_error(double swing_length_m, double* err_ahead_m) {
+  test::Rng rng(21);
+  constexpr double l = 0.5;
+  LeaderFilterConfig cfg;
+  cfg.r_marker_P_m = Vec3(0, 0, -0.2);
+  cfg.r_antenna_P_m = Vec3(0, 0, -(l + 0.1));
+  cfg.swing_length_m = swing_length_m;
+  LeaderFilter f(cfg);
+  const double wn = std::sqrt(9.80665 / l);
+  const Vec3 antenna(3.0, 1.0, -6.0);
+  auto disp = [&](double t) {  // bar - (antenna point), horizontal
+    return Vec3(0.0, 0.05 + 0.02 * std::exp(-0.05 * wn * t) * std::sin(wn * t), 0.0);
+  };
+  const Vec3 bar0 = antenna - cfg.r_antenna_P_m;  // the bar hanging straight
+  double err = 0.0;
+  int n = 0;
+  for (int k = 0; k < 600; ++k) {  // 20 s: tag 30 Hz, GNSS 10 Hz, 1 cm each
+    const airdock::micros_t t = k * 33'333;
+    const double ts = airdock::to_seconds(t);
+    const Vec3 tag = bar0 + (1.0 - 0.2 / l) * disp(ts) + cfg.r_marker_P_m;
+    f.fuse_vision(t, tag + rng.gauss3(0.01), Vec3::Constant(0.01), t);
+    if (k % 3 == 0) f.fuse_gnss(t, antenna + rng.gauss3(0.01), Vec3::Constant(0.01), t);
+    if (k >= 450) {  // the last 5 s
+      const auto p = f.predict(t);
+      err += (p->p_m - (bar0 + disp(ts))).head<2>().norm();
+      ++n;
+    }
+  }
+  const airdock::micros_t t_ahead = f.state_time_us() + 3'000'000;  // a prediction at T_f
+  const auto p = f.predict(t_ahead);
+  *err_ahead_m = (p->p_m - (bar0 + disp(airdock::to_seconds(t_ahead)))).head<2>().norm();
+  return err / n;
+}
+
+TEST(LeaderFilter, PendulumStateCarriesTheWindDeflection) {
+  double rigid_ahead = 0.0, pend_ahead = 0.0;
+  const double rigid = pendulum_bar_error(0.0, &rigid_ahead);
+  const double pend = pendulum_bar_error(0.5, &pend_ahead);
+  std::printf("bar error, last 5 s mean: rigid %.4f m, pendulum %.4f m; 3 s ahead: %.4f / %.4f\n",
+              rigid, pend, rigid_ahead, pend_ahead);
+  EXPECT_GT(rigid, 0.015);  // the rigid model sits short of the deflection
+  // A static GNSS-vision difference cannot tell the receiver bias from the steady deflection
+  // (both priors 2 cm): the gain is the share the deflection takes plus the tag's tilt factor,
+  // ~22 % here (rigid 2.1 cm, pendulum 1.6 cm; 1.8 / 1.35 cm 3 s ahead).
+  EXPECT_LT(pend, 0.85 * rigid);
+  EXPECT_LT(pend_ahead, 0.85 * rigid_ahead);
+}
+
 }  // namespace
 }  // namespace airdock::core

@@ -90,7 +90,20 @@ struct LeaderFilterConfig {
   double model_forget = 0.97;                   // EW factor of the per-model log-likelihood
   bool use_ca_model = true;                     // false: CV only
   Vec3 r_antenna_P_m = Vec3::Zero();            // GNSS antenna relative to the bar, platform frame
-  Vec3 r_marker_P_m = Vec3(0.0, 0.0, -0.2);     // tag relative to the bar (tag 0.2 m above)
+  // The bar hangs from the trolley as a pendulum (A-frame): in wind it sits downwind of the
+  // antenna (tan th = F_drag / (m g)) and swings at sqrt(g / l). swing_length_m = l (pivot ->
+  // bar, what the vehicle knows about the platform); 0 = rigid lever arm (no pendulum states).
+  double swing_length_m = 0.0;
+  double swing_damping_ratio = 0.1;  // assumed, light (pivot friction + air)
+  // Prior on the steady deflection f / wn^2 (the drag deflection l F / (m g): ~5 cm at 5 m/s,
+  // < 1 cm below 2 m/s). Bench-tuned (docs/core.md): 0.04-0.06 let the tag's attitude-induced
+  // error at range pull the bar by 6-8 cm (paper 23-24/27); 0.01 does not dock wind5.
+  double init_sigma_deflection_m = 0.02;
+  double q_deflection_m2ps = 1e-5;  // random walk of the steady deflection (mean wind)
+  // White specific force driving the swing: stationary sigma sqrt(q / (4 zeta wn^3)) = 6 mm at
+  // l = 0.5 m (the tag is too noisy to follow a faster, larger swing).
+  double q_swing_m2ps3 = 0.0014;
+  Vec3 r_marker_P_m = Vec3(0.0, 0.0, -0.2);  // tag relative to the bar (tag 0.2 m above)
   // The follower's attitude error as it places the tag in the world (vision model, see the
   // header): 1-sigma of the autopilot's roll, pitch (~0.5 deg) and yaw (~1 deg, RTK-dual or mag
   // class) estimate errors, world axes. The error wanders slowly (autopilot EKF, seconds), so
@@ -160,17 +173,22 @@ class LeaderFilter final : public LeaderPredictor {
   MotionModel model(int axis) const;
   Vec3 bias_m() const;  // GNSS minus vision
   Vec3 bias_sigma_m() const;
+  // Estimated horizontal displacement of the bar from under the antenna (pendulum state d; zero
+  // on the vertical axis and when swing_length_m = 0).
+  Vec3 deflection_m() const;
 
   Expected<LeaderPrediction, PredictError> predict(airdock::micros_t t_us) const override;
 
   // Per-axis filter state, exposed for tests and logs.
+  // p v [a]: the antenna point (bar position if it hung straight), b: GNSS-vision receiver
+  // bias, d dd f: pendulum displacement of the bar, its rate, horizontal specific force.
   struct AxisCv {
-    Eigen::Vector3d x = Eigen::Vector3d::Zero();  // p v b
-    Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+    Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();  // p v b d dd f
+    Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Zero();
   };
   struct AxisCa {
-    Eigen::Vector4d x = Eigen::Vector4d::Zero();  // p v a b
-    Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+    Eigen::Matrix<double, 7, 1> x = Eigen::Matrix<double, 7, 1>::Zero();  // p v a b d dd f
+    Eigen::Matrix<double, 7, 7> P = Eigen::Matrix<double, 7, 7>::Zero();
   };
   struct State {
     std::array<AxisCv, 3> cv{};
