@@ -430,7 +430,7 @@ TEST(Planner, GoAroundExistsWhenTheBarIsPredictedToFallAway) {
   Planner pl;
   pl.set_bar_yaw(std::numbers::pi / 2);
   FakeLeader lead;
-  lead.v = Vec3(0.3, 0.5, 2.0);  // 2 m/s downwards: metres below within the escape
+  lead.v = Vec3(0.3, 0.5, 2.0);    // 2 m/s downwards: metres below within the escape
   lead.p0.z() = -6.0 - 2.0 * 8.0;  // at -6 m (6 m above the ground) at the miss
   const airdock::micros_t t = 8'000'000;
   const LeaderPrediction bar = *lead.predict(t);
