@@ -141,10 +141,11 @@ bool write_onboard_config(const Scenario& s, const ServeOptions& o, std::string&
   std::fprintf(f,
                "geometry: {gnss_antenna_b_m: %s, gate_b_m: %s, gate_yaw_offset_deg: %.9g,\n"
                "           leader_antenna_p_m: %s, leader_marker_p_m: %s,\n"
-               "           contact_velocity_mps: %s}\n",
+               "           leader_swing_length_m: %.9g, contact_velocity_mps: %s}\n",
                v3(c.ekf.r_antenna_B_m).c_str(), v3(c.planner.gate.r_gate_B_m).c_str(),
                c.planner.gate.gate_yaw_offset_rad * kDeg, v3(c.leader.r_antenna_P_m).c_str(),
-               v3(c.leader.r_marker_P_m).c_str(), v3(c.planner.v_eps_mps).c_str());
+               v3(c.leader.r_marker_P_m).c_str(), c.leader.swing_length_m,
+               v3(c.planner.v_eps_mps).c_str());
   std::fprintf(f, "origin: {lat_deg: %.9f, lon_deg: %.9f, height_m: %.3f}\n", o.origin_lat_deg,
                o.origin_lon_deg, o.origin_h_m);
   // The bench's world has no geofence: walls far outside any scenario.

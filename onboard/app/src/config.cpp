@@ -237,6 +237,10 @@ OnboardConfig parse(const YAML::Node& root) {
       ge.vec3("leader_antenna_p_m", c.stack.leader.r_antenna_P_m, -10.0, 10.0);
   c.stack.leader.r_marker_P_m =
       ge.vec3("leader_marker_p_m", c.stack.leader.r_marker_P_m, -10.0, 10.0);
+  // The platform's pendulum length (pivot to bar): the leader filter's swing / wind-deflection
+  // state (LeaderFilterConfig::swing_length_m); 0 = a rigid platform.
+  c.stack.leader.swing_length_m =
+      ge.num("leader_swing_length_m", c.stack.leader.swing_length_m, 0.0, 20.0);
   c.stack.planner.v_eps_mps = ge.vec3("contact_velocity_mps", c.stack.planner.v_eps_mps, -3.0, 3.0);
   ge.finish();
 
