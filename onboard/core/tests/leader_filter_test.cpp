@@ -532,6 +532,10 @@ double pendulum_bar_error(double swing_length_m, double* err_ahead_m) {
   cfg.r_marker_P_m = Vec3(0, 0, -0.2);
   cfg.r_antenna_P_m = Vec3(0, 0, -(l + 0.1));
   cfg.swing_length_m = swing_length_m;
+  // The deflection prior this test was designed with; the shipped default (0.015 m) is tighter
+  // because of the tag's attitude error at range in the bench (docs/core.md), which this
+  // synthetic stream does not have.
+  cfg.init_sigma_deflection_m = 0.02;
   LeaderFilter f(cfg);
   const double wn = std::sqrt(9.80665 / l);
   const Vec3 antenna(3.0, 1.0, -6.0);

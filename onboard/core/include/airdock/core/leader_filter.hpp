@@ -97,8 +97,9 @@ struct LeaderFilterConfig {
   double swing_damping_ratio = 0.1;  // assumed, light (pivot friction + air)
   // Prior on the steady deflection f / wn^2 (the drag deflection l F / (m g): ~5 cm at 5 m/s,
   // < 1 cm below 2 m/s). Bench-tuned (docs/core.md): 0.04-0.06 let the tag's attitude-induced
-  // error at range pull the bar by 6-8 cm (paper 23-24/27); 0.01 does not dock wind5.
-  double init_sigma_deflection_m = 0.02;
+  // error at range pull the bar by 6-8 cm (paper 23-24/27); 0.01 does not dock wind5; 0.02
+  // lost paper-s08 with the rendered camera (bar 7.2 cm across); 0.015 docks all of them.
+  double init_sigma_deflection_m = 0.015;
   double q_deflection_m2ps = 1e-5;  // random walk of the steady deflection (mean wind)
   // White specific force driving the swing: stationary sigma sqrt(q / (4 zeta wn^3)) = 6 mm at
   // l = 0.5 m (the tag is too noisy to follow a faster, larger swing).
