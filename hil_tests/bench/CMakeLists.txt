@@ -2,7 +2,7 @@
 # hil_tests/bench: scenarios, campaigns, the dock_bench runner, the bench tests (docs/bench.md).
 # Needs the world, the onboard core, perception + camera, the gate firmware (host) and gatelink.
 foreach(t airdock_world airdock_core airdock_perception airdock_camera airdock_gate_host
-          airdock_gatelink)
+          airdock_gatelink airdock_gate_glue)
   if(NOT TARGET ${t})
     message(FATAL_ERROR "bench needs ${t}: AIRDOCK_PARTS must list world core perception camera "
                         "gate gatelink (or be all)")
@@ -22,7 +22,7 @@ add_library(airdock_bench
   src/report.cpp)
 target_include_directories(airdock_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_bench PUBLIC airdock_world airdock_core airdock_camera
-  airdock_perception airdock_gate_host airdock_gatelink yaml-cpp Threads::Threads)
+  airdock_perception airdock_gate_host airdock_gate_glue yaml-cpp Threads::Threads)
 airdock_warnings(airdock_bench)
 
 add_executable(dock_bench src/main.cpp)

@@ -8,6 +8,12 @@ target_include_directories(airdock_gatelink PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(airdock_gatelink PUBLIC airdock_common)
 airdock_warnings(airdock_gatelink)
+# The flight stack's side of the gate (StackGlue), for dock_onboard and the bench: needs the core.
+if(TARGET airdock_core)
+  add_library(airdock_gate_glue src/stack_glue.cpp)
+  target_link_libraries(airdock_gate_glue PUBLIC airdock_gatelink airdock_core)
+  airdock_warnings(airdock_gate_glue)
+endif()
 
 find_package(CLI11 CONFIG QUIET)
 add_executable(dock_gate tools/dock_gate.cpp)

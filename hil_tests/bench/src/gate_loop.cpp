@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "airdock/bench/gate_loop.hpp"
 
-#include "airdock/core/gate_wire.hpp"
 #include "gate/gate_host.hpp"
-#include "gatelink/link.hpp"
+#include "gatelink/stack_glue.hpp"
 
 namespace airdock::bench {
 
@@ -51,7 +50,8 @@ bool apply_gate_fault(gate::host::GateHost& g, GateFault f) {
 GateLoop::GateLoop(const Scenario& s, const CanPortConfig& can, world::Rng up_rng,
                    world::Rng down_rng)
     : host_(std::make_unique<gate::host::GateHost>(gate_host_options(s))),
-      link_(std::make_unique<gatelink::GateLink>()),
+      // The bench gate has servo feedback and a latch switch fitted (gate_host_options).
+      glue_(std::make_unique<gatelink::StackGlue>(gatelink::GateHardware{true, true})),
       up_(can, up_rng),
       down_(can, down_rng),
       gate_offset_us_(gate_host_options(s).start_us),
@@ -74,85 +74,12 @@ void GateLoop::step(micros_t t_us, const world::StrainGauge& /*gauge*/, double f
 
 void GateLoop::deliver_to_stack(micros_t t_us, core::DockingStack& stack) {
   // Gate -> onboard.
-  while (auto rx = down_.receive(t_us)) {
-    gatelink::RxItem item;
-    item.kind = gatelink::RxItem::Kind::Frame;
-    item.frame = rx->first;
-    item.rx_time_us = rx->second;
-    link_->on_rx(item);
-    news_ = true;
-  }
-  gatelink::LinkEvent ev;
-  while (link_->pop_event(ev)) {
-    if (ev.kind != gatelink::LinkEvent::Kind::Gate) continue;
-    const auto& g = ev.gate_event;
-    switch (g.event) {
-      case gatecan::Event::Contact:
-        events_ |= core::kGateEvContact;
-        break;
-      case gatecan::Event::Closed:
-        events_ |= core::kGateEvClosed;
-        reported_latency_s_ = static_cast<double>(g.value) * 1e-6;
-        break;
-      case gatecan::Event::LatchConfirmed:
-        events_ |= core::kGateEvLatchConfirmed;
-        break;
-      case gatecan::Event::Fault:
-        events_ |= core::kGateEvFault;
-        break;
-      case gatecan::Event::CommandAck:
-        if (g.detail == static_cast<std::uint8_t>(gatecan::Command::Arm)) {
-          events_ |= core::kGateEvArmAck;
-        }
-        break;
-      case gatecan::Event::CommandReject:
-        if (g.detail == static_cast<std::uint8_t>(gatecan::Command::Arm)) {
-          events_ |= core::kGateEvArmRejected;
-        }
-        break;
-      default:
-        break;
-    }
-  }
-  if (news_ && link_->have_status()) {
-    core::GateInput in;
-    in.t_us = link_->status_rx_us();
-    in.state = core::gate_state_from_wire(link_->status().state);
-    state_ = in.state;
-    in.events = events_;
-    in.self_test_ok = in.state == core::GateState::kOpen || in.state == core::GateState::kArmed ||
-                      in.state == core::GateState::kClosing || in.state == core::GateState::kClosed;
-    const auto h = link_->config_hash_ok();
-    in.config_hash_ok = h.has_value() && *h;
-    stack.on_gate(in);
-    events_ = 0;
-    news_ = false;
-  }
-  // Preflight configuration of the gate (what the onboard app does before a mission): the bench
-  // gate has servo feedback and a latch switch fitted; tell the gate, then ask for its info pages
-  // so that the link sees the gate's new configuration hash (which ARM quotes).
-  // Parameters are writable only while the gate is OPEN (after its self-test).
-  if (config_step_ >= 0 && config_step_ < 2 && link_->have_status() &&
-      link_->status().state == gatecan::GateState::Open) {
-    const auto& pr = link_->param_result();
-    const auto idx = config_step_ == 0 ? gatecan::ParamIndex::ServoFeedbackFitted
-                                       : gatecan::ParamIndex::LatchSwitchFitted;
-    if (pr.state == gatelink::ParamResult::State::Done &&
-        pr.index == static_cast<std::uint8_t>(idx)) {
-      ++config_step_;
-      if (config_step_ == 2) link_->command(gatecan::Command::RequestInfo, 0, t_us);
-    } else if (pr.state != gatelink::ParamResult::State::Pending) {
-      if (pr.state == gatelink::ParamResult::State::Failed && ++config_failures_ > 10) {
-        config_step_ = -1;  // give up: the stack's preflight will see the gate as misconfigured
-      } else {
-        (void)link_->request_param_set(static_cast<std::uint8_t>(idx), 1, t_us);
-      }
-    }
-  }
+  while (auto rx = down_.receive(t_us)) glue_->on_frame(rx->first, rx->second);
+  glue_->step(t_us, stack);
   // Onboard -> gate.
-  gatecan::CanFrame out[16];
-  const std::size_t n = link_->poll(t_us, out, 16);
-  for (std::size_t i = 0; i < n; ++i) up_.send(out[i], t_us);
+  tx_.clear();
+  glue_->poll(t_us, tx_);
+  for (const auto& f : tx_) up_.send(f, t_us);
   while (auto rx = up_.receive(t_us)) {
     if (!hung_) host_->push_rx(rx->first);
   }
@@ -160,25 +87,15 @@ void GateLoop::deliver_to_stack(micros_t t_us, core::DockingStack& stack) {
 
 void GateLoop::command(micros_t t_us, core::GateCommand c, core::MissionPhase phase,
                        bool terminal_rise) {
-  link_->set_phase(core::mission_phase_to_wire(phase), core::heartbeat_flags(terminal_rise));
-  if (c == core::GateCommand::kNone) {
-    last_cmd_ = c;
-    return;
-  }
-  // The stack repeats its request every step while it waits: pass it on every 200 ms.
-  if (c == last_cmd_ && t_us - last_cmd_us_ < 200'000) return;
-  last_cmd_ = c;
-  last_cmd_us_ = t_us;
-  switch (c) {
-    case core::GateCommand::kArm:
-      link_->arm(t_us);
-      break;
-    case core::GateCommand::kDisarmGate:
-      link_->command(gatecan::Command::Disarm, 0, t_us);
-      break;
-    default:
-      break;  // kRelease is never sent in flight (the stack filters it too)
-  }
+  glue_->command(t_us, c, phase, terminal_rise);
+}
+
+core::GateState GateLoop::state() const {
+  return glue_->state();
+}
+
+double GateLoop::reported_latency_s() const {
+  return glue_->closed_latency_s();
 }
 
 double GateLoop::closed_fraction() const {
@@ -192,7 +109,7 @@ std::uint32_t GateLoop::can_corrupted() const {
   return up_.counters().corrupted + down_.counters().corrupted;
 }
 std::uint32_t GateLoop::can_rejected() const {
-  const auto& c = link_->rx_counters();
+  const auto& c = glue_->link().rx_counters();
   return c.unknown_id + c.wrong_dlc + c.bad_version + c.bad_crc + c.bad_payload +
          c.repeated_counter + c.stale_counter;
 }

@@ -1,32 +1,32 @@
 // SPDX-License-Identifier: MIT
 // airdock::bench::GateLoop: the gate in the loop. The gate firmware's own logic and node run on
 // the host HAL (airdock::gate::host::GateHost, its clock offset from the onboard clock and
-// near the 32-bit wrap); the onboard side is airdock::gatelink::GateLink (the flight code's
-// protocol state). Between them two CanPorts carry real gatecan frames with optional loss,
-// corruption and delay. The world's strain-gauge force drives the gate's load cell; the gate's
-// servo model gives the closed fraction the world's contact model uses for capture.
-// Glue only (this bench stands in for the onboard app's real-time loop here): the stack's gate
-// command becomes a GateLink request (repeated at most every 200 ms while the stack keeps asking),
-// the link's view and events become core::GateInput.
-// Gate configuration of the bench (docs/bench.md §Gate): the gate firmware's default configuration
-// and host HAL defaults - HX711 at 80 Hz, 50 Hz analog servo at 0.08 s / 60 deg (the paper's class
-// of hardware), with servo feedback and a latch switch fitted.
+// near the 32-bit wrap); the onboard side is airdock::gatelink::StackGlue, the same glue
+// dock_onboard flies (GateLink's protocol state, events and status -> core::GateInput, the stack's
+// requests, the preflight configuration). Between them two CanPorts carry real gatecan frames with
+// optional loss, corruption and delay. The world's strain-gauge force drives the gate's load cell;
+// the gate's servo model gives the closed fraction the world's contact model uses for capture. Gate
+// configuration of the bench (docs/bench.md §Gate): the gate firmware's default configuration and
+// host HAL defaults - HX711 at 80 Hz, 50 Hz analog servo at 0.08 s / 60 deg (the paper's class of
+// hardware), with servo feedback and a latch switch fitted.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "airdock/bench/can_port.hpp"
 #include "airdock/bench/scenario.hpp"
 #include "airdock/core/docking_stack.hpp"
 #include "airdock/world/sensors.hpp"
+#include "gatecan/e2e.hpp"
 
 namespace airdock::gate::host {
 class GateHost;
 struct GateHostOptions;
 }  // namespace airdock::gate::host
 namespace airdock::gatelink {
-class GateLink;
+class StackGlue;
 }
 
 namespace airdock::bench {
@@ -55,29 +55,22 @@ class GateLoop {
                bool terminal_rise = false);
 
   [[nodiscard]] double closed_fraction() const;  // servo: 0 open .. 1 closed
-  [[nodiscard]] core::GateState state() const { return state_; }
-  [[nodiscard]] double reported_latency_s() const { return reported_latency_s_; }
+  [[nodiscard]] core::GateState state() const;
+  [[nodiscard]] double reported_latency_s() const;  // the gate's own contact -> CLOSED
   [[nodiscard]] std::uint32_t can_lost() const;
   [[nodiscard]] std::uint32_t can_corrupted() const;
   [[nodiscard]] std::uint32_t can_rejected() const;
 
  private:
   std::unique_ptr<gate::host::GateHost> host_;
-  std::unique_ptr<gatelink::GateLink> link_;
+  std::unique_ptr<gatelink::StackGlue> glue_;
+  std::vector<gatecan::CanFrame> tx_;  // frames due this step (reused)
   CanPort up_, down_;
   micros_t gate_offset_us_;
   GateFault fault_;
   micros_t fault_us_;
   bool fault_applied_ = false;
   bool hung_ = false;
-  core::GateState state_ = core::GateState::kUnknown;
-  core::GateCommand last_cmd_ = core::GateCommand::kNone;
-  micros_t last_cmd_us_ = INT64_MIN;
-  double reported_latency_s_ = -1.0;
-  std::uint8_t events_ = 0;
-  bool news_ = false;
-  int config_step_ = 0;  // 0: set servo feedback, 1: set latch switch, 2: done, -1: failed
-  int config_failures_ = 0;
 };
 
 }  // namespace airdock::bench

@@ -1,65 +1,21 @@
 // SPDX-License-Identifier: MIT
-// GateGlue: the onboard program's side of the gate, between the raw CAN frames (from a gatelink
-// Transport: SocketCAN or UDP) and the flight core. Pure (no I/O, no clock): frames in with their
-// receive time, frames out from step(), so dock_replay reproduces it from the logged frames.
-// Inputs: on_frame(frame, rx_us) for every received data frame.
-// step(now_us, stack) (before the stack's step): hands the link's status and events to the stack
-//   as core::GateInput (self_test_ok once the gate left SELF_TEST for OPEN/ARMED/CLOSING/CLOSED,
-//   config_hash_ok from the gate's GateInfo page against the expected parameters).
-// command(now_us, cmd, phase) (after the stack's step): our heartbeat phase, and the stack's gate
-//   request passed on at most every 200 ms while it repeats (what the bench's GateLoop does).
-// Preflight configuration: while the gate is OPEN, set ServoFeedbackFitted / LatchSwitchFitted to
-//   the configured hardware, then RequestInfo so the link sees the gate's new configuration hash.
-// poll(now_us, out): frames due now (heartbeat 10 Hz, commands, parameter requests).
-// Frame record encoding for the raw log: 13 bytes per frame, id (u32 LE) | dlc | 8 data bytes.
+// The onboard program's gate glue is gatelink::StackGlue (gatelink/stack_glue.hpp: frames in,
+// core::GateInput out, the stack's gate requests and the preflight configuration), shared with
+// the bench's gate loop. This header adds the frame record encoding of the raw log:
+// 13 bytes per frame, id (u32 LE) | dlc | 8 data bytes.
 #pragma once
 
 #include <cstdint>
 #include <span>
-#include <string>
 #include <vector>
 
-#include "airdock/core/docking_stack.hpp"
-#include "airdock/core/gate_wire.hpp"
 #include "gatecan/e2e.hpp"
-#include "gatelink/link.hpp"
+#include "gatelink/stack_glue.hpp"
 
 namespace airdock::app {
 
-struct GateHardware {
-  bool servo_feedback_fitted = true;
-  bool latch_switch_fitted = true;
-};
-
-class GateGlue {
- public:
-  explicit GateGlue(const GateHardware& hw) : hw_(hw) {}
-  void on_frame(const gatecan::CanFrame& f, micros_t rx_us);
-  void step(micros_t now_us, core::DockingStack& stack);
-  void command(micros_t now_us, core::GateCommand c, core::MissionPhase phase,
-               bool terminal_rise = false);
-  void poll(micros_t now_us, std::vector<gatecan::CanFrame>& out);
-
-  core::GateState state() const { return state_; }
-  bool self_test_ok() const { return self_test_ok_; }
-  bool hash_ok() const { return hash_ok_; }
-  bool configured() const { return config_step_ == 2; }
-  bool config_failed() const { return config_step_ < 0; }
-  const gatelink::GateLink& link() const { return link_; }
-
- private:
-  GateHardware hw_;
-  gatelink::GateLink link_;
-  core::GateState state_ = core::GateState::kUnknown;
-  core::GateCommand last_cmd_ = core::GateCommand::kNone;
-  micros_t last_cmd_us_ = INT64_MIN;
-  std::uint8_t events_ = 0;
-  bool news_ = false;
-  bool self_test_ok_ = false;
-  bool hash_ok_ = false;
-  int config_step_ = 0;  // 0: servo feedback, 1: latch switch, 2: done, -1: failed
-  int config_failures_ = 0;
-};
+using GateHardware = gatelink::GateHardware;
+using GateGlue = gatelink::StackGlue;
 
 constexpr std::size_t kCanRecordLen = 13;
 void encode_can_frames(std::span<const gatecan::CanFrame> frames, std::vector<std::uint8_t>& out);
