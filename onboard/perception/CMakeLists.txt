@@ -26,7 +26,8 @@ add_library(airdock_perception
   src/tag_family.cpp
   src/tag_pose.cpp
   src/tag_detector.cpp
-  src/calibrate.cpp)
+  src/calibrate.cpp
+  src/pose_history.cpp)
 target_include_directories(airdock_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # image_u8_destroy (for apriltag_to_image's bitmap) lives in libapriltag-utils.
 target_link_libraries(airdock_perception
@@ -43,6 +44,8 @@ if(AIRDOCK_TESTS AND NOT CMAKE_CROSSCOMPILING)
     SOURCES tests/calibration_test.cpp LIBS airdock_perception)
   airdock_gtest(perception_tag_pose_test LABEL perception
     SOURCES tests/tag_pose_test.cpp LIBS airdock_perception)
+  airdock_gtest(perception_pose_history_test LABEL perception
+    SOURCES tests/pose_history_test.cpp LIBS airdock_perception)
   airdock_gtest(perception_tag_detector_test LABEL perception
     SOURCES tests/tag_detector_test.cpp LIBS airdock_perception)
 endif()

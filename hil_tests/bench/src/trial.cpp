@@ -17,6 +17,7 @@
 #include "airdock/bench/setup.hpp"
 #include "airdock/camera/synthetic_camera.hpp"
 #include "airdock/core/docking_stack.hpp"
+#include "airdock/perception/pose_history.hpp"
 #include "airdock/perception/tag_detector.hpp"
 #include "airdock/perception/tag_pose.hpp"
 #include "airdock/world/sensors.hpp"
@@ -63,43 +64,6 @@ double percentile(std::vector<float> v, double q) {
   return static_cast<double>(v[lo]) +
          (idx - static_cast<double>(lo)) * static_cast<double>(v[hi] - v[lo]);
 }
-
-// The onboard side's own pose estimate over time (for the camera's capture-time pose).
-struct PoseSample {
-  micros_t t_us;
-  Vector3d p;
-  Quaterniond q;
-};
-
-class PoseHistory {
- public:
-  void push(micros_t t, const Vector3d& p, const Quaterniond& q) {
-    h_.push_back({t, p, q});
-    while (h_.size() > 200) h_.pop_front();
-  }
-  bool at(micros_t t, perception::RigidPose& out) const {
-    if (h_.empty() || t < h_.front().t_us) return false;
-    for (std::size_t i = h_.size(); i-- > 0;) {
-      if (h_[i].t_us <= t) {
-        if (i + 1 < h_.size()) {
-          const PoseSample& a = h_[i];
-          const PoseSample& b = h_[i + 1];
-          const double f = static_cast<double>(t - a.t_us) / static_cast<double>(b.t_us - a.t_us);
-          out.p = a.p + f * (b.p - a.p);
-          out.R = a.q.slerp(f, b.q).toRotationMatrix();
-        } else {
-          out.p = h_[i].p;
-          out.R = h_[i].q.toRotationMatrix();
-        }
-        return true;
-      }
-    }
-    return false;
-  }
-
- private:
-  std::deque<PoseSample> h_;
-};
 
 struct PendingFrame {
   micros_t t_capture_us;
@@ -180,7 +144,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   Vector3d hold_point = start;
   micros_t last_sp_rx_us = INT64_MIN;
   std::deque<PendingFrame> frames;
-  PoseHistory poses;
+  perception::PoseHistory poses;  // the onboard side's own pose (capture-time camera pose)
   Quaterniond last_att = q0;
   MissionPhase phase = MissionPhase::kPreflight, prev_phase = MissionPhase::kPreflight;
   micros_t t_observe = -1, t_approach = -1, t_tf = -1, t_terminal = -1;

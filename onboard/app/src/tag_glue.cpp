@@ -49,28 +49,7 @@ std::optional<TagObservation> decode_tag(std::span<const std::uint8_t> b) {
 }
 
 void TagGlue::push_pose(micros_t t_us, const core::Vec3& p_W_m, const core::Quat& q_W_B) {
-  if (!hist_.empty() && t_us <= hist_.back().t_us) return;
-  hist_.push_back({t_us, p_W_m, q_W_B});
-  while (hist_.size() > 200) hist_.pop_front();  // 4 s at 50 Hz: longer than any frame latency
-}
-
-bool TagGlue::pose_at(micros_t t, perception::RigidPose& out) const {
-  if (hist_.empty() || t < hist_.front().t_us) return false;
-  for (std::size_t i = hist_.size(); i-- > 0;) {
-    if (hist_[i].t_us > t) continue;
-    if (i + 1 < hist_.size()) {
-      const Sample& a = hist_[i];
-      const Sample& b = hist_[i + 1];
-      const double f = static_cast<double>(t - a.t_us) / static_cast<double>(b.t_us - a.t_us);
-      out.p = a.p + f * (b.p - a.p);
-      out.R = a.q.slerp(f, b.q).toRotationMatrix();
-    } else {
-      out.p = hist_[i].p;
-      out.R = hist_[i].q.toRotationMatrix();
-    }
-    return true;
-  }
-  return false;
+  poses_.push(t_us, p_W_m, q_W_B);
 }
 
 void TagGlue::on_observation(const TagObservation& o, micros_t now_us, core::DockingStack& stack) {
@@ -86,7 +65,7 @@ void TagGlue::on_observation(const TagObservation& o, micros_t now_us, core::Doc
     return;
   }
   perception::RigidPose veh;
-  if (!pose_at(o.t_capture_us, veh)) {
+  if (!poses_.at(o.t_capture_us, veh)) {
     ++n_.no_pose_history;
     return;
   }

@@ -16,13 +16,13 @@
 
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <optional>
 #include <span>
 #include <vector>
 
 #include "airdock/core/docking_stack.hpp"
 #include "airdock/perception/calibration.hpp"
+#include "airdock/perception/pose_history.hpp"
 #include "airdock/perception/tag_pose.hpp"
 
 namespace airdock::app {
@@ -59,15 +59,9 @@ class TagGlue {
   micros_t last_fused_us() const { return last_fused_us_; }
 
  private:
-  bool pose_at(micros_t t, perception::RigidPose& out) const;
-  struct Sample {
-    micros_t t_us;
-    core::Vec3 p;
-    core::Quat q;
-  };
   perception::CameraCalibration calib_;
   TagGlueConfig cfg_;
-  std::deque<Sample> hist_;
+  perception::PoseHistory poses_;
   TagCounters n_;
   micros_t last_fused_us_ = INT64_MIN;
 };
