@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # hil_tests/sil: software-in-the-loop of the real onboard program (docs/sil.md). dock_bench serve
 # (hil_tests/bench/src/serve.cpp) exposes a bench scenario's simulated vehicle over loopback UDP
-# as the real peers would (MAVLink 2 like PX4 SITL, UBX, tag corners, the gate firmware on UDP
+# as the real peers would (MAVLink 2 like PX4 SITL, UBX, camera frames, the gate firmware on UDP
 # CAN) and drives dock_onboard's clock in lock-step; this part holds its test.
 foreach(t dock_bench dock_onboard dock_replay)
   if(NOT TARGET ${t})
@@ -17,5 +17,6 @@ if(AIRDOCK_TESTS)
                    $<TARGET_FILE:dock_onboard> $<TARGET_FILE:dock_replay>
                    ${CMAKE_CURRENT_SOURCE_DIR}/../bench/scenarios/tests/stationary.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/sil-test)
-  set_tests_properties(sil_dock_onboard PROPERTIES LABELS "bench" TIMEOUT 120 RUN_SERIAL TRUE)
+  # ~30 s in Release (rendering and detecting every frame); ASan+UBSan is several times slower.
+  set_tests_properties(sil_dock_onboard PROPERTIES LABELS "bench" TIMEOUT 600 RUN_SERIAL TRUE)
 endif()

@@ -22,7 +22,7 @@ foreach(t airdock_core airdock_io airdock_gatelink airdock_perception)
 endforeach()
 
 add_library(airdock_app src/config.cpp src/raw_log.cpp src/onboard_core.cpp src/gate_glue.cpp
-  src/tag_glue.cpp src/bench_csv.cpp src/loop_clock.cpp)
+  src/tag_glue.cpp src/frame_tags.cpp src/bench_csv.cpp src/loop_clock.cpp)
 target_include_directories(airdock_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_app PUBLIC airdock_core airdock_io airdock_gate_glue airdock_perception
   PRIVATE yaml-cpp)
@@ -48,6 +48,8 @@ if(AIRDOCK_TESTS)
   airdock_gtest(app_raw_log_test LABEL onboard SOURCES test/raw_log_test.cpp LIBS airdock_app)
   airdock_gtest(app_onboard_core_test LABEL onboard SOURCES test/onboard_core_test.cpp LIBS airdock_app)
   airdock_gtest(app_tag_glue_test LABEL onboard SOURCES test/tag_glue_test.cpp LIBS airdock_app)
+  airdock_gtest(app_frame_tags_test LABEL onboard SOURCES test/frame_tags_test.cpp
+                LIBS airdock_app airdock::opencv_imgproc)
   airdock_gtest(app_loop_clock_test LABEL onboard SOURCES test/loop_clock_test.cpp LIBS airdock_app)
   if(TARGET airdock_gate_host)
     # Against the gate firmware's own logic (needs the gate part).

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 # onboard/io: the adapters at the edges of the onboard stack.
 #   airdock_io         MAVLink 2 framing + messages + autopilot logic, UBX, geodetic, GNSS time,
-#                      serial/UDP byte transports (no third-party dependency; also armhf + fuzz)
+#                      camera frames over UDP (frame_stream), serial/UDP byte transports
+#                      (no third-party dependency; also armhf + fuzz)
 #   airdock_io_camera  V4L2 capture through OpenCV videoio (only when OpenCV is found and the
 #                      fuzz build is off)
 add_library(airdock_io
@@ -11,7 +12,8 @@ add_library(airdock_io
   src/ubx.cpp
   src/gnss_time.cpp
   src/geodetic.cpp
-  src/transport.cpp)
+  src/transport.cpp
+  src/frame_stream.cpp)
 target_include_directories(airdock_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_io PUBLIC airdock_common)
 airdock_warnings(airdock_io)
@@ -60,6 +62,8 @@ if(AIRDOCK_TESTS AND NOT AIRDOCK_FUZZ)
   airdock_gtest(io_gnss_time_test LABEL onboard SOURCES test/gnss_time_test.cpp LIBS airdock_io)
   airdock_gtest(io_geodetic_test LABEL onboard SOURCES test/geodetic_test.cpp LIBS airdock_io)
   airdock_gtest(io_transport_test LABEL onboard SOURCES test/transport_test.cpp LIBS airdock_io)
+  airdock_gtest(io_frame_stream_test LABEL onboard SOURCES test/frame_stream_test.cpp
+                LIBS airdock_io)
   if(TARGET airdock_io_camera AND _io_cv_codecs)
     airdock_gtest(io_camera_test LABEL onboard SOURCES test/camera_capture_test.cpp
                   LIBS airdock_io_camera ${_io_cv_codecs})

@@ -4,6 +4,7 @@
 //   dock_bench campaign SET [--trials N] [--seed S] [--jobs J] [--camera ...] [--estimator ...]
 //              [--no-logs] [--no-plots] --out DIR
 //   dock_bench serve SCENARIO.yaml [--duration-s S] [--base-port P] [--realtime] [--start-at-s T]
+//              [--camera rendered|geometric]
 //              [--origin LAT LON H] [--write-config FILE [--config-only]]   (also: --serve)
 // SET: paper | montecarlo | envelope | stress | tests, or a campaign / scenario file.
 // serve: the SIL server (serve.hpp, docs/sil.md): the scenario's simulated vehicle behind
@@ -111,6 +112,12 @@ int main(int argc, char** argv) {
   srv->add_option("--base-port", so.base_port, "first of the ten loopback ports")
       ->capture_default_str();
   srv->add_flag("--realtime", so.realtime, "real time on CLOCK_MONOTONIC instead of lock-step");
+  std::string serve_camera = "rendered";
+  srv->add_option("--camera", serve_camera,
+                  "rendered (camera images over UDP: dock_onboard runs the detector) | geometric "
+                  "(tag corners over UDP)")
+      ->check(CLI::IsMember({"rendered", "geometric"}))
+      ->capture_default_str();
   srv->add_option("--start-at-s", so.start_at_s,
                   "send the operator's start at this simulated time (default: 1 s before the "
                   "scenario's handover_s, so OFFBOARD engages at it; < 0: never)");
@@ -124,6 +131,7 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--serve") args[1] = const_cast<char*>("serve");
   CLI11_PARSE(app, argc, args.data());
   if (srv->parsed()) {
+    so.camera = serve_camera == "rendered" ? CameraMode::kRendered : CameraMode::kGeometric;
     if (origin.size() == 3) {
       so.origin_lat_deg = origin[0];
       so.origin_lon_deg = origin[1];

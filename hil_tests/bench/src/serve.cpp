@@ -18,6 +18,7 @@
 #include "airdock/bench/scenario.hpp"
 #include "airdock/bench/setup.hpp"
 #include "airdock/io/autopilot.hpp"
+#include "airdock/io/frame_stream.hpp"
 #include "airdock/io/geodetic.hpp"
 #include "airdock/io/mavlink_messages.hpp"
 #include "airdock/io/transport.hpp"
@@ -153,10 +154,14 @@ bool write_onboard_config(const Scenario& s, const ServeOptions& o, std::string&
                "geofence: {north_min_m: -5000, north_max_m: 5000, east_min_m: -5000, "
                "east_max_m: 5000, up_max_m: 400, ground_up_m: %.9g}\n",
                -c.planner.ground_d_m);
+  // Rendered: images, the detector's corner noise (the bench's rendered mode assumes the same);
+  // geometric: the corners with the scenario's pixel noise.
+  const bool frames = o.camera == CameraMode::kRendered;
   std::fprintf(f,
-               "camera: {enabled: true, source: \"udp:127.0.0.1:%d\", calibration: %s,\n"
+               "camera: {enabled: true, source: \"%s:udp:127.0.0.1:%d\", calibration: %s,\n"
                "         corner_sigma_px: %.9g}\n",
-               p + 4, calib_path.filename().c_str(), std::max(0.2, s.noise.camera_sigma_px));
+               frames ? "frames" : "corners", p + 4, calib_path.filename().c_str(),
+               std::max(0.2, s.noise.camera_sigma_px));
   std::fprintf(
       f,
       "devices: {autopilot: \"udp:127.0.0.1:%d\", gnss: \"udp:127.0.0.1:%d\",\n"
@@ -255,8 +260,9 @@ int serve(const ServeOptions& o) {
   world::AttitudeTarget companion_sp = sp;
   Vector3d hold = start;
   micros_t first_sp = -1, last_sp = std::numeric_limits<micros_t>::min() / 2;
-  std::uint64_t setpoints = 0, tags_sent = 0, own_fixes = 0, leader_fixes = 0, can_tx = 0,
-                can_rx = 0, sim_ticks = 0;
+  std::uint32_t frame_seq = 0;
+  std::uint64_t setpoints = 0, tags_sent = 0, frames_sent = 0, own_fixes = 0, leader_fixes = 0,
+                can_tx = 0, can_rx = 0, sim_ticks = 0;
   struct Pending {
     micros_t t_capture, t_arrival;
     perception::RigidPose cam_W_C, tag_W_T;
@@ -267,11 +273,12 @@ int serve(const ServeOptions& o) {
   std::signal(SIGTERM, on_signal);
   std::array<std::uint8_t, 2048> buf{};
   std::printf(
-      "dock_bench serve: %s seed %llu, %s, MAVLink udp:127.0.0.1:%d, UBX %d/%d, tags %d, gate "
-      "%d/%d, command %d, clock %d/%d\n",
+      "dock_bench serve: %s seed %llu, %s, MAVLink udp:127.0.0.1:%d, UBX %d/%d, camera %s %d, "
+      "gate %d/%d, command %d, clock %d/%d\n",
       s.name.c_str(), static_cast<unsigned long long>(s.seed),
-      o.realtime ? "real time" : "lock-step", base, base + 2, base + 3, base + 4, base + 5,
-      base + 6, base + 7, base + 8, base + 9);
+      o.realtime ? "real time" : "lock-step", base, base + 2, base + 3,
+      o.camera == CameraMode::kRendered ? "frames" : "tags", base + 4, base + 5, base + 6, base + 7,
+      base + 8, base + 9);
 
   // Lock-step: wait for the companion's hello, then drive its clock (loop_clock.hpp).
   constexpr int kCompanionWaitMs = 30'000, kCompanionSilentMs = 10'000;
@@ -525,12 +532,24 @@ int serve(const ServeOptions& o) {
     while (!frames.empty() && frames.front().t_arrival <= t) {
       const Pending pf = frames.front();
       frames.pop_front();
+      // The companion's clock: the simulator's in lock-step, else the same host's monotonic one.
+      const micros_t t_capture_companion = (o.realtime ? t0 : app::kSimEpochUs) + pf.t_capture;
+      if (o.camera == CameraMode::kRendered) {
+        // Every frame, as a camera sends it, tag in view or not.
+        const cv::Mat img = cam.render(pf.cam_W_C, pf.tag_W_T, pf.t_capture);
+        const auto dgs = io::frames::encode_frame(
+            {img.data, img.total()}, static_cast<std::uint16_t>(img.cols),
+            static_cast<std::uint16_t>(img.rows), frame_seq++, t_capture_companion);
+        for (const auto& d : dgs)
+          if ((*tag_sock)->write(d)) count(SimChannel::Camera);
+        ++frames_sent;
+        continue;
+      }
       const auto obs =
           cam.project_corners(pf.cam_W_C, pf.tag_W_T, pf.t_capture, s.noise.camera_sigma_px);
       if (!obs.in_view) continue;
       app::TagObservation ob;
-      // The companion's clock: the simulator's in lock-step, else the same host's monotonic one.
-      ob.t_capture_us = (o.realtime ? t0 : app::kSimEpochUs) + pf.t_capture;
+      ob.t_capture_us = t_capture_companion;
       for (std::size_t i = 0; i < 4; ++i) ob.corners_px[i] = obs.corners_px[i];
       if ((*tag_sock)->write(app::encode_tag(ob))) count(SimChannel::Camera);
       ++tags_sent;
@@ -572,14 +591,15 @@ int serve(const ServeOptions& o) {
   const double dist = (w.truth().gate_point_ned - w.truth().leader.bar_ned).norm();
   std::printf(
       "dock_bench serve: end at %.2f s: %llu setpoints, mode %s, %s, %llu own fixes, %llu leader "
-      "fixes, %llu tag observations, CAN %llu tx %llu rx, %llu clock ticks, gate-bar %.3f m, %s, "
-      "follower at %.2f %.2f %.2f\n",
+      "fixes, %llu camera frames, %llu tag observations, CAN %llu tx %llu rx, %llu clock ticks, "
+      "gate-bar %.3f m, %s, follower at %.2f %.2f %.2f\n",
       to_seconds(w.now_us()), static_cast<unsigned long long>(setpoints),
       main_mode == kPx4Offboard ? "OFFBOARD" : "POSCTL", armed ? "armed" : "disarmed",
       static_cast<unsigned long long>(own_fixes), static_cast<unsigned long long>(leader_fixes),
-      static_cast<unsigned long long>(tags_sent), static_cast<unsigned long long>(can_tx),
-      static_cast<unsigned long long>(can_rx), static_cast<unsigned long long>(sim_ticks), dist,
-      captured ? "CAPTURED" : "not captured", F.p_ned.x(), F.p_ned.y(), F.p_ned.z());
+      static_cast<unsigned long long>(frames_sent), static_cast<unsigned long long>(tags_sent),
+      static_cast<unsigned long long>(can_tx), static_cast<unsigned long long>(can_rx),
+      static_cast<unsigned long long>(sim_ticks), dist, captured ? "CAPTURED" : "not captured",
+      F.p_ned.x(), F.p_ned.y(), F.p_ned.z());
   std::printf(
       "dock_bench serve: closest approach %.4f m at %.2f s (gate - bar NED %.4f %.4f %.4f)\n",
       min_dist, to_seconds(min_t), min_err.x(), min_err.y(), min_err.z());

@@ -1,23 +1,25 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # SIL of the real onboard program: dock_onboard, unchanged, in dock_bench serve (a bench
-# scenario's simulated vehicle behind MAVLink/UDP, UBX/UDP, tag corners/UDP and the gate firmware
-# on UDP CAN), lock-step on loopback ports 24810-24819. Runs the same scenario twice and asserts:
-# every preflight check passes, offboard engages, the mission approaches and DOCKS (the gate
-# captured the bar and the mission says docked), the two runs' per-tick outputs are identical
-# (lock-step: the same seed gives the same flight), the bench-format log is written, and
-# dock_replay reproduces each run's outputs bit for bit from its raw log.
+# scenario's simulated vehicle behind MAVLink/UDP, UBX/UDP, the camera's rendered frames/UDP and
+# the gate firmware on UDP CAN), lock-step on loopback ports 24810-24819. Runs the scenario twice
+# with the rendered camera and asserts: every preflight check passes, offboard engages, the mission
+# approaches and DOCKS (the gate captured the bar and the mission says docked), dock_onboard's
+# AprilTag detector found the tag in the streamed frames (no datagram lost or malformed), the two
+# runs' per-tick outputs are identical (lock-step: the same seed gives the same flight), the
+# bench-format log is written, and dock_replay reproduces each run's outputs bit for bit from its
+# raw log. A third run with the geometric camera (tag corners over UDP) must dock and replay too.
 # usage: sil_dock.sh <dock_bench> <dock_onboard> <dock_replay> <scenario.yaml> <workdir>
 set -u
 BENCH=$1 ONBOARD=$2 REPLAY=$3 SCENARIO=$4 WORK=$5
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
 
-run() {  # run <dir>
-  local D=$1
+run() {  # run <dir> <rendered|geometric>
+  local D=$1 CAM=$2
   mkdir -p "$D" && cd "$D" || exit 1
-  "$BENCH" serve "$SCENARIO" --base-port 24810 --write-config onboard.yaml --config-only ||
-    { echo "FAIL: dock_bench serve wrote no config"; exit 1; }
-  "$BENCH" serve "$SCENARIO" --base-port 24810 --duration-s 30 > sil.txt 2>&1 &
+  "$BENCH" serve "$SCENARIO" --base-port 24810 --camera "$CAM" --write-config onboard.yaml \
+    --config-only || { echo "FAIL: dock_bench serve wrote no config"; exit 1; }
+  "$BENCH" serve "$SCENARIO" --base-port 24810 --camera "$CAM" --duration-s 30 > sil.txt 2>&1 &
   local SIL_PID=$!
   "$ONBOARD" onboard.yaml --duration-s 25 > onboard.txt 2>&1
   local RC=$?
@@ -35,18 +37,29 @@ run() {  # run <dir>
   awk -F, 'NR>1 && $2=="approach"{a=1} END{exit !a}' "$CSV" || fail "no approach"
   [ $SIL_RC -eq 0 ] || fail "the gate did not capture the bar (serve exit $SIL_RC)"
   grep -q "final phase docked" onboard.txt || fail "the mission did not end docked"
+  if [ "$CAM" = rendered ]; then
+    # "camera frames: F through the detector, T with the tag, ...; stream D datagrams, X frames
+    # dropped incomplete, B bad datagrams": frames reached the detector, it found the tag, and
+    # every frame the simulator sent arrived whole.
+    local SENT
+    SENT=$(sed -n 's/.* \([0-9]*\) camera frames,.*/\1/p' sil.txt)
+    awk -v sent="$SENT" '/^camera frames:/ {f=$3; t=$7; d=$(NF-8); x=$(NF-6); b=$(NF-2); seen=1}
+      END {exit !(seen && f > 0 && f == sent && t > 0 && x == 0 && b == 0 && d == 6 * sent)}' \
+      onboard.txt || fail "the detector in dock_onboard did not see every frame whole, or no tag"
+  fi
   [ -s "${CSV%.csv}.bench/trials/flight.csv" ] && [ -s "${CSV%.csv}.bench/summary.csv" ] ||
     fail "no bench-format log"
   "$REPLAY" "$ADLOG" --expect "$CSV" > replay.txt 2>&1 || { cat replay.txt; fail "replay differs"; }
   echo "== $D"
   cat replay.txt
-  grep -v "^  " onboard.txt | grep -E "preflight passed|camera:|final phase|^end:"
+  grep -v "^  " onboard.txt | grep -E "preflight passed|camera:|camera frames:|final phase|^end:"
   cat sil.txt
   awk -F, 'NR>1 && ($2!=p){printf "  t=%.2f s %s\n", ($1-1e9)/1e6, $2; p=$2}' "$CSV"
   cd "$WORK" || exit 1
 }
-run a
-run b
+run a rendered
+run b rendered
+run c geometric
 CA=$(ls a/logs/onboard-*.csv) CB=$(ls b/logs/onboard-*.csv)
 cmp -s "$CA" "$CB" || { echo "FAIL: two lock-step runs differ"; diff "$CA" "$CB" | head -5; exit 1; }
 echo "SIL: DOCKED; two runs identical ($(wc -l < "$CA") ticks, $(md5sum < "$CA" | cut -c1-12))"

@@ -276,9 +276,12 @@ OnboardConfig parse(const YAML::Node& root) {
   c.camera_height = static_cast<int>(cam.integer("height", 720, 16, 8192));
   c.camera_fps = cam.num("fps", 30.0, 1.0, 500.0);
   c.camera_source = cam.str("source", "v4l2");
-  if (c.camera_source != "v4l2" && c.camera_source.rfind("udp:", 0) != 0)
-    fail(ConfigErrc::BadType, "camera.source: '" + c.camera_source +
-                                  "' is not v4l2 or udp:<host>:<port> (tag corner datagrams)");
+  if (c.camera_source != "v4l2" && c.camera_source.rfind("frames:udp:", 0) != 0 &&
+      c.camera_source.rfind("corners:udp:", 0) != 0)
+    fail(ConfigErrc::BadType,
+         "camera.source: '" + c.camera_source +
+             "' is not v4l2, frames:udp:<host>:<port> (camera images, the detector runs here) or "
+             "corners:udp:<host>:<port> (tag corner datagrams)");
   c.camera_corner_sigma_px = cam.num("corner_sigma_px", 0.5, 0.01, 20.0);
   c.camera_calibration =
       cam.str("calibration", c.camera_enabled ? std::nullopt : std::optional<std::string>(""));
@@ -379,7 +382,10 @@ std::string summary(const OnboardConfig& c) {
     << c.log_dir << "\n"
     << "limits tilt " << c.stack.attitude.tilt_max_rad / kDeg << " deg thrust ["
     << c.stack.attitude.thrust_min << ", " << c.stack.attitude.thrust_max << "] hover "
-    << c.stack.attitude.hover_thrust << "; camera " << (c.camera_enabled ? c.camera_device : "off");
+    << c.stack.attitude.hover_thrust << "; camera "
+    << (!c.camera_enabled           ? std::string("off")
+        : c.camera_source == "v4l2" ? c.camera_device
+                                    : c.camera_source);
   return s.str();
 }
 

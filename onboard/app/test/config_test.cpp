@@ -110,3 +110,16 @@ camera: {corner_sigma_px: 0.3}
   EXPECT_EQ(err(base + "devices: {autopilot: \"udp:0.0.0.0:14540\"}\nloop: {clock: wall}\n").code,
             ConfigErrc::OutOfRange);
 }
+
+TEST(Config, CameraSourceNamesWhatArrivesOnTheSocket) {
+  for (const char* src : {"v4l2", "frames:udp:127.0.0.1:24804", "corners:udp:127.0.0.1:24804"}) {
+    auto c = parse_config(std::string(kGood) + "camera: {source: \"" + src + "\"}\n");
+    ASSERT_TRUE(c) << src << ": " << c.error().message;
+    EXPECT_EQ(c->camera_source, src);
+  }
+  // A bare UDP spec does not say whether images or corners arrive: refused with the choices.
+  const auto e = err(std::string(kGood) + "camera: {source: \"udp:127.0.0.1:24804\"}\n");
+  EXPECT_EQ(e.code, ConfigErrc::BadType);
+  EXPECT_NE(e.message.find("frames:udp:"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("corners:udp:"), std::string::npos) << e.message;
+}

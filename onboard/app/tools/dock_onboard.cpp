@@ -33,6 +33,7 @@
 
 #include "airdock/app/bench_csv.hpp"
 #include "airdock/app/config.hpp"
+#include "airdock/app/frame_tags.hpp"
 #include "airdock/app/loop_clock.hpp"
 #include "airdock/app/onboard_core.hpp"
 #include "airdock/app/raw_log.hpp"
@@ -42,7 +43,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "airdock/io/camera_capture.hpp"
-#include "airdock/perception/tag_detector.hpp"
 #endif
 
 using namespace airdock;
@@ -66,21 +66,19 @@ struct Input {
   std::string name;
 };
 
-// Camera frames through the AprilTag detector on their own thread (grab() blocks for a frame);
-// the loop drains the corners it found as CameraTag records.
+// The camera on its own thread (live: grab() and the detector block for tens of ms): V4L2 frames,
+// or a frame stream's datagrams (camera.source frames:udp:... in real time), through FrameTags
+// (the AprilTag detector); the loop drains the corners found as CameraTag records. In lock-step
+// no thread runs: the loop feeds the announced datagrams to FrameTags itself (deterministic).
 class CameraThread {
  public:
-  ~CameraThread() {
+  ~CameraThread() { stop(); }
+  void stop() {
     stop_ = true;
     if (th_.joinable()) th_.join();
   }
-  bool start(const app::OnboardConfig& c, const std::string& calib_text, std::string& err) {
+  bool start_v4l2(const app::OnboardConfig& c, app::FrameTags& tags, std::string& err) {
 #ifdef AIRDOCK_APP_V4L2
-    auto calib = perception::parse_calibration(calib_text);
-    if (!calib) {
-      err = std::string("calibration: ") + perception::to_string(calib.error());
-      return false;
-    }
     io::camera::CameraConfig cc;
     cc.device = c.camera_device;
     cc.width = c.camera_width;
@@ -91,12 +89,7 @@ class CameraThread {
       err = std::string(io::camera::to_string(cap.error())) + " (" + std::strerror(errno) + ")";
       return false;
     }
-    auto det = perception::TagDetector::create(perception::DetectorConfig{}, *calib);
-    if (!det) {
-      err = "the tag detector rejected its configuration";
-      return false;
-    }
-    th_ = std::thread([this, cap = std::move(*cap), det = std::move(*det)]() mutable {
+    th_ = std::thread([this, cap = std::move(*cap), &tags]() mutable {
       while (!stop_) {
         auto f = cap->grab();
         if (!f) continue;
@@ -105,23 +98,27 @@ class CameraThread {
           cv::cvtColor(f->image, gray, cv::COLOR_BGR2GRAY);
         else
           gray = f->image;
-        perception::ImageView v{gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)};
-        auto r = det->detect(v, f->capture_us, perception::RigidPose{});
-        if (!r || r->detections.empty()) continue;
-        app::TagObservation o;
-        o.t_capture_us = f->capture_us;
-        o.corners_px = r->detections.front().corners_px;
-        std::lock_guard<std::mutex> l(m_);
-        q_.push_back(o);
+        push(tags.on_frame({gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)},
+                           f->capture_us));
       }
     });
     return true;
 #else
     (void)c;
-    (void)calib_text;
-    err = "this build has no OpenCV videoio (use camera.source udp:...)";
+    (void)tags;
+    err = "this build has no OpenCV videoio (use camera.source frames:udp:... or corners:udp:...)";
     return false;
 #endif
+  }
+  void start_stream(io::ByteTransport& link, app::FrameTags& tags) {
+    th_ = std::thread([this, &link, &tags]() {
+      std::vector<std::uint8_t> dg(io::frames::kMaxDatagram + 1);
+      while (!stop_) {
+        auto n = link.read(dg, 100);
+        if (!n || *n == 0) continue;
+        push(tags.on_datagram({dg.data(), *n}));
+      }
+    });
   }
   std::vector<app::TagObservation> drain() {
     std::lock_guard<std::mutex> l(m_);
@@ -131,6 +128,11 @@ class CameraThread {
   }
 
  private:
+  void push(std::optional<app::TagObservation> o) {
+    if (!o) return;
+    std::lock_guard<std::mutex> l(m_);
+    q_.push_back(*o);
+  }
   std::atomic<bool> stop_{false};
   std::thread th_;
   std::mutex m_;
@@ -233,7 +235,8 @@ class SimLink {
   std::array<io::ByteTransport*, app::kSimChannels> in_;
   gatelink::Transport* gate_;
   app::SimAck ack_;
-  std::array<std::uint8_t, 4096> buf_{};
+  // The largest input: a camera frame stream's datagram (io/frame_stream.hpp).
+  std::vector<std::uint8_t> buf_ = std::vector<std::uint8_t>(io::frames::kMaxDatagram + 1);
 };
 
 int usage() {
@@ -320,9 +323,12 @@ int main(int argc, char** argv) {
   } else {
     std::printf("  %-12s none configured: the mission cannot pass preflight\n", "gate");
   }
-  // Camera: calibration text (logged, so replay uses the same numbers), then the frame source.
+  // Camera: calibration text (logged, so replay uses the same numbers), then the source: V4L2 or
+  // a frame stream through the detector (FrameTags), or tag corners from a simulator.
   std::string calib_text;
-  std::unique_ptr<io::ByteTransport> tag_source;
+  std::unique_ptr<io::ByteTransport> camera_link;  // frames: or corners: datagrams
+  std::unique_ptr<app::FrameTags> frame_tags;      // v4l2 and frames:
+  bool corner_source = false;
   CameraThread camera;
   if (cfg->camera_enabled) {
     std::ifstream kf(cfg->camera_calibration);
@@ -334,9 +340,26 @@ int main(int argc, char** argv) {
                    cfg->camera_calibration.c_str());
       return 3;
     }
-    if (cfg->camera_source == "v4l2") {
+    const std::string& src = cfg->camera_source;
+    corner_source = src.rfind("corners:", 0) == 0;
+    if (!corner_source) {
+      auto calib = perception::parse_calibration(calib_text);
+      if (!calib) {
+        std::fprintf(stderr, "dock_onboard: camera calibration %s: %s\n",
+                     cfg->camera_calibration.c_str(), perception::to_string(calib.error()));
+        return 2;
+      }
+      auto ft = app::FrameTags::create(*calib);
+      if (!ft) {
+        std::fprintf(stderr, "dock_onboard: the tag detector rejected its configuration: %s\n",
+                     perception::to_string(ft.error()));
+        return 2;
+      }
+      frame_tags = std::move(*ft);
+    }
+    if (src == "v4l2") {
       std::string err;
-      if (!camera.start(*cfg, calib_text, err)) {
+      if (!camera.start_v4l2(*cfg, *frame_tags, err)) {
         std::fprintf(stderr, "dock_onboard: camera %s: %s\n", cfg->camera_device.c_str(),
                      err.c_str());
         return 3;
@@ -344,8 +367,28 @@ int main(int argc, char** argv) {
       std::printf("  %-12s %s %dx%d @ %.0f Hz ok\n", "camera", cfg->camera_device.c_str(),
                   cfg->camera_width, cfg->camera_height, cfg->camera_fps);
     } else {
-      tag_source = open_dev("camera", cfg->camera_source);
-      if (!tag_source) return 3;
+      const std::string spec = src.substr(src.find(':') + 1);
+      camera_link = open_dev(corner_source ? "camera tags" : "camera", spec);
+      if (!camera_link) return 3;
+      if (!corner_source) {
+        // The kernel must hold a whole frame's datagrams until they are read (lock-step: the
+        // simulator sends them all before the tick that announces them): two frames' worth.
+        const std::size_t need = 2 * static_cast<std::size_t>(frame_tags->width()) *
+                                 static_cast<std::size_t>(frame_tags->height());
+        auto* udp = dynamic_cast<io::UdpSocket*>(camera_link.get());
+        const std::size_t got = udp ? udp->set_receive_buffer(need) : 0;
+        if (got < need) {
+          std::fprintf(stderr,
+                       "dock_onboard: camera %s: the socket's receive buffer is %zu bytes, a "
+                       "%dx%d frame stream needs %zu: raise net.core.rmem_max (sysctl -w "
+                       "net.core.rmem_max=%zu) or grant CAP_NET_ADMIN\n",
+                       spec.c_str(), got, frame_tags->width(), frame_tags->height(), need, need);
+          return 3;
+        }
+        std::printf("  %-12s frame stream %dx%d, receive buffer %zu kB\n", "", frame_tags->width(),
+                    frame_tags->height(), got / 1024);
+        if (!cfg->sim_clock) camera.start_stream(*camera_link, *frame_tags);
+      }
     }
   } else {
     std::printf("  %-12s off: the mission cannot pass preflight (tag seen)\n", "camera");
@@ -367,7 +410,7 @@ int main(int argc, char** argv) {
                                      : app::SimChannel::Command;
       in[static_cast<std::size_t>(ch)] = i.t.get();
     }
-    in[static_cast<std::size_t>(app::SimChannel::Camera)] = tag_source.get();
+    in[static_cast<std::size_t>(app::SimChannel::Camera)] = camera_link.get();
     sim.emplace(*clock_link, in, gate.get());
     std::string err;
     if (!sim->wait_until(0, sim_inputs, err)) {
@@ -474,6 +517,16 @@ int main(int argc, char** argv) {
       static constexpr app::RecordKind kKind[app::kSimChannels] = {
           app::RecordKind::AutopilotRx, app::RecordKind::GnssRx, app::RecordKind::LeaderGnssRx,
           app::RecordKind::CameraTag,   app::RecordKind::GateRx, app::RecordKind::CommandRx};
+      if (in.ch == app::SimChannel::Camera && frame_tags) {
+        // A frame stream's datagram: the detector runs here, in the tick; the corners it finds
+        // are the logged input (replay repeats the stack, not the detector).
+        if (auto o = frame_tags->on_datagram(in.data)) {
+          app::Record r{app::RecordKind::CameraTag, in.t_us, app::encode_tag(*o)};
+          (void)log->write(r.kind, r.t_us, r.data);
+          core.on_record(r);
+        }
+        continue;
+      }
       app::Record r{kKind[static_cast<std::size_t>(in.ch)], in.t_us, std::move(in.data)};
       (void)log->write(r.kind, r.t_us, r.data);
       core.on_record(r);
@@ -510,9 +563,9 @@ int main(int argc, char** argv) {
       (void)log->write(r.kind, r.t_us, r.data);
       core.on_record(r);
     };
-    if (tag_source && !sim) {
+    if (corner_source && !sim) {
       for (int k = 0; k < 64; ++k) {
-        auto n = tag_source->read(buf, 0);
+        auto n = camera_link->read(buf, 0);
         if (!n || *n == 0) break;
         feed_tag(
             std::vector<std::uint8_t>(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(*n)));
@@ -581,6 +634,23 @@ int main(int argc, char** argv) {
     std::fputs(app::bench_summary_header().c_str(), sf);
     std::fputs(app::bench_summary_row("flight", docked).c_str(), sf);
     std::fclose(sf);
+  }
+  camera.stop();
+  if (frame_tags) {
+    const auto& n = frame_tags->counters();
+    const auto& st = frame_tags->stream_stats();
+    std::uint64_t bad = 0;
+    for (auto e : st.errors) bad += e;
+    std::printf(
+        "camera frames: %llu through the detector, %llu with the tag, %llu without, %llu wrong "
+        "size, %llu "
+        "detector errors; stream %llu datagrams, %llu frames dropped incomplete, %llu bad "
+        "datagrams\n",
+        static_cast<unsigned long long>(n.frames), static_cast<unsigned long long>(n.tags),
+        static_cast<unsigned long long>(n.no_tag), static_cast<unsigned long long>(n.wrong_size),
+        static_cast<unsigned long long>(n.detect_failed),
+        static_cast<unsigned long long>(st.datagrams),
+        static_cast<unsigned long long>(st.frames_dropped), static_cast<unsigned long long>(bad));
   }
   if (const auto* tc = core.tag_counters())
     std::printf("camera: %llu tag observations, %llu fused, %llu rejected\n",

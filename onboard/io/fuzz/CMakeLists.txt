@@ -25,6 +25,7 @@ endfunction()
 
 airdock_fuzzer(fuzz_mavlink mavlink fuzz_mavlink.cpp)
 airdock_fuzzer(fuzz_ubx ubx fuzz_ubx.cpp)
+airdock_fuzzer(fuzz_frames frames fuzz_frames.cpp)
 
 # The config loader lives in onboard/app, which the fuzz preset does not build: compile its one
 # source here (it needs only yaml-cpp and the header-only parts of the core's config structs).

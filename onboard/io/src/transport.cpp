@@ -9,6 +9,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <vector>
@@ -225,6 +226,21 @@ std::uint16_t UdpSocket::local_port() const {
   socklen_t len = sizeof a;
   if (::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len) != 0) return 0;
   return ntohs(a.sin_port);
+}
+
+std::size_t UdpSocket::set_receive_buffer(std::size_t bytes) {
+  auto current = [this]() -> std::size_t {
+    int v = 0;
+    socklen_t len = sizeof v;
+    if (::getsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &v, &len) != 0 || v < 0) return 0;
+    return static_cast<std::size_t>(v);
+  };
+  const int want = static_cast<int>(std::min<std::size_t>(bytes, 1u << 30));
+  if (current() >= bytes) return current();
+  (void)::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &want, sizeof want);
+  // The kernel doubles the request and caps it at rmem_max: below what was asked, try the force.
+  if (current() < bytes) (void)::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &want, sizeof want);
+  return current();
 }
 
 Expected<std::size_t, IoError> UdpSocket::read(std::span<std::uint8_t> out, int timeout_ms) {

@@ -91,3 +91,30 @@ TEST(Transport, SpecStrings) {
   EXPECT_EQ(open_transport("serial:/dev/airdock-none:115200").error(), IoError::OpenFailed);
   EXPECT_EQ(open_transport("udp:127.0.0.1:0:127.0.0.1:0").error(), IoError::BadSpec);
 }
+
+// A 640 x 480 camera frame is 307 kB in six datagrams, sent before the reader drains them (the SIL
+// lock-step): the receive buffer must hold it, and must be raised past the 212 kB default.
+TEST(Transport, UdpReceiveBufferHoldsAWholeCameraFrame) {
+  auto rx = UdpSocket::open("127.0.0.1", 0);
+  ASSERT_TRUE(rx);
+  const std::size_t want = 2 * 640 * 480;
+  const std::size_t got = (*rx)->set_receive_buffer(want);
+  if (got < want) {
+    ASSERT_NE(::geteuid(), 0u) << "root may force the buffer (SO_RCVBUFFORCE), got " << got;
+    GTEST_SKIP() << "not root and net.core.rmem_max below " << want << " (got " << got << ")";
+  }
+  auto tx = UdpSocket::open("127.0.0.1", 0, "127.0.0.1", (*rx)->local_port());
+  ASSERT_TRUE(tx);
+  std::vector<std::uint8_t> d(60'028);
+  for (int k = 0; k < 6; ++k) {
+    d[0] = static_cast<std::uint8_t>(k);
+    ASSERT_TRUE((*tx)->write(d));
+  }
+  std::vector<std::uint8_t> buf(65'536);
+  for (int k = 0; k < 6; ++k) {
+    auto n = (*rx)->read(buf, 1000);
+    ASSERT_TRUE(n);
+    ASSERT_EQ(*n, d.size()) << "datagram " << k << " lost";
+    EXPECT_EQ(buf[0], k);
+  }
+}

@@ -11,8 +11,12 @@
 //           setpoint stream, as PX4), ARM_DISARM; offboard loss after 0.5 s -> position hold;
 //   P+2  <- UBX NAV-PVT + NAV-HPPOSLLH of the follower's receiver (RTK status, the epoch's iTOW);
 //   P+3  <- UBX NAV-PVT of the leader's receiver, relayed;
-//   P+4  <- tag observations (onboard/app tag_glue.hpp datagrams): capture time on the
-//           companion's clock and the corners the scenario's camera sees (geometric mode);
+//   P+4  <- the camera, captured at its rate with its latency (setup.hpp's CameraClock):
+//           rendered (default): every frame rendered by the bench's SyntheticCamera (as
+//           `dock_bench run --camera rendered`), streamed as io/frame_stream.hpp datagrams
+//           (640 x 480 GRAY8 = 6 datagrams), capture time on the companion's clock: dock_onboard
+//           runs the AprilTag detector on them (camera.source frames:udp:...);
+//           geometric: the corners the camera sees, as tag_glue.hpp datagrams (corners:udp:...);
 //   P+5/6   the gate firmware on its host HAL over gatelink UDP CAN (gate receives on P+5);
 //   P+7  <- the operator's "start" at start_at_s (the companion's devices.command);
 //   P+8/9   lock-step clock (airdock/app/loop_clock.hpp): the companion binds P+8, we bind P+9.
@@ -31,6 +35,8 @@
 #include <limits>
 #include <string>
 
+#include "airdock/bench/trial.hpp"
+
 namespace airdock::bench {
 
 struct ServeOptions {
@@ -39,6 +45,7 @@ struct ServeOptions {
   int base_port = 24800;
   double origin_lat_deg = 40.82, origin_lon_deg = -96.70, origin_h_m = 350.0;
   bool realtime = false;
+  CameraMode camera = CameraMode::kRendered;
   // The operator's "start" (simulated time): NaN = kEngageLeadS before the scenario's handover_s,
   // so that OFFBOARD engages when the in-process bench's pilot hands over; < 0: never.
   double start_at_s = std::numeric_limits<double>::quiet_NaN();

@@ -57,8 +57,10 @@ struct OnboardConfig {
   std::string camera_device = "/dev/video0";
   int camera_width = 1280, camera_height = 720;
   double camera_fps = 30;
-  // v4l2: frames from camera_device through the AprilTag detector; udp:<host>:<port>: tag
-  // observations (tag_glue.hpp, 72-byte datagrams) from a simulator (SIL).
+  // v4l2: frames from camera_device through the AprilTag detector; frames:udp:<host>:<port>:
+  // 8-bit images streamed as datagrams (io/frame_stream.hpp; the SIL simulator's rendered camera,
+  // or a network camera) through the same detector; corners:udp:<host>:<port>: tag observations
+  // (tag_glue.hpp, 72-byte datagrams: the SIL simulator's geometric camera).
   std::string camera_source = "v4l2";
   std::string camera_calibration;  // path (resolved)
   // Corner noise the tag pose covariance assumes (px); the detector's, measured on the camera.

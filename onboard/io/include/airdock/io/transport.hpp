@@ -77,6 +77,11 @@ class UdpSocket final : public ByteTransport {
   std::string describe() const override;
   std::uint16_t local_port() const;
   bool has_peer() const { return have_peer_; }
+  // Asks the kernel for a receive buffer of at least `bytes` (SO_RCVBUF, then SO_RCVBUFFORCE,
+  // which needs CAP_NET_ADMIN, when net.core.rmem_max caps it) and returns what the socket got
+  // (the kernel's figure, which counts its own overhead: about twice the requested payload).
+  // A stream of large datagrams that the reader drains in bursts (camera frames) needs this.
+  std::size_t set_receive_buffer(std::size_t bytes);
 
  private:
   explicit UdpSocket(int fd) : fd_(fd) {}
