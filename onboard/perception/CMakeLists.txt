@@ -27,7 +27,8 @@ add_library(airdock_perception
   src/tag_pose.cpp
   src/tag_detector.cpp
   src/calibrate.cpp
-  src/pose_history.cpp)
+  src/pose_history.cpp
+  src/tag_fix.cpp)
 target_include_directories(airdock_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # image_u8_destroy (for apriltag_to_image's bitmap) lives in libapriltag-utils.
 target_link_libraries(airdock_perception
@@ -46,6 +47,8 @@ if(AIRDOCK_TESTS AND NOT CMAKE_CROSSCOMPILING)
     SOURCES tests/tag_pose_test.cpp LIBS airdock_perception)
   airdock_gtest(perception_pose_history_test LABEL perception
     SOURCES tests/pose_history_test.cpp LIBS airdock_perception)
+  airdock_gtest(perception_tag_fix_test LABEL perception
+    SOURCES tests/tag_fix_test.cpp LIBS airdock_perception)
   airdock_gtest(perception_tag_detector_test LABEL perception
     SOURCES tests/tag_detector_test.cpp LIBS airdock_perception)
 endif()

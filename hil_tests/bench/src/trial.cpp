@@ -19,6 +19,7 @@
 #include "airdock/core/docking_stack.hpp"
 #include "airdock/perception/pose_history.hpp"
 #include "airdock/perception/tag_detector.hpp"
+#include "airdock/perception/tag_fix.hpp"
 #include "airdock/perception/tag_pose.hpp"
 #include "airdock/world/sensors.hpp"
 #include "airdock/world/world.hpp"
@@ -114,10 +115,11 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
     return r;
   }
   const camera::SyntheticCamera& cam = *cam_e;
-  perception::TagPoseParams tpp;
-  tpp.tag_size_m = dcfg.tag_size_m;
-  tpp.focal_px = calib.fx_px;
-  tpp.corner_sigma_px = std::max(0.2, s.noise.camera_sigma_px);
+  perception::TagFixParams tfp;
+  tfp.tag_size_m = dcfg.tag_size_m;
+  tfp.min_side_px = dcfg.min_side_px;
+  tfp.down_T = dcfg.down_T;
+  tfp.corner_sigma_px = std::max(0.2, s.noise.camera_sigma_px);
 
   // Gate: firmware logic on its host HAL, the onboard link, the CAN ports.
   CanPortConfig up_cfg;  // onboard -> gate
@@ -267,26 +269,11 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
         const auto obs = cam.project_corners(pf.camera_W_C, pf.tag_W_T, pf.t_capture_us,
                                              s.noise.camera_sigma_px);
         if (!obs.in_view) continue;
-        std::array<Eigen::Vector2d, 4> xn;
-        double side = 0.0;
-        for (int i = 0; i < 4; ++i) {
-          xn[static_cast<std::size_t>(i)] = perception::undistort_to_normalized(
-              calib, obs.corners_px[static_cast<std::size_t>(i)]);
-          side = std::max(side, (obs.corners_px[static_cast<std::size_t>(i)] -
-                                 obs.corners_px[static_cast<std::size_t>((i + 1) % 4)])
-                                    .norm());
-        }
-        if (side < dcfg.min_side_px) continue;  // the detector would not find it either
-        const perception::RigidPose cam_est = perception::camera_pose_in_world(veh, calib);
-        perception::PosePrior prior;
-        prior.has_down = true;
-        prior.gravity_C = cam_est.R.transpose() * Vector3d::UnitZ();
-        prior.down_T = dcfg.down_T;
-        auto pose = perception::estimate_tag_pose(xn, tpp, prior);
-        if (!pose) continue;
-        const Vector3d p_tag = cam_est.p + cam_est.R * pose->chosen.t_C_T;
-        const Matrix3d cov = cam_est.R * pose->cov_t_C * cam_est.R.transpose();
-        const Vector3d sig = core::tag_sigma_from_cov(cov);
+        // dock_onboard's TagGlue placement (perception::tag_fix), with the detector's bounds.
+        const auto fix = perception::tag_fix(obs.corners_px, calib, veh, tfp);
+        if (!fix) continue;  // too small: the detector would not find it either
+        const Vector3d p_tag = fix->p_W_tag;
+        const Vector3d sig = core::tag_sigma_from_cov(fix->cov_W);
         if (!core::is_fused(stack.on_leader_tag(pf.t_capture_us, p_tag, sig, t))) ++r.tag_rejects;
         ++r.tags_detected;
       }

@@ -54,39 +54,23 @@ void TagGlue::push_pose(micros_t t_us, const core::Vec3& p_W_m, const core::Quat
 
 void TagGlue::on_observation(const TagObservation& o, micros_t now_us, core::DockingStack& stack) {
   ++n_.observations;
-  double side = 0.0;
-  std::array<Eigen::Vector2d, 4> xn;
-  for (std::size_t i = 0; i < 4; ++i) {
-    xn[i] = perception::undistort_to_normalized(calib_, o.corners_px[i]);
-    side = std::max(side, (o.corners_px[i] - o.corners_px[(i + 1) % 4]).norm());
-  }
-  if (side < cfg_.min_side_px) {
-    ++n_.too_small;
-    return;
-  }
   perception::RigidPose veh;
   if (!poses_.at(o.t_capture_us, veh)) {
     ++n_.no_pose_history;
     return;
   }
-  const perception::RigidPose cam = perception::camera_pose_in_world(veh, calib_);
-  perception::PosePrior prior;
-  prior.has_down = true;
-  prior.gravity_C = cam.R.transpose() * Eigen::Vector3d::UnitZ();
-  prior.down_T = cfg_.down_T;
-  perception::TagPoseParams tpp;
-  tpp.tag_size_m = cfg_.tag_size_m;
-  tpp.focal_px = calib_.fx_px;
-  tpp.corner_sigma_px = cfg_.corner_sigma_px;
-  auto pose = perception::estimate_tag_pose(xn, tpp, prior);
-  if (!pose) {
-    ++n_.pose_failed;
+  perception::TagFixParams fp;
+  fp.tag_size_m = cfg_.tag_size_m;
+  fp.min_side_px = cfg_.min_side_px;
+  fp.corner_sigma_px = cfg_.corner_sigma_px;
+  fp.down_T = cfg_.down_T;
+  const auto fix = perception::tag_fix(o.corners_px, calib_, veh, fp);
+  if (!fix) {
+    ++(fix.error() == perception::TagFixError::kTooSmall ? n_.too_small : n_.pose_failed);
     return;
   }
-  const Eigen::Vector3d p_tag = cam.p + cam.R * pose->chosen.t_C_T;
-  const Eigen::Matrix3d cov = cam.R * pose->cov_t_C * cam.R.transpose();
-  const Eigen::Vector3d sig = core::tag_sigma_from_cov(cov);
-  if (core::is_fused(stack.on_leader_tag(o.t_capture_us, p_tag, sig, now_us))) {
+  const Eigen::Vector3d sig = core::tag_sigma_from_cov(fix->cov_W);
+  if (core::is_fused(stack.on_leader_tag(o.t_capture_us, fix->p_W_tag, sig, now_us))) {
     ++n_.fused;
     last_fused_us_ = now_us;
   } else {

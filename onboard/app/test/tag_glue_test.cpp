@@ -7,6 +7,8 @@
 
 #include <numbers>
 
+#include "airdock/perception/tag_pose.hpp"
+
 using namespace airdock;
 
 namespace {

@@ -5,11 +5,11 @@
 //   from airdock_perception's TagDetector on V4L2 frames; in SIL, from the simulator's camera
 //   over a socket (geometric corners). Either way the corners are logged (CameraTag record,
 //   72 bytes: t_capture_us i64 LE | 8 x f64 LE corners x0 y0 .. x3 y3), so replay repeats this.
-// Pose: corners undistorted with the camera calibration, IPPE-square tag pose with the gravity
-//   prior (perception's estimate_tag_pose), placed in the world with the vehicle's estimated pose
-//   at the capture time (DESIGN.md §6: D^W = p_F(t_c) + R_W_F(t_c)(t_F_C + R_F_C D^C)); the
+// Pose: perception's tag_fix() (undistort, size check, IPPE-square with the gravity prior, placed
+//   in the world with the vehicle's estimated pose at the capture time, DESIGN.md §6: D^W =
+//   p_F(t_c) + R_W_F(t_c)(t_F_C + R_F_C D^C)) - the bench's geometric camera uses the same; the
 //   vehicle pose history is fed with the stack's estimate after every tick.
-// Sigma: the pose covariance plus range x 0.02 rad of attitude error (the bench's tag_sigma).
+// Sigma: core::tag_sigma_from_cov of the pose covariance (the bench's too).
 // Errors: a malformed record, a tag edge below min_side_px, no pose at t_c or a failed pose are
 //   counted (TagCounters), never fused.
 #pragma once
@@ -23,7 +23,7 @@
 #include "airdock/core/docking_stack.hpp"
 #include "airdock/perception/calibration.hpp"
 #include "airdock/perception/pose_history.hpp"
-#include "airdock/perception/tag_pose.hpp"
+#include "airdock/perception/tag_fix.hpp"
 
 namespace airdock::app {
 

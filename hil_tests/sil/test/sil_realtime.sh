@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# The real-time camera path of dock_onboard: dock_bench serve --realtime streams the rendered
+# camera's frames on CLOCK_MONOTONIC (ports 24820-24829) and dock_onboard (loop.clock realtime)
+# receives them on its camera thread and runs the AprilTag detector there, as it would a network
+# camera's. Asserted: frames reached the detector and it found the tag, no datagram was malformed,
+# the tag_seen preflight check passed, the loop kept running (ticks). Not asserted: docking or
+# frame drops (real time on a shared machine is not repeatable; drops are counted and printed).
+# usage: sil_realtime.sh <dock_bench> <dock_onboard> <scenario.yaml> <workdir>
+set -u
+BENCH=$1 ONBOARD=$2 SCENARIO=$3 WORK=$4
+rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
+"$BENCH" serve "$SCENARIO" --base-port 24820 --realtime --write-config onboard.yaml \
+  --config-only || { echo "FAIL: dock_bench serve wrote no config"; exit 1; }
+grep -q "clock: realtime" onboard.yaml || { echo "FAIL: the config is not real time"; exit 1; }
+# dock_onboard first: the simulator's first frames must find its socket bound.
+"$ONBOARD" onboard.yaml --duration-s 6 > onboard.txt 2>&1 &
+ONB=$!
+sleep 0.5
+"$BENCH" serve "$SCENARIO" --base-port 24820 --realtime --start-at-s -1 --duration-s 6 \
+  > sil.txt 2>&1
+wait $ONB
+RC=$?
+fail() { echo "FAIL: $*"; echo "--- serve"; cat sil.txt; echo "--- dock_onboard"; cat onboard.txt; exit 1; }
+[ $RC -eq 0 ] || fail "dock_onboard exit $RC"
+grep -q "frame stream 640x480" onboard.txt || fail "no frame stream opened"
+grep -q "tag_seen ok" onboard.txt || fail "the tag_seen preflight check never passed"
+LINE=$(grep "^camera frames:" onboard.txt) || fail "no camera frames line"
+read -r F T B < <(echo "$LINE" | awk '{print $3, $7, $(NF-2)}')
+[ "$F" -gt 0 ] && [ "$T" -gt 0 ] || fail "frames $F, with the tag $T"
+[ "$B" -eq 0 ] || fail "$B malformed datagrams"
+grep -q "^end: [1-9][0-9]* ticks" onboard.txt || fail "the loop did not run"
+echo "$LINE"
+grep "^end:" onboard.txt
+grep "end at" sil.txt
+exit 0
