@@ -45,6 +45,7 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 constexpr std::int64_t kTow0Ms = 345'600'000;
 constexpr std::uint32_t kPx4Posctl = 3, kPx4Offboard = 6;
 constexpr micros_t kOffboardLossUs = 500'000;  // PX4 COM_OF_LOSS_T
+constexpr std::uint8_t kGcsSysid = 255;
 
 std::uint32_t itow_ms(micros_t t_valid_us) {
   return static_cast<std::uint32_t>(kTow0Ms + t_valid_us / 1000);
@@ -244,6 +245,8 @@ int serve(const ServeOptions& o) {
 
   // The autopilot (PX4-like): POSCTL hold until OFFBOARD with a live setpoint stream.
   mav::Sender tx(1, 1);
+  mav::Sender gcs(kGcsSysid, 190);  // QGroundControl's ids
+  std::uint64_t statustexts = 0;
   mav::FrameParser rx;
   std::array<std::uint8_t, mav::kMaxFrameLen> frame{};
   std::array<std::uint32_t, app::kSimChannels> sent{};
@@ -392,6 +395,18 @@ int serve(const ServeOptions& o) {
       } else if (fr.msgid == mav::Timesync::kId) {
         const auto m = mav::decode<mav::Timesync>(fr).value();
         if (m.tc1 == 0) send(mav::Timesync{now * 1000, m.ts1, fr.sysid, fr.compid});
+      } else if (fr.msgid == mav::Statustext::kId) {
+        // The ground station's view of the companion's operator messages.
+        const auto st = mav::decode<mav::Statustext>(fr).value();
+        ++statustexts;
+        std::printf("dock_bench serve: [%.3f] GCS STATUSTEXT sev %u: %.*s\n", to_seconds(now),
+                    st.severity, static_cast<int>(st.view().size()), st.view().data());
+      } else if (fr.msgid == mav::CommandAck::kId) {
+        // The companion answering the ground station.
+        const auto a = mav::decode<mav::CommandAck>(fr).value();
+        if (a.target_system == kGcsSysid)
+          std::printf("dock_bench serve: [%.3f] GCS: command %u acknowledged by %u/%u, result %u\n",
+                      to_seconds(now), a.command, fr.sysid, fr.compid, a.result);
       } else if (fr.msgid == mav::CommandLong::kId) {
         const auto c = mav::decode<mav::CommandLong>(fr).value();
         std::uint8_t result = 3;  // UNSUPPORTED
@@ -554,11 +569,20 @@ int serve(const ServeOptions& o) {
       if ((*tag_sock)->write(app::encode_tag(ob))) count(SimChannel::Camera);
       ++tags_sent;
     }
-    // The operator.
+    // The operator: on the companion's command socket, or from the ground station as
+    // MAV_CMD_MISSION_START, routed by the autopilot (PX4 forwards it on the companion link).
     if (!start_sent && t >= t_start_cmd) {
-      static constexpr char kStart[] = "start\n";
-      if ((*cmd_sock)->write({reinterpret_cast<const std::uint8_t*>(kStart), sizeof kStart - 1}))
-        count(SimChannel::Command);
+      if (o.start_via_mavlink) {
+        mav::CommandLong c;
+        c.target_system = 1;
+        c.target_component = io::autopilot::kCompIdOnboardComputer;
+        c.command = 300;
+        if ((*ap)->write({frame.data(), gcs.encode(c, frame)})) count(SimChannel::Autopilot);
+      } else {
+        static constexpr char kStart[] = "start\n";
+        if ((*cmd_sock)->write({reinterpret_cast<const std::uint8_t*>(kStart), sizeof kStart - 1}))
+          count(SimChannel::Command);
+      }
       start_sent = true;
     }
     // Gate <-> companion over UDP CAN.
@@ -592,14 +616,15 @@ int serve(const ServeOptions& o) {
   std::printf(
       "dock_bench serve: end at %.2f s: %llu setpoints, mode %s, %s, %llu own fixes, %llu leader "
       "fixes, %llu camera frames, %llu tag observations, CAN %llu tx %llu rx, %llu clock ticks, "
+      "%llu STATUSTEXT, "
       "gate-bar %.3f m, %s, follower at %.2f %.2f %.2f\n",
       to_seconds(w.now_us()), static_cast<unsigned long long>(setpoints),
       main_mode == kPx4Offboard ? "OFFBOARD" : "POSCTL", armed ? "armed" : "disarmed",
       static_cast<unsigned long long>(own_fixes), static_cast<unsigned long long>(leader_fixes),
       static_cast<unsigned long long>(frames_sent), static_cast<unsigned long long>(tags_sent),
       static_cast<unsigned long long>(can_tx), static_cast<unsigned long long>(can_rx),
-      static_cast<unsigned long long>(sim_ticks), dist, captured ? "CAPTURED" : "not captured",
-      F.p_ned.x(), F.p_ned.y(), F.p_ned.z());
+      static_cast<unsigned long long>(sim_ticks), static_cast<unsigned long long>(statustexts),
+      dist, captured ? "CAPTURED" : "not captured", F.p_ned.x(), F.p_ned.y(), F.p_ned.z());
   std::printf(
       "dock_bench serve: closest approach %.4f m at %.2f s (gate - bar NED %.4f %.4f %.4f)\n",
       min_dist, to_seconds(min_t), min_err.x(), min_err.y(), min_err.z());

@@ -8,18 +8,21 @@
 # AprilTag detector found the tag in the streamed frames (no datagram lost or malformed), the two
 # runs' per-tick outputs are identical (lock-step: the same seed gives the same flight), the
 # bench-format log is written, and dock_replay reproduces each run's outputs bit for bit from its
-# raw log. A third run with the geometric camera (tag corners over UDP) must dock and replay too.
+# raw log. A third run with the geometric camera (tag corners over UDP), started by the ground
+# station's MAV_CMD_MISSION_START over MAVLink instead of the command socket, must be acknowledged,
+# dock and replay too; every run's mission phases reach the ground station as STATUSTEXT.
 # usage: sil_dock.sh <dock_bench> <dock_onboard> <dock_replay> <scenario.yaml> <workdir>
 set -u
 BENCH=$1 ONBOARD=$2 REPLAY=$3 SCENARIO=$4 WORK=$5
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
 
-run() {  # run <dir> <rendered|geometric>
-  local D=$1 CAM=$2
+run() {  # run <dir> <rendered|geometric> [extra serve options]
+  local D=$1 CAM=$2 EXTRA=${3:-}
   mkdir -p "$D" && cd "$D" || exit 1
   "$BENCH" serve "$SCENARIO" --base-port 24810 --camera "$CAM" --write-config onboard.yaml \
     --config-only || { echo "FAIL: dock_bench serve wrote no config"; exit 1; }
-  "$BENCH" serve "$SCENARIO" --base-port 24810 --camera "$CAM" --duration-s 30 > sil.txt 2>&1 &
+  # shellcheck disable=SC2086
+  "$BENCH" serve "$SCENARIO" --base-port 24810 --camera "$CAM" --duration-s 30 $EXTRA > sil.txt 2>&1 &
   local SIL_PID=$!
   "$ONBOARD" onboard.yaml --duration-s 25 > onboard.txt 2>&1
   local RC=$?
@@ -37,6 +40,14 @@ run() {  # run <dir> <rendered|geometric>
   awk -F, 'NR>1 && $2=="approach"{a=1} END{exit !a}' "$CSV" || fail "no approach"
   [ $SIL_RC -eq 0 ] || fail "the gate did not capture the bar (serve exit $SIL_RC)"
   grep -q "final phase docked" onboard.txt || fail "the mission did not end docked"
+  # The ground station (serve) sees the companion's mission phases as STATUSTEXT.
+  grep -q "GCS STATUSTEXT sev 6: airdock: mission: docked" sil.txt ||
+    fail "no STATUSTEXT 'mission: docked' reached the ground station"
+  if [ -n "$EXTRA" ]; then  # started by the ground station's MAV_CMD_MISSION_START
+    grep -q "GCS: command 300 acknowledged by 1/191, result 0" sil.txt ||
+      fail "the companion did not accept the ground station's MISSION_START"
+    grep -q "operator: start (engaging offboard)" onboard.txt || fail "no start from MAVLink"
+  fi
   if [ "$CAM" = rendered ]; then
     # "camera frames: F through the detector, T with the tag, ...; stream D datagrams, X frames
     # dropped incomplete, B bad datagrams": frames reached the detector, it found the tag, and
@@ -59,7 +70,7 @@ run() {  # run <dir> <rendered|geometric>
 }
 run a rendered
 run b rendered
-run c geometric
+run c geometric --start-via-mavlink
 CA=$(ls a/logs/onboard-*.csv) CB=$(ls b/logs/onboard-*.csv)
 cmp -s "$CA" "$CB" || { echo "FAIL: two lock-step runs differ"; diff "$CA" "$CB" | head -5; exit 1; }
 echo "SIL: DOCKED; two runs identical ($(wc -l < "$CA") ticks, $(md5sum < "$CA" | cut -c1-12))"

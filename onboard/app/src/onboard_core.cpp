@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "airdock/app/onboard_core.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -115,6 +116,11 @@ void OnboardCore::on_record(const Record& r) {
 }
 
 void OnboardCore::on_mavlink(const mav::Frame& f, micros_t t) {
+  // A command addressed to us, from the ground station (routed by the autopilot) or anyone else.
+  if (f.msgid == mav::CommandLong::kId) {
+    on_command_long(f, t);
+    return;
+  }
   if (f.sysid != cfg_.autopilot.sysid) return;  // another vehicle or a GCS on a shared link
   switch (f.msgid) {
     case mav::Heartbeat::kId: {
@@ -136,8 +142,9 @@ void OnboardCore::on_mavlink(const mav::Frame& f, micros_t t) {
       const auto ack = mav::decode<mav::CommandAck>(f).value();
       const auto ev = seq_.on_command_ack(ack, t);
       if (ev.command_failed)
-        messages_.push_back("autopilot rejected command " + std::to_string(ack.command) +
-                            " (MAV_RESULT " + std::to_string(ack.result) + ")");
+        messages_.push_back({kSeverityError, "autopilot rejected command " +
+                                                 std::to_string(ack.command) + " (MAV_RESULT " +
+                                                 std::to_string(ack.result) + ")"});
       break;
     }
     case mav::Timesync::kId: {
@@ -190,7 +197,8 @@ void OnboardCore::on_mavlink(const mav::Frame& f, micros_t t) {
     }
     case mav::Statustext::kId: {
       const auto st = mav::decode<mav::Statustext>(f).value();
-      messages_.push_back("autopilot: " + std::string(st.view()));
+      // Shown to the operator here, not sent back (the ground station has it already).
+      messages_.push_back({kSeverityEcho, "autopilot: " + std::string(st.view())});
       break;
     }
     default:
@@ -254,19 +262,43 @@ void OnboardCore::on_ubx(const ubx::Frame& f, micros_t t, bool leader) {
   }
 }
 
+void OnboardCore::on_command_long(const mav::Frame& f, micros_t t) {
+  const auto c = mav::decode<mav::CommandLong>(f);
+  if (!c) return;
+  // Ours: our system id and our component (or every component, 0).
+  if (c->target_system != cfg_.own_sysid ||
+      (c->target_component != cfg_.own_compid && c->target_component != 0))
+    return;
+  ++n_.mavlink_commands;
+  std::uint8_t result = kMavResultUnsupported;
+  if (c->command == kCmdMissionStart) {
+    on_command("start", t);
+    result = kMavResultAccepted;
+  } else if (c->command == kCmdDoGoAround) {
+    on_command("abort", t);
+    result = kMavResultAccepted;
+  } else {
+    messages_.push_back({kSeverityWarning, "ground station: command " + std::to_string(c->command) +
+                                               " not supported (start 300, abort 191)"});
+  }
+  send(mav::CommandAck{c->command, result, 0, 0, f.sysid, f.compid}, pending_);
+}
+
 void OnboardCore::on_command(const std::string& cmd, micros_t t) {
   ++n_.commands;
   if (cmd == "start") {
     seq_.request_engage(t);
-    messages_.push_back("operator: start (engaging " +
-                        std::string(cfg_.mode.flavour == ap::Flavour::Px4 ? "offboard" : "guided") +
-                        ")");
+    messages_.push_back(
+        {kSeverityNotice,
+         "operator: start (engaging " +
+             std::string(cfg_.mode.flavour == ap::Flavour::Px4 ? "offboard" : "guided") + ")"});
   } else if (cmd == "abort") {
     abort_requested_ = true;
-    messages_.push_back("operator: abort (autopilot hold mode)");
+    messages_.push_back({kSeverityWarning, "operator: abort (autopilot hold mode)"});
   } else {
     ++n_.unknown_commands;
-    messages_.push_back("operator: unknown command '" + cmd.substr(0, 32) + "' (start | abort)");
+    messages_.push_back({kSeverityWarning,
+                         "operator: unknown command '" + cmd.substr(0, 32) + "' (start | abort)"});
   }
 }
 
@@ -332,11 +364,42 @@ TickResult OnboardCore::tick(micros_t now_us) {
   r.events = o.events;
   r.events.pilot_takeover = r.events.pilot_takeover || takeover_;
   takeover_ = false;
-  if (o.events.pilot_takeover) messages_.push_back("pilot took over (mode change)");
+  if (o.events.pilot_takeover)
+    messages_.push_back({kSeverityWarning, "pilot took over (mode change)"});
   if (o.events.command_failed)
-    messages_.push_back("command " + std::to_string(o.events.failed_command) + " failed");
+    messages_.push_back(
+        {kSeverityError, "command " + std::to_string(o.events.failed_command) + " failed"});
+  if (r.out.phase != last_phase_) {
+    last_phase_ = r.out.phase;
+    const bool bad = r.out.phase == core::MissionPhase::kAbort;
+    messages_.push_back({bad ? kSeverityCritical : kSeverityInfo,
+                         std::string("mission: ") + core::to_string(r.out.phase)});
+  }
   r.link_state = seq_.state();
-  r.operator_messages.swap(messages_);
+  // Every message to the operator also goes to the ground station (STATUSTEXT through the
+  // autopilot), in 50-character chunks (MAVLink 2 id/chunk_seq), except the autopilot's own.
+  for (const auto& m : messages_) {
+    r.operator_messages.push_back(m.text);
+    if (m.severity == kSeverityEcho) continue;
+    const std::string text = "airdock: " + m.text;
+    // A text that fills its last chunk exactly gets an empty one after it: a chunk with a NUL is
+    // what tells the receiver the text has ended.
+    std::size_t chunks = (text.size() + 49) / 50;
+    std::uint16_t id = 0;  // 0: not chunked
+    if (chunks > 1) {
+      if (text.size() % 50 == 0) ++chunks;
+      if (++statustext_id_ == 0) statustext_id_ = 1;
+      id = statustext_id_;
+    }
+    for (std::size_t k = 0; k < std::min<std::size_t>(chunks, 5); ++k) {
+      const std::size_t from = std::min(text.size(), 50 * k);
+      auto st = mav::Statustext::make(m.severity, std::string_view(text).substr(from, 50));
+      st.id = id;
+      st.chunk_seq = static_cast<std::uint8_t>(k);
+      send(st, r.to_autopilot);
+    }
+  }
+  messages_.clear();
   return r;
 }
 

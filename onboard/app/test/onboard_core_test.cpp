@@ -160,3 +160,99 @@ devices: {autopilot: "udp:0.0.0.0:14550"}
   EXPECT_NEAR(r.q[3], std::sin(0.5), 1e-6);
   EXPECT_NEAR(r.thrust, 0.5, 1e-6);
 }
+
+namespace {
+// The ground station (sysid 255, QGroundControl's compid 190), its commands routed by the
+// autopilot.
+mav::CommandLong gcs_command(std::uint16_t command, std::uint8_t target_compid) {
+  mav::CommandLong c;
+  c.target_system = 1;  // the vehicle's, which the companion shares
+  c.target_component = target_compid;
+  c.command = command;
+  return c;
+}
+std::vector<mav::CommandAck> acks_of(const TickResult& r) {
+  std::vector<mav::CommandAck> out;
+  for (const auto& f : frames_of(r.to_autopilot))
+    if (f.msgid == mav::CommandAck::kId) out.push_back(mav::decode<mav::CommandAck>(f).value());
+  return out;
+}
+std::vector<mav::Statustext> texts_of(const TickResult& r) {
+  std::vector<mav::Statustext> out;
+  for (const auto& f : frames_of(r.to_autopilot))
+    if (f.msgid == mav::Statustext::kId) out.push_back(mav::decode<mav::Statustext>(f).value());
+  return out;
+}
+}  // namespace
+
+TEST(OnboardCore, GroundStationStartsAndAbortsByMavlinkCommand) {
+  OnboardCore core(config());
+  mav::Sender px4(1, 1), gcs(255, 190);
+  core.on_record(frame(mav::Heartbeat{2, 12, 129, 3U << 16, 4, 3}, 0, px4));
+  // Addressed to another component: not ours, no answer.
+  core.on_record(frame(gcs_command(300, 1), 5, gcs));
+  TickResult r = core.tick(8);
+  EXPECT_FALSE(r.sent_setpoint);
+  EXPECT_TRUE(acks_of(r).empty());
+  // MAV_CMD_MISSION_START to the companion: start, acknowledged to the sender.
+  core.on_record(frame(gcs_command(300, 191), 10, gcs));
+  r = core.tick(20);
+  EXPECT_TRUE(r.sent_setpoint);
+  auto acks = acks_of(r);
+  ASSERT_EQ(acks.size(), 1U);
+  EXPECT_EQ(acks[0].command, 300);
+  EXPECT_EQ(acks[0].result, 0);  // ACCEPTED
+  EXPECT_EQ(acks[0].target_system, 255);
+  EXPECT_EQ(acks[0].target_component, 190);
+  // An unsupported command to every component (compid 0) is answered UNSUPPORTED.
+  core.on_record(frame(gcs_command(400, 0), 25, gcs));
+  acks = acks_of(core.tick(30));
+  ASSERT_EQ(acks.size(), 1U);
+  EXPECT_EQ(acks[0].result, 3);
+  // MAV_CMD_DO_GO_AROUND: abort to the autopilot's hold mode, setpoints stop.
+  core.on_record(frame(gcs_command(191, 191), 35, gcs));
+  r = core.tick(40);
+  EXPECT_FALSE(r.sent_setpoint);
+  bool hold = false;
+  for (const auto& f : frames_of(r.to_autopilot))
+    if (f.msgid == mav::CommandLong::kId) hold = mav::decode<mav::CommandLong>(f)->param[1] == 4.0F;
+  EXPECT_TRUE(hold);
+  ASSERT_EQ(acks_of(r).size(), 1U);
+  EXPECT_EQ(acks_of(r)[0].command, 191);
+  EXPECT_EQ(core.counters().mavlink_commands, 3U);
+}
+
+TEST(OnboardCore, OperatorMessagesReachTheGroundStationAsStatustext) {
+  OnboardCore core(config());
+  mav::Sender px4(1, 1);
+  core.on_record(frame(mav::Heartbeat{2, 12, 129, 3U << 16, 4, 3}, 0, px4));
+  core.on_record(Record{RecordKind::CommandRx, 10, {'s', 't', 'a', 'r', 't'}});
+  TickResult r = core.tick(20);
+  auto texts = texts_of(r);
+  ASSERT_EQ(texts.size(), 1U);
+  EXPECT_EQ(texts[0].view(), "airdock: operator: start (engaging offboard)");
+  EXPECT_EQ(texts[0].severity, 5);  // NOTICE
+  EXPECT_EQ(texts[0].id, 0);        // one chunk
+  ASSERT_EQ(r.operator_messages.size(), 1U);
+  EXPECT_EQ(r.operator_messages[0], "operator: start (engaging offboard)");
+  // A long text goes in 50-character chunks with one id; the last holds the NUL.
+  const std::string junk = "a-very-long-operator-command-that-nobody-knows";
+  core.on_record(Record{RecordKind::CommandRx, 30, {junk.begin(), junk.end()}});
+  texts = texts_of(core.tick(40));
+  ASSERT_EQ(texts.size(), 2U);
+  EXPECT_NE(texts[0].id, 0);
+  EXPECT_EQ(texts[0].id, texts[1].id);
+  EXPECT_EQ(texts[0].chunk_seq, 0);
+  EXPECT_EQ(texts[1].chunk_seq, 1);
+  EXPECT_EQ(texts[0].view().size(), 50U);
+  const std::string whole = std::string(texts[0].view()) + std::string(texts[1].view());
+  EXPECT_EQ(whole,
+            "airdock: operator: unknown command '" + junk.substr(0, 32) + "' (start | abort)");
+  EXPECT_EQ(texts[0].severity, 4);  // WARNING
+  // The autopilot's own STATUSTEXT is shown to the operator but not echoed back.
+  core.on_record(frame(mav::Statustext::make(6, "Takeoff detected"), 50, px4));
+  r = core.tick(60);
+  EXPECT_TRUE(texts_of(r).empty());
+  ASSERT_EQ(r.operator_messages.size(), 1U);
+  EXPECT_EQ(r.operator_messages[0], "autopilot: Takeoff detected");
+}

@@ -18,7 +18,10 @@
 //           runs the AprilTag detector on them (camera.source frames:udp:...);
 //           geometric: the corners the camera sees, as tag_glue.hpp datagrams (corners:udp:...);
 //   P+5/6   the gate firmware on its host HAL over gatelink UDP CAN (gate receives on P+5);
-//   P+7  <- the operator's "start" at start_at_s (the companion's devices.command);
+//   P+7  <- the operator's "start" at start_at_s (the companion's devices.command), or with
+//           start_via_mavlink a ground station's COMMAND_LONG MAV_CMD_MISSION_START (sysid 255)
+//           on P+0; the companion's STATUSTEXT and its COMMAND_ACK to the ground station are
+//           printed as a ground station would show them;
 //   P+8/9   lock-step clock (airdock/app/loop_clock.hpp): the companion binds P+8, we bind P+9.
 // Time: lock-step by default (the companion's loop.clock sim; deterministic for a seed), or real
 // time on CLOCK_MONOTONIC (realtime = true; the companion's loop.clock realtime).
@@ -49,6 +52,9 @@ struct ServeOptions {
   // The operator's "start" (simulated time): NaN = kEngageLeadS before the scenario's handover_s,
   // so that OFFBOARD engages when the in-process bench's pilot hands over; < 0: never.
   double start_at_s = std::numeric_limits<double>::quiet_NaN();
+  // The start as the ground station's MAV_CMD_MISSION_START on the autopilot link (sysid 255),
+  // instead of "start" on the companion's command socket.
+  bool start_via_mavlink = false;
   std::string write_config;  // "" = none; else dock_onboard YAML (+ <stem>-camera.yaml)
   bool config_only = false;  // write the config and return
   std::string truth_log;     // "" = none; else the world's truth at 100 Hz (CSV, header line)

@@ -14,7 +14,15 @@
 //     on our clock through the TIMESYNC offset (receive time until TIMESYNC has converged)
 //   UBX NAV-PVT (+ NAV-HPPOSLLH of the same epoch) own -> follower GnssFix, capture time from the
 //     TowClock; leader's -> on_leader_gnss; NAV-RELPOSNED (moving base) -> leader = own - rel
-//   "start" -> engage offboard/guided; "abort" -> autopilot hold mode, setpoints stop
+//   "start" -> engage offboard/guided; "abort" -> autopilot hold mode, setpoints stop; the same
+//     from a ground station: COMMAND_LONG to our sysid/compid (or compid 0) from any system,
+//     MAV_CMD_MISSION_START (300) = start, MAV_CMD_DO_GO_AROUND (191) = abort, acknowledged
+//     (COMMAND_ACK ACCEPTED; any other command addressed to us: UNSUPPORTED)
+// To the operator: every message (start/abort, mission phase changes, takeover, rejected
+//   commands) in TickResult::operator_messages and as STATUSTEXT to the autopilot (which routes
+//   it to the ground station), prefixed "airdock: ", severity NOTICE..CRITICAL, long texts in
+//   50-character chunks (MAVLink 2 id + chunk_seq); the autopilot's own STATUSTEXT is shown, not
+//   echoed.
 // Setpoints: the stack's when it sends; while engagement is pending and the stack is idle, a
 // level hover setpoint (current yaw, hover thrust) keeps the stream PX4 requires.
 // Gate: CAN frames from the gate (GateRx records, 13 bytes each) -> GateGlue (gatelink's
@@ -58,8 +66,8 @@ struct TickResult {
 
 struct CoreCounters {
   std::uint64_t imu = 0, attitude = 0, heartbeats = 0, own_fixes = 0, leader_fixes = 0, relpos = 0,
-                ubx_errors = 0, commands = 0, unknown_commands = 0, gate_frames = 0,
-                gate_bad_records = 0;
+                ubx_errors = 0, commands = 0, unknown_commands = 0, mavlink_commands = 0,
+                gate_frames = 0, gate_bad_records = 0;
 };
 
 class OnboardCore {
@@ -85,6 +93,16 @@ class OnboardCore {
   void on_mavlink(const io::mavlink::Frame& f, micros_t t_us);
   void on_ubx(const io::ubx::Frame& f, micros_t t_us, bool leader);
   void on_command(const std::string& cmd, micros_t t_us);
+  void on_command_long(const io::mavlink::Frame& f, micros_t t_us);
+  // MAV_SEVERITY; kSeverityEcho: the autopilot's own text, shown but not sent back.
+  static constexpr std::uint8_t kSeverityCritical = 2, kSeverityError = 3, kSeverityWarning = 4,
+                                kSeverityNotice = 5, kSeverityInfo = 6, kSeverityEcho = 0xFF;
+  static constexpr std::uint16_t kCmdMissionStart = 300, kCmdDoGoAround = 191;
+  static constexpr std::uint8_t kMavResultAccepted = 0, kMavResultUnsupported = 3;
+  struct Message {
+    std::uint8_t severity;
+    std::string text;
+  };
   template <typename T>
   void send(const T& m, std::vector<std::uint8_t>& out);
   micros_t to_local(std::uint64_t remote_us, micros_t rx_us) const;
@@ -118,7 +136,9 @@ class OnboardCore {
   bool disarm_requested_ = false;
   bool takeover_ = false;              // seen on a heartbeat, reported by the next tick
   std::vector<std::uint8_t> pending_;  // queued replies (TIMESYNC) for the next tick
-  std::vector<std::string> messages_;
+  std::vector<Message> messages_;
+  core::MissionPhase last_phase_ = core::MissionPhase::kPreflight;
+  std::uint16_t statustext_id_ = 0;
   CoreCounters n_;
 };
 
