@@ -4,7 +4,7 @@
 //   dock_bench campaign SET [--trials N] [--seed S] [--jobs J] [--camera ...] [--estimator ...]
 //              [--no-logs] [--no-plots] --out DIR
 //   dock_bench serve SCENARIO.yaml [--duration-s S] [--base-port P] [--realtime] [--start-at-s T]
-//              [--camera rendered|geometric] [--start-via-mavlink]
+//              [--camera rendered|geometric] [--start-via-mavlink] [--gate can:IFACE]
 //              [--origin LAT LON H] [--write-config FILE [--config-only]]   (also: --serve)
 // SET: paper | montecarlo | envelope | stress | tests, or a campaign / scenario file.
 // serve: the SIL server (serve.hpp, docs/sil.md): the scenario's simulated vehicle behind
@@ -123,6 +123,9 @@ int main(int argc, char** argv) {
                   "scenario's handover_s, so OFFBOARD engages at it; < 0: never)");
   srv->add_flag("--start-via-mavlink", so.start_via_mavlink,
                 "send the start as the ground station's MAV_CMD_MISSION_START on the MAVLink link");
+  srv->add_option("--gate", so.gate_device,
+                  "the gate firmware's transport: can:IFACE (SocketCAN, shared with dock_onboard) "
+                  "instead of UDP CAN on the serve ports");
   srv->add_option("--origin", origin, "NED origin: LAT_DEG LON_DEG H_M")->expected(3);
   srv->add_option("--write-config", so.write_config,
                   "write dock_onboard's config for this scenario and these ports");

@@ -163,13 +163,17 @@ bool write_onboard_config(const Scenario& s, const ServeOptions& o, std::string&
                "         corner_sigma_px: %.9g}\n",
                frames ? "frames" : "corners", p + 4, calib_path.filename().c_str(),
                std::max(0.2, s.noise.camera_sigma_px));
+  // The gate: UDP CAN on the serve ports, or the CAN bus both sides share (--gate can:IFACE).
+  const std::string gate_dev = o.gate_device.empty()
+                                   ? "udp:" + std::to_string(p + 6) + ":" + std::to_string(p + 5)
+                                   : o.gate_device;
   std::fprintf(
       f,
       "devices: {autopilot: \"udp:127.0.0.1:%d\", gnss: \"udp:127.0.0.1:%d\",\n"
-      "          leader_gnss: \"udp:127.0.0.1:%d\", gate: \"udp:%d:%d\",\n"
+      "          leader_gnss: \"udp:127.0.0.1:%d\", gate: \"%s\",\n"
       "          command: \"udp:127.0.0.1:%d\", clock: \"udp:127.0.0.1:%d:127.0.0.1:%d\",\n"
       "          gnss_latency_min_s: %.9g}\n",
-      p + 0, p + 2, p + 3, p + 6, p + 5, p + 7, p + 8, p + 9, s.follower_gnss.latency_min_s);
+      p + 0, p + 2, p + 3, gate_dev.c_str(), p + 7, p + 8, p + 9, s.follower_gnss.latency_min_s);
   std::fprintf(f, "loop: {rate_hz: 100, clock: %s}\n", o.realtime ? "realtime" : "sim");
   std::fprintf(f, "log: {dir: logs}\n");
   std::fclose(f);
@@ -215,10 +219,16 @@ int serve(const ServeOptions& o) {
   auto cmd_sock = io::UdpSocket::open("127.0.0.1", 0, "127.0.0.1", port(7));
   auto clock_sock = io::UdpSocket::open("127.0.0.1", port(9), "127.0.0.1", port(8));
   gatelink::TransportError ge{};
-  auto gate_can =
-      gatelink::open_transport("udp:" + std::to_string(base + 5) + ":" + std::to_string(base + 6),
-                               gatelink::Side::Gate, &ge);
-  if (!ap || !own_gnss || !leader_gnss_sock || !tag_sock || !cmd_sock || !clock_sock || !gate_can) {
+  const std::string gate_spec =
+      o.gate_device.empty() ? "udp:" + std::to_string(base + 5) + ":" + std::to_string(base + 6)
+                            : o.gate_device;
+  auto gate_can = gatelink::open_transport(gate_spec, gatelink::Side::Gate, &ge);
+  if (!gate_can) {
+    std::fprintf(stderr, "dock_bench serve: the gate's transport %s: %s\n", gate_spec.c_str(),
+                 gatelink::to_string(ge));
+    return 3;
+  }
+  if (!ap || !own_gnss || !leader_gnss_sock || !tag_sock || !cmd_sock || !clock_sock) {
     std::fprintf(stderr, "dock_bench serve: cannot open the loopback sockets at base port %d: %s\n",
                  base, std::strerror(errno));
     return 3;
@@ -277,11 +287,11 @@ int serve(const ServeOptions& o) {
   std::array<std::uint8_t, 2048> buf{};
   std::printf(
       "dock_bench serve: %s seed %llu, %s, MAVLink udp:127.0.0.1:%d, UBX %d/%d, camera %s %d, "
-      "gate %d/%d, command %d, clock %d/%d\n",
+      "gate %s, command %d, clock %d/%d\n",
       s.name.c_str(), static_cast<unsigned long long>(s.seed),
       o.realtime ? "real time" : "lock-step", base, base + 2, base + 3,
-      o.camera == CameraMode::kRendered ? "frames" : "tags", base + 4, base + 5, base + 6, base + 7,
-      base + 8, base + 9);
+      o.camera == CameraMode::kRendered ? "frames" : "tags", base + 4, gate_can->name().c_str(),
+      base + 7, base + 8, base + 9);
 
   // Lock-step: wait for the companion's hello, then drive its clock (loop_clock.hpp).
   constexpr int kCompanionWaitMs = 30'000, kCompanionSilentMs = 10'000;

@@ -17,7 +17,8 @@
 //           (640 x 480 GRAY8 = 6 datagrams), capture time on the companion's clock: dock_onboard
 //           runs the AprilTag detector on them (camera.source frames:udp:...);
 //           geometric: the corners the camera sees, as tag_glue.hpp datagrams (corners:udp:...);
-//   P+5/6   the gate firmware on its host HAL over gatelink UDP CAN (gate receives on P+5);
+//   P+5/6   the gate firmware on its host HAL over gatelink UDP CAN (gate receives on P+5), or on
+//           a SocketCAN bus (gate_device can:IFACE);
 //   P+7  <- the operator's "start" at start_at_s (the companion's devices.command), or with
 //           start_via_mavlink a ground station's COMMAND_LONG MAV_CMD_MISSION_START (sysid 255)
 //           on P+0; the companion's STATUSTEXT and its COMMAND_ACK to the ground station are
@@ -55,6 +56,9 @@ struct ServeOptions {
   // The start as the ground station's MAV_CMD_MISSION_START on the autopilot link (sysid 255),
   // instead of "start" on the companion's command socket.
   bool start_via_mavlink = false;
+  // The gate's transport (gatelink spec): "" = UDP CAN on P+5/P+6; can:IFACE = a CAN bus shared
+  // with the companion (SocketCAN, e.g. vcan0 in the test VM); the written config follows.
+  std::string gate_device;
   std::string write_config;  // "" = none; else dock_onboard YAML (+ <stem>-camera.yaml)
   bool config_only = false;  // write the config and return
   std::string truth_log;     // "" = none; else the world's truth at 100 Hz (CSV, header line)
