@@ -10,15 +10,21 @@ foreach(t dock_bench dock_onboard dock_replay)
   endif()
 endforeach()
 
+# Sanitizer builds run the quick variant (sil_dock.sh).
+set(_sil_mode full)
+if(CMAKE_CXX_FLAGS MATCHES "sanitize")
+  set(_sil_mode quick)
+endif()
+
 if(AIRDOCK_TESTS)
   # dock_onboard, unchanged, in dock_bench serve, lock-step: docks, twice identically, replays.
   add_test(NAME sil_dock_onboard
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/sil_dock.sh $<TARGET_FILE:dock_bench>
                    $<TARGET_FILE:dock_onboard> $<TARGET_FILE:dock_replay>
                    ${CMAKE_CURRENT_SOURCE_DIR}/../bench/scenarios/tests/stationary.yaml
-                   ${CMAKE_CURRENT_BINARY_DIR}/sil-test)
-  # ~30 s in Release (rendering and detecting every frame); ASan+UBSan is several times slower.
-  set_tests_properties(sil_dock_onboard PROPERTIES LABELS "bench" TIMEOUT 600 RUN_SERIAL TRUE)
+                   ${CMAKE_CURRENT_BINARY_DIR}/sil-test ${_sil_mode})
+  # ~20 s in Release (rendering and detecting every frame); ~4 min quick under ASan+UBSan.
+  set_tests_properties(sil_dock_onboard PROPERTIES LABELS "bench" TIMEOUT 900 RUN_SERIAL TRUE)
   # The real-time camera thread: frames streamed on CLOCK_MONOTONIC, detected in dock_onboard.
   add_test(NAME sil_camera_realtime
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/sil_realtime.sh $<TARGET_FILE:dock_bench>

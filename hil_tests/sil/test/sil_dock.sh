@@ -11,9 +11,13 @@
 # raw log. A third run with the geometric camera (tag corners over UDP), started by the ground
 # station's MAV_CMD_MISSION_START over MAVLink instead of the command socket, must be acknowledged,
 # dock and replay too; every run's mission phases reach the ground station as STATUSTEXT.
-# usage: sil_dock.sh <dock_bench> <dock_onboard> <dock_replay> <scenario.yaml> <workdir>
+# The scenario docks at 13.2 s: the runs are 16 s (dock_onboard 15.5 s).
+# quick (sanitizer builds, where rendering and detecting every frame is ~15x slower): one
+# rendered run and the geometric one, no second rendered run to compare (determinism is the
+# Release stage's check; memory errors are this one's).
+# usage: sil_dock.sh <dock_bench> <dock_onboard> <dock_replay> <scenario.yaml> <workdir> [full|quick]
 set -u
-BENCH=$1 ONBOARD=$2 REPLAY=$3 SCENARIO=$4 WORK=$5
+BENCH=$1 ONBOARD=$2 REPLAY=$3 SCENARIO=$4 WORK=$5 MODE=${6:-full}
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
 
 run() {  # run <dir> <rendered|geometric> [extra serve options]
@@ -22,9 +26,9 @@ run() {  # run <dir> <rendered|geometric> [extra serve options]
   "$BENCH" serve "$SCENARIO" --base-port 24810 --camera "$CAM" --write-config onboard.yaml \
     --config-only || { echo "FAIL: dock_bench serve wrote no config"; exit 1; }
   # shellcheck disable=SC2086
-  "$BENCH" serve "$SCENARIO" --base-port 24810 --camera "$CAM" --duration-s 30 $EXTRA > sil.txt 2>&1 &
+  "$BENCH" serve "$SCENARIO" --base-port 24810 --camera "$CAM" --duration-s 16 $EXTRA > sil.txt 2>&1 &
   local SIL_PID=$!
-  "$ONBOARD" onboard.yaml --duration-s 25 > onboard.txt 2>&1
+  "$ONBOARD" onboard.yaml --duration-s 15.5 > onboard.txt 2>&1
   local RC=$?
   wait $SIL_PID
   local SIL_RC=$?
@@ -69,8 +73,12 @@ run() {  # run <dir> <rendered|geometric> [extra serve options]
   cd "$WORK" || exit 1
 }
 run a rendered
-run b rendered
 run c geometric --start-via-mavlink
+if [ "$MODE" = quick ]; then
+  echo "SIL: DOCKED (quick: one rendered and one geometric run)"
+  exit 0
+fi
+run b rendered
 CA=$(ls a/logs/onboard-*.csv) CB=$(ls b/logs/onboard-*.csv)
 cmp -s "$CA" "$CB" || { echo "FAIL: two lock-step runs differ"; diff "$CA" "$CB" | head -5; exit 1; }
 echo "SIL: DOCKED; two runs identical ($(wc -l < "$CA") ticks, $(md5sum < "$CA" | cut -c1-12))"

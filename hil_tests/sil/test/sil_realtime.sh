@@ -3,9 +3,11 @@
 # The real-time camera path of dock_onboard: dock_bench serve --realtime streams the rendered
 # camera's frames on CLOCK_MONOTONIC (ports 24820-24829) and dock_onboard (loop.clock realtime)
 # receives them on its camera thread and runs the AprilTag detector there, as it would a network
-# camera's. Asserted: frames reached the detector and it found the tag, no datagram was malformed,
-# the tag_seen preflight check passed, the loop kept running (ticks). Not asserted: docking or
-# frame drops (real time on a shared machine is not repeatable; drops are counted and printed).
+# camera's. Asserted: frames reached the detector and it found the tag, its observations reached
+# the tag glue, no datagram was malformed, the loop kept running (ticks). Not asserted: docking,
+# fusion (the tag_seen check) or frame drops: real time on a loaded machine (or under ASan, where
+# the simulator falls behind the wall clock and the sensors' latencies stop being the world's)
+# is not repeatable; they are printed.
 # usage: sil_realtime.sh <dock_bench> <dock_onboard> <scenario.yaml> <workdir>
 set -u
 BENCH=$1 ONBOARD=$2 SCENARIO=$3 WORK=$4
@@ -24,13 +26,16 @@ RC=$?
 fail() { echo "FAIL: $*"; echo "--- serve"; cat sil.txt; echo "--- dock_onboard"; cat onboard.txt; exit 1; }
 [ $RC -eq 0 ] || fail "dock_onboard exit $RC"
 grep -q "frame stream 640x480" onboard.txt || fail "no frame stream opened"
-grep -q "tag_seen ok" onboard.txt || fail "the tag_seen preflight check never passed"
 LINE=$(grep "^camera frames:" onboard.txt) || fail "no camera frames line"
 read -r F T B < <(echo "$LINE" | awk '{print $3, $7, $(NF-2)}')
 [ "$F" -gt 0 ] && [ "$T" -gt 0 ] || fail "frames $F, with the tag $T"
 [ "$B" -eq 0 ] || fail "$B malformed datagrams"
+OBS=$(sed -n 's/^camera: \([0-9]*\) tag observations.*/\1/p' onboard.txt)
+[ "${OBS:-0}" -eq "$T" ] || fail "$T tags detected, ${OBS:-0} reached the tag glue"
 grep -q "^end: [1-9][0-9]* ticks" onboard.txt || fail "the loop did not run"
 echo "$LINE"
+grep "^camera: " onboard.txt
+grep -o "preflight: rtk_fixed.*" onboard.txt | tail -1
 grep "^end:" onboard.txt
 grep "end at" sil.txt
 exit 0
