@@ -23,7 +23,7 @@ if(AIRDOCK_TESTS)
                    $<TARGET_FILE:dock_onboard> $<TARGET_FILE:dock_replay>
                    ${CMAKE_CURRENT_SOURCE_DIR}/../bench/scenarios/tests/stationary.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/sil-test ${_sil_mode})
-  # ~20 s in Release (rendering and detecting every frame); ~4 min quick under ASan+UBSan.
+  # ~16 s in Release (rendering and detecting every frame); ~2 min quick under ASan+UBSan.
   set_tests_properties(sil_dock_onboard PROPERTIES LABELS "bench" TIMEOUT 900 RUN_SERIAL TRUE)
   # The real-time camera thread: frames streamed on CLOCK_MONOTONIC, detected in dock_onboard.
   add_test(NAME sil_camera_realtime
