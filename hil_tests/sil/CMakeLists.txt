@@ -28,7 +28,7 @@ if(AIRDOCK_TESTS)
   # The real-time camera thread: frames streamed on CLOCK_MONOTONIC, detected in dock_onboard.
   add_test(NAME sil_camera_realtime
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/sil_realtime.sh $<TARGET_FILE:dock_bench>
-                   $<TARGET_FILE:dock_onboard>
+                   $<TARGET_FILE:dock_onboard> $<TARGET_FILE:dock_replay>
                    ${CMAKE_CURRENT_SOURCE_DIR}/../bench/scenarios/tests/stationary.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/sil-realtime)
   set_tests_properties(sil_camera_realtime PROPERTIES LABELS "bench" TIMEOUT 60 RUN_SERIAL TRUE)

@@ -8,13 +8,18 @@
 # fusion (the tag_seen check) or frame drops: real time on a loaded machine (or under ASan, where
 # the simulator falls behind the wall clock and the sensors' latencies stop being the world's)
 # is not repeatable; they are printed.
-# usage: sil_realtime.sh <dock_bench> <dock_onboard> <scenario.yaml> <workdir>
+# Every frame also goes into the raw log (log.camera_frames_every: 1): dock_replay --redetect must
+# find in each logged frame exactly the corners the live camera thread found (bit-identical), and
+# reproduce the run's outputs from the log.
+# usage: sil_realtime.sh <dock_bench> <dock_onboard> <dock_replay> <scenario.yaml> <workdir>
 set -u
-BENCH=$1 ONBOARD=$2 SCENARIO=$3 WORK=$4
+BENCH=$1 ONBOARD=$2 REPLAY=$3 SCENARIO=$4 WORK=$5
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
 "$BENCH" serve "$SCENARIO" --base-port 24820 --realtime --write-config onboard.yaml \
   --config-only || { echo "FAIL: dock_bench serve wrote no config"; exit 1; }
 grep -q "clock: realtime" onboard.yaml || { echo "FAIL: the config is not real time"; exit 1; }
+sed -i 's/^log: {dir: logs}$/log: {dir: logs, camera_frames_every: 1}/' onboard.yaml
+grep -q "camera_frames_every: 1" onboard.yaml || { echo "FAIL: cannot set log.camera_frames_every"; exit 1; }
 # dock_onboard first: the simulator's first frames must find its socket bound.
 "$ONBOARD" onboard.yaml --duration-s 6 > onboard.txt 2>&1 &
 ONB=$!
@@ -33,6 +38,13 @@ read -r F T B < <(echo "$LINE" | awk '{print $3, $7, $(NF-2)}')
 OBS=$(sed -n 's/^camera: \([0-9]*\) tag observations.*/\1/p' onboard.txt)
 [ "${OBS:-0}" -eq "$T" ] || fail "$T tags detected, ${OBS:-0} reached the tag glue"
 grep -q "^end: [1-9][0-9]* ticks" onboard.txt || fail "the loop did not run"
+ADLOG=$(ls logs/onboard-*.adlog | head -1)
+"$REPLAY" "$ADLOG" --expect "${ADLOG%.adlog}.csv" --redetect > replay.txt 2>&1 ||
+  { cat replay.txt; fail "replay or re-detection differs"; }
+grep -q "redetected $F logged frames: $T tags as the run found them (bit-identical), 0 differ" \
+  replay.txt || { cat replay.txt; fail "not every frame was logged and re-detected alike"; }
+cat replay.txt
+rm -f "$ADLOG"  # ~55 MB of images
 echo "$LINE"
 grep "^camera: " onboard.txt
 grep -o "preflight: rtk_fixed.*" onboard.txt | tail -1

@@ -323,6 +323,7 @@ OnboardConfig parse(const YAML::Node& root) {
 
   Section lg(root, "log", false);
   c.log_dir = lg.str("dir", "logs");
+  c.log_camera_frames_every = static_cast<int>(lg.integer("camera_frames_every", 0, 0, 1000));
   lg.finish();
   return c;
 }

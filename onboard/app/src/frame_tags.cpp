@@ -3,6 +3,38 @@
 
 namespace airdock::app {
 
+std::vector<std::uint8_t> encode_frame_record(const perception::ImageView& image,
+                                              micros_t t_capture_us) {
+  std::vector<std::uint8_t> b;
+  const auto w = static_cast<std::size_t>(image.width), h = static_cast<std::size_t>(image.height);
+  b.reserve(kFrameRecordHeader + w * h);
+  for (int i = 0; i < 8; ++i)
+    b.push_back(static_cast<std::uint8_t>(static_cast<std::uint64_t>(t_capture_us) >> (8 * i)));
+  for (const int v : {image.width, image.height}) {
+    b.push_back(static_cast<std::uint8_t>(v & 0xFF));
+    b.push_back(static_cast<std::uint8_t>((v >> 8) & 0xFF));
+  }
+  for (std::size_t r = 0; r < h; ++r) {
+    const std::uint8_t* row = image.data + r * static_cast<std::size_t>(image.stride_bytes);
+    b.insert(b.end(), row, row + w);
+  }
+  return b;
+}
+
+std::optional<FrameRecord> decode_frame_record(std::span<const std::uint8_t> b) {
+  if (b.size() < kFrameRecordHeader) return std::nullopt;
+  std::uint64_t t = 0;
+  for (int i = 7; i >= 0; --i) t = (t << 8) | b[static_cast<std::size_t>(i)];
+  const int w = b[8] | (b[9] << 8), h = b[10] | (b[11] << 8);
+  if (w == 0 || h == 0 ||
+      b.size() != kFrameRecordHeader + static_cast<std::size_t>(w) * static_cast<std::size_t>(h))
+    return std::nullopt;
+  FrameRecord f;
+  f.t_capture_us = static_cast<micros_t>(t);
+  f.image = {b.data() + kFrameRecordHeader, w, h, w};
+  return f;
+}
+
 Expected<std::unique_ptr<FrameTags>, perception::DetectorConfigError> FrameTags::create(
     const perception::CameraCalibration& calib, const perception::DetectorConfig& cfg) {
   auto d = perception::TagDetector::create(cfg, calib);
@@ -17,6 +49,7 @@ std::optional<TagObservation> FrameTags::on_frame(const perception::ImageView& i
     return std::nullopt;
   }
   ++n_.frames;
+  if (sink_) sink_(image, t_capture_us);
   // The vehicle pose is not needed: only the corners leave (TagGlue places the tag).
   auto r = detector_->detect(image, t_capture_us, perception::RigidPose{});
   if (!r) {

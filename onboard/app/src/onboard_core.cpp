@@ -109,8 +109,9 @@ void OnboardCore::on_record(const Record& r) {
         tag_->on_malformed();
       break;
     }
-    case RecordKind::Tick:    // ticks are driven by the caller through tick()
-    case RecordKind::Config:  // consumed by the program before the core exists
+    case RecordKind::CameraFrame:  // the image behind the next CameraTag (dock_replay --redetect)
+    case RecordKind::Tick:         // ticks are driven by the caller through tick()
+    case RecordKind::Config:       // consumed by the program before the core exists
       break;
   }
 }

@@ -25,6 +25,8 @@ const char* to_string(RecordKind k) {
       return "camera_tag";
     case RecordKind::Calibration:
       return "calibration";
+    case RecordKind::CameraFrame:
+      return "camera_frame";
   }
   return "?";
 }

@@ -123,3 +123,14 @@ TEST(Config, CameraSourceNamesWhatArrivesOnTheSocket) {
   EXPECT_NE(e.message.find("frames:udp:"), std::string::npos) << e.message;
   EXPECT_NE(e.message.find("corners:udp:"), std::string::npos) << e.message;
 }
+
+TEST(Config, CameraFramesIntoTheLogAreOffByDefaultAndBounded) {
+  auto c = parse_config(kGood);
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->log_camera_frames_every, 0);
+  c = parse_config(std::string(kGood) + "log: {dir: x, camera_frames_every: 3}\n");
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_EQ(c->log_camera_frames_every, 3);
+  EXPECT_EQ(err(std::string(kGood) + "log: {camera_frames_every: -1}\n").code,
+            ConfigErrc::OutOfRange);
+}

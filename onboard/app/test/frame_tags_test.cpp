@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <numbers>
 
 #include <opencv2/imgproc.hpp>
@@ -107,6 +108,55 @@ TEST(FrameTags, CountsEmptyFramesWrongSizesAndBrokenDatagrams) {
   for (const auto& d : dgs) o = (*ft)->on_datagram(d);
   ASSERT_TRUE(o);
   EXPECT_EQ((*ft)->counters().tags, 1u);
+}
+
+}  // namespace
+}  // namespace airdock::app
+
+namespace airdock::app {
+namespace {
+
+TEST(FrameTags, FrameRecordsRoundTripAndTheSinkSeesEveryFrameBeforeDetection) {
+  int border = 0;
+  const cv::Mat img = draw_tag(200, 120, 10, border);
+  // A strided view (a region of a wider buffer) is packed without padding.
+  cv::Mat wide(480, 700, CV_8UC1, cv::Scalar(7));
+  img.copyTo(wide(cv::Rect(0, 0, 640, 480)));
+  const perception::ImageView strided{wide.data, 640, 480, static_cast<int>(wide.step[0])};
+  const auto rec = encode_frame_record(strided, -42);
+  ASSERT_EQ(rec.size(), kFrameRecordHeader + 640U * 480U);
+  const auto f = decode_frame_record(rec);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->t_capture_us, -42);
+  EXPECT_EQ(f->image.width, 640);
+  EXPECT_EQ(f->image.height, 480);
+  EXPECT_EQ(f->image.stride_bytes, 640);
+  for (int r = 0; r < 480; ++r)
+    ASSERT_EQ(std::memcmp(f->image.data + r * 640, img.ptr(r), 640), 0) << "row " << r;
+  // Wrong lengths and empty sizes are refused.
+  EXPECT_FALSE(decode_frame_record({rec.data(), rec.size() - 1}));
+  EXPECT_FALSE(decode_frame_record({rec.data(), 11}));
+  auto zero = rec;
+  zero[8] = zero[9] = 0;
+  EXPECT_FALSE(decode_frame_record(zero));
+  // The sink sees each frame (not the wrong-sized one) and the detector's answer on the logged
+  // frame equals the live one.
+  auto ft = FrameTags::create(calib());
+  ASSERT_TRUE(ft);
+  std::vector<std::vector<std::uint8_t>> logged;
+  (*ft)->set_frame_sink([&](const perception::ImageView& v, micros_t t) {
+    logged.push_back(encode_frame_record(v, t));
+  });
+  const auto live = (*ft)->on_frame(view(img), 5);
+  const cv::Mat small(240, 320, CV_8UC1, cv::Scalar(1));
+  (void)(*ft)->on_frame(view(small), 6);
+  ASSERT_EQ(logged.size(), 1U);
+  auto again = FrameTags::create(calib());
+  const auto g = decode_frame_record(logged[0]);
+  ASSERT_TRUE(g && live);
+  const auto redo = (*again)->on_frame(g->image, g->t_capture_us);
+  ASSERT_TRUE(redo);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(redo->corners_px[k], live->corners_px[k]);
 }
 
 }  // namespace

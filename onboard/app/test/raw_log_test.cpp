@@ -69,3 +69,26 @@ TEST(RawLog, RejectsFilesThatAreNotLogs) {
   EXPECT_EQ(LogReader::open(tmp("none")).error(), LogError::OpenFailed);
   std::filesystem::remove(p);
 }
+
+// A camera frame (log.camera_frames_every) is the largest record: a 640 x 480 image fits, one
+// above kMaxRecordLen is refused by the writer and the reader.
+TEST(RawLog, CameraFramesFitAndOversizedRecordsAreRefused) {
+  const std::string p = tmp("c.adlog");
+  {
+    auto w = LogWriter::open(p);
+    ASSERT_TRUE(w);
+    std::vector<std::uint8_t> frame(12 + 640 * 480, 0x5A);
+    ASSERT_TRUE(w->write(RecordKind::CameraFrame, 7, frame));
+    std::vector<std::uint8_t> huge(kMaxRecordLen + 1);
+    EXPECT_EQ(w->write(RecordKind::CameraFrame, 8, huge).error(), LogError::TooLong);
+  }
+  auto r = LogReader::open(p);
+  ASSERT_TRUE(r);
+  const auto a = r->next();
+  ASSERT_TRUE(a && a->has_value());
+  EXPECT_EQ(a->value().kind, RecordKind::CameraFrame);
+  EXPECT_EQ(a->value().data.size(), 12U + 640U * 480U);
+  EXPECT_STREQ(to_string(RecordKind::CameraFrame), "camera_frame");
+  EXPECT_FALSE(r->next().has_value());
+  std::filesystem::remove(p);
+}

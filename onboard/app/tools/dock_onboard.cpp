@@ -21,6 +21,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -126,6 +127,18 @@ class CameraThread {
     out.swap(q_);
     return out;
   }
+  // Frames to log (log.camera_frames_every), with their receive times; drained before the
+  // observations so a frame's record precedes its tag's.
+  void push_frame(micros_t t_us, std::vector<std::uint8_t> record) {
+    std::lock_guard<std::mutex> l(m_);
+    frames_.emplace_back(t_us, std::move(record));
+  }
+  std::vector<std::pair<micros_t, std::vector<std::uint8_t>>> drain_frames() {
+    std::lock_guard<std::mutex> l(m_);
+    std::vector<std::pair<micros_t, std::vector<std::uint8_t>>> out;
+    out.swap(frames_);
+    return out;
+  }
 
  private:
   void push(std::optional<app::TagObservation> o) {
@@ -137,6 +150,7 @@ class CameraThread {
   std::thread th_;
   std::mutex m_;
   std::vector<app::TagObservation> q_;
+  std::vector<std::pair<micros_t, std::vector<std::uint8_t>>> frames_;
 };
 
 // The companion's side of the lock-step protocol (loop_clock.hpp). wait_until() acknowledges
@@ -323,6 +337,9 @@ int main(int argc, char** argv) {
   } else {
     std::printf("  %-12s none configured: the mission cannot pass preflight\n", "gate");
   }
+  // Frames to the raw log (set once the log is open; the sink runs after that).
+  std::function<void(micros_t, std::vector<std::uint8_t>)> log_frame;
+  micros_t frame_rx_us = 0;
   // Camera: calibration text (logged, so replay uses the same numbers), then the source: V4L2 or
   // a frame stream through the detector (FrameTags), or tag corners from a simulator.
   std::string calib_text;
@@ -356,6 +373,18 @@ int main(int argc, char** argv) {
         return 2;
       }
       frame_tags = std::move(*ft);
+    }
+    if (frame_tags && cfg->log_camera_frames_every > 0) {
+      // Every Nth frame into the raw log: in lock-step written in the tick that received it
+      // (stamped with that tick), live handed from the camera thread to the loop.
+      frame_tags->set_frame_sink(
+          [&, n = std::uint64_t{0}](const perception::ImageView& img, micros_t t_capture) mutable {
+            if (n++ % static_cast<std::uint64_t>(cfg->log_camera_frames_every) != 0) return;
+            if (cfg->sim_clock)
+              log_frame(frame_rx_us, app::encode_frame_record(img, t_capture));
+            else
+              camera.push_frame(now_us(), app::encode_frame_record(img, t_capture));
+          });
     }
     if (src == "v4l2") {
       std::string err;
@@ -434,6 +463,9 @@ int main(int argc, char** argv) {
                  std::strerror(errno));
     return 5;
   }
+  log_frame = [&log](micros_t t_us, std::vector<std::uint8_t> rec) {
+    (void)log->write(app::RecordKind::CameraFrame, t_us, rec);
+  };
   const std::string text = config_text.str();
   (void)log->write(app::RecordKind::Config, t0,
                    {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
@@ -520,6 +552,7 @@ int main(int argc, char** argv) {
       if (in.ch == app::SimChannel::Camera && frame_tags) {
         // A frame stream's datagram: the detector runs here, in the tick; the corners it finds
         // are the logged input (replay repeats the stack, not the detector).
+        frame_rx_us = in.t_us;
         if (auto o = frame_tags->on_datagram(in.data)) {
           app::Record r{app::RecordKind::CameraTag, in.t_us, app::encode_tag(*o)};
           (void)log->write(r.kind, r.t_us, r.data);
@@ -571,6 +604,8 @@ int main(int argc, char** argv) {
             std::vector<std::uint8_t>(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(*n)));
       }
     }
+    for (auto& [t_rx, rec] : camera.drain_frames())
+      (void)log->write(app::RecordKind::CameraFrame, t_rx, rec);
     for (const auto& o : camera.drain()) feed_tag(app::encode_tag(o));
     const micros_t t = now_us();
     (void)log->write(app::RecordKind::Tick, t, {});

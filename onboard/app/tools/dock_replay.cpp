@@ -1,15 +1,24 @@
 // SPDX-License-Identifier: MIT
 // dock_replay: runs a dock_onboard log back through the same OnboardCore.
-//   dock_replay <run.adlog> [--out replay.csv] [--expect run.csv]
+//   dock_replay <run.adlog> [--out replay.csv] [--expect run.csv] [--redetect]
 // The configuration comes from the log's first record. With --expect, the replayed per-tick
 // outputs must equal the recorded ones byte for byte (exit 1 and the first differing line if not).
-// Exit status: 0 ok, 1 outputs differ, 2 usage, 5 unreadable log.
+// --redetect (a log with CameraFrame records, log.camera_frames_every): runs the AprilTag detector
+// (app::FrameTags, the logged calibration) again on every logged frame and compares what it finds
+// with the run's CameraTag record of the same capture time: corners bit-identical when every frame
+// was logged (the detector's tracking then sees the same sequence), within 0.5 px otherwise; a
+// tag found by one and not the other is a difference (exit 1).
+// Exit status: 0 ok, 1 outputs (or re-detections) differ, 2 usage, 5 unreadable log.
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include "airdock/app/config.hpp"
+#include "airdock/app/frame_tags.hpp"
 #include "airdock/app/onboard_core.hpp"
 #include "airdock/app/raw_log.hpp"
 
@@ -17,17 +26,22 @@ using namespace airdock;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: dock_replay <run.adlog> [--out replay.csv] [--expect run.csv]\n");
+    std::fprintf(stderr,
+                 "usage: dock_replay <run.adlog> [--out replay.csv] [--expect run.csv] "
+                 "[--redetect]\n");
     return 2;
   }
   std::string out_path, expect_path;
-  for (int i = 2; i + 1 < argc; i += 2) {
+  bool redetect = false;
+  for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--out")
-      out_path = argv[i + 1];
-    else if (a == "--expect")
-      expect_path = argv[i + 1];
-    else {
+    if (a == "--redetect") {
+      redetect = true;
+    } else if (a == "--out" && i + 1 < argc) {
+      out_path = argv[++i];
+    } else if (a == "--expect" && i + 1 < argc) {
+      expect_path = argv[++i];
+    } else {
       std::fprintf(stderr, "dock_replay: unknown option %s\n", a.c_str());
       return 2;
     }
@@ -51,6 +65,13 @@ int main(int argc, char** argv) {
   app::OnboardCore core(*cfg);
   std::string out = app::csv_header();
   std::size_t records = 0, ticks = 0;
+  // --redetect: the detector's answer for each logged frame, by capture time, until the run's
+  // CameraTag record of that frame comes (it follows the frame's record).
+  std::unique_ptr<app::FrameTags> detector;
+  std::map<micros_t, std::optional<app::TagObservation>> redetected;
+  std::size_t frames = 0, same = 0, differ = 0;
+  const bool exact = cfg->log_camera_frames_every == 1;
+  double worst_px = 0.0;
   while (auto r = log->next()) {
     if (!r->has_value()) {
       // A record cut off by a power loss ends the replay; everything before it is valid.
@@ -60,6 +81,41 @@ int main(int argc, char** argv) {
     }
     ++records;
     const app::Record& rec = r->value();
+    if (redetect && rec.kind == app::RecordKind::Calibration && !detector) {
+      auto calib = perception::parse_calibration(std::string(rec.data.begin(), rec.data.end()));
+      if (calib)
+        if (auto d = app::FrameTags::create(*calib)) detector = std::move(*d);
+    }
+    if (redetect && rec.kind == app::RecordKind::CameraFrame) {
+      const auto f = app::decode_frame_record(rec.data);
+      if (!f || !detector) {
+        std::fprintf(stderr, "dock_replay: %s frame record %zu\n",
+                     f ? "no usable calibration before" : "malformed", records);
+        return 5;
+      }
+      ++frames;
+      redetected[f->t_capture_us] = detector->on_frame(f->image, f->t_capture_us);
+    }
+    if (redetect && rec.kind == app::RecordKind::CameraTag) {
+      const auto o = app::decode_tag(rec.data);
+      const auto it = o ? redetected.find(o->t_capture_us) : redetected.end();
+      if (it != redetected.end()) {
+        bool ok = it->second.has_value();
+        for (std::size_t k = 0; ok && k < 4; ++k) {
+          const double d = (it->second->corners_px[k] - o->corners_px[k]).norm();
+          worst_px = std::max(worst_px, d);
+          ok = exact ? it->second->corners_px[k] == o->corners_px[k] : d <= 0.5;
+        }
+        ++(ok ? same : differ);
+        redetected.erase(it);
+      }
+    }
+    // A logged frame whose tag the run did not report, but the detector finds now (its record
+    // would have come within the frame's latency: 5 s is far beyond).
+    while (!redetected.empty() && redetected.begin()->first < rec.t_us - 5'000'000) {
+      if (redetected.begin()->second) ++differ;
+      redetected.erase(redetected.begin());
+    }
     if (rec.kind == app::RecordKind::Tick) {
       out += app::csv_line(rec.t_us, core.tick(rec.t_us));
       ++ticks;
@@ -71,6 +127,18 @@ int main(int argc, char** argv) {
     std::ofstream(out_path) << out;
   }
   std::printf("replayed %zu records, %zu ticks\n", records, ticks);
+  if (redetect) {
+    for (const auto& [t, o] : redetected) differ += o ? 1 : 0;
+    std::printf(
+        "redetected %zu logged frames: %zu tags as the run found them (%s), %zu differ; "
+        "largest corner difference %.3g px\n",
+        frames, same, exact ? "bit-identical" : "within 0.5 px", differ, worst_px);
+    if (!detector) {
+      std::fprintf(stderr, "dock_replay: --redetect: the log has no usable camera calibration\n");
+      return 5;
+    }
+    if (differ > 0) return 1;
+  }
   if (!expect_path.empty()) {
     std::ifstream in(expect_path);
     std::stringstream ss;

@@ -86,6 +86,9 @@ struct OnboardConfig {
   micros_t autopilot_wait_us = 10'000'000;  // preflight: wait this long for a heartbeat
   // logs
   std::string log_dir = "logs";
+  // Every Nth camera frame into the raw log as a CameraFrame record (0 = none). 1 keeps every
+  // image (640 x 480 at 30 Hz: 9 MB/s), and dock_replay --redetect can re-run the detector.
+  int log_camera_frames_every = 0;
 };
 
 Expected<OnboardConfig, ConfigError> parse_config(std::string_view yaml_text);

@@ -8,12 +8,17 @@
 // (deterministic for a given frame sequence, so a lock-step SIL run repeats exactly). Only the
 // corners of the first accepted detection are returned: TagGlue computes the pose with the
 // vehicle's own pose history at the capture time, as for every other tag source.
+// Frame records (the raw log's CameraFrame, log.camera_frames_every): t_capture_us i64 LE |
+//   width u16 LE | height u16 LE | width * height GRAY8 bytes, rows without padding. A frame sink
+//   (set_frame_sink) sees every frame on_frame() is given, before the detector runs on it.
 // Errors: a malformed datagram, a frame of the wrong size or a detector failure is counted
-//   (FrameTagCounters), never fatal; create() fails with the detector's configuration error.
+//   (FrameTagCounters), never fatal; create() fails with the detector's configuration error;
+//   decode_frame_record() returns nullopt for a record whose length does not match its size.
 // Threading: one FrameTags per camera stream, used by one thread.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -33,8 +38,19 @@ struct FrameTagCounters {
   std::uint64_t detect_failed = 0;
 };
 
+constexpr std::size_t kFrameRecordHeader = 12;
+std::vector<std::uint8_t> encode_frame_record(const perception::ImageView& image,
+                                              micros_t t_capture_us);
+struct FrameRecord {
+  micros_t t_capture_us = 0;
+  perception::ImageView image;  // views the record's bytes
+};
+std::optional<FrameRecord> decode_frame_record(std::span<const std::uint8_t> record);
+
 class FrameTags {
  public:
+  using FrameSink = std::function<void(const perception::ImageView&, micros_t t_capture_us)>;
+  void set_frame_sink(FrameSink sink) { sink_ = std::move(sink); }
   static Expected<std::unique_ptr<FrameTags>, perception::DetectorConfigError> create(
       const perception::CameraCalibration& calib, const perception::DetectorConfig& cfg = {});
 
@@ -55,6 +71,7 @@ class FrameTags {
   int width_, height_;
   io::frames::FrameAssembler assembler_;
   FrameTagCounters n_;
+  FrameSink sink_;
 };
 
 }  // namespace airdock::app

@@ -31,7 +31,9 @@ enum class RecordKind : std::uint8_t {
   GateRx = 7,        // CAN frames from the gate, 13 bytes each (gate_glue.hpp)
   CameraTag = 8,     // one tag observation: capture time + 4 corners (tag_glue.hpp)
   Calibration = 9,   // the camera calibration file's text (after the config)
-  kMax = 9
+  CameraFrame = 10,  // a camera image (log.camera_frames_every; frame_tags.hpp), before the
+                     // CameraTag record of the same frame; replay of the stack ignores it
+  kMax = 10
 };
 const char* to_string(RecordKind k);
 
@@ -41,7 +43,8 @@ struct Record {
   std::vector<std::uint8_t> data;
 };
 
-constexpr std::uint32_t kMaxRecordLen = 1 << 20;
+// 16 MiB: a 4096 x 3072 camera frame (12 MiB) fits; bounds the reader's memory.
+constexpr std::uint32_t kMaxRecordLen = 1 << 24;
 constexpr char kLogMagic[8] = {'A', 'D', 'L', 'O', 'G', '1', '\n', '\0'};  // 7 bytes written
 
 enum class LogError : std::uint8_t {
