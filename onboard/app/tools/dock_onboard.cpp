@@ -15,6 +15,7 @@
 #include <sched.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -61,6 +62,27 @@ micros_t now_us() {
   return g_sim_now_us >= 0 ? g_sim_now_us : app::monotonic_us();
 }
 
+// Wall time the detector takes per frame (CLOCK_MONOTONIC, also in lock-step: the cost a live
+// camera thread would carry). Written by the one thread that runs FrameTags, read after it ends.
+struct DetectTiming {
+  std::uint64_t frames = 0;
+  micros_t sum_us = 0, max_us = 0;
+  template <typename F>
+  auto run(const app::FrameTags& tags, F&& f) {
+    const std::uint64_t before = tags.counters().frames;
+    const micros_t t0 = app::monotonic_us();
+    auto r = f();
+    if (tags.counters().frames != before) {
+      const micros_t dt = app::monotonic_us() - t0;
+      ++frames;
+      sum_us += dt;
+      max_us = std::max(max_us, dt);
+    }
+    return r;
+  }
+};
+DetectTiming g_detect_timing;
+
 struct Input {
   app::RecordKind kind;
   std::unique_ptr<io::ByteTransport> t;
@@ -99,8 +121,10 @@ class CameraThread {
           cv::cvtColor(f->image, gray, cv::COLOR_BGR2GRAY);
         else
           gray = f->image;
-        push(tags.on_frame({gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)},
-                           f->capture_us));
+        push(g_detect_timing.run(tags, [&] {
+          return tags.on_frame({gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)},
+                               f->capture_us);
+        }));
       }
     });
     return true;
@@ -117,7 +141,7 @@ class CameraThread {
       while (!stop_) {
         auto n = link.read(dg, 100);
         if (!n || *n == 0) continue;
-        push(tags.on_datagram({dg.data(), *n}));
+        push(g_detect_timing.run(tags, [&] { return tags.on_datagram({dg.data(), *n}); }));
       }
     });
   }
@@ -553,7 +577,8 @@ int main(int argc, char** argv) {
         // A frame stream's datagram: the detector runs here, in the tick; the corners it finds
         // are the logged input (replay repeats the stack, not the detector).
         frame_rx_us = in.t_us;
-        if (auto o = frame_tags->on_datagram(in.data)) {
+        if (auto o = g_detect_timing.run(*frame_tags,
+                                         [&] { return frame_tags->on_datagram(in.data); })) {
           app::Record r{app::RecordKind::CameraTag, in.t_us, app::encode_tag(*o)};
           (void)log->write(r.kind, r.t_us, r.data);
           core.on_record(r);
@@ -686,6 +711,12 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(n.detect_failed),
         static_cast<unsigned long long>(st.datagrams),
         static_cast<unsigned long long>(st.frames_dropped), static_cast<unsigned long long>(bad));
+    const auto& dt = g_detect_timing;
+    if (dt.frames > 0)
+      std::printf("camera detector: %.2f ms per frame mean, %.2f ms max (wall, %llu frames)\n",
+                  1e-3 * static_cast<double>(dt.sum_us) / static_cast<double>(dt.frames),
+                  1e-3 * static_cast<double>(dt.max_us),
+                  static_cast<unsigned long long>(dt.frames));
   }
   if (const auto* tc = core.tag_counters())
     std::printf("camera: %llu tag observations, %llu fused, %llu rejected\n",
