@@ -3,6 +3,46 @@
 # host's kernel may have no CAN. One boot runs the whole batch (fixture test `vm_boot`); each case
 # is then its own ctest entry (label `vm`) that reads its result from the boot's console log.
 # Only the boot is skipped (exit 77) and only when qemu cannot start.
+# A second boot, `vm_camera_boot`, runs the camera cases against the vivid V4L2 driver (below).
+
+# The camera VM: its own boot, so the CAN boot neither loads the video modules nor carries
+# OpenCV's ~270 MB of libraries. io_camera_test's CameraV4l2.* cases against vivid's /dev/video0,
+# and dock_onboard with camera.source v4l2 (when it is built with V4L2) against fake_autopilot.
+if(TARGET io_camera_test)
+  set(cam_dir ${CMAKE_CURRENT_BINARY_DIR}/run-camera)
+  set(cam_args --bin $<TARGET_FILE:io_camera_test>)
+  include(${CMAKE_SOURCE_DIR}/onboard/io/test/vm_cases.cmake)
+  set(cam_cases ${IO_CAMERA_VM_CASES})
+  set(onboard_v4l2 OFF)
+  if(TARGET dock_onboard AND TARGET fake_autopilot)
+    get_target_property(defs dock_onboard COMPILE_DEFINITIONS)
+    if(defs MATCHES "AIRDOCK_APP_V4L2")
+      set(onboard_v4l2 ON)
+    endif()
+  endif()
+  if(onboard_v4l2)
+    list(APPEND cam_args --bin $<TARGET_FILE:dock_onboard> --bin $<TARGET_FILE:fake_autopilot>
+         --file ${CMAKE_CURRENT_SOURCE_DIR}/vivid_calibration.yaml=/etc/airdock/vivid_calibration.yaml)
+    list(APPEND cam_cases VmCamera.DockOnboardV4l2)
+  else()
+    message(STATUS "vm: dock_onboard with V4L2 not built (parts app, perception); the camera VM "
+                   "runs io_camera_test only")
+  endif()
+  # Uncompressed initramfs (gunzip of ~290 MB under TCG is slower than reading it), 2 GB for it
+  # and the ASan build's binaries.
+  add_test(NAME vm_camera_boot
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm_run.sh --out ${cam_dir}
+                   --script ${CMAKE_CURRENT_SOURCE_DIR}/vm_camera.sh --video --compress none
+                   --mem 2048 --timeout 240 ${cam_args})
+  set_tests_properties(vm_camera_boot PROPERTIES LABELS vm TIMEOUT 300 SKIP_RETURN_CODE 77
+                       FIXTURES_SETUP airdock_vm_camera RESOURCE_LOCK airdock_vm)
+  foreach(c IN LISTS cam_cases)
+    add_test(NAME vm.${c} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm_case.sh ${cam_dir}/console.log ${c})
+    set_tests_properties(vm.${c} PROPERTIES LABELS vm TIMEOUT 10 SKIP_RETURN_CODE 77
+                         FIXTURES_REQUIRED airdock_vm_camera)
+  endforeach()
+endif()
+
 find_program(AIRDOCK_CANSEND cansend)
 find_program(AIRDOCK_CANDUMP candump)
 if(NOT AIRDOCK_CANSEND OR NOT AIRDOCK_CANDUMP)

@@ -4,18 +4,23 @@
 # busybox initramfs around our test programs, runs a script inside with vcan0 up, and reports.
 #
 #   vm_run.sh --out DIR --script FILE [--bin FILE]... [--file SRC=DST]... [--timeout S]
-#             [--mem MB] [-- ARGS for the script]
+#             [--mem MB] [--video] [--compress gzip|none] [-- ARGS for the script]
 #
 #   --bin FILE     copied to /bin/<name> with every library `ldd` lists (dynamic binaries work,
 #                  including ASan builds); can-utils' cansend/candump go in the same way
 #   --file S=D     any other file, copied to D inside the VM
 #   --script FILE  becomes /run.sh; its exit status is the VM's result
-# Output: DIR/console.log (the serial console, CRLF as qemu gives it), DIR/initrd.cpio.gz.
+#   --video        also copies the vivid V4L2 modules to /lib/modules/video/ with their load
+#                  order (video/order); the script loads them (vm_init.sh does not)
+#   --compress     the initramfs: gzip -1 (default), or none for a large one (OpenCV's videoio
+#                  pulls in ~270 MB of libraries: gunzip under TCG costs more than reading it
+#                  uncompressed; see docs/results/io.md)
+# Output: DIR/console.log (the serial console, CRLF as qemu gives it), DIR/initrd.cpio[.gz].
 # Exit: the script's status read from the marker line; 77 (ctest SKIP) only when qemu cannot start
 # at all (no binary, or it dies before the kernel prints anything); 124 on timeout; 1 otherwise.
 set -euo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-OUT="" SCRIPT="" TIMEOUT=90 MEM=512
+OUT="" SCRIPT="" TIMEOUT=90 MEM=512 VIDEO=0 COMPRESS=gzip
 BINS=() FILES=() ARGS=()
 while (($#)); do
   case "$1" in
@@ -25,11 +30,14 @@ while (($#)); do
     --file) FILES+=("$2"); shift 2 ;;
     --timeout) TIMEOUT="$2"; shift 2 ;;
     --mem) MEM="$2"; shift 2 ;;
+    --video) VIDEO=1; shift ;;
+    --compress) COMPRESS="$2"; shift 2 ;;
     --) shift; ARGS=("$@"); break ;;
     *) echo "vm_run.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
 [[ -n "$OUT" && -n "$SCRIPT" ]] || { echo "vm_run.sh: --out and --script are required" >&2; exit 2; }
+[[ "$COMPRESS" == gzip || "$COMPRESS" == none ]] || { echo "vm_run.sh: --compress gzip|none" >&2; exit 2; }
 log() { printf '[vm_run] %s\n' "$*" >&2; }
 ms() { echo $(($(date +%s%N) / 1000000)); }
 t0=$(ms)
@@ -52,6 +60,12 @@ ln -s busybox "$root/bin/sh"
 ldd "$root/bin/busybox" >/dev/null 2>&1 &&
   { log "busybox is not the static one (install busybox-static)"; exit 1; }
 cp "$KDIR"/modules/*.ko "$root/lib/modules/"
+if ((VIDEO)); then
+  [[ -s "$KDIR/video/order" ]] ||
+    { log "the kernel cache $KDIR has no video modules (vm_kernel.sh could not fetch them)"; exit 1; }
+  mkdir -p "$root/lib/modules/video"
+  cp "$KDIR"/video/*.ko "$KDIR/video/order" "$root/lib/modules/video/"
+fi
 cp "$HERE/vm_init.sh" "$root/init"
 cp "$SCRIPT" "$root/run.sh"
 chmod +x "$root/init" "$root/run.sh"
@@ -75,7 +89,15 @@ for f in "${FILES[@]}"; do
   mkdir -p "$root$(dirname "$dst")"
   cp -L "$src" "$root$dst"
 done
-(cd "$root" && find . | cpio -o -H newc --quiet | gzip -1) >"$OUT/initrd.cpio.gz"
+rm -f "$OUT/initrd.cpio.gz" "$OUT/initrd.cpio"
+if [[ "$COMPRESS" == gzip ]]; then
+  initrd="$OUT/initrd.cpio.gz"
+  (cd "$root" && find . | cpio -o -H newc --quiet | gzip -1) >"$initrd"
+else
+  initrd="$OUT/initrd.cpio"
+  (cd "$root" && find . | cpio -o -H newc --quiet) >"$initrd"
+fi
+rm -rf "$root"  # the tree is in the archive (hundreds of MB with OpenCV)
 t1=$(ms)
 
 append="console=ttyS0 quiet panic=-1 cryptomgr.notests"
@@ -83,7 +105,7 @@ append="console=ttyS0 quiet panic=-1 cryptomgr.notests"
 set +e
 # -no-reboot with panic=-1: a kernel panic ends qemu instead of hanging until the timeout.
 timeout --kill-after=5 "$TIMEOUT" "$QEMU" -nodefaults -display none -serial stdio -no-reboot \
-  -m "$MEM" -smp 1 -kernel "$KDIR/vmlinux" -initrd "$OUT/initrd.cpio.gz" -append "$append" \
+  -m "$MEM" -smp 1 -kernel "$KDIR/vmlinux" -initrd "$initrd" -append "$append" \
   </dev/null >"$OUT/console.log" 2>"$OUT/qemu.err"
 qrc=$?
 set -e

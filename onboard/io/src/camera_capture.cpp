@@ -14,6 +14,10 @@ const char* to_string(CameraError e) {
       return "cannot open the camera device";
     case CameraError::FormatRejected:
       return "camera delivers another image size than configured";
+    case CameraError::RateRejected:
+      return "camera runs at another frame rate than configured";
+    case CameraError::ExposureRejected:
+      return "camera refuses the manual exposure (no settable exposure control)";
     case CameraError::GrabFailed:
       return "no frame from the camera";
     case CameraError::RetrieveFailed:
@@ -57,8 +61,9 @@ Expected<std::unique_ptr<CameraCapture>, CameraError> CameraCapture::open(const 
     cap->set(cv::CAP_PROP_FRAME_HEIGHT, cfg.height);
     cap->set(cv::CAP_PROP_FPS, cfg.fps);
     if (cfg.exposure_us) {
-      cap->set(cv::CAP_PROP_AUTO_EXPOSURE, 1);                    // V4L2_EXPOSURE_MANUAL
-      cap->set(cv::CAP_PROP_EXPOSURE, *cfg.exposure_us / 100.0);  // 100 us units
+      if (!cap->set(cv::CAP_PROP_AUTO_EXPOSURE, 1) ||                  // V4L2_EXPOSURE_MANUAL
+          !cap->set(cv::CAP_PROP_EXPOSURE, *cfg.exposure_us / 100.0))  // 100 us units
+        return unexpected(CameraError::ExposureRejected);
     } else {
       cap->set(cv::CAP_PROP_AUTO_EXPOSURE, 3);  // V4L2_EXPOSURE_APERTURE_PRIORITY
     }
@@ -70,6 +75,8 @@ Expected<std::unique_ptr<CameraCapture>, CameraError> CameraCapture::open(const 
   c->fps_ = c->cap_->get(cv::CAP_PROP_FPS);
   if (c->width_ != cfg.width || c->height_ != cfg.height)
     return unexpected(CameraError::FormatRejected);
+  if (cfg.use_v4l2 && c->fps_ > 0 && std::abs(c->fps_ - cfg.fps) > 0.01 * cfg.fps)
+    return unexpected(CameraError::RateRejected);
   return c;
 }
 

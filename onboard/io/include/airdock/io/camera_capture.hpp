@@ -7,10 +7,17 @@
 // when plausible (not after grab() returned, not older than max_driver_age_us); otherwise the
 // time grab() returned minus the configured latency_us (exposure + readout + transfer, measured
 // per camera) — choose_capture_time() is that rule, pure and tested.
+// A driver stamp after grab() returned is refused: a real camera cannot deliver a frame before
+// its stamp, and the vivid test driver in its default "End of Frame" mode stamps the end of a
+// frame period it delivers at the start of (tested in the camera VM, vm.CameraV4l2.*).
 // Exposure: V4L2 "exposure_absolute" is in 100 us units; manual exposure sets
-// CAP_PROP_AUTO_EXPOSURE = 1 (V4L2_EXPOSURE_MANUAL), auto sets 3 (aperture priority).
+// CAP_PROP_AUTO_EXPOSURE = 1 (V4L2_EXPOSURE_MANUAL), auto sets 3 (aperture priority). A manual
+// exposure the device refuses (no such control, e.g. vivid) is ExposureRejected; auto exposure on
+// a device without the control is what that device does anyway, so it is not an error.
 // The size read back must equal the configured one (the intrinsics are for that size); a
-// camera that silently picks another size is rejected with FormatRejected.
+// camera that silently picks another size is rejected with FormatRejected. The rate read back
+// (VIDIOC_G_PARM) must be within 1 % of the configured one, else RateRejected (the driver picks
+// the nearest interval it offers); a driver that reports no rate (0) is accepted.
 // Ownership: CameraCapture owns the cv::VideoCapture; frames own their pixels (cv::Mat refcount).
 // grab() blocks until the next frame (at most the driver's timeout). One thread.
 #pragma once
@@ -45,11 +52,13 @@ struct CameraConfig {
 };
 
 enum class CameraError : std::uint8_t {
-  BadConfig,       // size/rate not positive, fourcc not 4 characters
-  OpenFailed,      // device missing or busy
-  FormatRejected,  // the device delivers another size than configured
-  GrabFailed,      // no frame (device unplugged, timeout, end of a file source)
-  RetrieveFailed,  // frame could not be decoded
+  BadConfig,         // size/rate not positive, fourcc not 4 characters
+  OpenFailed,        // device missing or busy
+  FormatRejected,    // the device delivers another size than configured
+  RateRejected,      // the device runs at another frame rate than configured
+  ExposureRejected,  // manual exposure configured, the device has no (settable) exposure control
+  GrabFailed,        // no frame (device unplugged, timeout, end of a file source)
+  RetrieveFailed,    // frame could not be decoded
   kCount
 };
 const char* to_string(CameraError e);

@@ -1,0 +1,66 @@
+#!/bin/sh
+# SPDX-License-Identifier: MIT
+# The camera VM's batch, run as /run.sh (its own boot, apart from the CAN batch, so the CAN boot
+# neither loads the video modules nor carries OpenCV's libraries). Loads the vivid virtual V4L2
+# driver and its dependencies in the order vm_kernel.sh found (/lib/modules/video/order), then runs
+# against the real /dev/video0:
+#   io_camera_test's CameraV4l2.* cases (GoogleTest lines "[       OK ] CameraV4l2.<name>")
+#   VmCamera.DockOnboardV4l2: dock_onboard with camera.source v4l2 against fake_autopilot
+# Each case prints its result as vm_batch.sh's do; vm_case.sh reads them from the console.
+rc=0
+case_result() { # name status
+  if [ "$2" = 0 ]; then echo "AIRDOCK_CASE $1 PASS"; else echo "AIRDOCK_CASE $1 FAIL"; rc=1; fi
+}
+
+# vivid: one instance, video capture node only (node_types bit 0), one input of the webcam type
+# (input_types 0: discrete sizes and frame intervals as a USB webcam enumerates them), /dev/video0.
+ok=1
+for m in $(cat /lib/modules/video/order); do
+  args=""
+  [ "$m" = vivid ] && args="n_devs=1 node_types=0x1 num_inputs=1 input_types=0x0 vid_cap_nr=0"
+  # shellcheck disable=SC2086
+  insmod "/lib/modules/video/$m.ko" $args || { echo "AIRDOCK_VM insmod $m failed"; ok=0; }
+done
+for _ in 1 2 3 4 5 6 7 8 9 10; do [ -c /dev/video0 ] && break; sleep 0.2; done
+[ -c /dev/video0 ] || { echo "AIRDOCK_VM no /dev/video0 after loading vivid"; ok=0; }
+echo "AIRDOCK_VM video: $(cat /sys/class/video4linux/video0/name 2>/dev/null)"
+
+if [ "$ok" = 1 ] && [ -x /bin/io_camera_test ]; then
+  AIRDOCK_TEST_V4L2_DEVICE=/dev/video0 io_camera_test --gtest_color=no \
+    --gtest_filter='CameraV4l2.*' || rc=1
+fi
+# dock_onboard, camera.source v4l2 on vivid's /dev/video0 at 640x480 @ 25 Hz (vivid's fastest rate
+# at that size), against fake_autopilot over UDP loopback for 4 s. The preflight must report the
+# camera and the end line must count frames through the AprilTag detector (vivid shows test
+# patterns, no tag: 0 with the tag is expected).
+if [ "$ok" = 1 ] && [ -x /bin/dock_onboard ] && [ -x /bin/fake_autopilot ]; then
+  mkdir -p /tmp/onboard && cd /tmp/onboard || exit 1
+  cat >onboard.yaml <<EOC
+vehicle: {autopilot: px4, sysid: 1, compid: 1}
+origin: {lat_deg: 40.82, lon_deg: -96.70, height_m: 350}
+devices: {autopilot: "udp:127.0.0.1:24540", command: "udp:127.0.0.1:24701"}
+loop: {rate_hz: 50, autopilot_wait_s: 3.0, heartbeat_timeout_s: 2.0}
+log: {dir: logs}
+camera: {enabled: true, source: v4l2, device: /dev/video0, width: 640, height: 480, fps: 25,
+         calibration: /etc/airdock/vivid_calibration.yaml}
+EOC
+  fake_autopilot 24540 24580 30 >fake.txt 2>&1 &
+  fake=$!
+  dock_onboard onboard.yaml --duration-s 4 >onboard.txt 2>&1
+  orc=$?
+  kill "$fake" 2>/dev/null
+  wait "$fake" 2>/dev/null
+  sed 's/^/dock_onboard| /' onboard.txt | grep -v '^dock_onboard| \[.*\] ' | head -40
+  grep 'camera frames:' onboard.txt
+  frames=$(sed -n 's/^camera frames: \([0-9]*\) through the detector.*/\1/p' onboard.txt)
+  st=0
+  [ "$orc" = 0 ] || { echo "AIRDOCK_VM dock_onboard exit $orc (want 0)"; st=1; }
+  grep -q '^  camera       /dev/video0 640x480 @ 25 Hz ok' onboard.txt ||
+    { echo "AIRDOCK_VM no camera preflight line"; st=1; }
+  [ -n "$frames" ] && [ "$frames" -gt 0 ] ||
+    { echo "AIRDOCK_VM no frames through the detector (${frames:-no count line})"; st=1; }
+  case_result VmCamera.DockOnboardV4l2 $st
+  cd / || exit 1
+fi
+if [ "$ok" = 1 ]; then echo "AIRDOCK_VM_BATCH ok"; else echo "AIRDOCK_VM_BATCH failed"; rc=1; fi
+exit 0
