@@ -23,7 +23,7 @@ if(TARGET io_camera_test)
   if(onboard_v4l2)
     list(APPEND cam_args --bin $<TARGET_FILE:dock_onboard> --bin $<TARGET_FILE:fake_autopilot>
          --file ${CMAKE_CURRENT_SOURCE_DIR}/vivid_calibration.yaml=/etc/airdock/vivid_calibration.yaml)
-    list(APPEND cam_cases VmCamera.DockOnboardV4l2)
+    list(APPEND cam_cases VmCamera.DockOnboardV4l2 VmCamera.DockOnboardV4l2Errors)
   else()
     message(STATUS "vm: dock_onboard with V4L2 not built (parts app, perception); the camera VM "
                    "runs io_camera_test only")

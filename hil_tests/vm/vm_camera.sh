@@ -60,6 +60,20 @@ EOC
   [ -n "$frames" ] && [ "$frames" -gt 0 ] ||
     { echo "AIRDOCK_VM no frames through the detector (${frames:-no count line})"; st=1; }
   case_result VmCamera.DockOnboardV4l2 $st
+  # A rate the device does not run at, and a missing device: exit 3 with the specific error.
+  st=0
+  sed 's/fps: 25/fps: 30/' onboard.yaml >rate.yaml
+  sed 's#/dev/video0#/dev/video7#' onboard.yaml >nodev.yaml
+  dock_onboard rate.yaml --duration-s 1 >rate.txt 2>&1
+  erc=$?
+  grep 'dock_onboard: camera' rate.txt
+  [ "$erc" = 3 ] && grep -q 'camera runs at another frame rate than configured (configured 640x480 @ 30 Hz)' rate.txt || st=1
+  dock_onboard nodev.yaml --duration-s 1 >nodev.txt 2>&1
+  erc2=$?
+  grep 'dock_onboard: camera' nodev.txt
+  [ "$erc2" = 3 ] && grep -q 'cannot open the camera device (No such file or directory)' nodev.txt || st=1
+  [ "$st" = 0 ] || echo "AIRDOCK_VM dock_onboard camera errors: exit $erc / $erc2 (want 3 / 3)"
+  case_result VmCamera.DockOnboardV4l2Errors $st
   cd / || exit 1
 fi
 if [ "$ok" = 1 ]; then echo "AIRDOCK_VM_BATCH ok"; else echo "AIRDOCK_VM_BATCH failed"; rc=1; fi

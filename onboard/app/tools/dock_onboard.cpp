@@ -86,7 +86,13 @@ class CameraThread {
     cc.fps = c.camera_fps;
     auto cap = io::camera::CameraCapture::open(cc, now_us);
     if (!cap) {
-      err = std::string(io::camera::to_string(cap.error())) + " (" + std::strerror(errno) + ")";
+      // errno says why only an open failed; otherwise say what was asked of the device.
+      char why[96];
+      if (cap.error() == io::camera::CameraError::OpenFailed)
+        std::snprintf(why, sizeof why, " (%s)", std::strerror(errno));
+      else
+        std::snprintf(why, sizeof why, " (configured %dx%d @ %g Hz)", cc.width, cc.height, cc.fps);
+      err = std::string(io::camera::to_string(cap.error())) + why;
       return false;
     }
     th_ = std::thread([this, cap = std::move(*cap), &tags]() mutable {
