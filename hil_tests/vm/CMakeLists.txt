@@ -21,9 +21,14 @@ if(TARGET io_camera_test)
     endif()
   endif()
   if(onboard_v4l2)
+    # Presses vivid's Disconnect while dock_onboard streams (no v4l2-ctl in the VM).
+    add_executable(v4l2_press v4l2_press.cpp)
+    airdock_warnings(v4l2_press)
     list(APPEND cam_args --bin $<TARGET_FILE:dock_onboard> --bin $<TARGET_FILE:fake_autopilot>
+         --bin $<TARGET_FILE:v4l2_press>
          --file ${CMAKE_CURRENT_SOURCE_DIR}/vivid_calibration.yaml=/etc/airdock/vivid_calibration.yaml)
-    list(APPEND cam_cases VmCamera.DockOnboardV4l2 VmCamera.DockOnboardV4l2Errors)
+    list(APPEND cam_cases VmCamera.DockOnboardV4l2 VmCamera.DockOnboardV4l2Errors
+         VmCamera.DockOnboardV4l2Unplugged)
   else()
     message(STATUS "vm: dock_onboard with V4L2 not built (parts app, perception); the camera VM "
                    "runs io_camera_test only")

@@ -12,28 +12,33 @@ case_result() { # name status
   if [ "$2" = 0 ]; then echo "AIRDOCK_CASE $1 PASS"; else echo "AIRDOCK_CASE $1 FAIL"; rc=1; fi
 }
 
-# vivid: one instance, video capture node only (node_types bit 0), one input of the webcam type
-# (input_types 0: discrete sizes and frame intervals as a USB webcam enumerates them), /dev/video0.
+# vivid: three instances, each a video capture node only (node_types bit 0) with one input of the
+# webcam type (input_types 0: discrete sizes and frame intervals as a USB webcam enumerates them):
+# /dev/video0 for the cases; /dev/video1 and /dev/video2 to be unplugged (vivid's "Disconnect"
+# control, gone for good after it) under CameraCapture and under dock_onboard.
 ok=1
 for m in $(cat /lib/modules/video/order); do
   args=""
-  [ "$m" = vivid ] && args="n_devs=1 node_types=0x1 num_inputs=1 input_types=0x0 vid_cap_nr=0"
+  [ "$m" = vivid ] &&
+    args="n_devs=3 node_types=0x1,0x1,0x1 num_inputs=1,1,1 input_types=0,0,0 vid_cap_nr=0,1,2"
   # shellcheck disable=SC2086
   insmod "/lib/modules/video/$m.ko" $args || { echo "AIRDOCK_VM insmod $m failed"; ok=0; }
 done
-for _ in 1 2 3 4 5 6 7 8 9 10; do [ -c /dev/video0 ] && break; sleep 0.2; done
-[ -c /dev/video0 ] || { echo "AIRDOCK_VM no /dev/video0 after loading vivid"; ok=0; }
+nodes_ok() { [ -c /dev/video0 ] && [ -c /dev/video1 ] && [ -c /dev/video2 ]; }
+for _ in 1 2 3 4 5 6 7 8 9 10; do nodes_ok && break; sleep 0.2; done
+nodes_ok || { echo "AIRDOCK_VM no /dev/video0..2 after loading vivid"; ok=0; }
 echo "AIRDOCK_VM video: $(cat /sys/class/video4linux/video0/name 2>/dev/null)"
 
 if [ "$ok" = 1 ] && [ -x /bin/io_camera_test ]; then
-  AIRDOCK_TEST_V4L2_DEVICE=/dev/video0 io_camera_test --gtest_color=no \
+  AIRDOCK_TEST_V4L2_DEVICE=/dev/video0 AIRDOCK_TEST_V4L2_UNPLUG_DEVICE=/dev/video1 \
+    io_camera_test --gtest_color=no \
     --gtest_filter='CameraV4l2.*' || rc=1
 fi
 # dock_onboard, camera.source v4l2 on vivid's /dev/video0 at 640x480 @ 25 Hz (vivid's fastest rate
 # at that size), against fake_autopilot over UDP loopback for 4 s. The preflight must report the
 # camera and the end line must count frames through the AprilTag detector (vivid shows test
 # patterns, no tag: 0 with the tag is expected).
-if [ "$ok" = 1 ] && [ -x /bin/dock_onboard ] && [ -x /bin/fake_autopilot ]; then
+if [ "$ok" = 1 ] && [ -x /bin/dock_onboard ] && [ -x /bin/fake_autopilot ] && [ -x /bin/v4l2_press ]; then
   mkdir -p /tmp/onboard && cd /tmp/onboard || exit 1
   cat >onboard.yaml <<EOC
 vehicle: {autopilot: px4, sysid: 1, compid: 1}
@@ -74,6 +79,35 @@ EOC
   [ "$erc2" = 3 ] && grep -q 'cannot open the camera device (No such file or directory)' nodev.txt || st=1
   [ "$st" = 0 ] || echo "AIRDOCK_VM dock_onboard camera errors: exit $erc / $erc2 (want 3 / 3)"
   case_result VmCamera.DockOnboardV4l2Errors $st
+  # The camera unplugged 1 s after dock_onboard reports it running (its "realtime" line; loading
+  # OpenCV's libraries under TCG takes seconds), in a 6 s run (/dev/video2's Disconnect):
+  # dock_onboard carries on to its end (exit 0), counts the failed grabs and backs off (10 a
+  # second, not a spinning thread).
+  sed 's#/dev/video0#/dev/video2#' onboard.yaml >unplug.yaml
+  fake_autopilot 24540 24580 30 >fake2.txt 2>&1 &
+  fake=$!
+  dock_onboard unplug.yaml --duration-s 6 >unplug.txt 2>&1 &
+  onb=$!
+  for _ in $(seq 100); do grep -q realtime unplug.txt && break; sleep 0.1; done
+  sleep 1
+  kill -0 "$onb" 2>/dev/null || echo "AIRDOCK_VM dock_onboard ended before the unplug"
+  v4l2_press /dev/video2 Disconnect >press.txt 2>&1
+  prc=$?
+  wait "$onb"
+  urc=$?
+  kill "$fake" 2>/dev/null
+  wait "$fake" 2>/dev/null
+  grep -E '^camera (frames|grab failures):' unplug.txt
+  uframes=$(sed -n 's/^camera frames: \([0-9]*\) through the detector.*/\1/p' unplug.txt)
+  fails=$(sed -n 's/^camera grab failures: \([0-9]*\).*/\1/p' unplug.txt)
+  st=0
+  [ "$prc" = 0 ] || { echo "AIRDOCK_VM could not press vivid's Disconnect"; cat press.txt; st=1; }
+  [ "$urc" = 0 ] || { echo "AIRDOCK_VM dock_onboard exit $urc after the unplug (want 0)"; st=1; }
+  [ -n "$uframes" ] && [ "$uframes" -gt 0 ] || { echo "AIRDOCK_VM no frames before the unplug"; st=1; }
+  # at most ~5 s unplugged at 100 ms a retry: about 50; a spinning thread would count millions.
+  [ -n "$fails" ] && [ "$fails" -ge 1 ] && [ "$fails" -le 100 ] ||
+    { echo "AIRDOCK_VM grab failures '${fails}' (want 1..100)"; st=1; }
+  case_result VmCamera.DockOnboardV4l2Unplugged $st
   cd / || exit 1
 fi
 if [ "$ok" = 1 ]; then echo "AIRDOCK_VM_BATCH ok"; else echo "AIRDOCK_VM_BATCH failed"; rc=1; fi

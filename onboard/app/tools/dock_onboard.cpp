@@ -28,6 +28,7 @@
 #include <string>
 
 #include <atomic>
+#include <chrono>
 #include <mutex>
 #include <thread>
 
@@ -98,7 +99,13 @@ class CameraThread {
     th_ = std::thread([this, cap = std::move(*cap), &tags]() mutable {
       while (!stop_) {
         auto f = cap->grab();
-        if (!f) continue;
+        if (!f) {
+          // An unplugged camera fails every grab at once (vm.CameraV4l2.UnpluggedWhile...):
+          // back off rather than spin a core the control loop needs.
+          ++grab_failures_;
+          std::this_thread::sleep_for(std::chrono::milliseconds(100));
+          continue;
+        }
         cv::Mat gray;
         if (f->image.channels() == 3)
           cv::cvtColor(f->image, gray, cv::COLOR_BGR2GRAY);
@@ -126,6 +133,9 @@ class CameraThread {
       }
     });
   }
+  std::uint64_t grab_failures() const {
+    return grab_failures_;
+  }
   std::vector<app::TagObservation> drain() {
     std::lock_guard<std::mutex> l(m_);
     std::vector<app::TagObservation> out;
@@ -140,6 +150,7 @@ class CameraThread {
     q_.push_back(*o);
   }
   std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> grab_failures_{0};
   std::thread th_;
   std::mutex m_;
   std::vector<app::TagObservation> q_;
@@ -658,6 +669,9 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(st.datagrams),
         static_cast<unsigned long long>(st.frames_dropped), static_cast<unsigned long long>(bad));
   }
+  if (camera.grab_failures() > 0)
+    std::printf("camera grab failures: %llu (the device stopped delivering frames)\n",
+                static_cast<unsigned long long>(camera.grab_failures()));
   if (const auto* tc = core.tag_counters())
     std::printf("camera: %llu tag observations, %llu fused, %llu rejected\n",
                 static_cast<unsigned long long>(tc->observations),

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "airdock/io/camera_capture.hpp"
@@ -167,6 +169,27 @@ bool set_menu_control(const char* dev, const std::string& name, const std::strin
           done = xioctl(fd, VIDIOC_S_CTRL, &c) == 0;
         }
       }
+      break;
+    }
+    q.id |= V4L2_CTRL_FLAG_NEXT_CTRL;
+  }
+  ::close(fd);
+  return done;
+}
+
+// Presses a button control by its name (VIDIOC_QUERYCTRL by name, VIDIOC_S_CTRL 1).
+bool press_button(const char* dev, const std::string& name) {
+  const int fd = ::open(dev, O_RDWR);
+  if (fd < 0) return false;
+  bool done = false;
+  v4l2_queryctrl q{};
+  q.id = V4L2_CTRL_FLAG_NEXT_CTRL;
+  while (xioctl(fd, VIDIOC_QUERYCTRL, &q) == 0) {
+    if (q.type == V4L2_CTRL_TYPE_BUTTON && name == reinterpret_cast<const char*>(q.name)) {
+      v4l2_control c{};
+      c.id = q.id;
+      c.value = 1;
+      done = xioctl(fd, VIDIOC_S_CTRL, &c) == 0;
       break;
     }
     q.id |= V4L2_CTRL_FLAG_NEXT_CTRL;
@@ -354,7 +377,7 @@ TEST(CameraV4l2, DriverStampsOnTheMonotonicClockAtTheOfferedRate) {
 }
 
 // vivid's default "End of Frame" stamps: the buffer is delivered at the start of its frame period
-// but stamped with its end, i.e. after grab() returned. CameraCapture refuses such a stamp and
+// but stamped 0.9 period later, i.e. after grab() returned. CameraCapture refuses such a stamp and
 // uses the time grab() returned minus latency_us instead (choose_capture_time).
 TEST(CameraV4l2, StampAfterDeliveryFallsBackToGrabTimeMinusLatency) {
   const char* dev = v4l2_device();
@@ -371,8 +394,17 @@ TEST(CameraV4l2, StampAfterDeliveryFallsBackToGrabTimeMinusLatency) {
   constexpr int kFrames = 10;
   const Grabbed g = grab_frames(**cam, kFrames, last_clock);
   ASSERT_EQ(g.stamp_us.size(), static_cast<std::size_t>(kFrames));
-  EXPECT_EQ(g.driver, 0);
-  for (int i = 0; i < kFrames; ++i) EXPECT_EQ(g.stamp_us[i], g.return_us[i] - 7'000) << i;
+  // A frame read more than 0.9 period late has its EOF stamp in the past again and keeps it (a
+  // loaded machine); one read on time (the median, see the test above) has it refused.
+  int refused = 0;
+  for (int i = 0; i < kFrames; ++i) {
+    if (g.stamp_us[i] == g.return_us[i] - 7'000)
+      ++refused;
+    else
+      EXPECT_LE(g.stamp_us[i], g.return_us[i]) << "frame " << i << ": a stamp after delivery kept";
+  }
+  std::printf("[ INFO     ] End of Frame stamps refused for %d of %d frames\n", refused, kFrames);
+  EXPECT_GE(refused, kFrames / 2);
   set_menu_control(dev, "Timestamp Source", "Start of Exposure");
 }
 
@@ -437,4 +469,47 @@ TEST(CameraV4l2, BadDeviceUnsupportedSizeAndRateGiveTheirErrors) {
   auto f = (*cam)->grab();
   ASSERT_TRUE(f) << to_string(f.error());
   EXPECT_EQ(f->image.cols, 640);
+}
+
+// A camera unplugged while streaming (vivid's "Disconnect" button: the driver unregisters its
+// nodes as a USB disconnect would), during a grab() that waits for a frame: that grab and every
+// one after fail with GrabFailed promptly (2 ms, then 0 ms here) rather than blocking; a program
+// that grabs in a loop must back off itself (dock_onboard's camera thread does). The VM runs this
+// on a second vivid instance (AIRDOCK_TEST_V4L2_UNPLUG_DEVICE=/dev/video1): the unplugged node is
+// gone for good.
+TEST(CameraV4l2, UnpluggedWhileStreamingGivesGrabFailed) {
+  const char* d = std::getenv("AIRDOCK_TEST_V4L2_UNPLUG_DEVICE");
+  if (!d || !*d) GTEST_SKIP() << "no AIRDOCK_TEST_V4L2_UNPLUG_DEVICE (runs in the camera VM)";
+  const double fps = pick_rate(d);
+  ASSERT_GT(fps, 0);
+  auto cam = CameraCapture::open(vga(d, fps), monotonic_us);
+  ASSERT_TRUE(cam) << to_string(cam.error());
+  ASSERT_TRUE((*cam)->grab());
+  // The unplug comes while a grab() waits for the next frame (the usual case in a capture loop).
+  bool pressed = false;
+  std::thread presser([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    pressed = press_button(d, "Disconnect");
+  });
+  std::vector<std::string> what;
+  int failed = 0;
+  for (int i = 0; i < 6; ++i) {
+    const micros_t t = monotonic_us();
+    auto f = (*cam)->grab();
+    char b[64];
+    std::snprintf(b, sizeof b, " %s %.1f ms", f ? "frame" : to_string(f.error()),
+                  static_cast<double>(monotonic_us() - t) / 1e3);
+    what.push_back(b);
+    if (!f) {
+      EXPECT_EQ(f.error(), CameraError::GrabFailed);
+      ++failed;
+    }
+    if (i == 0) presser.join();
+  }
+  ASSERT_TRUE(pressed) << d << " has no Disconnect control (not vivid)";
+  std::string list;
+  for (const auto& w : what) list += w + ";";
+  std::printf("[ INFO     ] grabs around the unplug (pressed 10 ms into the first):%s\n",
+              list.c_str());
+  EXPECT_GE(failed, 4);  // a frame or two may already have been filled before the unplug
 }

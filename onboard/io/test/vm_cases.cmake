@@ -6,4 +6,5 @@ set(IO_CAMERA_VM_CASES
   CameraV4l2.DriverStampsOnTheMonotonicClockAtTheOfferedRate
   CameraV4l2.StampAfterDeliveryFallsBackToGrabTimeMinusLatency
   CameraV4l2.ManualExposureAcceptedOrRejectedByTheDevice
-  CameraV4l2.BadDeviceUnsupportedSizeAndRateGiveTheirErrors)
+  CameraV4l2.BadDeviceUnsupportedSizeAndRateGiveTheirErrors
+  CameraV4l2.UnpluggedWhileStreamingGivesGrabFailed)
