@@ -7,6 +7,8 @@
 #   io_camera_test's CameraV4l2.* cases (GoogleTest lines "[       OK ] CameraV4l2.<name>")
 #   VmCamera.DockOnboardV4l2: dock_onboard with camera.source v4l2 against fake_autopilot
 # Each case prints its result as vm_batch.sh's do; vm_case.sh reads them from the console.
+# The guest's uptime when the batch starts: kernel boot + initramfs unpack (docs/results/io.md).
+echo "AIRDOCK_VM batch start at uptime $(cut -d' ' -f1 /proc/uptime) s"
 rc=0
 case_result() { # name status
   if [ "$2" = 0 ]; then echo "AIRDOCK_CASE $1 PASS"; else echo "AIRDOCK_CASE $1 FAIL"; rc=1; fi
@@ -110,5 +112,6 @@ EOC
   case_result VmCamera.DockOnboardV4l2Unplugged $st
   cd / || exit 1
 fi
+echo "AIRDOCK_VM batch end at uptime $(cut -d' ' -f1 /proc/uptime) s"
 if [ "$ok" = 1 ]; then echo "AIRDOCK_VM_BATCH ok"; else echo "AIRDOCK_VM_BATCH failed"; rc=1; fi
 exit 0

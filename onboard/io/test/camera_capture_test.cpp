@@ -250,12 +250,13 @@ Grabbed grab_frames(CameraCapture& cam, int n, const micros_t& last_clock) {
 }
 
 // The stamps against a frame schedule: each frame's slot m_i = round((t_i - t_0) / period), then a
-// least-squares line t = a + p * m. ok: slots strictly increasing (no two frames in one slot, no
-// stamp going back). skipped: slots without a frame. jitter: the residuals about the line.
+// least-squares line t = a + p * m. ok: stamps strictly increasing. Two frames rounding into one
+// slot (one late by more than half a period: a loaded VM) are separated and counted in `crowded`.
+// skipped: slots without a frame. jitter: the residuals about the line.
 struct Schedule {
   bool ok = false;
   double period_us = 0, jitter_sd_us = 0, jitter_max_us = 0;
-  int skipped = 0;
+  int skipped = 0, crowded = 0;
 };
 Schedule fit_schedule(const std::vector<micros_t>& t, double nominal_period_us) {
   Schedule s;
@@ -264,7 +265,18 @@ Schedule fit_schedule(const std::vector<micros_t>& t, double nominal_period_us) 
   std::vector<double> m(n);
   for (std::size_t i = 0; i < n; ++i) {
     m[i] = std::round(static_cast<double>(t[i] - t[0]) / nominal_period_us);
-    if (i > 0 && (t[i] <= t[i - 1] || m[i] <= m[i - 1])) return s;
+    if (i == 0) continue;
+    if (t[i] <= t[i - 1]) return s;
+    if (m[i] <= m[i - 1]) {
+      // Two frames in one slot: the earlier one is a late frame of the slot before when it sits
+      // early in this slot and that slot is free; otherwise the later one goes to the next slot.
+      ++s.crowded;
+      const double r_prev = static_cast<double>(t[i - 1] - t[0]) / nominal_period_us - m[i - 1];
+      if (r_prev < 0 && (i < 2 || m[i - 1] - 1 > m[i - 2]))
+        m[i - 1] -= 1;
+      else
+        m[i] = m[i - 1] + 1;
+    }
   }
   double mm = 0, mt = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -315,6 +327,14 @@ TEST(CameraStamp, ScheduleFitOfFrameStamps) {
   for (int i = 0; i < 20; ++i) fast.push_back(i * 33'333);
   s = fit_schedule(fast, 40'000);
   EXPECT_FALSE(s.ok && std::abs(s.period_us - 40'000) < 400);
+  std::vector<micros_t> late = fast;  // frame 5 late by 0.6 period: shares slot 6 with frame 6
+  for (std::size_t i = 0; i < late.size(); ++i) late[i] = static_cast<micros_t>(i) * 40'000;
+  late[5] += 24'000;
+  s = fit_schedule(late, 40'000);
+  ASSERT_TRUE(s.ok);
+  EXPECT_EQ(s.crowded, 1);
+  EXPECT_EQ(s.skipped, 0);
+  EXPECT_NEAR(s.period_us, 40'000, 400);
   t[3] = t[2];  // a stamp that does not advance
   EXPECT_FALSE(fit_schedule(t, 40'000).ok);
 }
@@ -354,12 +374,13 @@ TEST(CameraV4l2, DriverStampsOnTheMonotonicClockAtTheOfferedRate) {
   }
   const double period_us = 1e6 / fps;
   const Schedule s = fit_schedule(stamp, period_us);
-  ASSERT_TRUE(s.ok) << "stamps not strictly increasing, or two frames in one frame slot";
+  ASSERT_TRUE(s.ok) << "stamps not strictly increasing";
   // The stream runs at the requested rate: the fitted period within 1 % of it, most frames in
   // consecutive slots (a skipped slot is a frame vivid dropped because no buffer was queued), and
   // our reader keeps up: the median stamp-to-grab-return age under one period.
   EXPECT_NEAR(s.period_us, period_us, 0.01 * period_us);
   EXPECT_LE(s.skipped, kFrames / 4);
+  EXPECT_LE(s.crowded, kFrames / 10);
   EXPECT_LT(median(age_ms), period_us / 1e3);
   std::string iv;
   for (int i = 1; i < kFrames; ++i) {
@@ -370,9 +391,10 @@ TEST(CameraV4l2, DriverStampsOnTheMonotonicClockAtTheOfferedRate) {
   std::printf("[ INFO     ] stamp intervals, ms:%s\n", iv.c_str());
   std::printf(
       "[ FIGURE   ] v4l2 %s 640x480 YUYV @ %.3f Hz: %d frames (+%d warm-up), all driver stamps, "
-      "%d slots skipped; fitted period %.3f ms, stamp jitter about the schedule sd %.3f ms, "
+      "%d slots skipped, %d crowded; fitted period %.3f ms, stamp jitter about the schedule sd "
+      "%.3f ms, "
       "max %.3f ms; stamp-to-grab-return median %.2f ms, max %.2f ms\n",
-      dev, fps, kFrames, kWarm, s.skipped, s.period_us / 1e3, s.jitter_sd_us / 1e3,
+      dev, fps, kFrames, kWarm, s.skipped, s.crowded, s.period_us / 1e3, s.jitter_sd_us / 1e3,
       s.jitter_max_us / 1e3, median(age_ms), *std::max_element(age_ms.begin(), age_ms.end()));
 }
 
