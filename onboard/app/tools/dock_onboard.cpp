@@ -30,6 +30,7 @@
 #include <string>
 
 #include <atomic>
+#include <chrono>
 #include <mutex>
 #include <thread>
 
@@ -109,13 +110,25 @@ class CameraThread {
     cc.fps = c.camera_fps;
     auto cap = io::camera::CameraCapture::open(cc, now_us);
     if (!cap) {
-      err = std::string(io::camera::to_string(cap.error())) + " (" + std::strerror(errno) + ")";
+      // errno says why only an open failed; otherwise say what was asked of the device.
+      char why[96];
+      if (cap.error() == io::camera::CameraError::OpenFailed)
+        std::snprintf(why, sizeof why, " (%s)", std::strerror(errno));
+      else
+        std::snprintf(why, sizeof why, " (configured %dx%d @ %g Hz)", cc.width, cc.height, cc.fps);
+      err = std::string(io::camera::to_string(cap.error())) + why;
       return false;
     }
     th_ = std::thread([this, cap = std::move(*cap), &tags]() mutable {
       while (!stop_) {
         auto f = cap->grab();
-        if (!f) continue;
+        if (!f) {
+          // An unplugged camera fails every grab at once (vm.CameraV4l2.UnpluggedWhile...):
+          // back off rather than spin a core the control loop needs.
+          ++grab_failures_;
+          std::this_thread::sleep_for(std::chrono::milliseconds(100));
+          continue;
+        }
         cv::Mat gray;
         if (f->image.channels() == 3)
           cv::cvtColor(f->image, gray, cv::COLOR_BGR2GRAY);
@@ -145,6 +158,9 @@ class CameraThread {
       }
     });
   }
+  std::uint64_t grab_failures() const {
+    return grab_failures_;
+  }
   std::vector<app::TagObservation> drain() {
     std::lock_guard<std::mutex> l(m_);
     std::vector<app::TagObservation> out;
@@ -171,6 +187,7 @@ class CameraThread {
     q_.push_back(*o);
   }
   std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> grab_failures_{0};
   std::thread th_;
   std::mutex m_;
   std::vector<app::TagObservation> q_;
@@ -718,6 +735,9 @@ int main(int argc, char** argv) {
                   1e-3 * static_cast<double>(dt.max_us),
                   static_cast<unsigned long long>(dt.frames));
   }
+  if (camera.grab_failures() > 0)
+    std::printf("camera grab failures: %llu (the device stopped delivering frames)\n",
+                static_cast<unsigned long long>(camera.grab_failures()));
   if (const auto* tc = core.tag_counters())
     std::printf("camera: %llu tag observations, %llu fused, %llu rejected\n",
                 static_cast<unsigned long long>(tc->observations),
