@@ -10,6 +10,7 @@ add_library(airdock_core STATIC
   src/leader_ls.cpp
   src/leader_filter.cpp
   src/follower_ekf.cpp
+  src/wind_prior.cpp
   src/lqr.cpp
   src/attitude.cpp
   src/planner.cpp
@@ -23,8 +24,8 @@ if(AIRDOCK_TESTS)
   # The feasibility property test runs >= 1e5 random cases; sanitizer builds use fewer (see the
   # test) so the ASan stage stays fast. AIRDOCK_CORE_FEAS_CASES overrides the count.
   set(AIRDOCK_CORE_FEAS_CASES "" CACHE STRING "override the number of random feasibility cases")
-  foreach(t min_jerk feasibility leader_ls leader_filter follower_ekf lqr attitude planner
-            mission docking_stack closed_loop)
+  foreach(t min_jerk feasibility leader_ls leader_filter follower_ekf wind_prior lqr attitude
+            planner mission docking_stack closed_loop)
     airdock_gtest(core_${t}_test LABEL onboard SOURCES tests/${t}_test.cpp LIBS airdock_core)
   endforeach()
   if(AIRDOCK_CORE_FEAS_CASES)

@@ -36,6 +36,17 @@ core::DockingStackConfig stack_config(const Scenario& s, const TrialOptions& opt
   c.leader.r_marker_P_m = z.marker_offset_p;
   // ... and the A-frame's hang length (pivot -> bar), for the filter's pendulum model.
   c.leader.swing_length_m = z.hang_length_m;
+  // ... and its drag: the platform weighed (mass) and its Cd A from the swing angle in a
+  // measured wind (or a drag-board estimate); the follower's own drag from calm-air flights at
+  // known speeds. The wind prior turns the follower's disturbance estimate into the platform's
+  // drag force, the leader filter's pendulum input (docs/core.md, "Wind prior").
+  c.wind.enabled = true;
+  c.wind.platform_mass_kg = z.platform_mass_kg;
+  c.wind.platform_cda_m2 = z.platform_cda_m2;
+  c.wind.air_density_kgpm3 = z.air_density_kgpm3;
+  const auto& fo = s.world.follower;
+  c.wind.follower_rotor_drag_per_s = fo.rotor_drag_per_s;
+  c.wind.follower_body_drag_per_m = 0.5 * fo.air_density_kgpm3 * fo.body_cda_m2 / fo.mass_kg;
   c.ekf.r_antenna_B_m = s.follower_antenna_b;
   c.planner.gate.r_gate_B_m = g.r_gate_b;
   c.planner.gate.gate_yaw_offset_rad = -g.channel_yaw_b_rad;

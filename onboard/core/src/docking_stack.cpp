@@ -27,7 +27,8 @@ DockingStack::DockingStack(const DockingStackConfig& cfg)
       paper_(cfg.paper),
       ekf_(cfg.ekf),
       planner_(cfg.planner),
-      hover_(cfg.attitude.hover_thrust) {
+      hover_(cfg.attitude.hover_thrust),
+      wind_(cfg.wind) {
   leader_.set_platform_yaw(cfg.bar_yaw_rad);
   planner_.set_bar_yaw(cfg.bar_yaw_rad);
   diag_.hover_thrust = cfg.attitude.hover_thrust;
@@ -162,9 +163,36 @@ RefState DockingStack::hold_ref() const {
   return r;
 }
 
+void DockingStack::update_wind_prior(airdock::micros_t now_us) {
+  if (!cfg_.wind.enabled || cfg_.use_paper_leader || !(cfg_.leader.swing_length_m > 0.0)) return;
+  // The disturbance estimate runs only while this stack controls the vehicle (on_imu) and
+  // measures the wind only while nothing else pushes on the follower: not on the bar.
+  const MissionPhase ph = mission_.phase;
+  if (!controlling_ || ph == MissionPhase::kCaptured || ph == MissionPhase::kRampDown ||
+      ph == MissionPhase::kDocked) {
+    wind_ctrl_since_us_ = INT64_MIN;  // the filter keeps its last input
+    return;
+  }
+  if (wind_ctrl_since_us_ == INT64_MIN) wind_ctrl_since_us_ = now_us;
+  if (now_us - wind_ctrl_since_us_ < cfg_.wind.settle_us) return;
+  if (wind_last_us_ != INT64_MIN && now_us - wind_last_us_ < cfg_.wind_period_us) return;
+  wind_last_us_ = now_us;
+  wind_.update(now_us, ekf_.disturbance_mps2(), ekf_.v_mps());
+  if (cfg_.wind_tilts_gate) {
+    planner_.set_wind(wind_.wind_mps(), cfg_.wind.follower_rotor_drag_per_s,
+                      cfg_.wind.follower_body_drag_per_m);
+  }
+  if (!leader_.initialised()) return;
+  const auto p = leader_.predict(now_us);
+  if (!p) return;
+  // The platform's air-relative velocity uses its own (estimated) velocity.
+  leader_.set_swing_input(now_us, wind_.platform_force_mps2(p->v_mps));
+}
+
 StackOutput DockingStack::step(airdock::micros_t now_us) {
   StackOutput out;
   const LeaderPredictor& lead = leader();
+  update_wind_prior(now_us);
 
   // Divergence of the leader estimate is an event (a re-initialisation since the last step).
   if (leader_.reinit_count() != leader_reinits_seen_) {
@@ -386,6 +414,8 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   diag_.v_hat_mps = ekf_.v_mps();
   diag_.yaw_hat_rad = ekf_.yaw_rad();
   diag_.d_hat_mps2 = ekf_.disturbance_mps2();
+  diag_.wind_hat_mps = wind_.valid() ? wind_.wind_mps() : Vec3::Zero();
+  diag_.deflection_hat_m = leader_.deflection_m();
   diag_.hover_thrust = th;
   diag_.gate_point_m = ekf_.p_m() + ekf_.R_W_B() * cfg_.planner.gate.r_gate_B_m;
   out.diag = diag_;

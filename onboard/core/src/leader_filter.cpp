@@ -131,14 +131,21 @@ void transition(double dt, double q_kin, double q_bias, const Swing& sw,
   }
 }
 
+// u: the known part of the pendulum's forcing (set_swing_input), constant over dt. It enters
+// the swing exactly as the f state does, so its response is F's f column times u.
 template <int N>
 void propagate_axis(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, double dt,
-                    double q_kin, double q_bias, const Swing& sw) {
+                    double q_kin, double q_bias, const Swing& sw, double u = 0.0) {
   if (dt == 0.0) return;
   Eigen::Matrix<double, N, N> F;
   Eigen::Matrix<double, N, N> Q;
   transition<N>(dt, q_kin, q_bias, sw, F, Q);
   x = F * x;
+  if (sw.wn > 0.0 && u != 0.0) {
+    constexpr int d = kD<N>;
+    x(d) += F(d, d + 2) * u;
+    x(d + 1) += F(d + 1, d + 2) * u;
+  }
   P = F * P * F.transpose();
   if (dt > 0.0) P += Q;
 }
@@ -209,6 +216,9 @@ void LeaderFilter::reset() {
   last_fused_us_.fill(INT64_MIN);
   counters_ = FusionCounters{};
   report_ = FusionReport{};
+  in_head_ = 0;
+  in_n_ = 0;
+  in_wrapped_ = false;
 }
 
 void LeaderFilter::set_platform_yaw(double yaw_rad) {
@@ -271,12 +281,73 @@ void LeaderFilter::inflate(State& st) const {
   }
 }
 
-void LeaderFilter::propagate(State& st, double dt_s) const {
-  for (std::size_t k = 0; k < 3; ++k) {
-    const Swing sw = swing_of(cfg_, k);
-    propagate_axis<6>(st.cv[k].x, st.cv[k].P, dt_s, cfg_.q_acc_m2ps3, cfg_.q_bias_m2ps, sw);
-    propagate_axis<7>(st.ca[k].x, st.ca[k].P, dt_s, cfg_.q_jerk_m2ps5, cfg_.q_bias_m2ps, sw);
+bool LeaderFilter::set_swing_input(airdock::micros_t t_us, const Vec3& f_mps2) {
+  if (!f_mps2.head<2>().allFinite()) return false;
+  if (in_n_ > 0) {
+    const Input& last = inputs_[static_cast<std::size_t>((in_head_ + kInputs - 1) % kInputs)];
+    if (t_us < last.t_us) return false;
+    if (t_us == last.t_us) {  // replaces the newest
+      inputs_[static_cast<std::size_t>((in_head_ + kInputs - 1) % kInputs)].u =
+          Vec3(f_mps2.x(), f_mps2.y(), 0.0);
+      return true;
+    }
   }
+  inputs_[static_cast<std::size_t>(in_head_)] = Input{t_us, Vec3(f_mps2.x(), f_mps2.y(), 0.0)};
+  in_head_ = (in_head_ + 1) % kInputs;
+  if (in_n_ == kInputs) in_wrapped_ = true;
+  in_n_ = std::min(in_n_ + 1, kInputs);
+  return true;
+}
+
+Vec3 LeaderFilter::swing_input_mps2(airdock::micros_t t_us) const {
+  // The newest input at or before t_us; before the first one 0, unless older ones were dropped
+  // (then the oldest kept is the best guess).
+  for (int k = in_n_ - 1; k >= 0; --k) {
+    const Input& in =
+        inputs_[static_cast<std::size_t>((in_head_ - in_n_ + k + 2 * kInputs) % kInputs)];
+    if (in.t_us <= t_us) return in.u;
+  }
+  if (in_wrapped_ && in_n_ > 0)
+    return inputs_[static_cast<std::size_t>((in_head_ - in_n_ + 2 * kInputs) % kInputs)].u;
+  return Vec3::Zero();
+}
+
+void LeaderFilter::propagate(State& st, airdock::micros_t t0_us, airdock::micros_t t1_us) const {
+  if (t1_us == t0_us) return;
+  const bool pendulum = cfg_.swing_length_m > 0.0;
+  auto step = [&](airdock::micros_t a, airdock::micros_t b, const Vec3& u) {
+    const double dt_s = airdock::to_seconds(b - a);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const int i = static_cast<int>(k);
+      const Swing sw = swing_of(cfg_, k);
+      propagate_axis<6>(st.cv[k].x, st.cv[k].P, dt_s, cfg_.q_acc_m2ps3, cfg_.q_bias_m2ps, sw, u[i]);
+      propagate_axis<7>(st.ca[k].x, st.ca[k].P, dt_s, cfg_.q_jerk_m2ps5, cfg_.q_bias_m2ps, sw,
+                        u[i]);
+    }
+  };
+  Vec3 u = pendulum ? swing_input_mps2(t0_us) : Vec3::Zero();
+  airdock::micros_t a = t0_us;
+  if (pendulum && t1_us > t0_us) {
+    // Piecewise over the input changes inside (t0, t1); each change du adds the input's
+    // relative error (swing_input_rel_sigma du)^2 to the remainder f (multiplicative error).
+    const double rs2 = cfg_.swing_input_rel_sigma * cfg_.swing_input_rel_sigma;
+    for (int k = 0; k < in_n_; ++k) {
+      const Input& in =
+          inputs_[static_cast<std::size_t>((in_head_ - in_n_ + k + 2 * kInputs) % kInputs)];
+      if (in.t_us <= t0_us) continue;
+      if (in.t_us >= t1_us) break;
+      step(a, in.t_us, u);
+      const Vec3 du = in.u - u;
+      for (std::size_t ax = 0; ax < 2; ++ax) {
+        const double v = rs2 * du[static_cast<int>(ax)] * du[static_cast<int>(ax)];
+        st.cv[ax].P(kD<6> + 2, kD<6> + 2) += v;
+        st.ca[ax].P(kD<7> + 2, kD<7> + 2) += v;
+      }
+      u = in.u;
+      a = in.t_us;
+    }
+  }
+  step(a, t1_us, u);
 }
 
 void LeaderFilter::initialise(const Sample& s) {
@@ -287,25 +358,31 @@ void LeaderFilter::initialise(const Sample& s) {
     // Pendulum prior: the steady deflection f / wn^2 within init_sigma_deflection_m, the swing
     // around it within its stationary amplitude sqrt(q_swing / (4 zeta wn^3)).
     const Swing sw = swing_of(cfg_, k);
-    double var_d = 0.0, var_dd = 0.0, var_f = 0.0, cov_df = 0.0;
+    double var_d = 0.0, var_dd = 0.0, var_f = 0.0, cov_df = 0.0, d0 = 0.0;
     if (sw.wn > 0.0) {
       const double var_sw = sw.q_swing / (4.0 * std::max(sw.zeta, 1e-3) * sw.wn * sw.wn * sw.wn);
-      const double var_defl = cfg_.init_sigma_deflection_m * cfg_.init_sigma_deflection_m;
-      cov_df = sw.wn * sw.wn * var_defl;
+      // The known input u (set_swing_input) sets the steady deflection u / wn^2; its relative
+      // error widens the remainder's prior as each later change of u does (propagate).
+      const double w2 = sw.wn * sw.wn;
+      const double u = swing_input_mps2(s.t_us)[i];
+      d0 = u / w2;
+      const double e = cfg_.swing_input_rel_sigma * d0;
+      const double var_defl = cfg_.init_sigma_deflection_m * cfg_.init_sigma_deflection_m + e * e;
+      cov_df = w2 * var_defl;
       var_d = var_defl + var_sw;
-      var_dd = sw.wn * sw.wn * var_sw;
-      var_f = sw.wn * sw.wn * sw.wn * sw.wn * var_defl;
+      var_dd = w2 * var_sw;
+      var_f = w2 * w2 * var_defl;
     }
     const double vp = kInitSigmaP_m * kInitSigmaP_m;
     const double vv = cfg_.init_sigma_v_mps * cfg_.init_sigma_v_mps;
     const double vb = cfg_.init_sigma_bias_m * cfg_.init_sigma_bias_m;
-    s_.cv[k].x << p0[i], 0.0, 0.0, 0.0, 0.0, 0.0;
+    s_.cv[k].x << p0[i], 0.0, 0.0, d0, 0.0, 0.0;
     Eigen::Matrix<double, 6, 1> dcv;
     dcv << vp, vv, vb, var_d, var_dd, var_f;
     s_.cv[k].P = dcv.asDiagonal();
     // d and f are correlated in the prior (d ~ f / wn^2 at rest).
     s_.cv[k].P(3, 5) = s_.cv[k].P(5, 3) = cov_df;
-    s_.ca[k].x << p0[i], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0;
+    s_.ca[k].x << p0[i], 0.0, 0.0, 0.0, d0, 0.0, 0.0;
     Eigen::Matrix<double, 7, 1> dca;
     dca << vp, vv, cfg_.init_sigma_a_mps2 * cfg_.init_sigma_a_mps2, vb, var_d, var_dd, var_f;
     s_.ca[k].P = dca.asDiagonal();
@@ -331,7 +408,7 @@ void LeaderFilter::initialise(const Sample& s) {
 FusionStatus LeaderFilter::fuse_now(State& st, airdock::micros_t& t_st, const Sample& s,
                                     bool gate) {
   State tmp = st;
-  propagate(tmp, airdock::to_seconds(s.t_us - t_st));
+  propagate(tmp, t_st, s.t_us);
   const bool gnss = s.src == LeaderSource::kGnss;
   const Vec3 zc = s.z - lever(s.src);
   double nis = 0.0;
@@ -538,6 +615,9 @@ Expected<LeaderPrediction, PredictError> LeaderFilter::predict(airdock::micros_t
   if (t_us - t_us_ > cfg_.max_ahead_us) return unexpected(PredictError::kTooFarAhead);
   if (t_us_ - t_us > cfg_.max_delay_us) return unexpected(PredictError::kTooOld);
   const double dt = airdock::to_seconds(t_us - t_us_);
+  // The newest input is held over the prediction (the best guess of a gust's course: the
+  // turbulence's correlation time L_u / W is ~4 s at 5 m/s).
+  const Vec3 u = swing_input_mps2(t_us);
   LeaderPrediction out;
   out.t_us = t_us;
   out.cov_p_m2.setZero();
@@ -551,7 +631,7 @@ Expected<LeaderPrediction, PredictError> LeaderFilter::predict(airdock::micros_t
       const int d = kD<N>;
       out.p_m[i] = x(0) + x(d);
       out.v_mps[i] = x(1) + x(d + 1);
-      const double dd2 = -sw.wn * sw.wn * x(d) - 2.0 * sw.zeta * sw.wn * x(d + 1) + x(d + 2);
+      const double dd2 = -sw.wn * sw.wn * x(d) - 2.0 * sw.zeta * sw.wn * x(d + 1) + x(d + 2) + u[i];
       out.a_mps2[i] = (n_kin == 3 ? x(2) : 0.0) + (sw.wn > 0.0 ? dd2 : 0.0);
       out.cov_p_m2(i, i) = P(0, 0) + 2.0 * P(0, d) + P(d, d);
       out.cov_v_m2ps2(i, i) = P(1, 1) + 2.0 * P(1, d + 1) + P(d + 1, d + 1);
@@ -559,12 +639,12 @@ Expected<LeaderPrediction, PredictError> LeaderFilter::predict(airdock::micros_t
     if (model(i) == MotionModel::kConstantAcceleration) {
       Eigen::Matrix<double, 7, 1> x = s_.ca[k].x;
       Eigen::Matrix<double, 7, 7> P = s_.ca[k].P;
-      propagate_axis<7>(x, P, dt, cfg_.q_jerk_m2ps5, cfg_.q_bias_m2ps, sw);
+      propagate_axis<7>(x, P, dt, cfg_.q_jerk_m2ps5, cfg_.q_bias_m2ps, sw, u[i]);
       fill(x, P, 3);
     } else {
       Eigen::Matrix<double, 6, 1> x = s_.cv[k].x;
       Eigen::Matrix<double, 6, 6> P = s_.cv[k].P;
-      propagate_axis<6>(x, P, dt, cfg_.q_acc_m2ps3, cfg_.q_bias_m2ps, sw);
+      propagate_axis<6>(x, P, dt, cfg_.q_acc_m2ps3, cfg_.q_bias_m2ps, sw, u[i]);
       fill(x, P, 2);
     }
   }

@@ -231,15 +231,19 @@ Expected<Plan, PlanError> Planner::build_to(airdock::micros_t now_us, airdock::m
   plan.yaw = *yaw;
 
   // CoM target: bar point minus the rotated gate offset; the attitude at T_f depends on the
-  // terminal acceleration, so iterate (the correction is a few mm after the second pass).
+  // terminal acceleration, so iterate (the correction is a few mm after the second pass). In
+  // wind the thrust also carries the drag at the terminal velocity (set_wind): tilted into it.
   const Vec3 v_f = aim.v_mps + cfg_.v_eps_mps;
-  Mat3 R_f = rot_z(plan.yaw_ref_rad);
+  const Vec3 d_f = drag_at(v_f);
+  Mat3 R_f = d_f.squaredNorm() > 0.0 ? attitude_for(-d_f - gravity_ned(), plan.yaw_ref_rad)
+                                     : rot_z(plan.yaw_ref_rad);
   Primitive3 prim;
   const double rise =
       std::clamp(T - cfg_.rise_min_prim_s, 0.0, std::max(0.0, cfg_.terminal_rise_s));
   const double Tp = T - rise;  // primitive duration
   if (rise > 0.0) {
-    // Zero acceleration at the start of the rise: level attitude at the gate's yaw.
+    // Zero acceleration at the start of the rise: level attitude at the gate's yaw (tilted
+    // into the wind by the drag, R_f above).
     const Vec3 p_f = aim.p_m - R_f * cfg_.gate.r_gate_B_m;
     auto pr =
         min_jerk_full(from.p_m, from.v_mps, from.a_mps2, p_f - v_f * rise, v_f, Vec3::Zero(), Tp);
@@ -251,7 +255,7 @@ Expected<Plan, PlanError> Planner::build_to(airdock::micros_t now_us, airdock::m
       auto pr = min_jerk_free_acc(from.p_m, from.v_mps, from.a_mps2, p_f, v_f, T);
       if (!pr) return unexpected(PlanError::kBadInput);
       prim = *pr;
-      R_f = attitude_for(prim.acc(T) - gravity_ned(), plan.yaw_ref_rad);
+      R_f = attitude_for(prim.acc(T) - d_f - gravity_ned(), plan.yaw_ref_rad);
     }
   }
   plan.prim = prim;
@@ -279,6 +283,23 @@ Expected<Plan, PlanError> Planner::build_to(airdock::micros_t now_us, airdock::m
   if (!is_feasible(plan.position)) return unexpected(PlanError::kPositionInfeasible);
   plan.valid_until_us = now_us + cfg_.validity_us;
   return plan;
+}
+
+void Planner::set_wind(const Vec3& wind_mps, double rotor_drag_per_s, double body_drag_per_m) {
+  if (!wind_mps.allFinite() || !std::isfinite(rotor_drag_per_s) ||
+      !std::isfinite(body_drag_per_m)) {
+    return;
+  }
+  wind_mps_ = Vec3(wind_mps.x(), wind_mps.y(), 0.0);
+  drag_lin_per_s_ = std::max(0.0, rotor_drag_per_s);
+  drag_quad_per_m_ = std::max(0.0, body_drag_per_m);
+}
+
+Vec3 Planner::drag_at(const Vec3& v_mps) const {
+  if (wind_mps_.squaredNorm() == 0.0) return Vec3::Zero();
+  Vec3 va = v_mps - wind_mps_;
+  va.z() = 0.0;
+  return -drag_lin_per_s_ * va - drag_quad_per_m_ * va.norm() * va;
 }
 
 BodyClearance Planner::min_keepout(const Plan& plan, double t_from_s, double t_to_s,

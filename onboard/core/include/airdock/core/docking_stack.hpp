@@ -26,11 +26,21 @@
 #include "airdock/core/lqr.hpp"
 #include "airdock/core/mission.hpp"
 #include "airdock/core/planner.hpp"
+#include "airdock/core/wind_prior.hpp"
 
 namespace airdock::core {
 
 struct DockingStackConfig {
   LeaderFilterConfig leader{};
+  // The platform's drag from the wind the follower's disturbance estimate measures: the input
+  // of the leader filter's pendulum (wind.enabled with the platform's mass and Cd A; our filter
+  // with swing_length_m > 0 only). Updated every wind_period_us while this stack controls the
+  // vehicle (not captured / on the bar), from wind.settle_us after it took control.
+  WindPriorConfig wind{};
+  airdock::micros_t wind_period_us = 100'000;
+  // The same wind estimate tells the planner how far the follower will be tilted into the wind
+  // at the terminal rise (Planner::set_wind: the gate point moves upwind with the tilt).
+  bool wind_tilts_gate = true;
   bool use_paper_leader = false;  // baseline: the seed paper's estimator instead
   PaperLeaderConfig paper{};
   FollowerEkfConfig ekf{};
@@ -126,6 +136,8 @@ struct StackDiagnostics {
   Vec3 v_hat_mps = Vec3::Zero();
   double yaw_hat_rad = 0.0;
   Vec3 d_hat_mps2 = Vec3::Zero();
+  Vec3 wind_hat_mps = Vec3::Zero();      // WindPrior's wind (zero while not valid)
+  Vec3 deflection_hat_m = Vec3::Zero();  // the leader filter's bar deflection estimate
   double hover_thrust = 0.5;
   Vec3 gate_point_m = Vec3::Zero();  // p_hat + R_W_B r_gate
   LqrOutput lqr{};
@@ -172,10 +184,12 @@ class DockingStack {
   const FollowerEkf& ekf() const { return ekf_; }
   const Planner& planner() const { return planner_; }
   const MissionState& mission() const { return mission_; }
+  const WindPrior& wind_prior() const { return wind_; }
 
  private:
   RefState hold_ref() const;
   bool geofence_breach() const;
+  void update_wind_prior(airdock::micros_t now_us);
 
   DockingStackConfig cfg_;
   bool ok_ = false;
@@ -185,6 +199,9 @@ class DockingStack {
   Planner planner_;
   LqrController lqr_;
   HoverThrustEstimator hover_;
+  WindPrior wind_;
+  airdock::micros_t wind_ctrl_since_us_ = INT64_MIN;  // controlling without a break since
+  airdock::micros_t wind_last_us_ = INT64_MIN;
   MissionState mission_{};
   // Latest inputs.
   GateInput gate_{};

@@ -104,6 +104,11 @@ struct LeaderFilterConfig {
   // White specific force driving the swing: stationary sigma sqrt(q / (4 zeta wn^3)) = 6 mm at
   // l = 0.5 m (the tag is too noisy to follow a faster, larger swing).
   double q_swing_m2ps3 = 0.0014;
+  // Known part of the forcing (set_swing_input: the platform's drag from the wind estimate,
+  // WindPrior): its relative error. Each change du of the input adds (rel_sigma du)^2 to the
+  // variance of the remainder f (a multiplicative error: CdA / mass measured to ~20 %, the wind
+  // the follower feels vs the platform's air), so the remainder's prior grows with the wind.
+  double swing_input_rel_sigma = 0.2;
   Vec3 r_marker_P_m = Vec3(0.0, 0.0, -0.2);  // tag relative to the bar (tag 0.2 m above)
   // The follower's attitude error as it places the tag in the world (vision model, see the
   // header): 1-sigma of the autopilot's roll, pitch (~0.5 deg) and yaw (~1 deg, RTK-dual or mag
@@ -138,6 +143,7 @@ struct FusionReport {
 class LeaderFilter final : public LeaderPredictor {
  public:
   static constexpr int kHistory = 48;  // buffered fused samples for OOSM
+  static constexpr int kInputs = 32;   // buffered swing inputs (3.2 s at 10 Hz >> max_delay)
 
   explicit LeaderFilter(const LeaderFilterConfig& cfg = {});
   void reset();
@@ -177,6 +183,15 @@ class LeaderFilter final : public LeaderPredictor {
   // Estimated horizontal displacement of the bar from under the antenna (pendulum state d; zero
   // on the vertical axis and when swing_length_m = 0).
   Vec3 deflection_m() const;
+  // Known horizontal specific force on the platform from t_us on (m/s^2, NED; the aerodynamic
+  // drag / platform mass from the wind estimate, WindPrior), held until the next call (zero-
+  // order hold; z ignored). It drives the pendulum as an input (d'' = ... + u + f), so the
+  // steady deflection follows the wind at once and f is left with the unknown remainder (model
+  // error, pivot acceleration). Inputs are kept (kInputs) so that out-of-sequence samples replay
+  // with the input that was in force. Non-finite or older than the newest input: ignored
+  // (returns false). No effect when swing_length_m = 0. Until the first call the input is 0.
+  bool set_swing_input(airdock::micros_t t_us, const Vec3& f_mps2);
+  Vec3 swing_input_mps2(airdock::micros_t t_us) const;  // the input in force at t_us
 
   Expected<LeaderPrediction, PredictError> predict(airdock::micros_t t_us) const override;
 
@@ -214,7 +229,12 @@ class LeaderFilter final : public LeaderPredictor {
   FusionStatus fuse(const Sample& s, airdock::micros_t now_us);
   FusionStatus fuse_now(State& st, airdock::micros_t& t_st, const Sample& s, bool gate);
   void initialise(const Sample& s);
-  void propagate(State& st, double dt_s) const;
+  // Propagates st from t0_us to t1_us, piecewise over the swing inputs in force.
+  void propagate(State& st, airdock::micros_t t0_us, airdock::micros_t t1_us) const;
+  struct Input {
+    airdock::micros_t t_us = 0;
+    Vec3 u = Vec3::Zero();
+  };
   void inflate(State& st) const;  // fading memory after a run of rejects
   Vec3 lever(LeaderSource src) const;
 
@@ -234,6 +254,10 @@ class LeaderFilter final : public LeaderPredictor {
   std::array<airdock::micros_t, 2> last_fused_us_{};
   FusionCounters counters_{};
   FusionReport report_{};
+  std::array<Input, kInputs> inputs_{};
+  int in_head_ = 0;  // next write position
+  int in_n_ = 0;
+  bool in_wrapped_ = false;  // older inputs were dropped
 };
 
 }  // namespace airdock::core

@@ -239,6 +239,15 @@ class Planner {
   // Heading of the bar's axis (rad); sets the yaw reference.
   void set_bar_yaw(double bar_yaw_rad) { bar_yaw_rad_ = bar_yaw_rad; }
   double bar_yaw() const { return bar_yaw_rad_; }
+  // The wind (NED m/s, horizontal) and the follower's drag per unit mass (linear rotor drag,
+  // 1/s; quadratic body drag, 1/m: WindPriorConfig's figures). In wind the follower holds its
+  // path tilted into it (thrust = a - d - g, d = its drag at its air-relative velocity), which
+  // moves the gate (above the CoM) upwind by |r_gate| sin(tilt): 3.6 cm at 6 m/s with
+  // r_gate 0.14 m. The terminal attitude that maps the bar point to the CoM target then
+  // includes the drag at the rise's velocity. Zero (the default): level, as without wind.
+  void set_wind(const Vec3& wind_mps, double rotor_drag_per_s, double body_drag_per_m);
+  // The follower's drag acceleration at velocity v in the wind set above (zero without wind).
+  Vec3 drag_at(const Vec3& v_mps) const;
 
   // Pure: builds and checks a plan to the bar at tf, without adopting it.
   Expected<Plan, PlanError> build_approach(airdock::micros_t now_us, airdock::micros_t tf_us,
@@ -283,6 +292,9 @@ class Planner {
 
   PlannerConfig cfg_;
   double bar_yaw_rad_ = 0.0;
+  Vec3 wind_mps_ = Vec3::Zero();
+  double drag_lin_per_s_ = 0.0;
+  double drag_quad_per_m_ = 0.0;
   bool has_plan_ = false;
   Plan plan_{};
   std::uint32_t next_id_ = 1;
