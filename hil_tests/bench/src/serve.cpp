@@ -138,14 +138,18 @@ bool write_onboard_config(const Scenario& s, const ServeOptions& o, std::string&
                c.bar_yaw_rad * kDeg, c.mission.max_attempts, to_seconds(c.mission.observe_min_us),
                to_seconds(c.mission.observe_max_us), horizon.c_str(),
                std::max(0.0, s.mission.observation_s));
-  std::fprintf(f,
-               "geometry: {gnss_antenna_b_m: %s, gate_b_m: %s, gate_yaw_offset_deg: %.9g,\n"
-               "           leader_antenna_p_m: %s, leader_marker_p_m: %s,\n"
-               "           leader_swing_length_m: %.9g, contact_velocity_mps: %s}\n",
-               v3(c.ekf.r_antenna_B_m).c_str(), v3(c.planner.gate.r_gate_B_m).c_str(),
-               c.planner.gate.gate_yaw_offset_rad * kDeg, v3(c.leader.r_antenna_P_m).c_str(),
-               v3(c.leader.r_marker_P_m).c_str(), c.leader.swing_length_m,
-               v3(c.planner.v_eps_mps).c_str());
+  std::fprintf(
+      f,
+      "geometry: {gnss_antenna_b_m: %s, gate_b_m: %s, gate_yaw_offset_deg: %.9g,\n"
+      "           leader_antenna_p_m: %s, leader_marker_p_m: %s,\n"
+      "           leader_swing_length_m: %.9g, contact_velocity_mps: %s,\n"
+      "           platform_mass_kg: %.9g, platform_cda_m2: %.9g, air_density_kgpm3: %.9g,\n"
+      "           follower_rotor_drag_per_s: %.9g, follower_body_drag_per_m: %.9g}\n",
+      v3(c.ekf.r_antenna_B_m).c_str(), v3(c.planner.gate.r_gate_B_m).c_str(),
+      c.planner.gate.gate_yaw_offset_rad * kDeg, v3(c.leader.r_antenna_P_m).c_str(),
+      v3(c.leader.r_marker_P_m).c_str(), c.leader.swing_length_m, v3(c.planner.v_eps_mps).c_str(),
+      c.wind.enabled ? c.wind.platform_mass_kg : 0.0, c.wind.enabled ? c.wind.platform_cda_m2 : 0.0,
+      c.wind.air_density_kgpm3, c.wind.follower_rotor_drag_per_s, c.wind.follower_body_drag_per_m);
   std::fprintf(f, "origin: {lat_deg: %.9f, lon_deg: %.9f, height_m: %.3f}\n", o.origin_lat_deg,
                o.origin_lon_deg, o.origin_h_m);
   // The bench's world has no geofence: walls far outside any scenario.

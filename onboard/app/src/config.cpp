@@ -241,6 +241,16 @@ OnboardConfig parse(const YAML::Node& root) {
   // state (LeaderFilterConfig::swing_length_m); 0 = a rigid platform.
   c.stack.leader.swing_length_m =
       ge.num("leader_swing_length_m", c.stack.leader.swing_length_m, 0.0, 20.0);
+  // The wind prior (core/wind_prior.hpp): the platform's mass and Cd A (0 = off), the air
+  // density, the follower's own drag per unit mass (rotor drag 1/s, body drag rho CdA/(2m) 1/m).
+  c.stack.wind.platform_mass_kg = ge.num("platform_mass_kg", 0.0, 0.0, 100.0);
+  c.stack.wind.platform_cda_m2 = ge.num("platform_cda_m2", 0.0, 0.0, 10.0);
+  c.stack.wind.air_density_kgpm3 = ge.num("air_density_kgpm3", 1.225, 0.5, 1.5);
+  c.stack.wind.follower_rotor_drag_per_s =
+      ge.num("follower_rotor_drag_per_s", c.stack.wind.follower_rotor_drag_per_s, 0.0, 5.0);
+  c.stack.wind.follower_body_drag_per_m =
+      ge.num("follower_body_drag_per_m", c.stack.wind.follower_body_drag_per_m, 0.0, 1.0);
+  c.stack.wind.enabled = c.stack.wind.platform_mass_kg > 0.0 && c.stack.wind.platform_cda_m2 > 0.0;
   c.stack.planner.v_eps_mps = ge.vec3("contact_velocity_mps", c.stack.planner.v_eps_mps, -3.0, 3.0);
   ge.finish();
 

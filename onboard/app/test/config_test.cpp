@@ -43,6 +43,26 @@ TEST(Config, FullFileMapsIntoTheStack) {
   EXPECT_FALSE(summary(*c).empty());
 }
 
+TEST(Config, WindPriorKeysTurnItOn) {
+  auto off = parse_config(kGood);
+  ASSERT_TRUE(off) << off.error().message;
+  EXPECT_FALSE(off->stack.wind.enabled);  // no platform figures: no prior
+  const std::string text =
+      std::string(kGood) +
+      "geometry: {leader_swing_length_m: 0.5, platform_mass_kg: 0.8, platform_cda_m2: 0.05,\n"
+      "           air_density_kgpm3: 1.1, follower_rotor_drag_per_s: 0.3,\n"
+      "           follower_body_drag_per_m: 0.008}\n";
+  auto on = parse_config(text);
+  ASSERT_TRUE(on) << on.error().message;
+  EXPECT_TRUE(on->stack.wind.enabled);
+  EXPECT_DOUBLE_EQ(on->stack.wind.platform_mass_kg, 0.8);
+  EXPECT_DOUBLE_EQ(on->stack.wind.platform_cda_m2, 0.05);
+  EXPECT_DOUBLE_EQ(on->stack.wind.air_density_kgpm3, 1.1);
+  EXPECT_DOUBLE_EQ(on->stack.wind.follower_rotor_drag_per_s, 0.3);
+  EXPECT_DOUBLE_EQ(on->stack.wind.follower_body_drag_per_m, 0.008);
+  EXPECT_FALSE(parse_config(std::string(kGood) + "geometry: {platform_mass_kg: -1}\n"));
+}
+
 TEST(Config, EachMistakeHasItsOwnError) {
   EXPECT_EQ(err("vehicle: [1, 2").code, ConfigErrc::Syntax);
   EXPECT_EQ(err("").code, ConfigErrc::Missing);

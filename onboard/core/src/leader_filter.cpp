@@ -328,14 +328,16 @@ void LeaderFilter::propagate(State& st, airdock::micros_t t0_us, airdock::micros
   Vec3 u = pendulum ? swing_input_mps2(t0_us) : Vec3::Zero();
   airdock::micros_t a = t0_us;
   if (pendulum && t1_us > t0_us) {
-    // Piecewise over the input changes inside (t0, t1); each change du adds the input's
-    // relative error (swing_input_rel_sigma du)^2 to the remainder f (multiplicative error).
+    // Piecewise over the input changes in (t0, t1] (a change at t1 counts here, not in the
+    // next interval: the same changes are counted whichever samples split the time line, so an
+    // out-of-sequence replay equals in-order fusion); each change du adds the input's relative
+    // error (swing_input_rel_sigma du)^2 to the remainder f (a multiplicative error).
     const double rs2 = cfg_.swing_input_rel_sigma * cfg_.swing_input_rel_sigma;
     for (int k = 0; k < in_n_; ++k) {
       const Input& in =
           inputs_[static_cast<std::size_t>((in_head_ - in_n_ + k + 2 * kInputs) % kInputs)];
       if (in.t_us <= t0_us) continue;
-      if (in.t_us >= t1_us) break;
+      if (in.t_us > t1_us) break;
       step(a, in.t_us, u);
       const Vec3 du = in.u - u;
       for (std::size_t ax = 0; ax < 2; ++ax) {

@@ -577,5 +577,126 @@ TEST(LeaderFilter, PendulumStateCarriesTheWindDeflection) {
   EXPECT_LT(pend_ahead, 0.85 * rigid_ahead);
 }
 
+// Constant wind, stationary platform: the bar hangs 5 cm downwind of the antenna point
+// (l F / (m g) with F / m = 0.96 m/s^2, l = 0.5 m, as 5 m/s on the bench's platform) and the
+// leader's GNSS reads 1.5 cm beyond it on that axis (a receiver bias the same way as the
+// deflection, the hard case). A static GNSS-vision difference cannot tell the two apart: without
+// the prior the deflection estimate takes only its prior's share of the difference. With the
+// known input u = F / m (set_swing_input) it converges to l u / g.
+struct PriorRun {
+  double defl_err_m = 0.0;  // |d_hat - d_true| on the deflection axis, mean of the last 5 s
+  double bar_err_m = 0.0;   // horizontal bar error, mean of the last 5 s
+};
+PriorRun wind_prior_run(bool with_input, double input_scale = 1.0) {
+  test::Rng rng(33);
+  constexpr double l = 0.5;
+  LeaderFilterConfig cfg;
+  cfg.r_marker_P_m = Vec3(0, 0, -0.2);
+  cfg.r_antenna_P_m = Vec3(0, 0, -(l + 0.15));
+  cfg.swing_length_m = l;
+  LeaderFilter f(cfg);
+  const double u = 0.957;                 // F / m, m/s^2 (east)
+  const double d_true = l * u / 9.80665;  // 4.9 cm
+  const Vec3 gnss_bias(0.0, 0.015, 0.0);  // receiver bias, m
+  const Vec3 antenna(3.0, 1.0, -6.0);
+  const Vec3 bar0 = antenna - cfg.r_antenna_P_m;  // the bar hanging straight
+  const Vec3 bar = bar0 + Vec3(0.0, d_true, 0.0);
+  const Vec3 tag = bar0 + (1.0 - 0.2 / l) * Vec3(0.0, d_true, 0.0) + cfg.r_marker_P_m;
+  PriorRun r;
+  int n = 0;
+  for (int k = 0; k < 600; ++k) {  // 20 s: tag 30 Hz, GNSS 10 Hz (1 cm), input 10 Hz
+    const airdock::micros_t t = k * 33'333;
+    if (with_input && k % 3 == 0) f.set_swing_input(t, Vec3(0.0, input_scale * u, 0.0));
+    f.fuse_vision(t, tag + rng.gauss3(0.01), Vec3::Constant(0.01), t);
+    if (k % 3 == 0) f.fuse_gnss(t, antenna + gnss_bias + rng.gauss3(0.01), Vec3::Constant(0.01), t);
+    if (k >= 450) {
+      const auto p = f.predict(t);
+      r.bar_err_m += (p->p_m - bar).head<2>().norm();
+      r.defl_err_m += std::abs(f.deflection_m().y() - d_true);
+      ++n;
+    }
+  }
+  r.bar_err_m /= n;
+  r.defl_err_m /= n;
+  return r;
+}
+
+TEST(LeaderFilter, WindPriorGivesTheSteadyDeflection) {
+  const PriorRun without = wind_prior_run(false);
+  const PriorRun with = wind_prior_run(true);
+  std::printf("deflection error without / with the wind prior: %.4f / %.4f m; bar %.4f / %.4f m\n",
+              without.defl_err_m, with.defl_err_m, without.bar_err_m, with.bar_err_m);
+  EXPECT_GT(without.defl_err_m, 0.03);  // the ambiguity: most of the 4.9 cm is missing
+  EXPECT_LT(with.defl_err_m, 0.008);    // converges to l F / (m g)
+  EXPECT_LT(with.bar_err_m, 0.5 * without.bar_err_m);
+  // A drag figure 30 % off still leaves the bar closer than no prior at all (the remainder
+  // state takes part of the difference).
+  const PriorRun low = wind_prior_run(true, 0.7);
+  std::printf("input 30 %% low: deflection error %.4f m, bar %.4f m\n", low.defl_err_m,
+              low.bar_err_m);
+  EXPECT_LT(low.bar_err_m, 0.6 * without.bar_err_m);
+}
+
+TEST(LeaderFilter, WindInputReplaysExactlyOutOfSequence) {
+  // Inputs changing every 100 ms (a gusty wind), GNSS 120 ms late: the same state as in order.
+  LeaderFilterConfig cfg;
+  cfg.swing_length_m = 0.5;
+  cfg.r_marker_P_m = Vec3(0, 0, -0.2);
+  cfg.r_antenna_P_m = Vec3(0, 0, -0.7);  // the tag 0.5 m under the antenna
+  LeaderFilter a(cfg), b(cfg);
+  test::Rng rng(4);
+  const Vec3 ant(0.0, 0.0, -4.0);
+  struct M {
+    airdock::micros_t t;
+    bool gnss;
+    Vec3 z;
+  };
+  std::vector<M> ms;
+  for (int k = 0; k < 120; ++k) {  // 40 Hz: every 4th sample coincides with an input change
+    const airdock::micros_t t = 1'000'000 + k * 25'000;
+    // GNSS on every third frame from the second on (b initialises on the first tag: a GNSS fix
+    // older than the initialising sample would be too old for it).
+    ms.push_back({t, k % 3 == 1, (k % 3 == 1 ? ant : ant + Vec3(0, 0, 0.5)) + rng.gauss3(0.01)});
+  }
+  auto input_at = [](airdock::micros_t t) {
+    return Vec3(0.2, 0.9 + 0.3 * std::sin(airdock::to_seconds(t)), 0.0);
+  };
+  airdock::micros_t next_in = 0;
+  std::vector<M> late;
+  int oosm = 0;
+  for (const M& m : ms) {
+    while (next_in <= m.t) {  // both get the same input stream, ahead of the samples
+      a.set_swing_input(next_in, input_at(next_in));
+      b.set_swing_input(next_in, input_at(next_in));
+      next_in += 100'000;
+    }
+    if (m.gnss) {
+      a.fuse_gnss(m.t, m.z, Vec3::Constant(0.01), m.t);
+      late.push_back(m);
+    } else {
+      a.fuse_vision(m.t, m.z, Vec3::Constant(0.01), m.t);
+      b.fuse_vision(m.t, m.z, Vec3::Constant(0.01), m.t);
+    }
+    while (!late.empty() && late.front().t + 120'000 <= m.t) {
+      oosm += b.fuse_gnss(late.front().t, late.front().z, Vec3::Constant(0.01), m.t) ==
+              FusionStatus::kFusedOosm;
+      late.erase(late.begin());
+    }
+  }
+  for (const M& m : late) b.fuse_gnss(m.t, m.z, Vec3::Constant(0.01), ms.back().t + 200'000);
+  EXPECT_GT(oosm, 10);
+  const auto pa = a.predict(5'000'000);
+  const auto pb = b.predict(5'000'000);
+  ASSERT_TRUE(pa && pb);
+  EXPECT_LT((pa->p_m - pb->p_m).norm(), 1e-9);
+  EXPECT_LT((pa->cov_p_m2 - pb->cov_p_m2).norm(), 1e-12);
+  EXPECT_LT((a.deflection_m() - b.deflection_m()).norm(), 1e-9);
+  // The input drives the deflection: ~l u / g = 4.6 cm east, 1 cm north.
+  EXPECT_NEAR(a.deflection_m().y(), 0.5 * 0.9 / 9.80665, 0.03);
+  // Rejected inputs.
+  EXPECT_FALSE(a.set_swing_input(0, Vec3(0, 1, 0)));  // older than the newest
+  EXPECT_FALSE(a.set_swing_input(next_in, Vec3(NAN, 0, 0)));
+}
+
 }  // namespace
 }  // namespace airdock::core
