@@ -164,7 +164,7 @@ RefState DockingStack::hold_ref() const {
 }
 
 void DockingStack::update_wind_prior(airdock::micros_t now_us) {
-  if (!cfg_.wind.enabled || cfg_.use_paper_leader || !(cfg_.leader.swing_length_m > 0.0)) return;
+  if (!cfg_.wind.enabled) return;
   // The disturbance estimate runs only while this stack controls the vehicle (on_imu) and
   // measures the wind only while nothing else pushes on the follower: not on the bar.
   const MissionPhase ph = mission_.phase;
@@ -182,7 +182,11 @@ void DockingStack::update_wind_prior(airdock::micros_t now_us) {
     planner_.set_wind(wind_.wind_mps(), cfg_.wind.follower_rotor_drag_per_s,
                       cfg_.wind.follower_body_drag_per_m);
   }
-  if (!leader_.initialised()) return;
+  // The pendulum input: our leader filter with a swing length only (the paper's estimator has
+  // no pendulum; the gate tilt above applies to both, so the two are compared on one planner).
+  if (cfg_.use_paper_leader || !(cfg_.leader.swing_length_m > 0.0) || !leader_.initialised()) {
+    return;
+  }
   const auto p = leader_.predict(now_us);
   if (!p) return;
   // The platform's air-relative velocity uses its own (estimated) velocity.

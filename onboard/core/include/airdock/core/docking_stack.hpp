@@ -7,6 +7,8 @@
 //
 //   leader GNSS fix / camera tag position -> LeaderFilter (ours) or PaperLeaderEstimator
 //   follower IMU / GNSS                    -> FollowerEkf (+ disturbance estimate)
+//   disturbance -> WindPrior (wind)        -> platform drag = the leader filter's pendulum
+//                                             input; the planner's terminal tilt
 //   mission_step() decides; Planner (horizon search, approach, replan, escape); LqrController;
 //   g_kin -> AttitudeSetpoint.
 //
@@ -32,10 +34,11 @@ namespace airdock::core {
 
 struct DockingStackConfig {
   LeaderFilterConfig leader{};
-  // The platform's drag from the wind the follower's disturbance estimate measures: the input
-  // of the leader filter's pendulum (wind.enabled with the platform's mass and Cd A; our filter
-  // with swing_length_m > 0 only). Updated every wind_period_us while this stack controls the
-  // vehicle (not captured / on the bar), from wind.settle_us after it took control.
+  // The wind the follower's disturbance estimate measures (WindPrior, wind.enabled) and from it
+  // the platform's drag: the input of the leader filter's pendulum (our filter with
+  // swing_length_m > 0 and the platform's mass and Cd A only). Updated every wind_period_us
+  // while this stack controls the vehicle (not captured / on the bar), from wind.settle_us after
+  // it took control.
   WindPriorConfig wind{};
   airdock::micros_t wind_period_us = 100'000;
   // The same wind estimate tells the planner how far the follower will be tilted into the wind

@@ -9,6 +9,9 @@
 //   (m^2/s). Continuous-time noise discretised exactly, so tuning does not depend on the rate.
 //   Both models run side by side on every axis; each axis reports the model with the higher
 //   exponentially-weighted innovation log-likelihood ("model choice by residuals").
+//   Horizontal axes with swing_length_m > 0 add the pendulum block [d d' f] (the bar's
+//   displacement from under the antenna, its rate, the unknown part of the forcing) driven by a
+//   known input u (set_swing_input: the platform's drag from the wind estimate).
 // Measurements (both 3-D positions with per-axis sigma):
 //   GNSS antenna: z = p + R_W_P r_antenna_P + b      (R_W_P: platform yaw, set_platform_yaw)
 //   vision (tag): z = p + R_W_P r_marker_P
