@@ -316,7 +316,9 @@ BodyClearance Planner::min_keepout(const Plan& plan, double t_from_s, double t_t
     const auto bar = leader.predict(t);
     if (!bar) continue;
     const RefState r = plan.sample(t);
-    const Mat3 R = attitude_for(r.a_mps2 - gravity_ned(), r.yaw_rad);
+    // The attitude the reference asks for, tilted into the wind by the drag (set_wind) as the
+    // vehicle flies it: the disc's upwind edge rises by its radius x sin(tilt) (6 cm at 6 m/s).
+    const Mat3 R = attitude_for(r.a_mps2 - drag_at(r.v_mps) - gravity_ned(), r.yaw_rad);
     const BodyClearance c = body_bar_clearances(r.p_m, R, bar->p_m, axis, cfg_.body, cfg_.gate);
     best.disc_m = std::min(best.disc_m, c.disc_m);
     best.gate_m = std::min(best.gate_m, c.gate_m);

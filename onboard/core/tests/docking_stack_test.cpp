@@ -23,6 +23,10 @@ struct World {
   test::MiniPlant plant;
   DockingStackConfig cfg;
   Vec3 bar_offset = Vec3::Zero();  // a sudden shift of the true bar (bob, swing)
+  // The bar's steady wind deflection from under the antenna (a pendulum of swing_length_m): the
+  // tag, 0.2 m above the bar on the tilted platform, moves by (l - 0.2) / l of it, the antenna
+  // (on the trolley) not at all.
+  Vec3 swing_defl = Vec3::Zero();
   GateState gate = GateState::kOpen;
   bool attached = false;
   Vec3 attach_rel = Vec3::Zero();
@@ -95,7 +99,10 @@ struct World {
                          b + Vec3(0, 0, -0.3) + Vec3(0.03, -0.02, 0.01) + rng.gauss3(0.015), t});
       }
       if (t % 35'000 == 0) {
-        queue.push_back({t + 40'000, 2, GnssFix{}, b + Vec3(0, 0, -0.2) + rng.gauss3(0.01), t});
+        const double l = cfg.leader.swing_length_m;
+        const Vec3 tag_defl = l > 0.0 ? Vec3((l - 0.2) / l * swing_defl) : Vec3::Zero();
+        queue.push_back(
+            {t + 40'000, 2, GnssFix{}, b + tag_defl + Vec3(0, 0, -0.2) + rng.gauss3(0.01), t});
       }
       while (!queue.empty() && queue.front().t_rx <= t) {
         const Delayed& d = queue.front();
@@ -113,14 +120,14 @@ struct World {
         // Capture geometry: the gate point within the opening across the bar, on the bar's
         // usable length, and at the bar's height (within 3 cm).
         const Vec3 gp = plant.p + plant.R() * cfg.planner.gate.r_gate_B_m;
-        const Vec3 rel = gp - b;
+        const Vec3 rel = gp - (b + swing_defl);
         if (!gate_never_closes && gate == GateState::kArmed && std::abs(rel.x()) < 0.047 &&
             std::abs(rel.y()) < 0.2 && std::abs(rel.z()) < 0.03) {
           gate = GateState::kClosed;
           g.state = gate;
           g.events = kGateEvContact | kGateEvClosed | kGateEvLatchConfirmed;
           attached = true;
-          attach_rel = plant.p - b;
+          attach_rel = plant.p - (b + swing_defl);
           capture_err = rel;
           t_capture_s = airdock::to_seconds(t);
         }
@@ -322,6 +329,65 @@ TEST(DockingStack, BadInputsAreRejected) {
   const StackOutput out = st.step(0);
   EXPECT_FALSE(out.send_setpoint);  // nothing initialised, pilot not handed over
   EXPECT_EQ(out.phase, MissionPhase::kPreflight);
+}
+
+// The wind prior end to end: the follower in a 5 m/s wind from the north (its drag in the
+// air-relative velocity, as the bench vehicle's), the bar 4.9 cm downwind (south) of its
+// antenna, the leader GNSS with its 3 cm / -2 cm offset. At the end of the observation the
+// stack's wind estimate (from its own disturbance estimate) is near the true wind, and the leader
+// filter's deflection is near l F / (m g) only with the prior: without it the static GNSS-vision
+// difference leaves the deflection to the priors' split. Both leave the observation for the
+// approach (the docking itself in this wind is not asserted: the mini world's point-mass plant and
+// gate check are too crude for a 5 m/s dock; the bench measures that, docs/results/core.md).
+struct WindRun {
+  Vec3 wind = Vec3::Zero();
+  double defl_x_m = 0.0;
+  double d_true_x_m = 0.0;
+};
+WindRun wind_observation(bool prior) {
+  World w;
+  w.cfg.leader.swing_length_m = 0.5;
+  w.cfg.wind.enabled = prior;
+  w.cfg.wind.platform_mass_kg = 0.8;
+  w.cfg.wind.platform_cda_m2 = 0.05;
+  w.cfg.wind.follower_rotor_drag_per_s = 0.35;
+  w.cfg.wind.follower_body_drag_per_m = 0.0153;
+  w.cfg.mission.observe_min_us = 4'000'000;
+  w.plant.air_mps = Vec3(-5.0, 0.0, 0.0);  // from the north, blowing south
+  w.plant.drag_lin_per_s = 0.35;
+  w.plant.drag_quad_per_m = 0.0153;
+  // The platform (moving east at 0.5 m/s) in that wind: F / m = rho CdA |w - v| (w - v) / (2 m).
+  const Vec3 vr = w.plant.air_mps - w.bar_v(0);
+  const Vec3 u = 0.5 * 1.225 * 0.05 / 0.8 * vr.norm() * Vec3(vr.x(), vr.y(), 0.0);
+  w.swing_defl = 0.5 * u / kGravity_mps2;
+  WindRun r;
+  r.d_true_x_m = w.swing_defl.x();
+  auto st = DockingStack::create(w.cfg);
+  EXPECT_TRUE(st.has_value());
+  if (!st) return r;
+  while (w.max_phase_seen < MissionPhase::kApproach && w.t < 20'000'000) {
+    w.run(*st, w.t + 100'000);
+  }
+  // The tilt into the wind is also in the planner's body keep-out: with a level disc there the
+  // tilted terminal target made every horizon that met the covariance bound infeasible and the
+  // observation never ended (fixed in Planner::min_keepout).
+  EXPECT_EQ(w.max_phase_seen, MissionPhase::kApproach);
+  r.wind = st->wind_prior().valid() ? st->wind_prior().wind_mps() : Vec3::Zero();
+  r.defl_x_m = st->leader_filter().deflection_m().x();
+  std::printf("wind prior %s at %.1f s: wind (%.2f, %.2f) m/s, deflection x %.4f m (true %.4f)\n",
+              prior ? "on" : "off", airdock::to_seconds(w.t), r.wind.x(), r.wind.y(), r.defl_x_m,
+              r.d_true_x_m);
+  return r;
+}
+
+TEST(DockingStack, WindPriorEstimatesTheWindAndTheDeflection) {
+  const WindRun off = wind_observation(false);
+  const WindRun on = wind_observation(true);
+  EXPECT_NEAR(on.d_true_x_m, -0.049, 0.001);
+  EXPECT_NEAR(on.wind.x(), -5.0, 0.75);  // the follower's own estimate of the air, NED
+  EXPECT_NEAR(on.wind.y(), 0.0, 0.75);
+  EXPECT_LT(std::abs(on.defl_x_m - on.d_true_x_m), 0.012);
+  EXPECT_GT(std::abs(off.defl_x_m - off.d_true_x_m), 0.025);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // A minimal multirotor plant for closed-loop tests: point mass, thrust vector following the
 // commanded one through a first-order lag (the autopilot's attitude loop, tau = 0.15 s), a
-// constant wind acceleration and a thrust-map error (true hover thrust != configured).
+// constant wind acceleration (or a drag model in a wind) and a thrust-map error (true hover thrust
+// != configured).
 #pragma once
 
 #include <cmath>
@@ -32,7 +33,21 @@ struct MiniPlant {
     r.col(2) = z_B;
     return r;
   }
+  // Optional drag model (per unit mass): with drag_lin_per_s or drag_quad_per_m > 0 the
+  // horizontal wind acceleration is the drag in the air-relative velocity v - air_mps instead of
+  // the constant wind_mps2 (its vertical part is kept).
+  Vec3 air_mps = Vec3::Zero();
+  double drag_lin_per_s = 0.0;
+  double drag_quad_per_m = 0.0;
+
   void step(double dt, const AttitudeSetpoint& sp) {
+    if (drag_lin_per_s > 0.0 || drag_quad_per_m > 0.0) {
+      Vec3 va = v - air_mps;
+      va.z() = 0.0;
+      const Vec3 d = -drag_lin_per_s * va - drag_quad_per_m * va.norm() * va;
+      wind_mps2.x() = d.x();
+      wind_mps2.y() = d.y();
+    }
     const Vec3 f_cmd =
         thrust_to_specific_force(sp.q_W_B.toRotationMatrix(), sp.thrust_norm, true_hover);
     const double k = 1.0 - std::exp(-dt / tau_s);

@@ -45,6 +45,35 @@ RefState hover_at(const Vec3& p, double yaw = 0.0) {
   return r;
 }
 
+TEST(Planner, WindTiltsTheTerminalAttitudeAndMovesTheCoMDownwind) {
+  // 6 m/s of wind blowing south (-x, across the bar): the follower holds the rise tilted into it
+  // (thrust = -drag - g), so with the gate 0.15 m above the CoM the CoM sits |r_gate| sin(tilt)
+  // downwind (south) of where a level body would put it, and the gate still meets the bar.
+  PlannerConfig cfg;
+  FakeLeader lead;
+  lead.v = Vec3::Zero();
+  const airdock::micros_t tf = 8'000'000;
+  Planner level(cfg), windy(cfg);
+  level.set_bar_yaw(std::numbers::pi / 2);
+  windy.set_bar_yaw(std::numbers::pi / 2);
+  const Vec3 wind(-6.0, 0.0, 0.0);
+  windy.set_wind(wind, 0.35, 0.0153);
+  const Vec3 drag = windy.drag_at(cfg.v_eps_mps);  // at the rise's velocity (bar at rest)
+  EXPECT_NEAR(drag.x(), -(0.35 * 6.0 + 0.0153 * 36.0), 0.02);
+  EXPECT_EQ(level.drag_at(Vec3(1, 2, 0)).norm(), 0.0);
+  auto pl = level.start_approach(0, tf, hover_at(Vec3(8, -1, -4)), lead);
+  auto pw = windy.start_approach(0, tf, hover_at(Vec3(8, -1, -4)), lead);
+  ASSERT_TRUE(pl && pw) << to_string(pl ? pw.error() : pl.error());
+  const double tilt = std::atan2(drag.norm(), kGravity_mps2);
+  const double shift = pw->sample(tf).p_m.x() - pl->sample(tf).p_m.x();
+  EXPECT_NEAR(shift, -std::abs(cfg.gate.r_gate_B_m.z()) * std::sin(tilt), 2e-3);
+  EXPECT_LT(shift, -0.03);
+  EXPECT_LT((pw->p_gate_f_m - lead.predict(tf)->p_m).norm(), 1e-3);
+  // Bad input is ignored (the wind stays as it was).
+  windy.set_wind(Vec3(NAN, 0, 0), 0.35, 0.0);
+  EXPECT_NEAR((windy.drag_at(cfg.v_eps_mps) - drag).norm(), 0.0, 1e-12);
+}
+
 TEST(Planner, AimsTheGateCapturePointAtTheBar) {
   PlannerConfig cfg;
   Planner pl(cfg);
