@@ -295,6 +295,12 @@ void Planner::set_wind(const Vec3& wind_mps, double rotor_drag_per_s, double bod
   drag_quad_per_m_ = std::max(0.0, body_drag_per_m);
 }
 
+Vec3 Planner::drag_calm(const Vec3& v_mps) const {
+  if (wind_mps_.squaredNorm() == 0.0) return Vec3::Zero();
+  const Vec3 va(v_mps.x(), v_mps.y(), 0.0);
+  return -drag_lin_per_s_ * va - drag_quad_per_m_ * va.norm() * va;
+}
+
 Vec3 Planner::drag_at(const Vec3& v_mps) const {
   if (wind_mps_.squaredNorm() == 0.0) return Vec3::Zero();
   Vec3 va = v_mps - wind_mps_;
@@ -310,15 +316,22 @@ BodyClearance Planner::min_keepout(const Plan& plan, double t_from_s, double t_t
   const int n = std::clamp(static_cast<int>(std::ceil((t_to_s - t_from_s) / dt)), 1, 200);
   BodyClearance best{std::numeric_limits<double>::infinity(),
                      std::numeric_limits<double>::infinity()};
+  const Vec3 d_keep = drag_at(plan.v_rise_mps) - drag_calm(plan.v_rise_mps);
   for (int k = 0; k <= n; ++k) {
     const double tau = t_from_s + (t_to_s - t_from_s) * k / n;
     const airdock::micros_t t = plan.t0_us + airdock::from_seconds(tau);
     const auto bar = leader.predict(t);
     if (!bar) continue;
     const RefState r = plan.sample(t);
-    // The attitude the reference asks for, tilted into the wind by the drag (set_wind) as the
-    // vehicle flies it: the disc's upwind edge rises by its radius x sin(tilt) (6 cm at 6 m/s).
-    const Mat3 R = attitude_for(r.a_mps2 - drag_at(r.v_mps) - gravity_ned(), r.yaw_rad);
+    // The attitude the reference asks for, tilted into the wind (set_wind) as the vehicle holds
+    // the terminal rise: the disc's upwind edge rises by its radius x sin(tilt) (6 cm at 6 m/s),
+    // and the terminal CoM target was placed with that tilt (with a level disc here that target
+    // failed the keep-out and a 5 m/s wind kept the stack observing). Only the wind's part of the
+    // drag at the rise's velocity, throughout: the drag of the follower's own airspeed, which
+    // helps a hard braking at speed, is not counted on (counted, the keep-out let 4 s
+    // interceptions of a 2-3 m/s bar through in calm air, and the follower's tracking turned
+    // them into prop strikes: bench envelope 79/96 docked but 10 strikes instead of 5).
+    const Mat3 R = attitude_for(r.a_mps2 - d_keep - gravity_ned(), r.yaw_rad);
     const BodyClearance c = body_bar_clearances(r.p_m, R, bar->p_m, axis, cfg_.body, cfg_.gate);
     best.disc_m = std::min(best.disc_m, c.disc_m);
     best.gate_m = std::min(best.gate_m, c.gate_m);

@@ -245,10 +245,12 @@ class Planner {
   // moves the gate (above the CoM) upwind by |r_gate| sin(tilt): 3.6 cm at 6 m/s with
   // r_gate 0.14 m. The terminal attitude that maps the bar point to the CoM target then
   // includes the drag at the rise's velocity, and the body keep-out (min_keepout) tilts the
-  // rotor disc by the drag at each sample's velocity. Zero (the default): as without wind.
+  // rotor disc by the wind's part of that drag. Zero (the default): as without wind.
   void set_wind(const Vec3& wind_mps, double rotor_drag_per_s, double body_drag_per_m);
   // The follower's drag acceleration at velocity v in the wind set above (zero without wind).
   Vec3 drag_at(const Vec3& v_mps) const;
+  // The same drag in calm air (the part of drag_at that is the follower's own airspeed).
+  Vec3 drag_calm(const Vec3& v_mps) const;
 
   // Pure: builds and checks a plan to the bar at tf, without adopting it.
   Expected<Plan, PlanError> build_approach(airdock::micros_t now_us, airdock::micros_t tf_us,
