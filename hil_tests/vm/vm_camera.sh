@@ -109,6 +109,9 @@ EOC
   # at most ~5 s unplugged at 100 ms a retry: about 50; a spinning thread would count millions.
   [ -n "$fails" ] && [ "$fails" -ge 1 ] && [ "$fails" -le 100 ] ||
     { echo "AIRDOCK_VM grab failures '${fails}' (want 1..100)"; st=1; }
+  # ... and the operator was told while it happened, not only in the end report.
+  grep -q '^\[[0-9.]*\] camera: [0-9]* grabs failed so far (device /dev/video2)' unplug.txt ||
+    { echo "AIRDOCK_VM no in-flight warning of the failing camera"; st=1; }
   case_result VmCamera.DockOnboardV4l2Unplugged $st
   cd / || exit 1
 fi

@@ -557,6 +557,8 @@ int main(int argc, char** argv) {
   int rc = 0;
   std::array<std::uint8_t, 4096> buf{};
   micros_t next_bench_us = t0;
+  std::uint64_t grab_failures_seen = 0;
+  micros_t next_grab_warning_us = 0;
   bool docked = false;
   core::MissionPhase last_phase = core::MissionPhase::kPreflight;
   // Preflight report: each check printed when it changes, and once when the mission leaves
@@ -645,6 +647,17 @@ int main(int argc, char** argv) {
         feed_tag(
             std::vector<std::uint8_t>(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(*n)));
       }
+    }
+    // A camera that stops delivering (unplugged, driver error): told at once, then every 5 s
+    // while it lasts; the stack's tag timeout handles the mission side.
+    if (const std::uint64_t gf = camera.grab_failures(); gf > grab_failures_seen) {
+      if (now_us() >= next_grab_warning_us) {
+        std::printf("[%.3f] camera: %llu grabs failed so far (device %s)\n",
+                    to_seconds(now_us() - t0), static_cast<unsigned long long>(gf),
+                    cfg->camera_device.c_str());
+        next_grab_warning_us = now_us() + 5'000'000;
+      }
+      grab_failures_seen = gf;
     }
     for (auto& [t_rx, rec] : camera.drain_frames())
       (void)log->write(app::RecordKind::CameraFrame, t_rx, rec);
