@@ -5,6 +5,20 @@
 # Only the boot is skipped (exit 77) and only when qemu cannot start.
 # A second boot, `vm_camera_boot`, runs the camera cases against the vivid V4L2 driver (below).
 
+# One boot (fixture test NAME, resource lock airdock_vm: never two VMs at once) and a ctest entry
+# per case, read from the boot's console log.
+function(airdock_vm_boot name fixture out_dir test_timeout)
+  cmake_parse_arguments(B "" "" "CASES;RUN_ARGS" ${ARGN})
+  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm_run.sh --out ${out_dir} ${B_RUN_ARGS})
+  set_tests_properties(${name} PROPERTIES LABELS vm TIMEOUT ${test_timeout} SKIP_RETURN_CODE 77
+                       FIXTURES_SETUP ${fixture} RESOURCE_LOCK airdock_vm)
+  foreach(c IN LISTS B_CASES)
+    add_test(NAME vm.${c} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm_case.sh ${out_dir}/console.log ${c})
+    set_tests_properties(vm.${c} PROPERTIES LABELS vm TIMEOUT 10 SKIP_RETURN_CODE 77
+                         FIXTURES_REQUIRED ${fixture})
+  endforeach()
+endfunction()
+
 # The camera VM: its own boot, so the CAN boot neither loads the video modules nor carries
 # OpenCV's ~270 MB of libraries. io_camera_test's CameraV4l2.* cases against vivid's /dev/video0,
 # and dock_onboard with camera.source v4l2 (when it is built with V4L2) against fake_autopilot.
@@ -35,17 +49,9 @@ if(TARGET io_camera_test)
   endif()
   # Uncompressed initramfs (gunzip of ~290 MB under TCG is slower than reading it), 2 GB for it
   # and the ASan build's binaries.
-  add_test(NAME vm_camera_boot
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm_run.sh --out ${cam_dir}
-                   --script ${CMAKE_CURRENT_SOURCE_DIR}/vm_camera.sh --video --compress none
-                   --mem 2048 --timeout 240 ${cam_args})
-  set_tests_properties(vm_camera_boot PROPERTIES LABELS vm TIMEOUT 300 SKIP_RETURN_CODE 77
-                       FIXTURES_SETUP airdock_vm_camera RESOURCE_LOCK airdock_vm)
-  foreach(c IN LISTS cam_cases)
-    add_test(NAME vm.${c} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm_case.sh ${cam_dir}/console.log ${c})
-    set_tests_properties(vm.${c} PROPERTIES LABELS vm TIMEOUT 10 SKIP_RETURN_CODE 77
-                         FIXTURES_REQUIRED airdock_vm_camera)
-  endforeach()
+  airdock_vm_boot(vm_camera_boot airdock_vm_camera ${cam_dir} 300 CASES ${cam_cases}
+                  RUN_ARGS --script ${CMAKE_CURRENT_SOURCE_DIR}/vm_camera.sh --video
+                           --compress none --mem 2048 --timeout 240 ${cam_args})
 endif()
 
 find_program(AIRDOCK_CANSEND cansend)
@@ -77,13 +83,5 @@ set(bin_args "")
 foreach(b IN LISTS bins)
   list(APPEND bin_args --bin ${b})
 endforeach()
-add_test(NAME vm_boot
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm_run.sh --out ${run_dir}
-                 --script ${CMAKE_CURRENT_SOURCE_DIR}/vm_batch.sh --timeout 100 ${bin_args})
-set_tests_properties(vm_boot PROPERTIES LABELS vm TIMEOUT 150 SKIP_RETURN_CODE 77
-                     FIXTURES_SETUP airdock_vm RESOURCE_LOCK airdock_vm)
-foreach(c IN LISTS cases)
-  add_test(NAME vm.${c} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm_case.sh ${run_dir}/console.log ${c})
-  set_tests_properties(vm.${c} PROPERTIES LABELS vm TIMEOUT 10 SKIP_RETURN_CODE 77
-                       FIXTURES_REQUIRED airdock_vm)
-endforeach()
+airdock_vm_boot(vm_boot airdock_vm ${run_dir} 150 CASES ${cases}
+                RUN_ARGS --script ${CMAKE_CURRENT_SOURCE_DIR}/vm_batch.sh --timeout 100 ${bin_args})
