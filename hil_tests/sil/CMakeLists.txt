@@ -31,5 +31,6 @@ if(AIRDOCK_TESTS)
                    $<TARGET_FILE:dock_onboard> $<TARGET_FILE:dock_replay>
                    ${CMAKE_CURRENT_SOURCE_DIR}/../bench/scenarios/tests/stationary.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/sil-realtime)
-  set_tests_properties(sil_camera_realtime PROPERTIES LABELS "bench" TIMEOUT 60 RUN_SERIAL TRUE)
+  set_tests_properties(sil_camera_realtime PROPERTIES LABELS "bench" TIMEOUT 60 RUN_SERIAL TRUE
+                       SKIP_RETURN_CODE 77)
 endif()

@@ -15,6 +15,11 @@
 set -u
 BENCH=$1 ONBOARD=$2 REPLAY=$3 SCENARIO=$4 WORK=$5
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
+# Two frames of socket buffer (dock_onboard raises it past net.core.rmem_max only as root).
+if [ "$(id -u)" != 0 ] && [ "$(cat /proc/sys/net/core/rmem_max 2>/dev/null || echo 0)" -lt 614400 ]; then
+  echo "SKIP: not root and net.core.rmem_max < 614400: no frame stream here"
+  exit 77
+fi
 "$BENCH" serve "$SCENARIO" --base-port 24820 --realtime --write-config onboard.yaml \
   --config-only || { echo "FAIL: dock_bench serve wrote no config"; exit 1; }
 grep -q "clock: realtime" onboard.yaml || { echo "FAIL: the config is not real time"; exit 1; }
