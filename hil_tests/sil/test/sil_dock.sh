@@ -17,6 +17,7 @@
 # Release stage's check; memory errors are this one's).
 # usage: sil_dock.sh <dock_bench> <dock_onboard> <dock_replay> <scenario.yaml> <workdir> [full|quick]
 set -u
+HERE=$(cd "$(dirname "$0")" && pwd)
 BENCH=$1 ONBOARD=$2 REPLAY=$3 SCENARIO=$4 WORK=$5 MODE=${6:-full}
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
 
@@ -76,8 +77,10 @@ run() {  # run <dir> <rendered|geometric> [extra serve options]
 # net.core.rmem_max only as root). Where that cannot be had, the runs fall back to the corners,
 # loudly: dock_onboard itself exits 3 there, as it must on a vehicle.
 CAMERA=rendered
-if [ "$(id -u)" != 0 ] && [ "$(cat /proc/sys/net/core/rmem_max 2>/dev/null || echo 0)" -lt 614400 ]; then
-  echo "NOTE: not root and net.core.rmem_max < 614400: the frame stream cannot be tested here;"
+# shellcheck source=frame_stream_env.sh
+. "$HERE/frame_stream_env.sh"
+if ! frame_stream_possible; then
+  echo "NOTE: not root and net.core.rmem_max < $FRAME_STREAM_BUFFER_BYTES: the frame stream cannot be tested here;"
   echo "NOTE: the rendered runs fly the geometric camera (sysctl -w net.core.rmem_max=4194304)"
   CAMERA=geometric
 fi

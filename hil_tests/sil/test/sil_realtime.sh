@@ -13,11 +13,14 @@
 # reproduce the run's outputs from the log.
 # usage: sil_realtime.sh <dock_bench> <dock_onboard> <dock_replay> <scenario.yaml> <workdir>
 set -u
+HERE=$(cd "$(dirname "$0")" && pwd)
 BENCH=$1 ONBOARD=$2 REPLAY=$3 SCENARIO=$4 WORK=$5
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
 # Two frames of socket buffer (dock_onboard raises it past net.core.rmem_max only as root).
-if [ "$(id -u)" != 0 ] && [ "$(cat /proc/sys/net/core/rmem_max 2>/dev/null || echo 0)" -lt 614400 ]; then
-  echo "SKIP: not root and net.core.rmem_max < 614400: no frame stream here"
+# shellcheck source=frame_stream_env.sh
+. "$HERE/frame_stream_env.sh"
+if ! frame_stream_possible; then
+  echo "SKIP: not root and net.core.rmem_max < $FRAME_STREAM_BUFFER_BYTES: no frame stream here"
   exit 77
 fi
 "$BENCH" serve "$SCENARIO" --base-port 24820 --realtime --write-config onboard.yaml \
