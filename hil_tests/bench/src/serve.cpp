@@ -43,7 +43,7 @@ void on_signal(int) {
 constexpr double kDeg = 180.0 / std::numbers::pi;
 // GPS time of week at sim t = 0 (an arbitrary epoch, well inside the week).
 constexpr std::int64_t kTow0Ms = 345'600'000;
-constexpr std::uint32_t kPx4Posctl = 3, kPx4Offboard = 6;
+constexpr std::uint32_t kPx4Posctl = 3, kPx4Offboard = io::autopilot::kPx4MainModeOffboard;
 constexpr micros_t kOffboardLossUs = 500'000;  // PX4 COM_OF_LOSS_T
 constexpr std::uint8_t kGcsSysid = 255;
 
@@ -423,22 +423,22 @@ int serve(const ServeOptions& o) {
                       to_seconds(now), a.command, fr.sysid, fr.compid, a.result);
       } else if (fr.msgid == mav::CommandLong::kId) {
         const auto c = mav::decode<mav::CommandLong>(fr).value();
-        std::uint8_t result = 3;  // UNSUPPORTED
+        std::uint8_t result = io::autopilot::kMavResultUnsupported;
         if (c.command == io::autopilot::kCmdDoSetMode) {
           const auto mode = static_cast<std::uint32_t>(c.param[1]);
           const bool streaming =
               first_sp >= 0 && now - last_sp < kOffboardLossUs && now - first_sp >= kOffboardLossUs;
           if (mode == kPx4Offboard && !streaming) {
-            result = 4;  // FAILED: PX4 needs the setpoint stream first
+            result = io::autopilot::kMavResultFailed;  // PX4 needs the setpoint stream first
           } else {
             if (mode != kPx4Offboard) hold = w.truth().follower.p_ned;
             main_mode = mode;
-            result = 0;
+            result = io::autopilot::kMavResultAccepted;
           }
           next_hb = now;
-        } else if (c.command == 400) {  // MAV_CMD_COMPONENT_ARM_DISARM
+        } else if (c.command == io::autopilot::kCmdComponentArmDisarm) {
           armed = c.param[0] > 0.5f;
-          result = 0;
+          result = io::autopilot::kMavResultAccepted;
           next_hb = now;
         }
         send(mav::CommandAck{c.command, result, 0, 0, fr.sysid, fr.compid});
@@ -590,7 +590,7 @@ int serve(const ServeOptions& o) {
         mav::CommandLong c;
         c.target_system = 1;
         c.target_component = io::autopilot::kCompIdOnboardComputer;
-        c.command = 300;
+        c.command = io::autopilot::kCmdMissionStart;
         if ((*ap)->write({frame.data(), gcs.encode(c, frame)})) count(SimChannel::Autopilot);
       } else {
         static constexpr char kStart[] = "start\n";

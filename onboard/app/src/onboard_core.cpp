@@ -271,13 +271,13 @@ void OnboardCore::on_command_long(const mav::Frame& f, micros_t t) {
       (c->target_component != cfg_.own_compid && c->target_component != 0))
     return;
   ++n_.mavlink_commands;
-  std::uint8_t result = kMavResultUnsupported;
-  if (c->command == kCmdMissionStart) {
+  std::uint8_t result = ap::kMavResultUnsupported;
+  if (c->command == ap::kCmdMissionStart) {
     on_command("start", t);
-    result = kMavResultAccepted;
-  } else if (c->command == kCmdDoGoAround) {
+    result = ap::kMavResultAccepted;
+  } else if (c->command == ap::kCmdDoGoAround) {
     on_command("abort", t);
-    result = kMavResultAccepted;
+    result = ap::kMavResultAccepted;
   } else {
     messages_.push_back({kSeverityWarning, "ground station: command " + std::to_string(c->command) +
                                                " not supported (start 300, abort 191)"});

@@ -97,8 +97,6 @@ class OnboardCore {
   // MAV_SEVERITY; kSeverityEcho: the autopilot's own text, shown but not sent back.
   static constexpr std::uint8_t kSeverityCritical = 2, kSeverityError = 3, kSeverityWarning = 4,
                                 kSeverityNotice = 5, kSeverityInfo = 6, kSeverityEcho = 0xFF;
-  static constexpr std::uint16_t kCmdMissionStart = 300, kCmdDoGoAround = 191;
-  static constexpr std::uint8_t kMavResultAccepted = 0, kMavResultUnsupported = 3;
   struct Message {
     std::uint8_t severity;
     std::string text;
