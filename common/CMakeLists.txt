@@ -26,6 +26,8 @@ if(AIRDOCK_TESTS)
   airdock_gtest(common_params_test LABEL common SOURCES tests/params_test.cpp LIBS airdock_common)
   airdock_gtest(common_link_test LABEL common SOURCES tests/link_test.cpp LIBS airdock_common)
   airdock_gtest(common_clock_test LABEL common SOURCES tests/clock_test.cpp LIBS airdock_common)
+  airdock_gtest(common_le_bytes_test LABEL common SOURCES tests/le_bytes_test.cpp
+                LIBS airdock_common)
   if(NOT CMAKE_CROSSCOMPILING)
     # The DBC in the tree is exactly what the tool generates from the header.
     add_test(NAME common_dbc_matches_header

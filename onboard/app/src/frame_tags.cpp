@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "airdock/app/frame_tags.hpp"
 
+#include "airdock/le_bytes.hpp"
+
 namespace airdock::app {
 
 std::vector<std::uint8_t> encode_frame_record(const perception::ImageView& image,
@@ -8,12 +10,9 @@ std::vector<std::uint8_t> encode_frame_record(const perception::ImageView& image
   std::vector<std::uint8_t> b;
   const auto w = static_cast<std::size_t>(image.width), h = static_cast<std::size_t>(image.height);
   b.reserve(kFrameRecordHeader + w * h);
-  for (int i = 0; i < 8; ++i)
-    b.push_back(static_cast<std::uint8_t>(static_cast<std::uint64_t>(t_capture_us) >> (8 * i)));
-  for (const int v : {image.width, image.height}) {
-    b.push_back(static_cast<std::uint8_t>(v & 0xFF));
-    b.push_back(static_cast<std::uint8_t>((v >> 8) & 0xFF));
-  }
+  le::put(b, static_cast<std::uint64_t>(t_capture_us), 8);
+  le::put(b, static_cast<std::uint64_t>(image.width), 2);
+  le::put(b, static_cast<std::uint64_t>(image.height), 2);
   for (std::size_t r = 0; r < h; ++r) {
     const std::uint8_t* row = image.data + r * static_cast<std::size_t>(image.stride_bytes);
     b.insert(b.end(), row, row + w);
@@ -23,14 +22,12 @@ std::vector<std::uint8_t> encode_frame_record(const perception::ImageView& image
 
 std::optional<FrameRecord> decode_frame_record(std::span<const std::uint8_t> b) {
   if (b.size() < kFrameRecordHeader) return std::nullopt;
-  std::uint64_t t = 0;
-  for (int i = 7; i >= 0; --i) t = (t << 8) | b[static_cast<std::size_t>(i)];
-  const int w = b[8] | (b[9] << 8), h = b[10] | (b[11] << 8);
+  const auto w = static_cast<int>(le::get(b, 8, 2)), h = static_cast<int>(le::get(b, 10, 2));
   if (w == 0 || h == 0 ||
       b.size() != kFrameRecordHeader + static_cast<std::size_t>(w) * static_cast<std::size_t>(h))
     return std::nullopt;
   FrameRecord f;
-  f.t_capture_us = static_cast<micros_t>(t);
+  f.t_capture_us = static_cast<micros_t>(le::get(b, 0, 8));
   f.image = {b.data() + kFrameRecordHeader, w, h, w};
   return f;
 }

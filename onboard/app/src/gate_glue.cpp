@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "airdock/app/gate_glue.hpp"
 
+#include "airdock/le_bytes.hpp"
+
 namespace airdock::app {
 
 void encode_can_frames(std::span<const gatecan::CanFrame> frames, std::vector<std::uint8_t>& out) {
   for (const auto& f : frames) {
-    for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(f.id >> (8 * i)));
+    le::put(out, f.id, 4);
     out.push_back(f.dlc);
     out.insert(out.end(), f.data, f.data + 8);
   }
@@ -17,9 +19,7 @@ std::size_t decode_can_frames(std::span<const std::uint8_t> in,
   std::size_t i = 0;
   for (; i + kCanRecordLen <= in.size(); i += kCanRecordLen) {
     gatecan::CanFrame f;
-    f.id = static_cast<std::uint32_t>(in[i]) | static_cast<std::uint32_t>(in[i + 1]) << 8 |
-           static_cast<std::uint32_t>(in[i + 2]) << 16 |
-           static_cast<std::uint32_t>(in[i + 3]) << 24;
+    f.id = static_cast<std::uint32_t>(le::get(in, i, 4));
     f.dlc = in[i + 4];
     if (f.dlc > 8) {
       ++bad;

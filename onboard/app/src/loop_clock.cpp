@@ -5,6 +5,8 @@
 
 #include <cerrno>
 
+#include "airdock/le_bytes.hpp"
+
 namespace airdock::app {
 
 micros_t monotonic_us() {
@@ -26,14 +28,6 @@ namespace {
 constexpr std::array<std::uint8_t, 4> kTickMagic{'A', 'D', 'S', 'T'};
 constexpr std::array<std::uint8_t, 4> kAckMagic{'A', 'D', 'S', 'A'};
 
-void put(std::vector<std::uint8_t>& b, std::uint64_t v, int bytes) {
-  for (int i = 0; i < bytes; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-std::uint64_t get(std::span<const std::uint8_t> b, std::size_t at, int bytes) {
-  std::uint64_t v = 0;
-  for (int i = bytes - 1; i >= 0; --i) v = v << 8 | b[at + static_cast<std::size_t>(i)];
-  return v;
-}
 bool magic_ok(std::span<const std::uint8_t> b, const std::array<std::uint8_t, 4>& m) {
   return b[0] == m[0] && b[1] == m[1] && b[2] == m[2] && b[3] == m[3];
 }
@@ -41,36 +35,36 @@ bool magic_ok(std::span<const std::uint8_t> b, const std::array<std::uint8_t, 4>
 
 std::vector<std::uint8_t> encode(const SimTick& m) {
   std::vector<std::uint8_t> b(kTickMagic.begin(), kTickMagic.end());
-  put(b, static_cast<std::uint64_t>(m.t_us), 8);
-  for (std::uint32_t n : m.sent) put(b, n, 4);
+  le::put(b, static_cast<std::uint64_t>(m.t_us), 8);
+  for (std::uint32_t n : m.sent) le::put(b, n, 4);
   return b;
 }
 
 std::vector<std::uint8_t> encode(const SimAck& m) {
   std::vector<std::uint8_t> b(kAckMagic.begin(), kAckMagic.end());
-  put(b, static_cast<std::uint64_t>(m.t_us), 8);
-  put(b, static_cast<std::uint64_t>(m.wake_us), 8);
-  put(b, m.to_autopilot, 4);
-  put(b, m.to_gate, 4);
+  le::put(b, static_cast<std::uint64_t>(m.t_us), 8);
+  le::put(b, static_cast<std::uint64_t>(m.wake_us), 8);
+  le::put(b, m.to_autopilot, 4);
+  le::put(b, m.to_gate, 4);
   return b;
 }
 
 std::optional<SimTick> decode_sim_tick(std::span<const std::uint8_t> b) {
   if (b.size() != kSimTickLen || !magic_ok(b, kTickMagic)) return std::nullopt;
   SimTick m;
-  m.t_us = static_cast<micros_t>(get(b, 4, 8));
+  m.t_us = static_cast<micros_t>(le::get(b, 4, 8));
   for (std::size_t i = 0; i < kSimChannels; ++i)
-    m.sent[i] = static_cast<std::uint32_t>(get(b, 12 + 4 * i, 4));
+    m.sent[i] = static_cast<std::uint32_t>(le::get(b, 12 + 4 * i, 4));
   return m;
 }
 
 std::optional<SimAck> decode_sim_ack(std::span<const std::uint8_t> b) {
   if (b.size() != kSimAckLen || !magic_ok(b, kAckMagic)) return std::nullopt;
   SimAck m;
-  m.t_us = static_cast<micros_t>(get(b, 4, 8));
-  m.wake_us = static_cast<micros_t>(get(b, 12, 8));
-  m.to_autopilot = static_cast<std::uint32_t>(get(b, 20, 4));
-  m.to_gate = static_cast<std::uint32_t>(get(b, 24, 4));
+  m.t_us = static_cast<micros_t>(le::get(b, 4, 8));
+  m.wake_us = static_cast<micros_t>(le::get(b, 12, 8));
+  m.to_autopilot = static_cast<std::uint32_t>(le::get(b, 20, 4));
+  m.to_gate = static_cast<std::uint32_t>(le::get(b, 24, 4));
   return m;
 }
 

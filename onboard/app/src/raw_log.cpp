@@ -3,6 +3,8 @@
 
 #include <cstring>
 
+#include "airdock/le_bytes.hpp"
+
 namespace airdock::app {
 
 const char* to_string(RecordKind k) {
@@ -78,10 +80,9 @@ Expected<void, LogError> LogWriter::write(RecordKind kind, micros_t t_us,
   if (data.size() > kMaxRecordLen) return unexpected(LogError::TooLong);
   std::uint8_t h[13];
   h[0] = static_cast<std::uint8_t>(kind);
-  const auto t = static_cast<std::uint64_t>(t_us);
-  for (int i = 0; i < 8; ++i) h[1 + i] = static_cast<std::uint8_t>(t >> (8 * i));
+  le::put(h, 1, static_cast<std::uint64_t>(t_us), 8);
   const auto n = static_cast<std::uint32_t>(data.size());
-  for (int i = 0; i < 4; ++i) h[9 + i] = static_cast<std::uint8_t>(n >> (8 * i));
+  le::put(h, 9, n, 4);
   if (std::fwrite(h, 1, sizeof h, f_) != sizeof h ||
       (n != 0 && std::fwrite(data.data(), 1, n, f_) != n))
     return unexpected(LogError::WriteFailed);
@@ -125,11 +126,8 @@ std::optional<Expected<Record, LogError>> LogReader::next() {
   if (h[0] == 0 || h[0] > static_cast<std::uint8_t>(RecordKind::kMax))
     return Expected<Record, LogError>(unexpected(LogError::BadKind));
   r.kind = static_cast<RecordKind>(h[0]);
-  std::uint64_t t = 0;
-  for (int i = 7; i >= 0; --i) t = (t << 8) | h[1 + i];
-  r.t_us = static_cast<micros_t>(t);
-  std::uint32_t n = 0;
-  for (int i = 3; i >= 0; --i) n = (n << 8) | h[9 + i];
+  r.t_us = static_cast<micros_t>(le::get(h, 1, 8));
+  const auto n = static_cast<std::uint32_t>(le::get(h, 9, 4));
   if (n > kMaxRecordLen) return Expected<Record, LogError>(unexpected(LogError::TooLong));
   r.data.resize(n);
   if (n != 0 && std::fread(r.data.data(), 1, n, f_) != n)

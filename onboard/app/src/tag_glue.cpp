@@ -4,29 +4,20 @@
 #include <algorithm>
 #include <cstring>
 
-namespace airdock::app {
+#include "airdock/le_bytes.hpp"
 
-namespace {
-void put64(std::vector<std::uint8_t>& b, std::uint64_t v) {
-  for (int i = 0; i < 8; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-std::uint64_t get64(std::span<const std::uint8_t> b, std::size_t at) {
-  std::uint64_t v = 0;
-  for (int i = 7; i >= 0; --i) v = v << 8 | b[at + static_cast<std::size_t>(i)];
-  return v;
-}
-}  // namespace
+namespace airdock::app {
 
 std::vector<std::uint8_t> encode_tag(const TagObservation& o) {
   std::vector<std::uint8_t> b;
   b.reserve(kTagRecordLen);
-  put64(b, static_cast<std::uint64_t>(o.t_capture_us));
+  le::put(b, static_cast<std::uint64_t>(o.t_capture_us), 8);
   for (const auto& c : o.corners_px) {
     for (int k = 0; k < 2; ++k) {
       std::uint64_t u;
       const double v = c[k];
       std::memcpy(&u, &v, 8);
-      put64(b, u);
+      le::put(b, u, 8);
     }
   }
   return b;
@@ -35,10 +26,10 @@ std::vector<std::uint8_t> encode_tag(const TagObservation& o) {
 std::optional<TagObservation> decode_tag(std::span<const std::uint8_t> b) {
   if (b.size() != kTagRecordLen) return std::nullopt;
   TagObservation o;
-  o.t_capture_us = static_cast<micros_t>(get64(b, 0));
+  o.t_capture_us = static_cast<micros_t>(le::get(b, 0, 8));
   for (std::size_t i = 0; i < 4; ++i) {
     for (std::size_t k = 0; k < 2; ++k) {
-      const std::uint64_t u = get64(b, 8 + 16 * i + 8 * k);
+      const std::uint64_t u = le::get(b, 8 + 16 * i + 8 * k, 8);
       double v;
       std::memcpy(&v, &u, 8);
       if (!std::isfinite(v)) return std::nullopt;

@@ -4,22 +4,14 @@
 #include <algorithm>
 #include <cstring>
 
+#include "airdock/le_bytes.hpp"
+
 namespace airdock::io::frames {
 
 namespace {
 
 constexpr std::array<std::uint8_t, 4> kMagic{'A', 'D', 'F', 'R'};
 
-std::uint16_t get16(std::span<const std::uint8_t> b, std::size_t o) {
-  return static_cast<std::uint16_t>(b[o] | (b[o + 1] << 8));
-}
-std::uint32_t get32(std::span<const std::uint8_t> b, std::size_t o) {
-  return static_cast<std::uint32_t>(b[o]) | static_cast<std::uint32_t>(b[o + 1]) << 8 |
-         static_cast<std::uint32_t>(b[o + 2]) << 16 | static_cast<std::uint32_t>(b[o + 3]) << 24;
-}
-void put(std::vector<std::uint8_t>& b, std::uint64_t v, int bytes) {
-  for (int i = 0; i < bytes; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
 std::size_t payload_len(std::size_t frame_bytes, std::size_t chunk) {
   const std::size_t begin = chunk * kChunkPayload;
   return std::min(kChunkPayload, frame_bytes - begin);
@@ -76,15 +68,15 @@ std::vector<std::vector<std::uint8_t>> encode_frame(std::span<const std::uint8_t
     const std::size_t len = payload_len(n, k);
     d.reserve(kHeaderLen + len);
     d.insert(d.end(), kMagic.begin(), kMagic.end());
-    put(d, kVersion, 1);
-    put(d, kFormatGray8, 1);
-    put(d, k, 2);
-    put(d, chunks, 2);
-    put(d, width, 2);
-    put(d, height, 2);
-    put(d, 0, 2);
-    put(d, frame_seq, 4);
-    put(d, static_cast<std::uint64_t>(t_capture_us), 8);
+    le::put(d, kVersion, 1);
+    le::put(d, kFormatGray8, 1);
+    le::put(d, k, 2);
+    le::put(d, chunks, 2);
+    le::put(d, width, 2);
+    le::put(d, height, 2);
+    le::put(d, 0, 2);
+    le::put(d, frame_seq, 4);
+    le::put(d, static_cast<std::uint64_t>(t_capture_us), 8);
     const auto first = image.begin() + static_cast<std::ptrdiff_t>(k * kChunkPayload);
     d.insert(d.end(), first, first + static_cast<std::ptrdiff_t>(len));
     out.push_back(std::move(d));
@@ -99,14 +91,13 @@ Expected<FrameHeader, FrameWireError> decode_header(std::span<const std::uint8_t
   if (b[4] != kVersion) return unexpected(FrameWireError::BadVersion);
   if (b[5] != kFormatGray8) return unexpected(FrameWireError::BadFormat);
   FrameHeader h;
-  h.chunk = get16(b, 6);
-  h.chunks = get16(b, 8);
-  h.width = get16(b, 10);
-  h.height = get16(b, 12);
-  const std::uint16_t reserved = get16(b, 14);
-  h.frame_seq = get32(b, 16);
-  h.t_capture_us = static_cast<micros_t>(static_cast<std::uint64_t>(get32(b, 20)) |
-                                         static_cast<std::uint64_t>(get32(b, 24)) << 32);
+  h.chunk = static_cast<std::uint16_t>(le::get(b, 6, 2));
+  h.chunks = static_cast<std::uint16_t>(le::get(b, 8, 2));
+  h.width = static_cast<std::uint16_t>(le::get(b, 10, 2));
+  h.height = static_cast<std::uint16_t>(le::get(b, 12, 2));
+  const auto reserved = le::get(b, 14, 2);
+  h.frame_seq = static_cast<std::uint32_t>(le::get(b, 16, 4));
+  h.t_capture_us = static_cast<micros_t>(le::get(b, 20, 8));
   if (h.width == 0 || h.height == 0 || h.width > kMaxWidth || h.height > kMaxHeight ||
       reserved != 0)
     return unexpected(FrameWireError::BadGeometry);
