@@ -38,7 +38,7 @@ MESSAGES = [
                                     ("loop_max_us", 6, 0, 16, False, None)]),
     ("GateCounters", 0x110, 7, 0x4110, [("index", 2, 0, 8, False, range(0, 16)),
                                         ("value", 3, 0, 32, False, None)]),
-    ("GateInfo", 0x120, 8, 0x4120, [("page", 2, 0, 8, False, range(0, 5)),
+    ("GateInfo", 0x120, 8, 0x4120, [("page", 2, 0, 8, False, range(0, 6)),
                                     ("value", 3, 0, 32, False, None),
                                     ("extra", 7, 0, 8, False, None)]),
     ("BenchLoadCell", 0x140, 8, 0x4140, [("raw_counts", 2, 0, 32, True, None),

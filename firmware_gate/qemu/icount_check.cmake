@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # Runs the QEMU image in counting mode, keeps its report in OUT, and fails when the worst
 # control-loop step (gate::step or GateNode::iterate) needs LIMIT instructions or more.
-execute_process(COMMAND timeout 120 ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+execute_process(COMMAND timeout 300 ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
 file(WRITE ${OUT} "${out}")
 message("${out}")
 if(NOT rc EQUAL 0)

@@ -44,11 +44,12 @@ if(AIRDOCK_TESTS)
   find_program(AIRDOCK_QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
   add_test(NAME gate_flight_boots_in_qemu
            COMMAND ${CMAKE_COMMAND} -DQEMU=${AIRDOCK_QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:gate_flight>
-                   -DSECONDS=3 -DHSE_BOUND=500000 -DSHORT_BOUND=50000
+                   -DMIN_KICKS=200 -DSAFETY_S=300 -DHSE_BOUND=500000 -DSHORT_BOUND=50000
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/flight_smoke.cmake)
-  set_tests_properties(gate_flight_boots_in_qemu PROPERTIES LABELS gate-qemu TIMEOUT 60)
+  # TIMEOUT: a safety net above the script's own (SAFETY_S), never the verdict.
+  set_tests_properties(gate_flight_boots_in_qemu PROPERTIES LABELS gate-qemu TIMEOUT 400)
   add_test(NAME gate_image_check
-           COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM}
+           COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM} -DOBJDUMP=${CMAKE_OBJDUMP}
                    -DIMAGES=$<TARGET_FILE:gate_flight>,$<TARGET_FILE:gate_bench>
                    -DSU_DIR=${PROJECT_BINARY_DIR}/firmware_gate -DBIN_DIR=${PROJECT_BINARY_DIR}
                    -DSTACK_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/stack_depth.py -DSTACK_RESERVED=2048 -DOUT=${CMAKE_BINARY_DIR}/gate_image.txt

@@ -33,6 +33,17 @@ SECTIONS
     . = ALIGN(4);
   } > FLASH
   .ARM.exidx : { *(.ARM.exidx* .gnu.linkonce.armexidx.*) } > FLASH
+  /* Code that must run while the flash is busy (the sector erase wait, stm32/flash.hpp): stored
+   * in flash, copied to SRAM by Reset_Handler before anything else runs. */
+  _siramfunc = LOADADDR(.ramfunc);
+  .ramfunc :
+  {
+    . = ALIGN(4);
+    _sramfunc = .;
+    *(.ramfunc .ramfunc.*)
+    . = ALIGN(4);
+    _eramfunc = .;
+  } > RAM AT > FLASH
   _sidata = LOADADDR(.data);
   .data :
   {
@@ -58,7 +69,8 @@ SECTIONS
   /DISCARD/ : { *(.ARM.attributes) }
 }
 
-_flash_used = SIZEOF(.isr_vector) + SIZEOF(.text) + SIZEOF(.ARM.exidx) + SIZEOF(.data);
+_flash_used = SIZEOF(.isr_vector) + SIZEOF(.text) + SIZEOF(.ARM.exidx) + SIZEOF(.ramfunc) +
+              SIZEOF(.data);
 _ram_used = _estack - ORIGIN(RAM);
 ASSERT(_flash_used <= _flash_budget,
        "airdock: image exceeds its flash budget")

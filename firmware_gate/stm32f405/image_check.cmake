@@ -1,6 +1,8 @@
 # SPDX-License-Identifier: MIT
-# Checks the gate images: flash (text + data) <= 32 KiB, RAM (data + bss + stack) <= 8 KiB,
-# no heap symbols, and lists the largest -fstack-usage frames. Writes the report to OUT.
+# Checks the gate images: flash (text + ramfunc + data) <= 32 KiB, RAM (ramfunc + data + bss +
+# stack) <= 8 KiB, no heap symbols; that .ramfunc (the flash erase wait, which runs while every
+# flash fetch stalls) holds code and branches nowhere outside itself (no call, no tail call into
+# flash); and lists the largest -fstack-usage frames. Writes the report to OUT.
 set(report "")
 string(REPLACE "," ";" IMAGES "${IMAGES}")
 foreach(img IN LISTS IMAGES)
@@ -10,12 +12,12 @@ foreach(img IN LISTS IMAGES)
   endif()
   set(flash 0)
   set(ram 0)
-  foreach(sec isr_vector text ARM.exidx data)
+  foreach(sec isr_vector text ARM.exidx ramfunc data)
     if(sz MATCHES "\n\\.${sec} +([0-9]+)")
       math(EXPR flash "${flash} + ${CMAKE_MATCH_1}")
     endif()
   endforeach()
-  foreach(sec data bss stack)
+  foreach(sec ramfunc data bss stack)
     if(sz MATCHES "\n\\.${sec} +([0-9]+)")
       math(EXPR ram "${ram} + ${CMAKE_MATCH_1}")
     endif()
@@ -32,6 +34,24 @@ foreach(img IN LISTS IMAGES)
     endif()
   endforeach()
   string(APPEND report "${name}: no heap symbols (malloc/free/new/delete/_sbrk)\n")
+  execute_process(COMMAND ${OBJDUMP} -d -j .ramfunc ${img} OUTPUT_VARIABLE dis RESULT_VARIABLE rc)
+  string(REGEX MATCHALL "\n2000[0-9a-f]+:" ram_lines "${dis}")
+  list(LENGTH ram_lines n_ram)
+  if(NOT rc EQUAL 0 OR n_ram LESS 4)
+    message(FATAL_ERROR "${name}: .ramfunc is empty: the flash erase wait would run from flash")
+  endif()
+  # Every branch target in .ramfunc must be in SRAM (0x2000xxxx); bl/blx calls are forbidden.
+  string(REGEX MATCHALL "\t(bl|blx)(\.w)?\t[^\n]*" calls "${dis}")
+  string(REGEX MATCHALL "\tb[a-z.]*\t[0-9a-f]+ <[^\n]*" branches "${dis}")
+  foreach(br IN LISTS branches)
+    if(NOT br MATCHES "\t2000[0-9a-f]+ <")
+      list(APPEND calls "${br}")
+    endif()
+  endforeach()
+  if(calls)
+    message(FATAL_ERROR "${name}: .ramfunc branches out of SRAM: ${calls}")
+  endif()
+  string(APPEND report "${name}: .ramfunc ${n_ram} instructions in SRAM, no branch out of it\n")
 endforeach()
 file(GLOB_RECURSE su_files ${SU_DIR}/*.su)
 list(FILTER su_files EXCLUDE REGEX "/qemu/|vectors")  # the flight code only

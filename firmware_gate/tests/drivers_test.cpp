@@ -3,7 +3,10 @@
 // and every bounded poll giving up with its own DriverError when the fake never sets its flag.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
+#include <vector>
 
 #include "fake_bus.hpp"
 #include "gate/stm32/backup.hpp"
@@ -44,11 +47,20 @@ struct Model {
   std::set<Quirk> never;
   FakeBus bus;
   int bsy_reads = 0;
+  // Time: TIM2_CNT advances by us_per_timer_read on every read (0 = a stopped timer).
+  std::uint32_t now_us = 0;
+  std::uint32_t us_per_timer_read = 2;
+  std::uint32_t erase_us = 250'000;  // datasheet t_ERASE16KB typ (x32)
+  std::uint32_t erase_end_us = 0;
+  bool erasing = false;
 
   Model() {
     bus.on_write = [this](std::uint32_t a, std::uint32_t v) { react(a, v); };
     bus.on_read = [this](std::uint32_t a, std::uint32_t v) { return observe(a, v); };
+    // Reset values (RM0090 §3.9.7, §7.3.1-7.3.2): flash locked, HSI on and ready, PLLCFGR.
     bus.regs[r::flash::CR] = r::flash::CR_LOCK;
+    bus.regs[r::rcc::CR] = r::rcc::CR_HSION | r::rcc::CR_HSIRDY;
+    bus.regs[r::rcc::PLLCFGR] = 0x24003010u;
   }
   bool has(Quirk q) const { return never.count(q) != 0; }
   void react(std::uint32_t a, std::uint32_t v) {
@@ -86,13 +98,15 @@ struct Model {
       last = v;
     } else if (a == r::flash::CR) {
       if (v & r::flash::CR_STRT) {
-        bsy_reads = 25'000;  // erase in progress for a while (more than one poll slice)
+        erasing = true;  // BSY until erase_us of timer time have passed
+        erase_end_us = now_us + erase_us;
         R[a] &= ~r::flash::CR_STRT;
         if (has(kFlashErr)) R[r::flash::SR] |= r::flash::SR_PGSERR;
       }
     } else if (a == r::flash::SR) {
       R[a] &= ~v | r::flash::SR_BSY;  // rc_w1
     } else if (a >= 0x08000000u && a < 0x08100000u) {
+      bsy_reads = 3;  // word programming: busy for a few reads
       if (has(kFlashVerify)) R[a] = ~v;
     } else if (a == r::adc::CR2) {
       if ((v & r::adc::CR2_SWSTART) && !has(kEoc)) {
@@ -102,8 +116,16 @@ struct Model {
     }
   }
   std::uint32_t observe(std::uint32_t a, std::uint32_t v) {
+    if (a == r::tim::kTim2 + r::tim::CNT) {
+      now_us += us_per_timer_read;
+      return now_us;
+    }
     if (a == r::flash::SR) {
       if (has(kBsy)) return v | r::flash::SR_BSY;
+      if (erasing) {
+        if (static_cast<std::int32_t>(now_us - erase_end_us) < 0) return v | r::flash::SR_BSY;
+        erasing = false;
+      }
       if (bsy_reads > 0) {
         --bsy_reads;
         return v | r::flash::SR_BSY;
@@ -116,7 +138,9 @@ struct Model {
 // ---------------------------------------------------------------------------------------------
 TEST(Clock, Rm0090SequenceInOrder) {
   Model m;
-  ASSERT_TRUE(init_clock_168mhz(m.bus).has_value());
+  const ClockInit ci = init_clock(m.bus);
+  ASSERT_TRUE(ci.status.has_value());
+  EXPECT_EQ(ci.clocks.source, ClockSource::kHsePll);
   FakeBus& b = m.bus;
   const long hse = b.first_write(r::rcc::CR, r::rcc::CR_HSEON);
   const long pwr = b.first_write(r::rcc::APB1ENR, r::rcc::APB1ENR_PWR);
@@ -124,8 +148,7 @@ TEST(Clock, Rm0090SequenceInOrder) {
   const long acr = b.first_write_value(
       r::flash::ACR, 5u | r::flash::ACR_PRFTEN | r::flash::ACR_ICEN | r::flash::ACR_DCEN);
   const long presc = b.first_write(r::rcc::CFGR, r::rcc::CFGR_PPRE1_DIV4 | r::rcc::CFGR_PPRE2_DIV2);
-  const long pll =
-      b.first_write_value(r::rcc::PLLCFGR, 8u | (336u << 6) | (0u << 16) | (1u << 22) | (7u << 24));
+  const long pll = b.first_write(r::rcc::PLLCFGR);
   const long pllon = b.first_write(r::rcc::CR, r::rcc::CR_PLLON);
   const long sw = b.first_write(r::rcc::CFGR, r::rcc::CFGR_SW_PLL);
   for (long i : {hse, pwr, vos, acr, presc, pll, pllon, sw}) EXPECT_GE(i, 0);
@@ -140,6 +163,21 @@ TEST(Clock, Rm0090SequenceInOrder) {
   EXPECT_EQ(b.regs[r::rcc::CFGR] & r::rcc::CFGR_SWS_MASK, r::rcc::CFGR_SWS_PLL);
 }
 
+// RM0090 §7.3.2: RCC_PLLCFGR resets to 0x24003010, whose bit 29 is reserved ("keep at reset
+// value"). PLLM = 8 (5:0), PLLN = 336 (14:6), PLLP = /2 -> 00 (17:16), PLLSRC = HSE (22),
+// PLLQ = 7 (27:24), reserved bit 29 still 1: 0x2000_0000 | 0x0740_0000 | 336 << 6 | 8.
+TEST(Clock, PllcfgrKeepsReservedBitsAtResetValue) {
+  Model m;
+  ASSERT_TRUE(init_clock(m.bus).status.has_value());
+  EXPECT_EQ(m.bus.regs[r::rcc::PLLCFGR], 0x27405408u);
+  EXPECT_EQ(m.bus.regs[r::rcc::PLLCFGR] & 0xF0BC8000u, 0x24003010u & 0xF0BC8000u);
+  // The same on a part whose reserved bits read differently: they are written back unchanged.
+  Model other;
+  other.bus.regs[r::rcc::PLLCFGR] = 0x24003010u | (1u << 15) | (1u << 18) | (1u << 23);
+  ASSERT_TRUE(init_clock(other.bus).status.has_value());
+  EXPECT_EQ(other.bus.regs[r::rcc::PLLCFGR], 0x27405408u | (1u << 15) | (1u << 18) | (1u << 23));
+}
+
 TEST(Clock, EveryPollGivesUp) {
   const std::pair<Model::Quirk, DriverError> cases[] = {{Model::kHse, DriverError::kHseTimeout},
                                                         {Model::kPll, DriverError::kPllTimeout},
@@ -149,36 +187,127 @@ TEST(Clock, EveryPollGivesUp) {
   for (const auto& [quirk, err] : cases) {
     Model m;
     m.never.insert(quirk);
-    const Status st = init_clock_168mhz(m.bus);
-    ASSERT_FALSE(st.has_value()) << to_string(err);
-    EXPECT_EQ(st.error(), err) << to_string(st.error());
+    const ClockInit ci = init_clock(m.bus);
+    ASSERT_FALSE(ci.status.has_value()) << to_string(err);
+    EXPECT_EQ(ci.status.error(), err) << to_string(ci.status.error());
+    EXPECT_EQ(ci.clocks.source, ClockSource::kHsiFallback);
   }
   // HSE missing: the PLL is never touched, the chip stays on HSI.
   Model m;
   m.never.insert(Model::kHse);
-  (void)init_clock_168mhz(m.bus);
-  EXPECT_EQ(m.bus.reads_of(r::rcc::CR), kPollHse + 1u);  // one read-modify-write + the bound
+  (void)init_clock(m.bus);
   EXPECT_EQ(m.bus.first_write(r::rcc::CR, r::rcc::CR_PLLON), -1);
   EXPECT_EQ(m.bus.first_write(r::rcc::CFGR, r::rcc::CFGR_SW_PLL), -1);
+}
+
+// Expected values from RM0090 and the datasheet, not from the driver:
+//  - HSI = 16 MHz (RM0090 §6.2.2); after the fallback RCC_CFGR has HPRE = 0xxx (/1),
+//    PPRE1 = PPRE2 = 0xx (/1) (§7.3.3), SW = SWS = 00 (HSI): SYSCLK = HCLK = PCLK1 = PCLK2 = 16
+//    MHz;
+//  - the APB1 timer clock is PCLK1 x 1 when PPRE1 = /1 (§6.2): 16 MHz, so a 1 us tick needs
+//    PSC + 1 = 16 (CK_CNT = f_CK_PSC / (PSC + 1), §18.3.1);
+//  - CAN: bit rate = PCLK1 / ((BRP + 1) (1 + (TS1 + 1) + (TS2 + 1))) from the BTR fields
+//    (§32.7.7, §32.9.2) must be exactly 1 Mbit/s;
+//  - ADCCLK = PCLK2 / (2 (ADCPRE + 1)) (§13.13.16) <= 36 MHz (datasheet f_ADC max).
+void expect_hsi_peripherals(Model& m, const Clocks& clocks) {
+  FakeBus& b = m.bus;
+  const std::uint32_t cfgr = b.regs[r::rcc::CFGR];
+  EXPECT_EQ(cfgr & r::rcc::CFGR_SW_MASK, 0u);
+  EXPECT_EQ(cfgr & r::rcc::CFGR_SWS_MASK, 0u);
+  EXPECT_EQ((cfgr >> 4) & 0x8u, 0u) << "HPRE not /1";
+  EXPECT_EQ((cfgr >> 10) & 0x4u, 0u) << "PPRE1 not /1";
+  EXPECT_EQ((cfgr >> 13) & 0x4u, 0u) << "PPRE2 not /1";
+  EXPECT_EQ(b.regs[r::rcc::CR] & (r::rcc::CR_PLLON | r::rcc::CR_HSEON), 0u);
+  EXPECT_EQ(b.regs[r::flash::ACR] & r::flash::ACR_LATENCY_MASK, 0u);  // 0 WS <= 30 MHz (table 10)
+  const std::uint32_t f = 16'000'000;
+  ASSERT_TRUE(us_clock_init(b, clocks).has_value());
+  EXPECT_EQ(f / (b.regs[r::tim::kTim2 + r::tim::PSC] + 1), 1'000'000u);
+  ServoPwm<FakeBus> pwm(b);
+  ASSERT_TRUE(pwm.init(ServoPwmConfig{20'000, 500, 2500}, clocks).has_value());
+  EXPECT_EQ(f / (b.regs[r::tim::kTim3 + r::tim::PSC] + 1), 1'000'000u);
+  // 1 500 us pulse at 50 Hz: CCR1 = 1 500 ticks of 1 us, ARR + 1 = 20 000 ticks = 20 ms.
+  pwm.set_pulse_us(1500);
+  EXPECT_EQ(b.regs[r::tim::kTim3 + r::tim::CCR1], 1500u);
+  EXPECT_EQ(b.regs[r::tim::kTim3 + r::tim::ARR] + 1, 20'000u);
+  BxCan<FakeBus> can(b);
+  constexpr std::uint16_t ids[] = {0x0C0};
+  ASSERT_TRUE(can.init(ids, 1, clocks.apb1_hz).has_value());
+  const std::uint32_t btr = b.regs[r::can::BTR];
+  const std::uint32_t brp = (btr & 0x3FFu) + 1, ts1 = ((btr >> 16) & 0xFu) + 1,
+                      ts2 = ((btr >> 20) & 0x7u) + 1;
+  EXPECT_EQ(f % (brp * (1 + ts1 + ts2)), 0u);
+  EXPECT_EQ(f / (brp * (1 + ts1 + ts2)), 1'000'000u);
+  FastAdc<FakeBus> adc(b, pins::kFastAdc, pins::kFastAdcChannel);
+  adc.init(clocks.apb2_hz);
+  const std::uint32_t adcpre = (b.regs[r::adc::CCR] >> 16) & 3u;
+  EXPECT_LE(f / (2 * (adcpre + 1)), 36'000'000u);
+}
+
+TEST(Clock, HseFailureFallsBackToHsiWithPrescalersForIt) {
+  Model m;
+  m.never.insert(Model::kHse);
+  const ClockInit ci = init_clock(m.bus);
+  ASSERT_FALSE(ci.status.has_value());
+  EXPECT_EQ(ci.clocks.sysclk_hz, 16'000'000u);
+  EXPECT_EQ(ci.clocks.apb1_hz, 16'000'000u);
+  EXPECT_EQ(ci.clocks.apb2_hz, 16'000'000u);
+  expect_hsi_peripherals(m, ci.clocks);
+}
+
+TEST(Clock, PllFailureAfterPrescalersUndoesThem) {
+  // The PLL fails after the /4, /2 APB prescalers and 5 wait states were written: on the HSI
+  // they would give PCLK1 = 4 MHz (no exact 1 Mbit/s timing with >= 8 tq) - the fallback
+  // restores /1.
+  for (Model::Quirk q : {Model::kPll, Model::kVos, Model::kSws}) {
+    Model m;
+    m.never.insert(q);
+    const ClockInit ci = init_clock(m.bus);
+    ASSERT_FALSE(ci.status.has_value());
+    EXPECT_GE(m.bus.first_write(r::rcc::CFGR, r::rcc::CFGR_PPRE1_DIV4), 0);
+    EXPECT_EQ(ci.clocks.source, ClockSource::kHsiFallback);
+    expect_hsi_peripherals(m, ci.clocks);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
 constexpr std::uint16_t kIds[] = {0x0C0, 0x0D0, 0x0E0, 0x0E1, 0x140};
 
-TEST(BxCan, BitTimingIsOneMegabit) {
-  EXPECT_EQ(CanBitTiming::kBitrate, 1'000'000u);
-  EXPECT_EQ(CanBitTiming::btr(), 0x001A0002u);  // BRP-1=2, TS1-1=10, TS2-1=1, SJW-1=0
-  EXPECT_EQ(CanBitTiming::kSamplePointPermille, 857u);
+// RM0090 §32.7.7: bit = tq x (1 + TS1 + TS2), tq = (BRP + 1) / PCLK1; BTR (§32.9.2) holds
+// BRP-1 (9:0), TS1-1 (19:16), TS2-1 (22:20), SJW-1 (25:24).
+TEST(BxCan, BitTimingIsOneMegabitFromTheActualClock) {
+  // PLL: PCLK1 = 42 MHz. 42 MHz / (3 x 14) = 1 MHz; sample point (1 + 11) / 14 = 85.7 %.
+  const CanBitTiming pll = can_bit_timing(42'000'000);
+  ASSERT_TRUE(pll.ok);
+  EXPECT_EQ(pll.btr(), 0x001A0002u);  // BRP-1=2, TS1-1=10, TS2-1=1, SJW-1=0
+  EXPECT_EQ(pll.sample_point_permille(), 857u);
+  // HSI fallback: PCLK1 = 16 MHz. 16 MHz / (1 x 16) = 1 MHz; (1 + 13) / 16 = 87.5 %.
+  const CanBitTiming hsi = can_bit_timing(16'000'000);
+  ASSERT_TRUE(hsi.ok);
+  EXPECT_EQ(hsi.btr(), 0x001C0000u);  // BRP-1=0, TS1-1=12, TS2-1=1, SJW-1=0
+  EXPECT_EQ(hsi.sample_point_permille(), 875u);
+  // No exact 1 Mbit/s with 8..16 tq (e.g. 16 MHz HSI / 4 = 4 MHz, or 42.5 MHz): refused.
+  EXPECT_FALSE(can_bit_timing(4'000'000).ok);
+  EXPECT_FALSE(can_bit_timing(42'500'000).ok);
+}
+
+TEST(BxCan, RefusesWithoutAnExactBitTiming) {
+  Model m;
+  BxCan<FakeBus> can(m.bus);
+  const Status st = can.init(kIds, 5, 4'000'000);
+  ASSERT_FALSE(st.has_value());
+  EXPECT_EQ(st.error(), DriverError::kCanBitTiming);
+  EXPECT_EQ(m.bus.writes_to(r::can::BTR), 0);
+  EXPECT_EQ(m.bus.writes_to(r::can::MCR), 0);  // CAN left untouched (and silent)
 }
 
 TEST(BxCan, InitSequenceAndFilters) {
   Model m;
   BxCan<FakeBus> can(m.bus);
-  ASSERT_TRUE(can.init(kIds, 5).has_value());
+  ASSERT_TRUE(can.init(kIds, 5, kPllClocks.apb1_hz).has_value());
   FakeBus& b = m.bus;
   const long clk = b.first_write(r::rcc::APB1ENR, r::rcc::APB1ENR_CAN1);
   const long inrq = b.first_write(r::can::MCR, r::can::MCR_INRQ);
-  const long btr = b.first_write_value(r::can::BTR, CanBitTiming::btr());
+  const long btr = b.first_write_value(r::can::BTR, 0x001A0002u);
   const long finit = b.first_write(r::can::FMR, r::can::FMR_FINIT);
   const long bank0 = b.first_write(r::can::FR1(0));
   const long bank1 = b.first_write(r::can::FR1(1));
@@ -219,7 +348,7 @@ TEST(BxCan, PollsGiveUp) {
     Model m;
     m.never.insert(Model::kInakSet);
     BxCan<FakeBus> can(m.bus);
-    const Status st = can.init(kIds, 5);
+    const Status st = can.init(kIds, 5, kPllClocks.apb1_hz);
     ASSERT_FALSE(st.has_value());
     EXPECT_EQ(st.error(), DriverError::kCanInitTimeout);
     EXPECT_EQ(m.bus.writes_to(r::can::BTR), 0);
@@ -228,7 +357,7 @@ TEST(BxCan, PollsGiveUp) {
     Model m;
     m.never.insert(Model::kSlak);  // stuck in sleep mode
     BxCan<FakeBus> can(m.bus);
-    const Status st = can.init(kIds, 5);
+    const Status st = can.init(kIds, 5, kPllClocks.apb1_hz);
     ASSERT_FALSE(st.has_value());
     EXPECT_EQ(st.error(), DriverError::kCanSleepTimeout);
   }
@@ -236,7 +365,7 @@ TEST(BxCan, PollsGiveUp) {
     Model m;
     m.never.insert(Model::kInakClear);  // no bus: 11 recessive bits never seen
     BxCan<FakeBus> can(m.bus);
-    const Status st = can.init(kIds, 5);
+    const Status st = can.init(kIds, 5, kPllClocks.apb1_hz);
     ASSERT_FALSE(st.has_value());
     EXPECT_EQ(st.error(), DriverError::kCanSyncTimeout);
   }
@@ -296,20 +425,23 @@ TEST(BxCan, ErrorState) {
 // ---------------------------------------------------------------------------------------------
 TEST(Timer, MicrosecondClock) {
   Model m;
-  us_clock_init(m.bus);
+  ASSERT_TRUE(us_clock_init(m.bus, kPllClocks).has_value());
   EXPECT_EQ(m.bus.regs[r::tim::kTim2 + r::tim::PSC], 83u);  // 84 MHz / 84 = 1 MHz
   EXPECT_EQ(m.bus.regs[r::tim::kTim2 + r::tim::ARR], 0xFFFFFFFFu);
   EXPECT_LT(m.bus.first_write(r::tim::kTim2 + r::tim::EGR, r::tim::EGR_UG),
             m.bus.first_write(r::tim::kTim2 + r::tim::CR1, r::tim::CR1_CEN));
-  m.bus.regs[r::tim::kTim2 + r::tim::CNT] = 123456u;
-  EXPECT_EQ(us_clock_now(m.bus), 123456u);
+  m.now_us = 123456u;
+  EXPECT_EQ(us_clock_now(m.bus), 123456u + m.us_per_timer_read);
+  // A timer clock that is not a whole number of MHz gives no exact tick: reported.
+  const Clocks odd{ClockSource::kHsiFallback, 12'500'000, 12'500'000, 12'500'000, 12'500'000};
+  EXPECT_EQ(us_clock_init(m.bus, odd).error(), DriverError::kTimerClock);
 }
 
 TEST(Timer, ServoPwm50And333Hz) {
   for (std::uint16_t period : {std::uint16_t{20'000}, std::uint16_t{3'003}}) {
     Model m;
     ServoPwm<FakeBus> pwm(m.bus);
-    pwm.init(ServoPwmConfig{period, 800, 2200});
+    ASSERT_TRUE(pwm.init(ServoPwmConfig{period, 800, 2200}, kPllClocks).has_value());
     const std::uint32_t t = r::tim::kTim3;
     EXPECT_EQ(m.bus.regs[t + r::tim::ARR], period - 1u);
     EXPECT_EQ(m.bus.regs[t + r::tim::PSC], 83u);
@@ -389,17 +521,39 @@ TEST(Backup, ResetCauseReadAndCleared) {
 }
 
 // ---------------------------------------------------------------------------------------------
-int g_kicks = 0;
-void count_kick() {
-  ++g_kicks;
-}
+// IWDG timeout at its shortest (RM0090 §21.3.3, §21.4.2): reload 400 x prescaler /8 over the
+// fastest LSI of the datasheet (47 kHz max): 68.1 ms. A 16 KiB sector erase takes 250 ms typ,
+// 500 ms max (datasheet, t_ERASE16KB, x32).
+constexpr std::uint32_t kIwdgShortestUs = 400u * 8u * 1'000'000u / 47'000u;  // 68 085 us
+constexpr std::uint32_t kDatasheetEraseMaxUs = 500'000;
+
+struct KickRecorder {
+  std::vector<std::uint32_t> at_us;
+  void attach(Model& m) {
+    auto inner = m.bus.on_write;
+    m.bus.on_write = [this, &m, inner](std::uint32_t a, std::uint32_t v) {
+      if (a == r::iwdg::KR && v == r::iwdg::KEY_RELOAD) at_us.push_back(m.now_us);
+      inner(a, v);
+    };
+  }
+  // Longest time the IWDG went without a reload between `from` and `to`.
+  std::uint32_t longest_gap(std::uint32_t from, std::uint32_t to) const {
+    std::uint32_t prev = from, worst = 0;
+    for (std::uint32_t t : at_us) {
+      worst = std::max(worst, t - prev);
+      prev = t;
+    }
+    return std::max(worst, to - prev);
+  }
+};
 
 TEST(Flash, EraseProgramSequence) {
   Model m;
+  KickRecorder kicks;
+  kicks.attach(m);
   Flash<FakeBus> fl(m.bus);
   const std::uint32_t words[3] = {0x11111111u, 0x22222222u, 0x33333333u};
-  g_kicks = 0;
-  ASSERT_TRUE(fl.rewrite(kCalibSector, kCalibAddr, words, 3, count_kick).has_value());
+  ASSERT_TRUE(fl.rewrite(kCalibSector, kCalibAddr, words, 3).has_value());
   FakeBus& b = m.bus;
   const long k1 = b.first_write_value(r::flash::KEYR, r::flash::KEY1);
   const long k2 = b.first_write_value(r::flash::KEYR, r::flash::KEY2);
@@ -417,8 +571,61 @@ TEST(Flash, EraseProgramSequence) {
   EXPECT_LT(pg, w0);
   EXPECT_LT(w0, w2);
   EXPECT_GT(lock, w2);
-  EXPECT_GE(g_kicks, 2);  // the watchdog was fed during the erase
+  // STRT goes out with SER, SNB = 2 and PSIZE = x32 in the same write (RM0090 §3.6.3).
+  EXPECT_EQ(
+      b.log[static_cast<std::size_t>(strt)].value & (r::flash::CR_SER | r::flash::CR_SNB_MASK),
+      r::flash::CR_SER | (2u << 3));
+  EXPECT_GE(kicks.at_us.size(), 250'000u / 68'085u);  // the watchdog was fed during the erase
   EXPECT_TRUE(b.regs[r::flash::CR] & r::flash::CR_LOCK);
+}
+
+TEST(Flash, EraseAtTheDatasheetMaximumSucceedsAndTheWatchdogNeverStarves) {
+  for (std::uint32_t erase_us : {250'000u, kDatasheetEraseMaxUs}) {
+    Model m;
+    m.erase_us = erase_us;
+    KickRecorder kicks;
+    kicks.attach(m);
+    Flash<FakeBus> fl(m.bus);
+    const std::uint32_t w = 0x12345678u;
+    const std::uint32_t t0 = m.now_us;
+    ASSERT_TRUE(fl.rewrite(kCalibSector, kCalibAddr, &w, 1).has_value()) << erase_us;
+    EXPECT_GE(m.now_us - t0, erase_us);
+    EXPECT_LT(kicks.longest_gap(t0, m.now_us), kIwdgShortestUs) << erase_us;
+  }
+}
+
+TEST(Flash, EraseThatNeverEndsGivesUpAfterTheDatasheetMaximum) {
+  Model m;
+  m.erase_us = 10'000'000;  // a broken sector: BSY for 10 s
+  KickRecorder kicks;
+  kicks.attach(m);
+  Flash<FakeBus> fl(m.bus);
+  const std::uint32_t w = 1;
+  const std::uint32_t t0 = m.now_us;
+  const Status st = fl.rewrite(kCalibSector, kCalibAddr, &w, 1);
+  ASSERT_FALSE(st.has_value());
+  EXPECT_EQ(st.error(), DriverError::kFlashBusy);
+  EXPECT_GT(m.now_us - t0, kDatasheetEraseMaxUs);  // never before an in-spec erase could end
+  EXPECT_LE(m.now_us - t0, 1'000'000u + 10u);
+  EXPECT_LT(kicks.longest_gap(t0, m.now_us), kIwdgShortestUs);
+  EXPECT_TRUE(m.bus.regs[r::flash::CR] & r::flash::CR_LOCK);
+}
+
+TEST(Flash, StoppedTimerStopsTheWatchdogReloads) {
+  // TIM2 not counting: the erase wait must not keep the chip alive on the watchdog. The loop
+  // ends at its iteration cap (small here) without a single reload: the IWDG would reset.
+  Model m;
+  m.us_per_timer_read = 0;
+  m.erase_us = 1;  // BSY forever, time never advances
+  KickRecorder kicks;
+  kicks.attach(m);
+  Flash<FakeBus> fl(m.bus, EraseLimits{1'000'000, 10'000, 20'000});
+  const std::uint32_t w = 1;
+  const Status st = fl.rewrite(kCalibSector, kCalibAddr, &w, 1);
+  ASSERT_FALSE(st.has_value());
+  EXPECT_EQ(st.error(), DriverError::kFlashBusy);
+  EXPECT_TRUE(kicks.at_us.empty());
+  EXPECT_GE(m.bus.reads_of(r::flash::SR), 20'000u);
 }
 
 TEST(Flash, FailuresAreReportedAndFlashRelocked) {
@@ -433,7 +640,7 @@ TEST(Flash, FailuresAreReportedAndFlashRelocked) {
     Flash<FakeBus> fl(m.bus);
     const std::uint32_t w = 0xCAFEF00Du;
     const Status st = fl.rewrite(kCalibSector, kCalibAddr, &w, 1);
-    ASSERT_FALSE(st.has_value()) << to_string(err);
+    ASSERT_FALSE(st.has_value()) << to_string(err);  // (kBsy: busy before the unlock)
     EXPECT_EQ(st.error(), err) << to_string(st.error());
     EXPECT_TRUE(m.bus.regs[r::flash::CR] & r::flash::CR_LOCK);
   }
@@ -443,7 +650,7 @@ TEST(Flash, FailuresAreReportedAndFlashRelocked) {
 TEST(LoadCell, FastAdcReadsAndTimesOut) {
   Model m;
   FastAdc<FakeBus> adc(m.bus, pins::kFastAdc, pins::kFastAdcChannel);
-  adc.init();
+  adc.init(kPllClocks.apb2_hz);
   EXPECT_TRUE(m.bus.regs[r::rcc::APB2ENR] & r::rcc::APB2ENR_ADC1);
   const auto v = adc.read();
   ASSERT_TRUE(v.has_value());
@@ -451,11 +658,63 @@ TEST(LoadCell, FastAdcReadsAndTimesOut) {
   Model dead;
   dead.never.insert(Model::kEoc);
   FastAdc<FakeBus> adc2(dead.bus, pins::kFastAdc, pins::kFastAdcChannel);
-  adc2.init();
+  adc2.init(kPllClocks.apb2_hz);
   const auto e = adc2.read();
   ASSERT_FALSE(e.has_value());
   EXPECT_EQ(e.error(), DriverError::kAdcTimeout);
   EXPECT_EQ(dead.bus.reads_of(r::adc::SR), kPollShort);
+}
+
+// ADC clock (RM0090 §13.13.16 ADC_CCR.ADCPRE: 00 /2, 01 /4, 10 /6, 11 /8 of PCLK2) against the
+// datasheet's f_ADC max of 36 MHz (VDDA 2.4-3.6 V). PCLK2 = 84 MHz on the PLL: /2 would be 42 MHz
+// (the reset value, out of spec), /4 = 21 MHz is the fastest in spec.
+TEST(LoadCell, AdcClockWithinTheDatasheetMaximum) {
+  Model m;
+  m.bus.regs[r::adc::CCR] = 0xFFFC'FFFFu;  // other CCR fields must survive
+  FastAdc<FakeBus> adc(m.bus, pins::kFastAdc, pins::kFastAdcChannel);
+  adc.init(84'000'000);
+  const std::uint32_t adcpre = (m.bus.regs[r::adc::CCR] >> 16) & 3u;
+  EXPECT_EQ(adcpre, 1u);  // /4
+  EXPECT_EQ(84'000'000u / (2u * (adcpre + 1u)), 21'000'000u);
+  EXPECT_LE(84'000'000u / (2u * (adcpre + 1u)), 36'000'000u);
+  EXPECT_EQ(m.bus.regs[r::adc::CCR] | (3u << 16), 0xFFFF'FFFFu);
+  // ADCPRE is set before the ADC is switched on.
+  EXPECT_LT(m.bus.first_write(r::adc::CCR), m.bus.first_write(r::adc::CR2, r::adc::CR2_ADON));
+  Model hsi;
+  FastAdc<FakeBus> adc2(hsi.bus, pins::kFastAdc, pins::kFastAdcChannel);
+  adc2.init(16'000'000);
+  EXPECT_EQ((hsi.bus.regs[r::adc::CCR] >> 16) & 3u, 0u);  // 8 MHz, /2 is fine
+}
+
+// Servo-feedback sample time. RM0090 §13.13.5: SMPx codes 0..7 = 3, 15, 28, 56, 84, 112, 144,
+// 480 cycles. Datasheet (DS8626, ADC characteristics, equation 1, error < 1/4 LSB):
+//   R_AIN max = (k - 0.5) / (f_ADC x C_ADC x ln(2^(N + 2))) - R_ADC,  N = 12,
+//   R_ADC = 6 kOhm max, C_ADC = 7 pF max (4 pF typ).
+// The feedback tap is a servo potentiometer of up to 10 kOhm (a wiper shows at most R/4 = 2.5 kOhm;
+// the whole 10 kOhm is demanded, for a series resistor or a worn track).
+double r_ain_max_ohm(double cycles, double f_adc_hz, double c_adc_f) {
+  return (cycles - 0.5) / (f_adc_hz * c_adc_f * std::log(std::pow(2.0, 14.0))) - 6'000.0;
+}
+
+TEST(LoadCell, ServoFeedbackSampleTimeSuitsAPotentiometer) {
+  constexpr double kCycles[8] = {3, 15, 28, 56, 84, 112, 144, 480};
+  // The reset value (3 cycles) allows no source impedance at all at 21 MHz.
+  EXPECT_LT(r_ain_max_ohm(3, 21e6, 4e-12), 0.0);
+  Model m;
+  FastAdc<FakeBus> adc(m.bus, pins::kFastAdc, pins::kFastAdcChannel);
+  adc.init(kPllClocks.apb2_hz);
+  const std::uint32_t adcpre = (m.bus.regs[r::adc::CCR] >> 16) & 3u;
+  const double f_adc = 84e6 / (2.0 * (adcpre + 1));
+  const std::uint32_t smpr2 = m.bus.regs[r::adc::SMPR2];
+  for (std::uint32_t ch : {pins::kFastAdcChannel, pins::kServoFeedbackChannel}) {
+    const double k = kCycles[(smpr2 >> (3 * ch)) & 7u];
+    const double worst = r_ain_max_ohm(k, f_adc, 7e-12);
+    EXPECT_GE(worst, 10'000.0) << "channel " << ch << ": " << k << " cycles allow " << worst
+                               << " Ohm with C_ADC 7 pF";
+  }
+  // 84 cycles at 21 MHz: 52.5 kOhm with 7 pF, 96 kOhm with 4 pF; (84 + 12) / 21 MHz = 4.6 us.
+  EXPECT_NEAR(r_ain_max_ohm(84, 21e6, 7e-12), 52'535.0, 50.0);
+  EXPECT_NEAR(r_ain_max_ohm(84, 21e6, 4e-12), 96'437.0, 50.0);
 }
 
 TEST(LoadCell, Hx711ShiftsTwentyFourBitsPlusGainPulse) {

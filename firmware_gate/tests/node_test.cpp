@@ -107,12 +107,15 @@ TEST(Node, BootSendsBootEventInfoAndStatus) {
   Onboard ob;
   run(g, ob, 400);
   ASSERT_NE(ob.find(gc::Event::Boot), nullptr);
-  EXPECT_EQ(ob.info.size(), 5u);
-  bool hash_seen = false;
+  EXPECT_EQ(ob.info.size(), static_cast<std::size_t>(gc::InfoPage::Count));
+  bool hash_seen = false, clock_seen = false;
   for (const auto& i : ob.info) {
     if (i.page == gc::InfoPage::ConfigHash) hash_seen = i.value == default_hash();
+    // The host gate reports the design clock: 168 MHz from the crystal, no fallback.
+    if (i.page == gc::InfoPage::Clock) clock_seen = i.value == 168'000'000u && i.extra == 0;
   }
   EXPECT_TRUE(hash_seen);
+  EXPECT_TRUE(clock_seen);
   // 50 Hz status and time frames, and the gate's own frames pass the onboard Receiver.
   EXPECT_NEAR(static_cast<double>(ob.status.size()), 20.0, 1.0);
   EXPECT_EQ(ob.status.size(), ob.times.size());

@@ -186,6 +186,7 @@ enum class InfoPage : std::uint8_t {
   BootCount = 2,   // value: boots since the flash was written
   ResetCause = 3,  // value: ResetCause bits of the last reset
   ConfigHash = 4,  // value: configuration hash
+  Clock = 5,       // value: SYSCLK in Hz; extra: 0 HSE + PLL, 1 HSI fallback (crystal/PLL failed)
   Count
 };
 

@@ -182,6 +182,8 @@ void GateNode::send_info_pages() {
   send_msg(gc::GateInfo{gc::InfoPage::BootCount, opt_.boot_count, 0});
   send_msg(gc::GateInfo{gc::InfoPage::ResetCause, opt_.reset_cause, 0});
   send_msg(gc::GateInfo{gc::InfoPage::ConfigHash, cfg_.config_hash, 0});
+  send_msg(gc::GateInfo{gc::InfoPage::Clock, opt_.sysclk_hz,
+                        static_cast<std::uint8_t>(opt_.clock_fallback ? 1 : 0)});
 }
 
 void GateNode::handle_command(const gc::GateCommand& c) {

@@ -11,10 +11,6 @@ namespace airdock::gate::stm32 {
 namespace {
 constexpr std::uint32_t kParamsMagic = 0x47415445u;  // "GATE"
 constexpr std::uint32_t kParamWords = 2 + gatecan::kParamCount + 1;
-Mmio g_bus;
-void kick() {
-  iwdg_kick(g_bus);
-}
 }  // namespace
 
 BoardHal::BoardHal()
@@ -37,12 +33,14 @@ void BoardHal::init(std::uint16_t servo_period_us, bool fast_adc, bool latch_fit
   reset_cause_ = read_and_clear_reset_cause(bus_);
   backup_.init();
   boot_count_ = backup_.count_boot();
-  // On failure the chip stays on the 16 MHz HSI: timers then run 5.25x slow; the fault is
-  // reported and the gate goes to FAULT.
-  note(init_clock_168mhz(bus_));
-  us_clock_init(bus_);
+  // On failure the chip runs on the 16 MHz HSI and every prescaler below is computed for it;
+  // the fault is reported (FAULT state, GateInfo page Clock).
+  const ClockInit ci = init_clock(bus_);
+  clocks_ = ci.clocks;
+  note(ci.status);
+  note(us_clock_init(bus_, clocks_));
   gpio_config(bus_, pins::kServoPwm, PinMode::kAlternate, Pull::kNone, pins::kServoAf);
-  pwm_.init(ServoPwmConfig{servo_period_us, 500, 2500});
+  note(pwm_.init(ServoPwmConfig{servo_period_us, 500, 2500}, clocks_));
   gpio_config(bus_, pins::kCanRx, PinMode::kAlternate, Pull::kUp, pins::kCanAf);
   gpio_config(bus_, pins::kCanTx, PinMode::kAlternate, Pull::kNone, pins::kCanAf);
   constexpr std::uint16_t ids[] = {
@@ -53,12 +51,12 @@ void BoardHal::init(std::uint16_t servo_period_us, bool fast_adc, bool latch_fit
       // The bench injection ID passes the filter in both builds, so the flight build can see,
       // count and refuse it (rather than it vanishing silently in hardware).
       static_cast<std::uint16_t>(gatecan::MsgId::BenchLoadCell)};
-  const Status cs = can_.init(ids, sizeof ids / sizeof ids[0]);
+  const Status cs = can_.init(ids, sizeof ids / sizeof ids[0], clocks_.apb1_hz);
   can_ok_ = cs.has_value();
   note(cs);
   fast_adc_ = fast_adc;
   if (fast_adc) {
-    adc_.init();
+    adc_.init(clocks_.apb2_hz);
   } else {
     hx_.init();
   }
@@ -67,7 +65,7 @@ void BoardHal::init(std::uint16_t servo_period_us, bool fast_adc, bool latch_fit
   if (latch_fitted) gpio_config(bus_, pins::kLatchSwitch, PinMode::kInput, Pull::kUp);
   if (feedback_fitted) {
     gpio_config(bus_, pins::kServoFeedback, PinMode::kAnalog);
-    if (!fast_adc) adc_.init();
+    if (!fast_adc) adc_.init(clocks_.apb2_hz);
   }
 }
 
@@ -143,7 +141,7 @@ bool BoardHal::params_store(const gatecan::ParamValues& p) {
     w[2 + i] = static_cast<std::uint32_t>(p.v[i]);
   w[kParamWords - 1] =
       gatecan::crc32_ieee(reinterpret_cast<const std::uint8_t*>(w), 4u * (kParamWords - 1));
-  const Status st = flash_.rewrite(kCalibSector, kCalibAddr, w, kParamWords, kick);
+  const Status st = flash_.rewrite(kCalibSector, kCalibAddr, w, kParamWords);
   if (!st) last_error_ = st.error();
   return st.has_value();
 }

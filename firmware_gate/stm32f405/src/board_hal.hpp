@@ -3,7 +3,10 @@
 // over the register drivers with Mmio. init() brings up the clock tree, the microsecond timer,
 // the servo PWM, bxCAN with filters for the O2G IDs, the load-cell front end, backup domain and
 // (last) the IWDG; a driver that gives up is remembered and reported through driver_fault()
-// (the gate then goes to FAULT, and the status frames say so if CAN came up).
+// (the gate then goes to FAULT, and the status frames say so if CAN came up). Every prescaler
+// comes from the clocks init_clock() reports: after an HSE/PLL failure the board runs on the
+// 16 MHz HSI with a correct 1 us clock, servo PWM, CAN bit timing and ADC clock, and clocks()
+// says so (the node reports it on GateInfo page Clock).
 // Parameters live in flash sector 2: [magic, count, values..., CRC-32], rewritten only when the
 // node asks (parameter set or calibration while OPEN).
 #pragma once
@@ -26,6 +29,7 @@ class BoardHal final : public hal::Hal {
   void start_watchdog();
   [[nodiscard]] std::uint32_t reset_cause() const { return reset_cause_; }
   [[nodiscard]] std::uint32_t boot_count() const { return boot_count_; }
+  [[nodiscard]] const Clocks& clocks() const { return clocks_; }
 
   std::uint32_t now_us32() override { return us_clock_now(bus_); }
   bool loadcell_read(std::int32_t& counts) override;
@@ -51,6 +55,7 @@ class BoardHal final : public hal::Hal {
   FastAdc<Mmio> adc_;
   Backup<Mmio> backup_;
   Flash<Mmio> flash_;
+  Clocks clocks_ = kHsiClocks;  // the reset clock until init_clock() says otherwise
   bool can_ok_ = false;
   bool fast_adc_ = false;
   bool latch_fitted_ = false;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "gate/stm32/bus.hpp"
+#include "gate/stm32/flash.hpp"
 
 namespace airdock::gate::stm32 {
 
@@ -37,10 +38,22 @@ const char* to_string(DriverError e) {
       return "flash read-back mismatch";
     case DriverError::kAdcTimeout:
       return "ADC conversion timeout";
+    case DriverError::kCanBitTiming:
+      return "no exact CAN bit timing from the APB1 clock";
+    case DriverError::kTimerClock:
+      return "timer clock gives no exact 1 us tick";
     case DriverError::kCount:
       break;
   }
   return "?";
 }
+
+#if defined(__arm__)
+// The flash erase wait, in SRAM (.ramfunc, see flash.hpp); the loop is inlined into it.
+template <>
+bool Flash<Mmio>::erase_and_wait(std::uint32_t cr) {
+  return erase_wait_loop(b_, cr, limits_);
+}
+#endif
 
 }  // namespace airdock::gate::stm32

@@ -44,6 +44,8 @@ extern "C" int airdock_main() {
   opt.build_id = AIRDOCK_BUILD_ID;
   opt.reset_cause = g_board.reset_cause();
   opt.boot_count = g_board.boot_count();
+  opt.sysclk_hz = g_board.clocks().sysclk_hz;
+  opt.clock_fallback = g_board.clocks().source == airdock::gate::stm32::ClockSource::kHsiFallback;
   static GateNode node(g_board, opt);
   node.iterate();  // first iteration at once: a latched gate gets its closed pulse now
   g_board.start_watchdog();

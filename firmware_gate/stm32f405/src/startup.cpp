@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: MIT
 // Reset handler and vector table of the STM32F405 (RM0090 §12.2 table 61: 16 core exceptions +
 // 82 peripheral IRQs). Reset_Handler: FPU on (CPACR CP10/CP11, PM0214 §4.6.1; hard-float code
-// may run before main), .data copied, .bss zeroed, C++ constructors, then airdock_main(). Any
+// may run before main), .ramfunc copied to SRAM (code that runs while the flash is busy,
+// gate.ld), .data copied, .bss zeroed, C++ constructors, then airdock_main(). Any
 // unexpected exception lands in airdock_fault_handler (weak; the flight image overrides it to hold
 // the servo and wait for the watchdog), so a stray interrupt never runs off into random code.
 #include <cstdint>
 
 extern "C" {
-extern std::uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
+extern std::uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack, _siramfunc, _sramfunc,
+    _eramfunc;
 extern void (*__preinit_array_start[])();
 extern void (*__preinit_array_end[])();
 extern void (*__init_array_start[])();
@@ -34,6 +36,9 @@ extern "C" __attribute__((noreturn)) void Reset_Handler() {
   // CPACR (0xE000ED88): full access to CP10 and CP11.
   *reinterpret_cast<volatile std::uint32_t*>(0xE000ED88u) |= (0xFu << 20);
   __asm volatile("dsb\n isb" ::: "memory");
+  const std::uint32_t* code = &_siramfunc;
+  for (std::uint32_t* dst = &_sramfunc; dst < &_eramfunc;) *dst++ = *code++;
+  __asm volatile("dsb\n isb" ::: "memory");  // the copied code is fetched after this
   const std::uint32_t* src = &_sidata;
   for (std::uint32_t* dst = &_sdata; dst < &_edata;) *dst++ = *src++;
   for (std::uint32_t* dst = &_sbss; dst < &_ebss;) *dst++ = 0;

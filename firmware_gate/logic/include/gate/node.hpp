@@ -26,6 +26,8 @@ struct NodeOptions {
   std::uint32_t fw_version = (0u << 16) | (1u << 8) | 0u;  // major.minor.patch
   std::uint32_t reset_cause = 0;                           // gatecan::ResetCause bits
   std::uint32_t boot_count = 0;
+  std::uint32_t sysclk_hz = 168'000'000;  // the clock the board runs on (GateInfo page Clock)
+  bool clock_fallback = false;            // HSE/PLL failed: running on the HSI
 };
 
 // Maps the parameter table onto the logic's configuration (units converted, hash computed).

@@ -32,6 +32,8 @@ enum class DriverError : std::uint8_t {
   kFlashProgram,     // an error flag in FLASH_SR after erase/program
   kFlashVerify,      // read-back differs
   kAdcTimeout,       // EOC never set
+  kCanBitTiming,     // no exact 1 Mbit/s bit timing from the APB1 clock: CAN left off
+  kTimerClock,       // timer clock not a whole number of MHz: no exact 1 us tick
   kCount
 };
 const char* to_string(DriverError e);
@@ -54,10 +56,11 @@ struct Mmio {
     for (std::uint32_t i = 0; i < n; ++i) asm volatile("nop");
   }
 #endif
-  static std::uint32_t read(std::uint32_t addr) {
+  // always_inline: the flash erase wait runs from RAM (.ramfunc) and must not call into flash.
+  __attribute__((always_inline)) static std::uint32_t read(std::uint32_t addr) {
     return *reinterpret_cast<volatile std::uint32_t*>(static_cast<std::uintptr_t>(addr));
   }
-  static void write(std::uint32_t addr, std::uint32_t v) {
+  __attribute__((always_inline)) static void write(std::uint32_t addr, std::uint32_t v) {
     *reinterpret_cast<volatile std::uint32_t*>(static_cast<std::uintptr_t>(addr)) = v;
   }
 };
@@ -84,8 +87,7 @@ bool poll(Bus& b, std::uint32_t addr, std::uint32_t mask, std::uint32_t want, st
   return false;
 }
 
-inline constexpr std::uint32_t kPollShort = 50'000;     // register handshakes (~ms)
-inline constexpr std::uint32_t kPollHse = 500'000;      // crystal start-up, ~100 ms at 16 MHz
-inline constexpr std::uint32_t kPollErase = 8'000'000;  // 16 KiB sector erase, max 0.5 s
+inline constexpr std::uint32_t kPollShort = 50'000;  // register handshakes (~ms)
+inline constexpr std::uint32_t kPollHse = 500'000;   // crystal start-up, ~100 ms at 16 MHz
 
 }  // namespace airdock::gate::stm32

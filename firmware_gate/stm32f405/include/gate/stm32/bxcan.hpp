@@ -1,8 +1,15 @@
 // SPDX-License-Identifier: MIT
 // bxCAN (CAN1) at 1 Mbit/s, classic 11-bit frames (RM0090 §32).
-// Bit timing (§32.7.7): tq = (BRP+1)/f_APB1 = 3 / 42 MHz; bit = 1 (sync) + TS1 11 + TS2 2 = 14 tq
-// = 1 us, sample point 12/14 = 85.7 % (CiA 301 recommends 75..90 % at 1 Mbit/s); SJW 1 tq.
-// Checked at compile time against the clock tree.
+// Bit timing (§32.7.7): tq = (BRP+1) / f_APB1; bit = 1 (sync) + TS1 + TS2 tq. It is
+// computed from the APB1 clock the chip actually runs on (can_bit_timing()): the most tq per
+// bit from 16 down to 8 that divides f_APB1 exactly, sample point nearest 87.5 % inside
+// 75..90 % (CiA 301), SJW 1 tq. 42 MHz (PLL): BRP 3, 1 + 11 + 2 = 14 tq, 85.7 %; 16 MHz (HSI
+// fallback): BRP 1, 1 + 13 + 2 = 16 tq, 87.5 %. No exact 1 Mbit/s timing (an APB1 clock that is
+// not a multiple of 8..16 MHz): init() refuses CAN with kCanBitTiming rather than run a wrong
+// rate. On the HSI the oscillator tolerance CAN allows at 1 Mbit/s with this timing (Bosch
+// CAN 2.0 / ISO 11898-1: df <= SJW / (20 x bit) = 0.31 %) is below the HSI's own accuracy
+// (datasheet: 1 % at 25 C after factory trim): CAN may see errors there, which is one more
+// reason the fallback is a reported fault.
 // init(): CAN1 clock; leave SLEEP, request INIT (wait INAK=1, SLAK=0); MCR: ABOM (hardware bus-off
 // recovery after 128 x 11 recessive bits), TXFP (FIFO order for our event frames), DBF (freeze in
 // debug); BTR; filters (FINIT; 16-bit list mode, four IDs per bank, all to FIFO0; FA1R; leave
@@ -20,22 +27,38 @@
 namespace airdock::gate::stm32 {
 
 struct CanBitTiming {
-  static constexpr std::uint32_t kBrp = 3;  // prescaler (register holds kBrp - 1)
-  static constexpr std::uint32_t kTs1 = 11, kTs2 = 2, kSjw = 1;
-  static constexpr std::uint32_t kTqPerBit = 1 + kTs1 + kTs2;
-  static constexpr std::uint32_t kBitrate = ClockTree::kApb1Hz / (kBrp * kTqPerBit);
-  static constexpr std::uint32_t kSamplePointPermille = 1000 * (1 + kTs1) / kTqPerBit;
-  static constexpr std::uint32_t btr() {
-    return (kBrp - 1) | ((kTs1 - 1) << 16) | ((kTs2 - 1) << 20) | ((kSjw - 1) << 24);
+  bool ok = false;        // false: no exact timing for this clock and bit rate
+  std::uint32_t brp = 0;  // prescaler (the register holds brp - 1)
+  std::uint32_t ts1 = 0, ts2 = 0, sjw = 1;
+  [[nodiscard]] constexpr std::uint32_t tq_per_bit() const { return 1 + ts1 + ts2; }
+  [[nodiscard]] constexpr std::uint32_t sample_point_permille() const {
+    return 1000 * (1 + ts1) / tq_per_bit();
+  }
+  [[nodiscard]] constexpr std::uint32_t btr() const {
+    return (brp - 1) | ((ts1 - 1) << 16) | ((ts2 - 1) << 20) | ((sjw - 1) << 24);
   }
 };
-static_assert(ClockTree::kApb1Hz % (CanBitTiming::kBrp * CanBitTiming::kTqPerBit) == 0,
-              "1 Mbit/s must divide the APB1 clock exactly");
-static_assert(CanBitTiming::kBitrate == 1'000'000, "CAN bit rate must be 1 Mbit/s");
-static_assert(CanBitTiming::kSamplePointPermille >= 750 &&
-              CanBitTiming::kSamplePointPermille <= 900);
-static_assert(CanBitTiming::kTs1 >= 1 && CanBitTiming::kTs1 <= 16 && CanBitTiming::kTs2 >= 1 &&
-              CanBitTiming::kTs2 <= 8 && CanBitTiming::kSjw <= CanBitTiming::kTs2);
+
+inline constexpr std::uint32_t kCanBitrate = 1'000'000;
+
+constexpr CanBitTiming can_bit_timing(std::uint32_t apb1_hz, std::uint32_t bitrate = kCanBitrate) {
+  if (bitrate == 0 || bitrate > kCanBitrate) return CanBitTiming{};
+  for (std::uint32_t tq = 16; tq >= 8; --tq) {
+    const std::uint32_t per_bit = bitrate * tq;  // <= 16 MHz for bit rates <= 1 Mbit/s
+    if (apb1_hz % per_bit != 0) continue;
+    const std::uint32_t brp = apb1_hz / per_bit;
+    if (brp < 1 || brp > 1024) continue;
+    // Sample point nearest 87.5 %: 1 + ts1 = round(0.875 tq).
+    const std::uint32_t ts1 = (875 * tq + 500) / 1000 - 1;
+    const std::uint32_t ts2 = tq - 1 - ts1;
+    CanBitTiming t{true, brp, ts1, ts2, 1};
+    const std::uint32_t sp = t.sample_point_permille();
+    if (ts1 < 1 || ts1 > 16 || ts2 < 1 || ts2 > 8 || sp < 750 || sp > 900) continue;
+    return t;
+  }
+  return CanBitTiming{};
+}
+static_assert(can_bit_timing(kPllClocks.apb1_hz).ok && can_bit_timing(kHsiClocks.apb1_hz).ok);
 
 struct CanErrorState {
   std::uint8_t tec = 0;
@@ -54,8 +77,10 @@ class BxCan {
   explicit BxCan(Bus& b) : b_(b) {}
 
   // ids: the standard IDs to accept (at most kMaxFilterIds; unused slots repeat the first).
-  Status init(const std::uint16_t* ids, std::uint32_t n_ids) {
+  Status init(const std::uint16_t* ids, std::uint32_t n_ids, std::uint32_t apb1_hz) {
     using namespace rm;
+    const CanBitTiming timing = can_bit_timing(apb1_hz);
+    if (!timing.ok) return unexpected(DriverError::kCanBitTiming);
     set_bits(b_, rcc::APB1ENR, rcc::APB1ENR_CAN1);
     clear_bits(b_, can::MCR, can::MCR_SLEEP);
     set_bits(b_, can::MCR, can::MCR_INRQ);
@@ -66,7 +91,7 @@ class BxCan {
       return unexpected(DriverError::kCanSleepTimeout);
     }
     b_.write(can::MCR, can::MCR_INRQ | can::MCR_ABOM | can::MCR_TXFP | can::MCR_DBF);
-    b_.write(can::BTR, CanBitTiming::btr());
+    b_.write(can::BTR, timing.btr());
     set_filters(ids, n_ids);
     clear_bits(b_, can::MCR, can::MCR_INRQ);
     if (!poll(b_, can::MSR, can::MSR_INAK, 0u, kPollHse)) {

@@ -7,8 +7,20 @@
 // (Bus::irq_save/irq_restore); each half period is >= 0.2 us (`half_period_spins`).
 // ready() is the only "wait": the gate never blocks on it; a load cell that never becomes ready
 // is the logic's disconnect timeout, and 0x7FFFFF / 0x800000 are its saturation rails.
-// FastAdc (RM0090 §13): ADC1 single conversion, software start, 12-bit right aligned, 84-cycle
-// sampling of the instrumentation amplifier; EOC polled with a bound (kAdcTimeout).
+// FastAdc (RM0090 §13): ADC1 single conversion, software start, 12-bit right aligned; EOC
+// polled with a bound (kAdcTimeout). Also reads the servo-feedback potentiometer (channel 1).
+//  - ADC clock: ADCCLK = PCLK2 / ADCPRE (ADC_CCR, RM0090 §13.13.16) must not exceed
+//    f_ADC max = 36 MHz (datasheet DS8626, ADC characteristics, VDDA 2.4-3.6 V); the reset
+//    value /2 gives 42 MHz from the 84 MHz PCLK2. adc_prescaler() picks the smallest of /2, /4,
+//    /6, /8 within the limit from the PCLK2 the chip actually runs on: /4 = 21 MHz on the PLL,
+//    /2 = 8 MHz on the HSI fallback.
+//  - Sample time: every channel of SMPR2 gets 84 ADCCLK cycles (code 4, RM0090 §13.13.5). The
+//    datasheet's R_AIN max formula (equation 1 under the ADC characteristics, error < 1/4 LSB):
+//    R_AIN <= (k - 0.5) / (f_ADC x C_ADC x ln(2^(N+2))) - R_ADC, N = 12, R_ADC <= 6 kOhm,
+//    C_ADC 4 pF typ / 7 pF max: at 21 MHz, 84 cycles allow 52 kOhm with 7 pF (96 kOhm with
+//    4 pF). A servo potentiometer of up to 10 kOhm shows at most R/4 = 2.5 kOhm at its wiper;
+//    the reset value (3 cycles) allows less than 0 Ohm at 21 MHz, i.e. no source at all.
+//    Conversion: (84 + 12) / 21 MHz = 4.6 us.
 #pragma once
 
 #include "gate/stm32/bus.hpp"
@@ -53,17 +65,38 @@ class Hx711 {
   std::uint32_t spins_;
 };
 
+inline constexpr std::uint32_t kAdcMaxHz = 36'000'000;  // datasheet f_ADC max, VDDA >= 2.4 V
+struct AdcPrescaler {
+  std::uint32_t code;  // ADC_CCR.ADCPRE
+  std::uint32_t adc_hz;
+};
+constexpr AdcPrescaler adc_prescaler(std::uint32_t pclk2_hz) {
+  for (std::uint32_t code = 0; code < 3; ++code) {
+    if (pclk2_hz / (2u * (code + 1u)) <= kAdcMaxHz) return {code, pclk2_hz / (2u * (code + 1u))};
+  }
+  return {3u, pclk2_hz / 8u};
+}
+inline constexpr std::uint32_t kAdcSampleCode = 4;  // 84 cycles (SMPR codes: RM0090 §13.13.5)
+constexpr std::uint32_t smpr2_all(std::uint32_t code) {
+  std::uint32_t v = 0;
+  for (std::uint32_t ch = 0; ch < 10; ++ch) v |= code << (3u * ch);
+  return v;
+}
+
 template <class Bus>
 class FastAdc {
  public:
   FastAdc(Bus& b, Pin pin, std::uint32_t channel) : b_(b), pin_(pin), ch_(channel) {}
-  void init() {
+  void init(std::uint32_t pclk2_hz) {
     using namespace rm;
     gpio_config(b_, pin_, PinMode::kAnalog);
     set_bits(b_, rcc::APB2ENR, rcc::APB2ENR_ADC1);
-    b_.write(adc::CR1, 0);                   // 12-bit, no scan
-    b_.write(adc::SMPR2, 4u << (3u * ch_));  // 84 cycles
-    b_.write(adc::SQR1, 0);                  // one conversion
+    // ADCPRE is written while the ADC is off (ADON = 0 after reset; RM0090 §13.13.16).
+    modify(b_, adc::CCR, adc::CCR_ADCPRE_MASK,
+           adc_prescaler(pclk2_hz).code << adc::CCR_ADCPRE_SHIFT);
+    b_.write(adc::CR1, 0);                            // 12-bit, no scan
+    b_.write(adc::SMPR2, smpr2_all(kAdcSampleCode));  // 84 cycles on every channel 0..9
+    b_.write(adc::SQR1, 0);                           // one conversion
     b_.write(adc::SQR3, ch_);
     b_.write(adc::CR2, adc::CR2_ADON);
   }

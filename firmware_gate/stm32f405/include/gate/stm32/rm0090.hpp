@@ -13,14 +13,19 @@ constexpr std::uint32_t kBase = 0x40023800u;
 constexpr std::uint32_t CR = kBase + 0x00, PLLCFGR = kBase + 0x04, CFGR = kBase + 0x08,
                         AHB1ENR = kBase + 0x30, APB1ENR = kBase + 0x40, APB2ENR = kBase + 0x44,
                         CSR = kBase + 0x74;
-constexpr std::uint32_t CR_HSEON = 1u << 16, CR_HSERDY = 1u << 17, CR_PLLON = 1u << 24,
-                        CR_PLLRDY = 1u << 25;
-constexpr std::uint32_t CFGR_SW_MASK = 3u, CFGR_SW_PLL = 2u, CFGR_SWS_MASK = 3u << 2,
-                        CFGR_SWS_PLL = 2u << 2;
+constexpr std::uint32_t CR_HSION = 1u << 0, CR_HSIRDY = 1u << 1, CR_HSEON = 1u << 16,
+                        CR_HSERDY = 1u << 17, CR_PLLON = 1u << 24, CR_PLLRDY = 1u << 25;
+constexpr std::uint32_t CFGR_SW_MASK = 3u, CFGR_SW_HSI = 0u, CFGR_SW_PLL = 2u,
+                        CFGR_SWS_MASK = 3u << 2, CFGR_SWS_HSI = 0u << 2, CFGR_SWS_PLL = 2u << 2;
 constexpr std::uint32_t CFGR_HPRE_DIV1 = 0u << 4, CFGR_PPRE1_DIV4 = 5u << 10,
                         CFGR_PPRE2_DIV2 = 4u << 13;
 constexpr std::uint32_t CFGR_PRESC_MASK = (0xFu << 4) | (7u << 10) | (7u << 13);
+// §7.3.2 RCC_PLLCFGR: PLLM 5:0, PLLN 14:6, PLLP 17:16, PLLSRC 22, PLLQ 27:24; bits 15, 21:18,
+// 23 and 31:28 are reserved and must be kept at their reset value (0x24003010: bit 29 is set).
 constexpr std::uint32_t PLLCFGR_SRC_HSE = 1u << 22;
+constexpr std::uint32_t PLLCFGR_FIELDS =
+    0x3Fu | (0x1FFu << 6) | (3u << 16) | PLLCFGR_SRC_HSE | (0xFu << 24);
+constexpr std::uint32_t PLLCFGR_RESET = 0x24003010u;
 constexpr std::uint32_t APB1ENR_TIM2 = 1u << 0, APB1ENR_TIM3 = 1u << 1, APB1ENR_CAN1 = 1u << 25,
                         APB1ENR_PWR = 1u << 28;
 constexpr std::uint32_t APB2ENR_ADC1 = 1u << 8;
@@ -127,13 +132,19 @@ constexpr std::uint32_t TIR_TXRQ = 1u << 0, TIR_STID_SHIFT = 21, RIR_IDE = 1u <<
 constexpr std::uint32_t FMR_FINIT = 1u << 0;
 }  // namespace can
 
-// §13.13 ADC1
+// §13.13 ADC1, §13.13.16-17 ADC common registers (ADC1 base + 0x300)
 namespace adc {
 constexpr std::uint32_t kBase = 0x40012000u;
 constexpr std::uint32_t SR = kBase + 0x00, CR1 = kBase + 0x04, CR2 = kBase + 0x08,
                         SMPR2 = kBase + 0x10, SQR1 = kBase + 0x2C, SQR3 = kBase + 0x34,
                         DR = kBase + 0x4C;
+constexpr std::uint32_t CCR = kBase + 0x300 + 0x04;
 constexpr std::uint32_t SR_EOC = 1u << 1, CR2_ADON = 1u << 0, CR2_SWSTART = 1u << 30;
+// ADC_CCR.ADCPRE (bits 17:16): ADCCLK = PCLK2 / 2, 4, 6, 8 for codes 0..3.
+constexpr std::uint32_t CCR_ADCPRE_SHIFT = 16, CCR_ADCPRE_MASK = 3u << 16;
+// ADC_SMPR2.SMPx (3 bits per channel 0..9), §13.13.5: codes 0..7 = 3, 15, 28, 56, 84, 112,
+// 144, 480 ADCCLK cycles.
+constexpr std::uint32_t SMPR2_ALL_MASK = 0x3FFFFFFFu;
 }  // namespace adc
 
 }  // namespace airdock::gate::stm32::rm
