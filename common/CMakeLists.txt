@@ -24,6 +24,8 @@ if(AIRDOCK_TESTS)
   airdock_gtest(common_messages_test LABEL common SOURCES tests/messages_test.cpp
                 LIBS airdock_common airdock_common_golden)
   airdock_gtest(common_params_test LABEL common SOURCES tests/params_test.cpp LIBS airdock_common)
+  target_compile_definitions(common_params_test
+                             PRIVATE AIRDOCK_PROTOCOL_MD="${PROJECT_SOURCE_DIR}/docs/protocol.md")
   airdock_gtest(common_link_test LABEL common SOURCES tests/link_test.cpp LIBS airdock_common)
   airdock_gtest(common_clock_test LABEL common SOURCES tests/clock_test.cpp LIBS airdock_common)
   airdock_gtest(common_le_bytes_test LABEL common SOURCES tests/le_bytes_test.cpp

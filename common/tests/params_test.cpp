@@ -3,7 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 using namespace airdock::gatecan;
 
@@ -39,4 +44,60 @@ TEST(ConfigHash, ChangesWithAnyValueAndIsStable) {
     p.v[i] += 1;
     EXPECT_NE(config_hash(p), h) << "parameter " << i;
   }
+}
+
+// docs/protocol.md's parameter table is the table in params.hpp: every row (index, name, unit,
+// min, max, default) and no row more or less. A default changed in the header without the docs
+// (or the other way round) fails here.
+std::vector<std::string> cells(const std::string& row) {
+  std::vector<std::string> out;
+  std::stringstream ss(row);
+  std::string c;
+  std::getline(ss, c, '|');  // before the first bar
+  while (std::getline(ss, c, '|')) {
+    const auto b = c.find_first_not_of(' ');
+    const auto e = c.find_last_not_of(' ');
+    out.push_back(b == std::string::npos ? std::string() : c.substr(b, e - b + 1));
+  }
+  return out;
+}
+
+TEST(Params, ProtocolDocTableIsTheHeaderTable) {
+  std::ifstream in(AIRDOCK_PROTOCOL_MD);
+  ASSERT_TRUE(in) << AIRDOCK_PROTOCOL_MD;
+  std::string line;
+  bool in_table = false;
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("| index | name | unit | min | max | default |", 0) == 0) {
+      in_table = true;
+      continue;
+    }
+    if (!in_table || line.rfind("| ---", 0) == 0) continue;
+    if (line.rfind("|", 0) != 0) break;
+    const auto c = cells(line);
+    ASSERT_GE(c.size(), 6u) << line;
+    const std::size_t i = std::strtoul(c[0].c_str(), nullptr, 10);
+    ASSERT_LT(i, kParamCount) << line;
+    ASSERT_EQ(i, rows) << "rows out of index order: " << line;
+    const ParamDef& p = kParamDefs[i];
+    const std::string name = c[1].substr(0, c[1].find(' '));
+    EXPECT_EQ(name, p.name) << line;
+    EXPECT_EQ(c[2], p.unit) << line;
+    EXPECT_EQ(std::strtol(c[3].c_str(), nullptr, 10), p.min) << line;
+    EXPECT_EQ(std::strtol(c[4].c_str(), nullptr, 10), p.max) << line;
+    EXPECT_EQ(std::strtol(c[5].c_str(), nullptr, 10), p.default_value) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, kParamCount) << "docs/protocol.md lists " << rows << " parameters";
+}
+
+TEST(Params, DefaultsAreTheTable) {
+  const ParamValues d = default_params();
+  for (std::size_t i = 0; i < kParamCount; ++i) {
+    EXPECT_EQ(d.v[i], kParamDefs[i].default_value);
+    EXPECT_EQ(d.v[i], param_default(static_cast<ParamIndex>(i)));
+  }
+  // The flown contact threshold (the logic's Config defaults read the same table).
+  EXPECT_EQ(param_default(ParamIndex::ContactThreshold_mN), 3'000);
 }

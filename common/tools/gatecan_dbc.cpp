@@ -25,6 +25,34 @@ void print_range(const Signal& s) {
   }
   std::printf("[%.10g|%.10g]", lo, hi);
 }
+// A parameter unit in ASCII (DBC files are not UTF-8).
+void print_ascii_unit(const char* u) {
+  for (; *u != '\0'; ++u) {
+    const auto c = static_cast<unsigned char>(*u);
+    if (c == 0xC2 && static_cast<unsigned char>(u[1]) == 0xB5) {  // U+00B5 micro
+      std::printf("u");
+      ++u;
+    } else if (c == 0xC2 && static_cast<unsigned char>(u[1]) == 0xB0) {  // U+00B0 degree
+      std::printf("deg");
+      ++u;
+    } else if (c < 0x80 && c != '"') {
+      std::printf("%c", c);
+    }
+  }
+}
+// The parameter table (gatecan/params.hpp, the one source of the defaults) as the comment of
+// the parameter index signal of ParamSet, ParamGet and ParamAck.
+void print_param_comment(MsgId id) {
+  std::printf("CM_ SG_ %u index \"gatecan parameter: ", static_cast<unsigned>(id));
+  for (std::size_t i = 0; i < kParamCount; ++i) {
+    const ParamDef& p = kParamDefs[i];
+    std::printf("%s%zu %s (", i == 0 ? "" : "; ", i, p.name);
+    print_ascii_unit(p.unit);
+    std::printf(", %d..%d, default %d)", static_cast<int>(p.min), static_cast<int>(p.max),
+                static_cast<int>(p.default_value));
+  }
+  std::printf("\";\n");
+}
 }  // namespace
 
 int main() {
@@ -55,5 +83,6 @@ int main() {
         "CM_ BO_ %u \"data_id 0x%04X, period %u ms (0: on event), max counter delta %u\";\n",
         static_cast<unsigned>(m.id), m.data_id, m.period_ms, m.max_counter_delta);
   }
+  for (MsgId id : {MsgId::ParamSet, MsgId::ParamGet, MsgId::ParamAck}) print_param_comment(id);
   return 0;
 }

@@ -23,7 +23,7 @@ TEST(ForceFilter, StepDelayedByExactlyOneSample) {
     f.reset();
     for (int i = 0; i < 10; ++i) EXPECT_FLOAT_EQ(f.update(0.0f, dt, c), 0.0f);
     EXPECT_LT(f.update(5.0f, dt, c), 0.5f);  // first sample of the step: median still 0
-    EXPECT_GT(f.update(5.0f, dt, c), 4.5f);  // second: through (baseline frozen above 2 N)
+    EXPECT_GT(f.update(5.0f, dt, c), 4.5f);  // second: through (baseline frozen above 3 N)
     EXPECT_GT(f.update(5.0f, dt, c), 4.5f);
   }
 }

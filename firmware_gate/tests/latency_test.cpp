@@ -7,8 +7,9 @@
 // median's one-sample delay, debounce - 1 more) + one 1 kHz loop period + one PWM period (the
 // new pulse starts with the next period) + servo dead time + travel (60 deg at 0.08 s/60 deg).
 // The step is applied at 16 phases across a sample period; worst and mean are printed.
-// Terminal rise (heartbeats with HeartbeatFlag::TerminalRise): the 1 N path needs one sample
-// less (terminal debounce 1), and it also closes on a light 1.5 N step the normal path ignores.
+// Terminal rise (heartbeats with HeartbeatFlag::TerminalRise): the terminal path (0.75-1.5 N) needs
+// one sample less (terminal debounce 1), and it also closes on a light 1.5 N step the normal path
+// ignores.
 #include <gtest/gtest.h>
 
 #include <cstdio>

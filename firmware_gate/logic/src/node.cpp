@@ -11,26 +11,21 @@ static_assert(kHeartbeatTerminalRise ==
               "the logic's terminal-rise bit is the wire's");
 
 void config_from_params(const gc::ParamValues& p, Config& c) {
-  c.threshold_n = static_cast<float>(p.get(ParamIndex::ContactThreshold_mN)) * 1.0e-3f;
+  // Every conversion is the one gate::Config's defaults use (gate/param_map.hpp).
+  c.threshold_n = param_map::threshold_n(p.get(ParamIndex::ContactThreshold_mN));
   c.debounce_samples = static_cast<std::uint8_t>(p.get(ParamIndex::DebounceSamples));
-  // Terminal-rise threshold: at most half the contact threshold, at least a quarter (1.5 and
-  // 0.75 N with the parameter's default 3 N), by the measured vibration in between
-  // (docs/gate.md).
-  c.terminal_threshold_n = 0.5f * c.threshold_n;
-  c.terminal_threshold_min_n = 0.25f * c.threshold_n;
-  // The filter's only tunable corner is the manoeuvre-load baseline (the contact path is a
-  // median of three, fixed at one sample of delay): tau = 1 / (2 pi f_c).
-  const float fc_hz = static_cast<float>(p.get(ParamIndex::FilterCutoff_dHz)) * 0.1f;
-  c.filter.baseline_tau_s = 1.0f / (6.2831853f * fc_hz);
+  c.terminal_threshold_n = param_map::terminal_threshold_max_n(c.threshold_n);
+  c.terminal_threshold_min_n = param_map::terminal_threshold_min_n(c.threshold_n);
+  c.filter.baseline_tau_s = param_map::baseline_tau_s(p.get(ParamIndex::FilterCutoff_dHz));
+  c.filter.freeze_above_n = c.threshold_n;
   c.servo_open_us = static_cast<std::uint16_t>(p.get(ParamIndex::ServoOpenPulse_us));
   c.servo_closed_us = static_cast<std::uint16_t>(p.get(ParamIndex::ServoClosedPulse_us));
-  const std::int32_t rate_hz = p.get(ParamIndex::ServoRate_Hz);
-  c.servo_period_us = static_cast<std::uint16_t>((1'000'000 + rate_hz / 2) / rate_hz);
-  c.travel_deg = static_cast<float>(p.get(ParamIndex::TravelAngle_cdeg)) * 0.01f;
+  c.servo_period_us = param_map::servo_period_us(p.get(ParamIndex::ServoRate_Hz));
+  c.travel_deg = param_map::travel_deg(p.get(ParamIndex::TravelAngle_cdeg));
   c.travel_time_us = static_cast<std::uint32_t>(p.get(ParamIndex::TravelTime_us));
   c.heartbeat_timeout_us =
       static_cast<std::uint32_t>(p.get(ParamIndex::HeartbeatTimeout_ms)) * 1000u;
-  c.scale_n_per_count = static_cast<float>(p.get(ParamIndex::CalScale_nN_per_count)) * 1.0e-9f;
+  c.scale_n_per_count = param_map::scale_n_per_count(p.get(ParamIndex::CalScale_nN_per_count));
   c.offset_counts = p.get(ParamIndex::CalOffset_counts);
   if (p.get(ParamIndex::LoadCellKind) == 0) {
     c.counts_min = -0x800000;  // HX711: 24-bit two's complement rails

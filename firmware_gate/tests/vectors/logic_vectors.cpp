@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: MIT
 // Scenarios over gate::step with a 1 kHz control loop and a load cell at 80 Hz (HX711) or 1 kHz
 // (fast ADC). Forces are turned into counts with the configured calibration, so the vectors
-// exercise the calibration path too.
+// exercise the calibration path too. Every vector starts from the configuration that flies:
+// config_from_params(default_params()) (contact threshold 3 N, terminal path 0.75-1.5 N,
+// baseline corner 1.6 Hz, debounce 2), and changes only what it says it changes.
 #include "logic_vectors.hpp"
 
 #include <cmath>
 #include <cstdint>
 
 #include "gate/logic.hpp"
+#include "gate/node.hpp"
 
 namespace airdock::gate::vectors {
 namespace {
@@ -59,7 +62,8 @@ struct EventLog {
 struct Bench {
   explicit Bench(VectorCtx& c, micros_t sample_period_us = 12'500)
       : ctx(c), period_us(sample_period_us) {
-    cfg.config_hash = kHash;
+    config_from_params(gatecan::default_params(), cfg);
+    cfg.config_hash = kHash;  // ARM quotes this one (the real hash: node_test)
     cfg.offset_counts = kZeroCounts;
     cfg.release_phase_mask = 1u << 5;
     next_sample_us = now_us;
@@ -144,6 +148,38 @@ struct Bench {
     return s.state == State::kArmed;
   }
 };
+
+// The logic's own defaults are the flown ones: Config{} equals what config_from_params makes of
+// the default parameters (the one table in gatecan/params.hpp), field by field, and those are
+// the documented values (3 N, terminal 0.75-1.5 N, 1.6 Hz corner, 50 Hz servo, 80 ms travel).
+void config_defaults_are_the_flown_ones(VectorCtx& ctx) {
+  const Config d{};
+  Config f{};
+  config_from_params(gatecan::default_params(), f);
+  GV_CHECK(d.threshold_n == f.threshold_n);
+  GV_CHECK(d.threshold_n == 3.0f);
+  GV_CHECK(d.debounce_samples == f.debounce_samples);
+  GV_CHECK(d.terminal_threshold_n == f.terminal_threshold_n);
+  GV_CHECK(d.terminal_threshold_n == 1.5f);
+  GV_CHECK(d.terminal_threshold_min_n == f.terminal_threshold_min_n);
+  GV_CHECK(d.terminal_threshold_min_n == 0.75f);
+  GV_CHECK(d.filter.baseline_tau_s == f.filter.baseline_tau_s);
+  GV_CHECK(std::fabs(d.filter.baseline_tau_s - 1.0f / (6.2831853f * 1.6f)) < 1.0e-6f);
+  GV_CHECK(d.filter.freeze_above_n == f.threshold_n);
+  GV_CHECK(d.filter.baseline_slew_nps == f.filter.baseline_slew_nps);
+  GV_CHECK(d.servo_open_us == f.servo_open_us);
+  GV_CHECK(d.servo_closed_us == f.servo_closed_us);
+  GV_CHECK(d.servo_period_us == f.servo_period_us);
+  GV_CHECK(d.servo_period_us == 20'000);
+  GV_CHECK(d.travel_deg == f.travel_deg);
+  GV_CHECK(d.travel_time_us == f.travel_time_us);
+  GV_CHECK(d.heartbeat_timeout_us == f.heartbeat_timeout_us);
+  GV_CHECK(d.scale_n_per_count == f.scale_n_per_count);
+  GV_CHECK(d.offset_counts == f.offset_counts);
+  GV_CHECK(d.counts_min == f.counts_min);
+  GV_CHECK(d.counts_max == f.counts_max);
+  GV_CHECK(d.min_sample_rate_hz == f.min_sample_rate_hz);
+}
 
 void boot_self_test_open(VectorCtx& ctx) {
   Bench b(ctx);
@@ -452,7 +488,8 @@ void calibrate_with_known_mass(VectorCtx& ctx) {
   b.run_ms(300);
   const Outputs& o = b.tick(Command{CommandType::kCalibrate, 500'000});
   GV_CHECK(o.store_calibration);
-  GV_CHECK(std::fabs(o.new_scale_n_per_count - 1.0e-4f) < 2.0e-6f);
+  GV_CHECK(std::fabs(o.new_scale_n_per_count - b.cfg.scale_n_per_count) <
+           0.02f * b.cfg.scale_n_per_count);
   GV_CHECK(std::abs(o.new_offset_counts - kZeroCounts) < 8);
   b.tick(Command{CommandType::kCalibrate, 0});
   GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kBadArgument);
@@ -535,8 +572,8 @@ struct Trace {
   }
 };
 
-// baseline_tau_s: 0.1 s (Config default) and 1 / (2 pi 30 Hz) (the protocol's default
-// FilterCutoff_dHz = 300 as mapped by config_from_params).
+// baseline_tau_s: the flown 1 / (2 pi 1.6 Hz) = 0.0995 s (FilterCutoff_dHz = 16) and, for one
+// seed, 1 / (2 pi 30 Hz) = 5.3 ms (FilterCutoff_dHz = 300, a fast baseline a user could set).
 void no_false_close(VectorCtx& ctx, micros_t period_us, std::uint32_t seed, int seconds,
                     float baseline_tau_s) {
   Bench b(ctx, period_us);
@@ -575,19 +612,21 @@ void no_false_close(VectorCtx& ctx, micros_t period_us, std::uint32_t seed, int 
 
 void no_false_close_hx711(VectorCtx& ctx) {
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
-    no_false_close(ctx, 12'500, seed * 7919u, 20, seed == 3 ? 0.0053f : 0.1f);
+    no_false_close(ctx, 12'500, seed * 7919u, 20,
+                   seed == 3 ? 0.0053f : param_map::baseline_tau_s(16));
     if (ctx.failed_expr != nullptr) return;
   }
 }
 
 void no_false_close_fast_adc(VectorCtx& ctx) {
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
-    no_false_close(ctx, 1'000, seed * 104729u, 20, seed == 3 ? 0.0053f : 0.1f);
+    no_false_close(ctx, 1'000, seed * 104729u, 20,
+                   seed == 3 ? 0.0053f : param_map::baseline_tau_s(16));
     if (ctx.failed_expr != nullptr) return;
   }
 }
 
-// ---- Terminal rise (heartbeat flag kHeartbeatTerminalRise): held baseline, 1 N path.
+// ---- Terminal rise (heartbeat flag kHeartbeatTerminalRise): held baseline, 0.75-1.5 N path.
 
 // Hover vibration as in Trace (0.6 N at 150-180 Hz, drifting) and noise, plus what is left of the
 // manoeuvre loads in the straight constant-velocity rise: the tracking loop's corrections,
@@ -619,7 +658,8 @@ struct TerminalTrace {
 // Finding 1 (bench paper-s01): the bar rests on the arm while the follower's disturbance estimate
 // integrates the stall, the force grows 0.5 -> 6.3 N over 1.3 s (~4.5 N/s). The normal path's
 // baseline (tau 0.1 s, 30 N/s) follows it with a lag of rate * tau = 0.45 N: never a contact. With
-// the terminal flag the baseline is held and the 1 N path fires ~0.25 s into the ramp.
+// the terminal flag the baseline is held and the terminal path (1.5 N right after the tare)
+// fires within 0.25 s of the ramp.
 void terminal_slow_ramp_detected(VectorCtx& ctx) {
   for (int with_flag = 0; with_flag <= 1; ++with_flag) {
     for (std::uint32_t seed = 1; seed <= 3; ++seed) {
@@ -648,8 +688,8 @@ void terminal_slow_ramp_detected(VectorCtx& ctx) {
         const Event* c = b.log.find(EventType::kContact);
         GV_CHECK(c != nullptr);
         GV_CHECK(b.s.contact_path == 2);
-        // 1 N reached 0.11 s into the ramp (0.5 N + 4.5 N/s), +1 sample median, +0.2 N
-        // residual/vibration margin and sampling: within 0.25 s.
+        // 1.5 N reached 0.22 s into the ramp (0.5 N + 4.5 N/s), +1 sample of the median, the
+        // +-0.2 N residual/vibration and the sampling: within 0.25 s.
         GV_CHECK(c->t_us - ramp_at <= 250'000);
       }
     }
@@ -658,7 +698,11 @@ void terminal_slow_ramp_detected(VectorCtx& ctx) {
 
 // Finding 2 (bench paper-s03): the light bar bounces off the floor, 1.4-2 N for ~50 ms (half a
 // period of the 0.8 kg platform on the 3000 N/m arm), too short and too low for the normal path
-// (2 N for two samples after the median). Vibration as the bench's world (0.3 N at hover).
+// (3 N for two samples after the median). Vibration as the bench's world (0.3 N at hover). As in
+// a mission, the gate is ARMED in hover for 2 s before the rise, so the terminal threshold has
+// come down from its 1.5 N maximum (set at the tare) to the quiet airframe's 0.75 N floor; a
+// rise that starts at the tare keeps 1.5 N, and a 1.8 N half-sine of 50 ms sampled at 80 Hz can
+// then stay below it after the median (docs/gate.md).
 void terminal_light_touch_detected(VectorCtx& ctx) {
   constexpr float kPeakN = 1.8f;
   constexpr micros_t kTouchUs = 50'000;
@@ -667,10 +711,15 @@ void terminal_light_touch_detected(VectorCtx& ctx) {
       Bench b(ctx);
       GV_CHECK(b.to_armed());
       TerminalTrace tr(static_cast<std::uint32_t>(offset) + 7u, 0.3f);
-      if (with_flag == 1) b.set_hb_flags(kHeartbeatTerminalRise);
       const micros_t t0 = b.now_us;
-      const micros_t touch_at = t0 + 400'000 + offset;
-      while (b.now_us - t0 < 700'000) {
+      while (b.now_us - t0 < 2'000'000) {  // hover, ARMED, before the rise
+        b.force_n = tr.at(b.now_us - t0);
+        b.tick();
+      }
+      GV_CHECK(b.s.terminal_threshold_n < b.cfg.terminal_threshold_n);
+      if (with_flag == 1) b.set_hb_flags(kHeartbeatTerminalRise);
+      const micros_t touch_at = t0 + 2'400'000 + offset;
+      while (b.now_us - t0 < 2'700'000) {
         float f = tr.at(b.now_us - t0);
         if (b.now_us >= touch_at && b.now_us < touch_at + kTouchUs) {
           f += kPeakN * std::sin(3.14159265f * static_cast<float>(b.now_us - touch_at) /
@@ -754,11 +803,13 @@ void terminal_mode_ends_with_flag_or_heartbeat(VectorCtx& ctx) {
   GV_CHECK(b.now_us - silent_at >= static_cast<micros_t>(b.cfg.terminal_hold_us) - 13'000);
 }
 
-// The terminal threshold follows the vibration measured while ARMED: 1 N right after the tare
-// and on a rough airframe (0.6 N after the median), down to ~2.5 x the peak on a quiet one
+// The terminal threshold follows the vibration measured while ARMED: 1.5 N right after the tare,
+// ~1.25 N on a rough airframe (0.6 N of vibration), down to ~2.5 x the peak on a quiet one
 // (the bench's world: 0.3 N at 110 Hz at hover, a 0.03 kg arm: +-0.03 N of residual loads), never
-// below 0.5 N, frozen in the rise. There a 0.9 N touch for 60 ms is caught (the normal path and a
-// 1 N terminal path miss it), and 20 s of the rise over the same airframe never close.
+// below 0.75 N, frozen in the rise. There a 1.1 N touch for 60 ms is caught (the normal 3 N
+// path and the terminal path at its 1.5 N maximum miss it: the peak plus the median-filtered
+// vibration stays below 1.5 N), and 20 s of the rise over the same airframe never close. (With
+// the old 2 N logic default the floor was 0.5 N and the touch 0.9 N.)
 void terminal_threshold_adapts_to_vibration(VectorCtx& ctx) {
   {
     Bench b(ctx);
@@ -770,7 +821,29 @@ void terminal_threshold_adapts_to_vibration(VectorCtx& ctx) {
       b.force_n = rough.at(b.now_us - t0);
       b.tick();
     }
-    GV_CHECK(b.s.terminal_threshold_n == b.cfg.terminal_threshold_n);  // rough: stays at 1 N
+    // Rough: 1.5 x the ~0.83 N peak-to-peak of the median-filtered 0.6 N vibration = ~1.25 N,
+    // under the 1.5 N maximum (with the old 2 N threshold it was clamped at 1 N).
+    GV_CHECK(b.s.terminal_threshold_n >= 1.0f);
+    GV_CHECK(b.s.terminal_threshold_n <= b.cfg.terminal_threshold_n);
+  }
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    // A rise that starts at the tare keeps the 1.5 N maximum: the 1.1 N touch is missed.
+    Bench b(ctx);
+    GV_CHECK(b.to_armed());
+    b.set_hb_flags(kHeartbeatTerminalRise);
+    TerminalTrace quiet(seed * 4099u, 0.3f, 0.03f, 110.0f);
+    const micros_t t0 = b.now_us;
+    const micros_t touch_at = t0 + 1'000'000 + 3'000 * seed;
+    while (b.now_us - t0 < 1'300'000) {
+      float f = quiet.at(b.now_us - t0);
+      if (b.now_us >= touch_at && b.now_us < touch_at + 60'000) {
+        f += 1.1f * std::sin(3.14159265f * static_cast<float>(b.now_us - touch_at) / 60'000.0f);
+      }
+      b.force_n = f;
+      b.tick();
+    }
+    GV_CHECK(b.s.terminal_threshold_n == b.cfg.terminal_threshold_n);
+    GV_CHECK(b.log.count(EventType::kContact) == 0);
   }
   for (int with_flag = 0; with_flag <= 1; ++with_flag) {
     for (std::uint32_t seed = 1; seed <= 3; ++seed) {
@@ -791,7 +864,7 @@ void terminal_threshold_adapts_to_vibration(VectorCtx& ctx) {
       while (b.now_us - rise_at < 20'300'000 && b.s.state == State::kArmed) {
         float f = quiet.at(b.now_us - t0);
         if (b.now_us >= touch_at && b.now_us < touch_at + 60'000) {
-          f += 0.9f * std::sin(3.14159265f * static_cast<float>(b.now_us - touch_at) / 60'000.0f);
+          f += 1.1f * std::sin(3.14159265f * static_cast<float>(b.now_us - touch_at) / 60'000.0f);
         }
         b.force_n = f;
         b.tick();
@@ -813,6 +886,7 @@ void terminal_threshold_adapts_to_vibration(VectorCtx& ctx) {
 }  // namespace
 
 const Vector kVectors[] = {
+    {"config_defaults_are_the_flown_ones", config_defaults_are_the_flown_ones},
     {"boot_self_test_open", boot_self_test_open},
     {"self_test_10hz_is_too_slow", self_test_10hz_is_too_slow},
     {"self_test_no_data_ready_is_disconnected", self_test_no_data_ready_is_disconnected},

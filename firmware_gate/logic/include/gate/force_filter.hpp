@@ -19,13 +19,18 @@
 
 #include <cstdint>
 
+#include "gate/param_map.hpp"
+
 namespace airdock::gate {
 
 struct ForceFilterConfig {
-  float baseline_tau_s = 0.10f;     // low-pass time constant of the manoeuvre-load baseline
+  // Low-pass time constant of the manoeuvre-load baseline (FilterCutoff_dHz: 1.6 Hz, 0.0995 s).
+  float baseline_tau_s =
+      param_map::baseline_tau_s(gatecan::param_default(gatecan::ParamIndex::FilterCutoff_dHz));
   float baseline_slew_nps = 30.0f;  // max baseline rate, N/s
-  float freeze_above_n = 2.0f;      // baseline frozen while |contact signal| >= this (threshold)
-  bool hold_baseline = false;       // baseline held (terminal rise), whatever the signal
+  // Baseline frozen while |contact signal| >= this (the logic sets it to its threshold).
+  float freeze_above_n = param_map::kDefaultThresholdN;
+  bool hold_baseline = false;  // baseline held (terminal rise), whatever the signal
 };
 
 class ForceFilter {

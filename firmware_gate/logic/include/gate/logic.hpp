@@ -44,6 +44,7 @@
 
 #include "airdock/time.hpp"
 #include "gate/force_filter.hpp"
+#include "gate/param_map.hpp"
 
 namespace airdock::gate {
 
@@ -107,42 +108,64 @@ struct Command {
   std::uint32_t arg_u32 = 0;
 };
 
+// Defaults: the values that fly with the default parameters (gatecan/params.hpp, the one
+// table), through the same conversions as config_from_params (gate/param_map.hpp); the fields
+// that are not parameters are the logic's own constants.
+namespace detail {
+using gatecan::ParamIndex;
+constexpr std::int32_t p(ParamIndex i) {
+  return gatecan::param_default(i);
+}
+}  // namespace detail
+
 struct Config {
   // Calibration (stored in flash): force_n = scale_n_per_count * (counts - tare_counts).
-  float scale_n_per_count = 1.0e-4f;
-  std::int32_t offset_counts = 0;  // zero-load reading from the last calibration
-  float threshold_n = 2.0f;
-  std::uint8_t debounce_samples = 2;  // consecutive samples >= threshold
+  float scale_n_per_count =
+      param_map::scale_n_per_count(detail::p(detail::ParamIndex::CalScale_nN_per_count));
+  std::int32_t offset_counts = detail::p(detail::ParamIndex::CalOffset_counts);
+  float threshold_n = param_map::kDefaultThresholdN;
+  // Consecutive samples >= threshold.
+  std::uint8_t debounce_samples =
+      static_cast<std::uint8_t>(detail::p(detail::ParamIndex::DebounceSamples));
   ForceFilterConfig filter{};
-  // Terminal-rise path (see ARMED above): at most half the normal threshold; the light bar's
-  // bounces on the floor reach 1.4-5 N (bench), the stalled push grows by ~4.5 N/s.
-  float terminal_threshold_n = 1.0f;
+  // Terminal-rise path (see ARMED above): at most half the normal threshold (1.5 N); the light
+  // bar's bounces on the floor reach 1.4-5 N (bench), the stalled push grows by ~4.5 N/s.
+  float terminal_threshold_n = param_map::terminal_threshold_max_n(param_map::kDefaultThresholdN);
   std::uint8_t terminal_debounce_samples = 1;
   // The terminal threshold comes down to terminal_vib_factor x the peak-to-peak envelope of
   // the (median-filtered, tared) force the gate has seen while ARMED (envelope relaxing with
   // vib_decay_s, set to the full threshold at tare, frozen in the rise), never below
   // terminal_threshold_min_n. The held baseline lies inside that envelope, so in the rise
   // vibration and loads of the same size stay below 1/factor of the threshold. A quiet
-  // airframe (the bench's world: ~0.3 N peak-to-peak after the median) gets 0.5 N, a rough one
-  // (0.6 N vibration, manoeuvre loads) keeps 1 N.
-  float terminal_threshold_min_n = 0.5f;
+  // airframe (the bench's world: ~0.3 N peak-to-peak after the median) gets the 0.75 N floor, a
+  // rough one (0.6 N vibration, manoeuvre loads) keeps 1.5 N.
+  float terminal_threshold_min_n =
+      param_map::terminal_threshold_min_n(param_map::kDefaultThresholdN);
   float terminal_vib_factor = 1.5f;
   float vib_decay_s = 2.0f;
   // The flag counts only this long after the heartbeat that carried it (10 Hz heartbeat: two
   // periods and some bus delay); a lost "rise over" heartbeat cannot keep the gate sensitive.
   std::uint32_t terminal_hold_us = 250'000;
-  std::uint16_t servo_open_us = 1000;
-  std::uint16_t servo_closed_us = 2000;
-  std::uint16_t servo_period_us = 20000;  // 20000 (50 Hz analog) or 3003 (333 Hz digital)
-  float travel_deg = 60.0f;
-  std::uint32_t travel_time_us = 80'000;  // 60 deg at 0.08 s/60 deg (no feedback fitted)
+  std::uint16_t servo_open_us =
+      static_cast<std::uint16_t>(detail::p(detail::ParamIndex::ServoOpenPulse_us));
+  std::uint16_t servo_closed_us =
+      static_cast<std::uint16_t>(detail::p(detail::ParamIndex::ServoClosedPulse_us));
+  // 20000 (50 Hz analog) or 3003 (333 Hz digital).
+  std::uint16_t servo_period_us =
+      param_map::servo_period_us(detail::p(detail::ParamIndex::ServoRate_Hz));
+  float travel_deg = param_map::travel_deg(detail::p(detail::ParamIndex::TravelAngle_cdeg));
+  // 60 deg at 0.08 s/60 deg (no feedback fitted).
+  std::uint32_t travel_time_us =
+      static_cast<std::uint32_t>(detail::p(detail::ParamIndex::TravelTime_us));
   float feedback_tolerance_deg = 5.0f;
-  std::uint32_t heartbeat_timeout_us = 500'000;
+  std::uint32_t heartbeat_timeout_us =
+      static_cast<std::uint32_t>(detail::p(detail::ParamIndex::HeartbeatTimeout_ms)) * 1000u;
   std::uint32_t release_code = 0x5AFE;   // a release must carry it (the node sets
                                          // gatecan::release_code(config_hash))
   std::uint32_t release_phase_mask = 0;  // bit p set: mission phase p allows release
   // Sensor supervision.
-  float min_sample_rate_hz = 40.0f;  // 10 Hz HX711 fails, 80 Hz passes
+  // 10 Hz HX711 fails, 80 Hz passes.
+  float min_sample_rate_hz = static_cast<float>(detail::p(detail::ParamIndex::MinSampleRate_Hz));
   std::uint32_t self_test_window_us = 250'000;
   std::uint32_t disconnect_timeout_us = 200'000;
   std::uint32_t stuck_time_us = 500'000;  // identical raw counts for this long = stuck
