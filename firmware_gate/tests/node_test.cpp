@@ -157,6 +157,30 @@ TEST(Node, ArmContactClosedOverCan) {
   EXPECT_EQ(ob.status.back().state, gc::GateState::Closed);
 }
 
+// bxCAN's three transmit mailboxes (RM0090 §32.7.1), draining at 1 Mbit/s: the boot iteration
+// (Boot event, six GateInfo pages, GateStatus, GateTime) and the contact iteration lose nothing,
+// every frame arrives in order (the receiver sees no counter gap) within a few iterations.
+TEST(Node, ThreeMailboxesLoseNothing) {
+  GateHost g = make_gate();
+  g.hal().can.tx_mailboxes = 3;
+  Onboard ob;
+  g.step();
+  EXPECT_LE(g.hal().can.from_gate.size(), 3u);  // the chip takes three frames at once
+  run(g, ob, 400);
+  ASSERT_NE(ob.find(gc::Event::Boot), nullptr);
+  EXPECT_EQ(ob.info.size(), static_cast<std::size_t>(gc::InfoPage::Count));
+  ob.command(g, gc::Command::Arm, default_hash());
+  run(g, ob, 100);
+  ASSERT_EQ(g.node().state().state, State::kArmed);
+  g.set_force_n(8.0f);
+  run(g, ob, 300);
+  ASSERT_NE(ob.find(gc::Event::Contact), nullptr);
+  ASSERT_NE(ob.find(gc::Event::Closed), nullptr);
+  EXPECT_EQ(g.node().counters().tx_dropped, 0u);
+  EXPECT_EQ(ob.rejected_by_onboard, 0);
+  EXPECT_EQ(ob.rx.counters().lost_frames, 0u);
+}
+
 TEST(Node, LatchSurvivesWatchdogResetAndReleaseRules) {
   GateHost g = make_gate();
   Onboard ob;

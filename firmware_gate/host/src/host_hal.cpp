@@ -110,6 +110,17 @@ bool HostHal::latch_switch(bool& closed) {
 
 bool HostHal::can_send(const gatecan::CanFrame& f) {
   if (can.bus_off || can.from_gate.size() >= can.tx_capacity) return false;
+  if (can.tx_mailboxes > 0) {
+    const int n = can.tx_mailboxes < 3 ? can.tx_mailboxes : 3;
+    int free_mb = -1;
+    for (int i = 0; i < n && free_mb < 0; ++i) {
+      if (can.mailbox_free_at_us[i] <= clock.now_us) free_mb = i;
+    }
+    if (free_mb < 0) return false;  // every mailbox still holds a frame the bus has not sent
+    const micros_t start = can.bus_free_at_us > clock.now_us ? can.bus_free_at_us : clock.now_us;
+    can.bus_free_at_us = start + can.frame_us;
+    can.mailbox_free_at_us[free_mb] = can.bus_free_at_us;
+  }
   can.from_gate.push_back(f);
   return true;
 }

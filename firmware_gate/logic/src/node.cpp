@@ -162,7 +162,20 @@ void GateNode::apply_params() {
 }
 
 void GateNode::send(const gc::CanFrame& f) {
-  if (!hal_.can_send(f)) gc::saturating_increment(counters_.tx_dropped);
+  if (txq_count_ == 0 && hal_.can_send(f)) return;
+  if (txq_count_ == kTxQueue) {
+    gc::saturating_increment(counters_.tx_dropped);
+    return;
+  }
+  txq_[(txq_head_ + txq_count_) % kTxQueue] = f;
+  ++txq_count_;
+}
+
+void GateNode::flush_tx() {
+  while (txq_count_ != 0 && hal_.can_send(txq_[txq_head_])) {
+    txq_head_ = static_cast<std::uint8_t>((txq_head_ + 1) % kTxQueue);
+    --txq_count_;
+  }
 }
 
 void GateNode::send_event(gc::Event e, std::uint8_t detail, std::uint32_t value) {
@@ -389,6 +402,7 @@ void GateNode::send_periodic() {
 void GateNode::iterate() {
   now32_ = hal_.now_us32();
   const std::uint32_t start32 = now32_;
+  flush_tx();  // frames left from the last iteration go first
   // At boot every preset bit (e.g. ConfigInvalid from the constructor) is news.
   const std::uint16_t faults_before = booted_ ? s_.faults : std::uint16_t{0};
   now_us_ = clock_.extend(now32_);
@@ -427,6 +441,11 @@ void GateNode::iterate() {
   if (cs.bus_off && !bus_off_pending_) {
     bus_off_pending_ = true;
     bus_off_t32_ = now32_;
+  }
+  if (cs.bus_off) {
+    // Frames queued behind a bus-off would go out stale once it recovers: dropped, counted.
+    for (; txq_count_ != 0; --txq_count_) gc::saturating_increment(counters_.tx_dropped);
+    txq_head_ = 0;
   }
   last_bus_errors_ = cs.errors;
   in.driver_fault = hal_.driver_fault();
@@ -475,6 +494,7 @@ void GateNode::iterate() {
     send_info_ = false;
   }
   send_periodic();
+  flush_tx();
   hal_.watchdog_kick();
 
   const std::uint32_t took = hal_.now_us32() - start32;

@@ -7,7 +7,8 @@
 //                   disconnected, stuck, or fed explicit samples (feed_counts)
 //   ServoModel      PWM period (new pulse from the next period start), dead time, speed in
 //                   s/60 deg, travel; angle from the pulse by linear interpolation open..closed
-//   CanPort         frames to the gate (rx) and from it (tx), a TX capacity, bus-off injection
+//   CanPort         frames to the gate (rx) and from it (tx), a TX capacity, bus-off injection,
+//                   optionally bxCAN's three transmit mailboxes draining at 1 Mbit/s
 //   HostHal         all of the above + backup registers and a parameter "flash" that survive
 //                   a simulated watchdog reset (they live outside the node)
 #pragma once
@@ -99,6 +100,14 @@ struct CanPort {
   std::deque<gatecan::CanFrame> to_gate;
   std::deque<gatecan::CanFrame> from_gate;
   std::size_t tx_capacity = 1024;  // frames the "bus" takes before the gate sees busy mailboxes
+  // bxCAN has three transmit mailboxes (RM0090 §32.7.1); 0 = unlimited (the default, as the
+  // bench has always run), 3 = the chip: a mailbox is busy until the bus has sent its frame,
+  // frames go out one after another, each frame_us long (8 data bytes at 1 Mbit/s: 111 bits +
+  // up to 24 stuff bits + 3 of interframe space ~ 138 us).
+  int tx_mailboxes = 0;
+  micros_t frame_us = 138;
+  micros_t mailbox_free_at_us[3] = {0, 0, 0};
+  micros_t bus_free_at_us = 0;
   bool bus_off = false;
   std::uint32_t errors = 0;
 };

@@ -9,6 +9,11 @@
 // configuration hash ARM must quote is gatecan::config_hash() of the values in force.
 // Bench build (NodeOptions::bench_build): load-cell samples come only from BenchLoadCell frames;
 // the flight build refuses them (CommandReject event, RejectReason::NotBenchBuild, counted).
+// Transmit queue: bxCAN has three mailboxes (RM0090 §32.7.1) and the boot iteration alone sends
+// the Boot event, every GateInfo page, GateStatus and GateTime; frames that find no free
+// mailbox wait, in order, in a queue of kTxQueue frames that is drained at the start and end of
+// every iteration (tx_dropped counts frames that found the queue full, and the queue's frames
+// when the controller is bus-off: they would go out stale after the recovery).
 // The caller owns the Hal and calls iterate() at 1 kHz; no allocation; not re-entrant.
 #pragma once
 
@@ -47,6 +52,7 @@ class GateNode {
   static constexpr std::uint32_t kCountersPeriodUs = 50'000;  // 20 Hz
   static constexpr std::uint32_t kLoopPeriodUs = 1'000;
   static constexpr int kMaxRxPerIteration = 8;
+  static constexpr std::uint8_t kTxQueue = 16;
 
   GateNode(hal::Hal& hal, const NodeOptions& opt);
   // One control-loop iteration (see the file comment).
@@ -70,6 +76,7 @@ class GateNode {
   void send_info_pages();
   void send_periodic();
   void send(const gatecan::CanFrame& f);
+  void flush_tx();
   template <typename M>
   void send_msg(const M& m) {
     send(tx_.make(m));
@@ -107,6 +114,8 @@ class GateNode {
   bool bus_off_pending_ = false;
   std::uint32_t bus_off_t32_ = 0;
   NodeCounters counters_{};
+  gatecan::CanFrame txq_[kTxQueue]{};
+  std::uint8_t txq_head_ = 0, txq_count_ = 0;
 };
 
 }  // namespace airdock::gate
