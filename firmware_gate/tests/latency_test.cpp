@@ -10,6 +10,10 @@
 // Terminal rise (heartbeats with HeartbeatFlag::TerminalRise): the terminal path (0.75-1.5 N) needs
 // one sample less (terminal debounce 1), and it also closes on a light 1.5 N step the normal path
 // ignores.
+// HX711 settling (LoadCellOptions::hx711_settling): the HX711's digital filter settles a step in
+// four conversion periods (datasheet: 50 ms at 80 Hz); the HX711 rows are measured with and
+// without it, the budget with it grows by those four periods (an upper bound: the threshold is
+// crossed before the output has fully settled).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -29,6 +33,7 @@ struct Case {
   std::int32_t debounce;
   bool terminal = false;  // heartbeats carry HeartbeatFlag::TerminalRise
   float step_n = 8.0f;
+  bool settling = false;  // HX711 output settling modelled
 };
 
 struct Result {
@@ -45,15 +50,17 @@ Result measure(const Case& c) {
   o.hal.loadcell.counts_per_newton = fast ? 100.0f : 1.0e5f;  // 12-bit ADC: ~40 N full scale
   o.hal.loadcell.zero_counts = fast ? 2048 : 12'000;
   o.hal.loadcell.noise_n = fast ? 0.012f : 0.002f;
+  o.hal.loadcell.hx711_settling = c.settling;
   o.hal.servo.period_us = static_cast<std::uint16_t>((1'000'000 + c.servo_hz / 2) / c.servo_hz);
   o.hal.servo.dead_time_us = 2'000;
   o.hal.servo.s_per_60deg = 0.08f;
   Result r{};
   const micros_t period = fast ? 1'000 : 12'500;
   const std::int32_t samples = c.terminal ? 1 + 1 : c.debounce + 1;
-  r.budget_ms =
-      (samples * period + 1'000 + o.hal.servo.period_us + o.hal.servo.dead_time_us + 80'000) /
-      1000.0;
+  const micros_t settling_us = c.settling ? 4 * period : 0;
+  r.budget_ms = (samples * period + settling_us + 1'000 + o.hal.servo.period_us +
+                 o.hal.servo.dead_time_us + 80'000) /
+                1000.0;
   double sum = 0.0;
   const int phases = 16;
   for (int ph = 0; ph < phases; ++ph) {
@@ -115,12 +122,16 @@ TEST(Latency, ContactToClosedBudget) {
       {"HX711 + 50 Hz, terminal rise", LoadCellKind::kHx711_80Hz, 50, 2, true},
       {"fast ADC + 333 Hz, terminal rise", LoadCellKind::kFastAdc1kHz, 333, 3, true},
       {"HX711 + 50 Hz, terminal, 1.5 N", LoadCellKind::kHx711_80Hz, 50, 2, true, 1.5f},
-      {"fast ADC + 333 Hz, terminal, 1.5 N", LoadCellKind::kFastAdc1kHz, 333, 3, true, 1.5f}};
+      {"fast ADC + 333 Hz, terminal, 1.5 N", LoadCellKind::kFastAdc1kHz, 333, 3, true, 1.5f},
+      {"HX711 settling + 50 Hz servo", LoadCellKind::kHx711_80Hz, 50, 2, false, 8.0f, true},
+      {"HX711 settling + 333 Hz servo", LoadCellKind::kHx711_80Hz, 333, 2, false, 8.0f, true},
+      {"HX711 settling + 50 Hz, terminal", LoadCellKind::kHx711_80Hz, 50, 2, true, 8.0f, true},
+      {"HX711 settling + 50 Hz, term., 1.5 N", LoadCellKind::kHx711_80Hz, 50, 2, true, 1.5f, true}};
   std::printf("contact-to-closed latency (force step -> servo at 60 deg, 16 step phases)\n");
-  std::printf("%-32s %10s %10s %10s\n", "front end", "budget ms", "worst ms", "mean ms");
+  std::printf("%-36s %10s %10s %10s\n", "front end", "budget ms", "worst ms", "mean ms");
   for (const Case& c : cases) {
     const Result r = measure(c);
-    std::printf("%-32s %10.1f %10.1f %10.1f\n", c.name, r.budget_ms, r.worst_ms, r.mean_ms);
+    std::printf("%-36s %10.1f %10.1f %10.1f\n", c.name, r.budget_ms, r.worst_ms, r.mean_ms);
     EXPECT_LE(r.worst_ms, r.budget_ms + 1.0) << c.name;  // +1 ms: loop quantisation
     EXPECT_EQ(r.firmware_part_us, 0.0) << c.name << ": pulse not set in the detecting iteration";
     EXPECT_LT(r.worst_ms, 200.0) << c.name << " is slower than the paper";
@@ -128,6 +139,40 @@ TEST(Latency, ContactToClosedBudget) {
       EXPECT_LE(r.worst_ms, 100.0);
     }
   }
+}
+
+// The settling model itself: a step reaches the HX711's output over four conversion periods
+// (datasheet: 50 ms at 80 Hz); the first conversion after the step reads almost none of it.
+TEST(Hx711Settling, StepSettlesInFourConversionPeriods) {
+  LoadCellOptions o;
+  o.hx711_settling = true;
+  o.noise_n = 0.0f;
+  o.intrinsic_noise_counts = 0;
+  LoadCellSource lc(o);
+  std::int32_t counts = 0;
+  micros_t t = 0;
+  for (; t < 200'000; t += 1'000) (void)lc.read(t, counts);
+  EXPECT_EQ(counts, o.zero_counts);
+  lc.set_force_n(8.0f);
+  const micros_t step_at = t;
+  double first = -1.0, settled_at_ms = -1.0;
+  for (; t < step_at + 200'000; t += 1'000) {
+    if (!lc.read(t, counts)) continue;
+    const double n = (counts - o.zero_counts) / static_cast<double>(o.counts_per_newton);
+    if (first < 0.0) first = n;
+    if (settled_at_ms < 0.0 && n > 0.999 * 8.0) {
+      settled_at_ms = static_cast<double>(t - step_at) / 1000.0;
+    }
+  }
+  EXPECT_LT(first, 0.1 * 8.0);
+  EXPECT_GE(settled_at_ms, 4 * 12.5 - 12.5);  // not before the 4th conversion period ...
+  EXPECT_LE(settled_at_ms, 4 * 12.5 + 12.5);  // ... and by the first conversion after it
+  LoadCellOptions plain = o;
+  plain.hx711_settling = false;
+  LoadCellSource now(plain);
+  now.set_force_n(8.0f);
+  ASSERT_TRUE(now.read(0, counts));
+  EXPECT_EQ(counts, o.zero_counts + 800'000);  // without the model: at once
 }
 
 }  // namespace
