@@ -94,7 +94,8 @@ TEST(GateHil, BoardAnswersRequestInfoAndStreamsStatus) {
   ASSERT_EQ(write(s, &out, sizeof out), static_cast<ssize_t>(sizeof out));
   gc::Receiver rx(gc::Direction::GateToOnboard);
   int info = 0, status = 0;
-  for (int i = 0; i < 200 && (info < 5 || status < 10); ++i) {
+  const int pages = static_cast<int>(gc::InfoPage::Count);
+  for (int i = 0; i < 200 && (info < pages || status < 10); ++i) {
     can_frame in{};
     if (read(s, &in, sizeof in) != static_cast<ssize_t>(sizeof in)) continue;
     gc::CanFrame g;
@@ -106,7 +107,7 @@ TEST(GateHil, BoardAnswersRequestInfoAndStreamsStatus) {
     status += g.id == static_cast<std::uint32_t>(gc::MsgId::GateStatus);
   }
   close(s);
-  EXPECT_GE(info, 5);
+  EXPECT_GE(info, pages);
   EXPECT_GE(status, 10);
 }
 

@@ -21,12 +21,14 @@
 //    bound then measures nothing) and would loosen the watchdog to 2.2..6 s exactly when the
 //    chip does something unusual; the RAM function keeps the 68 ms watchdog armed throughout.
 //  - The wait is bounded by the microsecond timer (TIM2), not by an iteration count that
-//    depends on the CPU clock: kEraseTimeoutUs = 1 s, twice the datasheet maximum, so an in-spec
-//    erase never reports busy. The IWDG is reloaded only when TIM2 has advanced by
-//    kEraseKickUs = 10 ms since the last reload, so a stopped timer cannot keep a hung chip
-//    alive: it stops the reloads and the watchdog resets. An iteration cap
-//    (kEraseIterationCap: >= 1 s at 168 MHz even at one cycle per iteration) ends the loop
-//    even then. No interrupts are enabled on the gate, so nothing else fetches from flash.
+//    depends on the CPU clock: EraseLimits::timeout_us = 1 s, twice the datasheet maximum, so
+//    an in-spec erase never reports busy. The IWDG is reloaded only when TIM2 has advanced by
+//    EraseLimits::kick_every_us = 10 ms since the last reload, so a stopped timer cannot keep a
+//    hung chip alive: it stops the reloads and the watchdog resets. An iteration cap
+//    (EraseLimits::iteration_cap: >= 1 s at 168 MHz even at one cycle per iteration) ends the
+//    loop even then. A timeout returns to flash code while BSY may still be set: the CPU then
+//    stalls there until the erase ends, or the watchdog resets it. No interrupts are enabled on
+//    the gate, so nothing else fetches from flash.
 // Programming one word takes 16 us typ, 100 us max (same table): the stall is harmless and the
 // program wait stays in flash.
 #pragma once
@@ -47,8 +49,8 @@ inline constexpr std::uint32_t kCalibSector = 2;
 inline constexpr std::uint32_t kCalibAddr = 0x08008000u;
 
 struct EraseLimits {
-  std::uint32_t timeout_us = 1'000'000;  // kEraseTimeoutUs: 2 x the 500 ms datasheet maximum
-  std::uint32_t kick_every_us = 10'000;  // kEraseKickUs: well inside the 68 ms IWDG minimum
+  std::uint32_t timeout_us = 1'000'000;  // 2 x the 500 ms datasheet maximum
+  std::uint32_t kick_every_us = 10'000;  // well inside the 68 ms IWDG minimum
   std::uint32_t iteration_cap = 168'000'000;
 };
 inline constexpr std::uint32_t kEraseMaxUs = 500'000;  // datasheet t_ERASE16KB max, x32
