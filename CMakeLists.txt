@@ -22,6 +22,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Airdock)
+include(AirdockVersion)
 
 if(AIRDOCK_TESTS)
   enable_testing()
@@ -43,6 +44,31 @@ if(AIRDOCK_TESTS AND AIRDOCK_TARGET STREQUAL "host" AND AIRDOCK_PARTS STREQUAL "
   add_test(NAME format_check COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR}
            -DCLANG_FORMAT=${AIRDOCK_CLANG_FORMAT} -P ${CMAKE_SOURCE_DIR}/cmake/FormatCheck.cmake)
   set_tests_properties(format_check PROPERTIES LABELS common)
+endif()
+
+# Every program's --help / --version / usage-error exit status alike (program.hpp).
+if(AIRDOCK_TESTS AND NOT CMAKE_CROSSCOMPILING)
+  set(_airdock_programs)
+  foreach(p dock_onboard dock_replay dock_calibrate dock_bench dock_gate dock_gate_emulator)
+    if(TARGET ${p})
+      list(APPEND _airdock_programs $<TARGET_FILE:${p}>)
+    endif()
+  endforeach()
+  if(_airdock_programs)
+    add_test(NAME programs_help_version
+             COMMAND bash ${CMAKE_SOURCE_DIR}/onboard/app/test/programs_cli.sh ${_airdock_programs})
+    set_tests_properties(programs_help_version PROPERTIES LABELS onboard TIMEOUT 60)
+  endif()
+  # The vehicle's .deb (./dock package amd64): built, installed by dpkg into a scratch root, the
+  # unit verified, its config check run, the packaged dock_onboard flown against dock_bench serve.
+  if(TARGET dock_onboard AND TARGET dock_bench AND TARGET dock_gate AND TARGET dock_calibrate)
+    add_test(NAME package_deb
+             COMMAND bash ${CMAKE_SOURCE_DIR}/packaging/deb/test_package.sh ${CMAKE_BINARY_DIR}
+                     $<TARGET_FILE:dock_bench>
+                     ${CMAKE_SOURCE_DIR}/hil_tests/bench/scenarios/tests/stationary.yaml
+                     ${CMAKE_BINARY_DIR}/package-test)
+    set_tests_properties(package_deb PROPERTIES LABELS package TIMEOUT 300 RUN_SERIAL TRUE)
+  endif()
 endif()
 
 airdock_write_benchmark_list()

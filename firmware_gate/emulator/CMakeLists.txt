@@ -15,7 +15,7 @@ target_link_libraries(airdock_gate_emulator PUBLIC airdock_gate_host airdock_com
 airdock_warnings(airdock_gate_emulator)
 
 add_executable(dock_gate_emulator src/main.cpp)
-target_link_libraries(dock_gate_emulator PRIVATE airdock_gate_emulator airdock_gatelink)
+target_link_libraries(dock_gate_emulator PRIVATE airdock_gate_emulator airdock_gatelink airdock_program)
 if(TARGET CLI11::CLI11)
   target_link_libraries(dock_gate_emulator PRIVATE CLI11::CLI11)
 endif()

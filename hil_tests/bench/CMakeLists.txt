@@ -26,7 +26,7 @@ target_link_libraries(airdock_bench PUBLIC airdock_world airdock_core airdock_ca
 airdock_warnings(airdock_bench)
 
 add_executable(dock_bench src/main.cpp)
-target_link_libraries(dock_bench PRIVATE airdock_bench CLI11::CLI11)
+target_link_libraries(dock_bench PRIVATE airdock_bench CLI11::CLI11 airdock_program)
 target_compile_definitions(dock_bench PRIVATE
   AIRDOCK_BENCH_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
   AIRDOCK_BENCH_PLOT="${CMAKE_CURRENT_SOURCE_DIR}/plot.py")

@@ -21,6 +21,15 @@ if(AIRDOCK_TESTS)
   target_compile_definitions(perception_calibrate_test PRIVATE
     DOCK_CALIBRATE_PATH="$<TARGET_FILE:dock_calibrate>")
   add_dependencies(perception_calibrate_test dock_calibrate)
+  if(TARGET airdock_app)
+    # The companion's recording path (FrameTags -> TagGlue's detection sink, what
+    # dock_onboard --record-detections writes) into dock_calibrate extrinsics.
+    airdock_gtest(perception_extrinsics_record_test LABEL perception
+      SOURCES tests/extrinsics_record_test.cpp LIBS airdock_camera airdock_app)
+    target_compile_definitions(perception_extrinsics_record_test PRIVATE
+      DOCK_CALIBRATE_PATH="$<TARGET_FILE:dock_calibrate>")
+    add_dependencies(perception_extrinsics_record_test dock_calibrate)
+  endif()
 endif()
 
 airdock_benchmark(perception_bench SOURCES bench/perception_bench.cpp LIBS airdock_camera)

@@ -29,7 +29,7 @@ target_link_libraries(airdock_app PUBLIC airdock_core airdock_io airdock_gate_gl
 airdock_warnings(airdock_app)
 
 add_executable(dock_onboard tools/dock_onboard.cpp)
-target_link_libraries(dock_onboard PRIVATE airdock_app)
+target_link_libraries(dock_onboard PRIVATE airdock_app airdock_program)
 if(TARGET airdock_io_camera AND TARGET airdock::opencv_imgproc)
   # V4L2 frames through the AprilTag detector (camera.source v4l2).
   target_link_libraries(dock_onboard PRIVATE airdock_io_camera airdock::opencv_imgproc)
@@ -37,7 +37,7 @@ if(TARGET airdock_io_camera AND TARGET airdock::opencv_imgproc)
 endif()
 airdock_warnings(dock_onboard)
 add_executable(dock_replay tools/dock_replay.cpp)
-target_link_libraries(dock_replay PRIVATE airdock_app)
+target_link_libraries(dock_replay PRIVATE airdock_app airdock_program)
 airdock_warnings(dock_replay)
 add_executable(fake_autopilot tools/fake_autopilot.cpp)
 target_link_libraries(fake_autopilot PRIVATE airdock_io)
@@ -64,5 +64,12 @@ if(AIRDOCK_TESTS)
                      $<TARGET_FILE:dock_onboard> $<TARGET_FILE:dock_replay>
                      $<TARGET_FILE:fake_autopilot> ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
     set_tests_properties(app_dock_onboard_cli PROPERTIES LABELS "onboard" TIMEOUT 60)
+    # docs/config.md is generated from the parser's key table (config_keys()).
+    add_test(NAME app_config_reference_matches
+             COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:dock_onboard> -DARGS=--config-reference
+                     -DEXPECTED=${PROJECT_SOURCE_DIR}/docs/config.md
+                     "-DREGENERATE=build/host/onboard/app/dock_onboard --config-reference > docs/config.md"
+                     -P ${PROJECT_SOURCE_DIR}/cmake/CompareOutput.cmake)
+    set_tests_properties(app_config_reference_matches PROPERTIES LABELS "onboard")
   endif()
 endif()

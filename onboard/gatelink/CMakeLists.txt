@@ -17,7 +17,7 @@ endif()
 
 find_package(CLI11 CONFIG QUIET)
 add_executable(dock_gate tools/dock_gate.cpp)
-target_link_libraries(dock_gate PRIVATE airdock_gatelink)
+target_link_libraries(dock_gate PRIVATE airdock_gatelink airdock_program)
 if(TARGET CLI11::CLI11)
   target_link_libraries(dock_gate PRIVATE CLI11::CLI11)
 endif()

@@ -37,7 +37,7 @@ target_link_libraries(airdock_perception
 airdock_warnings(airdock_perception)
 
 add_executable(dock_calibrate tools/dock_calibrate.cpp)
-target_link_libraries(dock_calibrate PRIVATE airdock_perception)
+target_link_libraries(dock_calibrate PRIVATE airdock_perception airdock_program)
 airdock_warnings(dock_calibrate)
 
 if(AIRDOCK_TESTS AND NOT CMAKE_CROSSCOMPILING)

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "airdock/program_cli11.hpp"
 #include "emulator/emulator.hpp"
 #include "emulator/force_script.hpp"
 #include "gatelink/transport.hpp"
@@ -129,6 +130,7 @@ struct Runner {
 int main(int argc, char** argv) {
   CLI::App app{
       "dock_gate_emulator: the airdock gate (firmware GateHost) as a process on SocketCAN or UDP"};
+  airdock::program::add_version(app, "dock_gate_emulator");
   std::string bus_spec = "udp";
   std::string script_path;
   std::string loadcell = "hx711-80";
@@ -152,7 +154,7 @@ int main(int argc, char** argv) {
   app.add_option("--noise-n", ho.hal.loadcell.noise_n, "uniform load-cell noise, N")
       ->capture_default_str();
   app.add_option("--vibration-n", ho.hal.loadcell.vibration_n, "propeller vibration amplitude, N");
-  CLI11_PARSE(app, argc, argv);
+  AIRDOCK_CLI_PARSE(app, argc, argv);
   static const std::map<std::string, airdock::gate::host::LoadCellKind> kinds = {
       {"hx711-80", airdock::gate::host::LoadCellKind::kHx711_80Hz},
       {"hx711-10", airdock::gate::host::LoadCellKind::kHx711_10Hz},

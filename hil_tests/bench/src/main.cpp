@@ -22,6 +22,7 @@
 
 #include "airdock/bench/campaign.hpp"
 #include "airdock/bench/report.hpp"
+#include "airdock/program_cli11.hpp"
 #ifdef AIRDOCK_BENCH_SERVE
 #include "airdock/bench/serve.hpp"
 #endif
@@ -73,6 +74,7 @@ int execute(const Campaign& c, const RunOptions& ro, const std::string& out, boo
 
 int main(int argc, char** argv) {
   CLI::App app{"dock_bench: simulated docking missions with the onboard flight code in the loop"};
+  airdock::program::add_version(app, "dock_bench");
   app.require_subcommand(1);
   std::string out = "out/bench";
   std::string camera = "geometric", estimator = "ours";
@@ -134,7 +136,7 @@ int main(int argc, char** argv) {
   // The spelling: dock_bench --serve SCENARIO ...
   std::vector<char*> args(argv, argv + argc);
   if (argc > 1 && std::string(argv[1]) == "--serve") args[1] = const_cast<char*>("serve");
-  CLI11_PARSE(app, argc, args.data());
+  AIRDOCK_CLI_PARSE(app, argc, args.data());
   if (srv->parsed()) {
     so.camera = serve_camera == "rendered" ? CameraMode::kRendered : CameraMode::kGeometric;
     if (origin.size() == 3) {
@@ -145,7 +147,7 @@ int main(int argc, char** argv) {
     return serve(so);
   }
 #else
-  CLI11_PARSE(app, argc, argv);
+  AIRDOCK_CLI_PARSE(app, argc, argv);
 #endif
 
   RunOptions ro;

@@ -46,6 +46,8 @@ read -r F T B < <(echo "$LINE" | awk '{print $3, $7, $(NF-2)}')
 OBS=$(sed -n 's/^camera: \([0-9]*\) tag observations.*/\1/p' onboard.txt)
 [ "${OBS:-0}" -eq "$T" ] || fail "$T tags detected, ${OBS:-0} reached the tag glue"
 grep -q "^end: [1-9][0-9]* ticks" onboard.txt || fail "the loop did not run"
+# Camera-to-setpoint latency (printed, not judged: real time on a shared machine).
+grep -q "^camera-to-setpoint latency: [1-9]" onboard.txt || fail "no camera-to-setpoint latency measured"
 ADLOG=$(ls logs/onboard-*.adlog | head -1)
 "$REPLAY" "$ADLOG" --expect "${ADLOG%.adlog}.csv" --redetect > replay.txt 2>&1 ||
   { cat replay.txt; fail "replay or re-detection differs"; }
@@ -55,6 +57,8 @@ cat replay.txt
 rm -f "$ADLOG"  # ~55 MB of images
 echo "$LINE"
 grep "^camera: " onboard.txt
+grep "^camera-to-setpoint latency" onboard.txt
+grep "^camera detector" onboard.txt
 grep -o "preflight: rtk_fixed.*" onboard.txt | tail -1
 grep "^end:" onboard.txt
 grep "end at" sil.txt

@@ -3,12 +3,17 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+
+#include "airdock/perception/calibration.hpp"
 
 namespace airdock::app {
 
@@ -24,14 +29,207 @@ struct Fail {
   throw Fail{{c, msg}};
 }
 
+// ---- The keys: declared once, read by the parser, printed into docs/config.md. ----
+constexpr ConfigKey number(const char* sec, const char* key, const char* unit, double def,
+                           double lo, double hi, const char* meaning, const char* note = "") {
+  return {sec, key, KeyType::Number, unit, false, def, {}, note, lo, hi, "", meaning};
+}
+constexpr ConfigKey required_number(const char* sec, const char* key, const char* unit, double lo,
+                                    double hi, const char* meaning) {
+  return {sec, key, KeyType::Number, unit, true, 0, {}, "", lo, hi, "", meaning};
+}
+constexpr ConfigKey integer(const char* sec, const char* key, const char* unit, long def, long lo,
+                            long hi, const char* meaning) {
+  return {sec,
+          key,
+          KeyType::Integer,
+          unit,
+          false,
+          static_cast<double>(def),
+          {},
+          "",
+          static_cast<double>(lo),
+          static_cast<double>(hi),
+          "",
+          meaning};
+}
+constexpr ConfigKey flag(const char* sec, const char* key, bool def, const char* meaning) {
+  return {sec, key, KeyType::Flag, "", false, def ? 1.0 : 0.0, {}, "", 0, 1, "", meaning};
+}
+constexpr ConfigKey text(const char* sec, const char* key, const char* def, const char* meaning,
+                         bool required = false) {
+  return {sec, key, KeyType::Text, "", required, 0, {}, def, 0, 0, "", meaning};
+}
+constexpr ConfigKey choice(const char* sec, const char* key, const char* def, const char* choices,
+                           const char* meaning, bool required = false) {
+  return {sec, key, KeyType::Choice, "", required, 0, {}, def, 0, 0, choices, meaning};
+}
+constexpr ConfigKey vec3(const char* sec, const char* key, const char* unit,
+                         std::array<double, 3> def, double lo, double hi, const char* meaning) {
+  return {sec, key, KeyType::Vec3, unit, false, 0, def, "", lo, hi, "", meaning};
+}
+
+constexpr ConfigSection kSections[] = {
+    {"vehicle", true, "the autopilot and how it is flown"},
+    {"limits", false, "attitude and thrust limits of the setpoints"},
+    {"mission", false, "attempts, observation and planning windows"},
+    {"geometry", false,
+     "lever arms and platform figures measured on the vehicle (body FRD) and the platform (P)"},
+    {"origin", true, "the local NED frame's origin (WGS-84)"},
+    {"geofence", false, "a box about the origin the planner never leaves (local NED)"},
+    {"camera", false, "the tag camera"},
+    {"devices", true,
+     "transport specs: serial:<dev>:<baud> or udp:<bind_host>:<bind_port>[:<remote_host>:"
+     "<remote_port>]; empty = not used"},
+    {"loop", false, "the control loop"},
+    {"log", false, "the raw log and per-tick CSV"},
+};
+
+// The geometry defaults are the flight core's own (DockingStackConfig); config_test checks that
+// a config without a geometry section gives exactly the core's defaults.
+constexpr ConfigKey kKeys[] = {
+    choice("vehicle", "autopilot", "", "px4|ardupilot", "the autopilot's firmware", true),
+    choice("vehicle", "mode", "offboard (px4), guided_nogps (ardupilot)",
+           "offboard|guided|guided_nogps",
+           "the mode attitude setpoints are flown in: PX4 offboard only; ArduPilot guided_nogps "
+           "or guided"),
+    integer("vehicle", "sysid", "", 1, 1, 255,
+            "the autopilot's MAVLink system id (the companion uses the same)"),
+    integer("vehicle", "compid", "", 1, 0, 255, "the autopilot's MAVLink component id"),
+    integer("vehicle", "companion_compid", "", 191, 1, 255,
+            "our MAVLink component id (191 = MAV_COMP_ID_ONBOARD_COMPUTER)"),
+    number("vehicle", "hover_thrust", "", 0.5, 0.05, 0.95,
+           "normalised thrust that hovers the vehicle (measured: PX4 MPC_THR_HOVER, ArduPilot "
+           "MOT_THST_HOVER); between limits.thrust_min and thrust_max"),
+    number("limits", "tilt_max_deg", "deg", 34.0, 5.0, 60.0, "largest tilt commanded"),
+    number("limits", "thrust_min", "", 0.08, 0.0, 0.5, "least normalised thrust commanded"),
+    number("limits", "thrust_max", "", 0.95, 0.3, 1.0,
+           "largest normalised thrust commanded (above thrust_min)"),
+    integer("mission", "max_attempts", "", 3, 1, 10, "approaches flown before giving up"),
+    number("mission", "observe_min_s", "s", 2.0, 0.0, 60.0,
+           "least observation of the platform before an approach"),
+    number("mission", "observe_max_s", "s", 30.0, 1.0, 600.0,
+           "longest observation before giving up (above observe_min_s)"),
+    number("mission", "horizon_min_s", "s", 2.0, 0.5, 30.0, "shortest planned approach"),
+    number("mission", "horizon_max_s", "s", 12.0, 1.0, 60.0,
+           "longest planned approach (above horizon_min_s)"),
+    number("mission", "horizon_s", "s", 0.0, 0.0, 60.0,
+           "> 0: the paper's fixed approach horizon instead of the horizon search"),
+    number("mission", "observation_s", "s", 0.0, 0.0, 600.0,
+           "> 0: the paper's fixed observation time instead of the prediction-covariance test"),
+    number("mission", "bar_yaw_deg", "deg", 0.0, -360.0, 360.0,
+           "the bar's heading on the platform"),
+    flag("mission", "latch_switch_fitted", true, "the gate has a latch limit switch"),
+    flag("mission", "servo_feedback_fitted", true,
+         "the gate's servo has a position tap (gate parameter 12)"),
+    choice("mission", "leader_estimator", "filter", "filter|paper",
+           "the platform estimator: ours, or the paper's"),
+    vec3("geometry", "gnss_antenna_b_m", "m", {0.0, 0.0, 0.0}, -2.0, 2.0,
+         "GNSS antenna from the centre of mass, body FRD"),
+    vec3("geometry", "gate_b_m", "m", {0.0, 0.0, -0.15}, -2.0, 2.0,
+         "the gate's capture point from the centre of mass, body FRD"),
+    number("geometry", "gate_yaw_offset_deg", "deg", 0.0, -180.0, 180.0,
+           "body yaw minus bar heading when aligned"),
+    vec3("geometry", "leader_antenna_p_m", "m", {0.0, 0.0, 0.0}, -10.0, 10.0,
+         "the platform's GNSS antenna from the bar, platform frame"),
+    vec3("geometry", "leader_marker_p_m", "m", {0.0, 0.0, -0.2}, -10.0, 10.0,
+         "the tag from the bar, platform frame"),
+    number("geometry", "leader_swing_length_m", "m", 0.0, 0.0, 20.0,
+           "pendulum length pivot to bar (0 = a rigid platform)"),
+    number("geometry", "platform_mass_kg", "kg", 0.0, 0.0, 100.0,
+           "platform mass for the wind prior (0 = off)"),
+    number("geometry", "platform_cda_m2", "m^2", 0.0, 0.0, 10.0,
+           "platform drag area Cd A for the wind prior (0 = off)"),
+    number("geometry", "air_density_kgpm3", "kg/m^3", 1.225, 0.5, 1.5, "air density"),
+    number("geometry", "follower_rotor_drag_per_s", "1/s", 0.35, 0.0, 5.0,
+           "the vehicle's rotor drag per unit mass"),
+    number("geometry", "follower_body_drag_per_m", "1/m", 0.0, 0.0, 1.0,
+           "the vehicle's body drag rho Cd A / (2 m)"),
+    vec3("geometry", "contact_velocity_mps", "m/s", {0.0, 0.0, -0.1}, -3.0, 3.0,
+         "relative velocity at contact, NED (rise into the bar)"),
+    required_number("origin", "lat_deg", "deg", -90.0, 90.0, "latitude"),
+    required_number("origin", "lon_deg", "deg", -180.0, 180.0, "longitude"),
+    required_number("origin", "height_m", "m", -500.0, 9000.0, "ellipsoidal height"),
+    number("geofence", "north_min_m", "m", -100.0, -10000.0, 0.0, "south wall"),
+    number("geofence", "north_max_m", "m", 100.0, 0.0, 10000.0, "north wall"),
+    number("geofence", "east_min_m", "m", -100.0, -10000.0, 0.0, "west wall"),
+    number("geofence", "east_max_m", "m", 100.0, 0.0, 10000.0, "east wall"),
+    number("geofence", "up_max_m", "m", 30.0, 1.0, 500.0, "ceiling above the origin"),
+    number("geofence", "ground_up_m", "m", 0.0, -100.0, 100.0, "ground height above the origin"),
+    flag("camera", "enabled", false, "a tag camera is fitted"),
+    text("camera", "device", "/dev/video0", "the V4L2 device (source v4l2)"),
+    integer("camera", "width", "px", 1280, 16, 8192,
+            "V4L2 capture width (must equal the calibration's image_width)"),
+    integer("camera", "height", "px", 720, 16, 8192,
+            "V4L2 capture height (must equal the calibration's image_height)"),
+    number("camera", "fps", "Hz", 30.0, 1.0, 500.0, "V4L2 frame rate"),
+    text("camera", "source", "v4l2",
+         "v4l2 (camera.device through the detector), frames:udp:<host>:<port> (8-bit images as "
+         "datagrams, detector here) or corners:udp:<host>:<port> (tag corner datagrams)"),
+    number("camera", "corner_sigma_px", "px", 0.5, 0.01, 20.0,
+           "corner noise the tag pose covariance assumes (the detector's, measured)"),
+    text("camera", "calibration", "",
+         "calibration file (dock_calibrate), relative to this file; required when enabled"),
+    flag("camera", "allow_identity_extrinsics", false,
+         "accept a calibration whose camera-to-body extrinsics are the identity (what "
+         "dock_calibrate intrinsics writes: run dock_calibrate extrinsics)"),
+    text("devices", "autopilot", "", "the autopilot's MAVLink link (PX4 SITL: udp:0.0.0.0:14540)",
+         true),
+    text("devices", "gnss", "", "the vehicle's RTK receiver (UBX)"),
+    text("devices", "leader_gnss", "", "the platform's receiver, relayed (UBX)"),
+    text("devices", "command", "udp:127.0.0.1:14701", "operator's text commands (start, abort)"),
+    text("devices", "gate", "",
+         "the gate: can:<iface>, udp, udp:<base> or udp:<local>:<peer> (gatelink)"),
+    text("devices", "clock", "", "the simulator's lock-step clock (loop.clock sim)"),
+    number("devices", "gnss_latency_min_s", "s", 0.0, 0.0, 1.0,
+           "least latency of a fix from its epoch to our receive, measured once"),
+    number("loop", "rate_hz", "Hz", 100.0, 10.0, 500.0,
+           "control loop rate; 100 Hz is the bench's, the rate the flight code is tested at"),
+    number("loop", "heartbeat_timeout_s", "s", 1.5, 0.2, 10.0,
+           "autopilot lost after this long without a heartbeat (exit 4)"),
+    number("loop", "autopilot_wait_s", "s", 10.0, 0.0, 600.0,
+           "preflight: wait this long for the first heartbeat"),
+    choice("loop", "clock", "realtime", "realtime|sim",
+           "realtime: CLOCK_MONOTONIC; sim: the simulator's clock (SIL lock-step)"),
+    text("log", "dir", "logs", "log directory, relative to this file"),
+    integer("log", "camera_frames_every", "", 0, 0, 1000,
+            "every Nth camera image into the raw log (0 = none; 1 = all, 9 MB/s at 640x480 30 Hz)"),
+};
+
+const ConfigKey& find_key(const std::string& section, const std::string& key) {
+  for (const ConfigKey& k : kKeys)
+    if (section == k.section && key == k.key) return k;
+  throw std::logic_error("config key " + section + "." + key + " is not in config_keys()");
+}
+bool section_required(const std::string& section) {
+  for (const ConfigSection& s : kSections)
+    if (section == s.name) return s.required;
+  throw std::logic_error("config section " + section + " is not in config_sections()");
+}
+
+std::vector<std::string> split_choices(const char* choices) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (const char* p = choices; *p; ++p) {
+    if (*p == '|') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += *p;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+// One section of the file, read key by key through the table.
 class Section {
  public:
   // node_ is copy-constructed, never assigned: yaml-cpp's Node::operator= writes through to the
   // referenced node and throws for a missing one.
-  Section(const YAML::Node& root, std::string name, bool required)
-      : name_(std::move(name)), node_(root[name_]) {
+  Section(const YAML::Node& root, std::string name) : name_(std::move(name)), node_(root[name_]) {
     if (!node_.IsDefined() || node_.IsNull()) {
-      if (required) fail(ConfigErrc::Missing, name_ + ": section missing");
+      if (section_required(name_)) fail(ConfigErrc::Missing, name_ + ": section missing");
       present_ = false;
       return;
     }
@@ -39,74 +237,80 @@ class Section {
   }
   bool present() const { return present_; }
 
-  double num(const std::string& key, std::optional<double> def, double lo, double hi) {
-    const auto ov = get(key, def.has_value());
-    if (!ov) return *def;
+  double num(const std::string& key) {
+    const ConfigKey& k = spec(key, KeyType::Number);
+    const auto ov = get(key, !k.required);
+    if (!ov) return k.def;
     const YAML::Node& v = *ov;
     double d = 0;
     if (!v.IsScalar() || !YAML::convert<double>::decode(v, d) || !std::isfinite(d))
       fail(ConfigErrc::BadType, where(key) + ": expected a number, got '" + text(v) + "'");
-    if (d < lo || d > hi) {
+    if (d < k.lo || d > k.hi) {
       std::ostringstream s;
-      s << where(key) << ": " << d << " is outside [" << lo << ", " << hi << "]";
+      s << where(key) << ": " << d << " is outside [" << k.lo << ", " << k.hi << "]";
       fail(ConfigErrc::OutOfRange, s.str());
     }
     return d;
   }
   // [x, y, z], each in [lo, hi].
-  core::Vec3 vec3(const std::string& key, const core::Vec3& def, double lo, double hi) {
+  core::Vec3 vec3(const std::string& key) {
+    const ConfigKey& k = spec(key, KeyType::Vec3);
+    const core::Vec3 def(k.def3[0], k.def3[1], k.def3[2]);
     const auto ov = get(key, true);
     if (!ov) return def;
     const YAML::Node& v = *ov;
     if (!v.IsSequence() || v.size() != 3)
       fail(ConfigErrc::BadType, where(key) + ": expected [x, y, z]");
     core::Vec3 out = def;
-    for (std::size_t i = 0; i < 3 && v.IsSequence() && v.size() == 3; ++i) {
+    for (std::size_t i = 0; i < 3; ++i) {
       double d = 0;
-      if (!v[i].IsScalar() || !YAML::convert<double>::decode(v[i], d) || !std::isfinite(d)) {
+      if (!v[i].IsScalar() || !YAML::convert<double>::decode(v[i], d) || !std::isfinite(d))
         fail(ConfigErrc::BadType, where(key) + ": expected numbers in [x, y, z]");
-        return def;
-      }
-      if (d < lo || d > hi) {
+      if (d < k.lo || d > k.hi) {
         std::ostringstream st;
-        st << where(key) << ": " << d << " is outside [" << lo << ", " << hi << "]";
+        st << where(key) << ": " << d << " is outside [" << k.lo << ", " << k.hi << "]";
         fail(ConfigErrc::OutOfRange, st.str());
       }
       out[static_cast<Eigen::Index>(i)] = d;
     }
     return out;
   }
-  long integer(const std::string& key, std::optional<long> def, long lo, long hi) {
-    const auto ov = get(key, def.has_value());
-    if (!ov) return *def;
+  long integer(const std::string& key) {
+    const ConfigKey& k = spec(key, KeyType::Integer);
+    const auto ov = get(key, !k.required);
+    if (!ov) return static_cast<long>(k.def);
     const YAML::Node& v = *ov;
     long i = 0;
     if (!v.IsScalar() || !YAML::convert<long>::decode(v, i))
       fail(ConfigErrc::BadType, where(key) + ": expected an integer, got '" + text(v) + "'");
+    const long lo = static_cast<long>(k.lo), hi = static_cast<long>(k.hi);
     if (i < lo || i > hi)
       fail(ConfigErrc::OutOfRange, where(key) + ": " + std::to_string(i) + " is outside [" +
                                        std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return i;
   }
-  std::string str(const std::string& key, std::optional<std::string> def) {
-    const auto ov = get(key, def.has_value());
-    if (!ov) return *def;
-    const YAML::Node& v = *ov;
-    if (!v.IsScalar()) fail(ConfigErrc::BadType, where(key) + ": expected a string");
-    return v.Scalar();
+  // required_now: the key is needed in this file though the table says optional (e.g.
+  // camera.calibration when the camera is enabled).
+  std::string str(const std::string& key, bool required_now = false) {
+    const ConfigKey& k = spec(key, KeyType::Text);
+    return str_of(k, required_now || k.required);
   }
-  bool flag(const std::string& key, bool def) {
+  bool flag(const std::string& key) {
+    const ConfigKey& k = spec(key, KeyType::Flag);
     const auto ov = get(key, true);
-    if (!ov) return def;
+    if (!ov) return k.def != 0.0;
     const YAML::Node& v = *ov;
     bool b = false;
     if (!v.IsScalar() || !YAML::convert<bool>::decode(v, b))
       fail(ConfigErrc::BadType, where(key) + ": expected true or false, got '" + text(v) + "'");
     return b;
   }
-  std::string choice(const std::string& key, std::optional<std::string> def,
-                     const std::vector<std::string>& allowed) {
-    const std::string s = str(key, def);
+  // def_now: the default when it depends on another key (vehicle.mode on vehicle.autopilot).
+  std::string choice(const std::string& key, std::optional<std::string> def_now = std::nullopt) {
+    const ConfigKey& k = spec(key, KeyType::Choice);
+    const auto ov = get(key, !k.required);
+    const std::string s = !ov ? def_now.value_or(k.def_text) : scalar(key, *ov);
+    const std::vector<std::string> allowed = split_choices(k.choices);
     for (const auto& a : allowed)
       if (s == a) return s;
     std::string list;
@@ -123,6 +327,20 @@ class Section {
   }
 
  private:
+  const ConfigKey& spec(const std::string& key, KeyType t) const {
+    const ConfigKey& k = find_key(name_, key);
+    if (k.type != t) throw std::logic_error("config key " + where(key) + " read as another type");
+    return k;
+  }
+  std::string str_of(const ConfigKey& k, bool required) {
+    const auto ov = get(k.key, !required);
+    if (!ov) return k.def_text;
+    return scalar(k.key, *ov);
+  }
+  std::string scalar(const std::string& key, const YAML::Node& v) const {
+    if (!v.IsScalar()) fail(ConfigErrc::BadType, where(key) + ": expected a string");
+    return v.Scalar();
+  }
   // nullopt: the key is absent (or null) and optional.
   std::optional<YAML::Node> get(const std::string& key, bool optional) {
     used_.insert(key);
@@ -156,17 +374,16 @@ micros_t secs(double s) {
 OnboardConfig parse(const YAML::Node& root) {
   OnboardConfig c;
   if (!root.IsMap()) fail(ConfigErrc::BadType, "the file must be a YAML mapping of sections");
-  const std::set<std::string> sections{"vehicle", "limits",  "mission", "geofence", "origin",
-                                       "camera",  "devices", "loop",    "log",      "geometry"};
   for (const auto& kv : root) {
     const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
-    if (!sections.count(k)) fail(ConfigErrc::UnknownKey, k + ": unknown section");
+    bool known = false;
+    for (const ConfigSection& sec : kSections) known = known || k == sec.name;
+    if (!known) fail(ConfigErrc::UnknownKey, k + ": unknown section");
   }
 
-  Section v(root, "vehicle", true);
-  const std::string ap = v.choice("autopilot", std::nullopt, {"px4", "ardupilot"});
-  const std::string mode = v.choice("mode", ap == "px4" ? "offboard" : "guided_nogps",
-                                    {"offboard", "guided", "guided_nogps"});
+  Section v(root, "vehicle");
+  const std::string ap = v.choice("autopilot");
+  const std::string mode = v.choice("mode", ap == "px4" ? "offboard" : "guided_nogps");
   if (ap == "px4" && mode != "offboard")
     fail(ConfigErrc::OutOfRange, "vehicle.mode: PX4 takes attitude setpoints in 'offboard' only");
   if (ap == "ardupilot" && mode == "offboard")
@@ -174,17 +391,17 @@ OnboardConfig parse(const YAML::Node& root) {
   c.mode = ap == "px4"        ? io::autopilot::ModeSpec::px4_offboard()
            : mode == "guided" ? io::autopilot::ModeSpec::ardupilot_guided()
                               : io::autopilot::ModeSpec::ardupilot_guided_nogps();
-  c.autopilot.sysid = static_cast<std::uint8_t>(v.integer("sysid", 1, 1, 255));
-  c.autopilot.compid = static_cast<std::uint8_t>(v.integer("compid", 1, 0, 255));
-  c.own_compid = static_cast<std::uint8_t>(v.integer("companion_compid", 191, 1, 255));
+  c.autopilot.sysid = static_cast<std::uint8_t>(v.integer("sysid"));
+  c.autopilot.compid = static_cast<std::uint8_t>(v.integer("compid"));
+  c.own_compid = static_cast<std::uint8_t>(v.integer("companion_compid"));
   c.own_sysid = c.autopilot.sysid;  // a companion uses its vehicle's system id
-  c.stack.attitude.hover_thrust = v.num("hover_thrust", 0.5, 0.05, 0.95);
+  c.stack.attitude.hover_thrust = v.num("hover_thrust");
   v.finish();
 
-  Section l(root, "limits", false);
-  c.stack.attitude.tilt_max_rad = l.num("tilt_max_deg", 34.0, 5.0, 60.0) * kDeg;
-  c.stack.attitude.thrust_min = l.num("thrust_min", 0.08, 0.0, 0.5);
-  c.stack.attitude.thrust_max = l.num("thrust_max", 0.95, 0.3, 1.0);
+  Section l(root, "limits");
+  c.stack.attitude.tilt_max_rad = l.num("tilt_max_deg") * kDeg;
+  c.stack.attitude.thrust_min = l.num("thrust_min");
+  c.stack.attitude.thrust_max = l.num("thrust_max");
   if (c.stack.attitude.thrust_min >= c.stack.attitude.thrust_max)
     fail(ConfigErrc::OutOfRange, "limits.thrust_min must be below limits.thrust_max");
   if (c.stack.attitude.hover_thrust <= c.stack.attitude.thrust_min ||
@@ -192,25 +409,25 @@ OnboardConfig parse(const YAML::Node& root) {
     fail(ConfigErrc::OutOfRange, "vehicle.hover_thrust must lie between the thrust limits");
   l.finish();
 
-  Section m(root, "mission", false);
-  c.stack.mission.max_attempts = static_cast<int>(m.integer("max_attempts", 3, 1, 10));
-  c.stack.mission.observe_min_us = secs(m.num("observe_min_s", 2.0, 0.0, 60.0));
-  c.stack.mission.observe_max_us = secs(m.num("observe_max_s", 30.0, 1.0, 600.0));
+  Section m(root, "mission");
+  c.stack.mission.max_attempts = static_cast<int>(m.integer("max_attempts"));
+  c.stack.mission.observe_min_us = secs(m.num("observe_min_s"));
+  c.stack.mission.observe_max_us = secs(m.num("observe_max_s"));
   if (c.stack.mission.observe_max_us <= c.stack.mission.observe_min_us)
     fail(ConfigErrc::OutOfRange, "mission.observe_max_s must exceed mission.observe_min_s");
-  c.stack.planner.T_min_s = m.num("horizon_min_s", 2.0, 0.5, 30.0);
-  c.stack.planner.T_max_s = m.num("horizon_max_s", 12.0, 1.0, 60.0);
+  c.stack.planner.T_min_s = m.num("horizon_min_s");
+  c.stack.planner.T_max_s = m.num("horizon_max_s");
   if (c.stack.planner.T_max_s <= c.stack.planner.T_min_s)
     fail(ConfigErrc::OutOfRange, "mission.horizon_max_s must exceed mission.horizon_min_s");
   // The paper's fixed windows (optional): a fixed horizon replaces the horizon search, a fixed
   // observation time replaces the prediction-covariance test (as the bench's scenarios do).
-  const double fixed_h = m.num("horizon_s", 0.0, 0.0, 60.0);
+  const double fixed_h = m.num("horizon_s");
   if (fixed_h > 0.0) {
     c.stack.planner.T_min_s = fixed_h;
     c.stack.planner.T_max_s = fixed_h;
     c.stack.planner.n_candidates = 1;
   }
-  const double fixed_obs = m.num("observation_s", 0.0, 0.0, 600.0);
+  const double fixed_obs = m.num("observation_s");
   if (fixed_obs > 0.0) {
     c.stack.mission.observe_min_us = secs(fixed_obs);
     if (c.stack.mission.observe_max_us <= c.stack.mission.observe_min_us)
@@ -219,54 +436,46 @@ OnboardConfig parse(const YAML::Node& root) {
     c.stack.planner.sigma_along_max_m = 1e3;
     c.stack.planner.sigma_vert_max_m = 1e3;
   }
-  c.stack.bar_yaw_rad = m.num("bar_yaw_deg", 0.0, -360.0, 360.0) * kDeg;
-  c.stack.mission.latch_switch_fitted = m.flag("latch_switch_fitted", true);
-  c.gate_servo_feedback_fitted = m.flag("servo_feedback_fitted", true);
-  c.stack.use_paper_leader = m.choice("leader_estimator", "filter", {"filter", "paper"}) == "paper";
+  c.stack.bar_yaw_rad = m.num("bar_yaw_deg") * kDeg;
+  c.stack.mission.latch_switch_fitted = m.flag("latch_switch_fitted");
+  c.gate_servo_feedback_fitted = m.flag("servo_feedback_fitted");
+  c.stack.use_paper_leader = m.choice("leader_estimator") == "paper";
   m.finish();
 
   // Measured on the vehicle and the platform (frames: body FRD, platform P as the core's).
-  Section ge(root, "geometry", false);
-  c.stack.ekf.r_antenna_B_m = ge.vec3("gnss_antenna_b_m", c.stack.ekf.r_antenna_B_m, -2.0, 2.0);
-  c.stack.planner.gate.r_gate_B_m = ge.vec3("gate_b_m", c.stack.planner.gate.r_gate_B_m, -2.0, 2.0);
-  c.stack.planner.gate.gate_yaw_offset_rad =
-      ge.num("gate_yaw_offset_deg", c.stack.planner.gate.gate_yaw_offset_rad / kDeg, -180.0,
-             180.0) *
-      kDeg;
-  c.stack.leader.r_antenna_P_m =
-      ge.vec3("leader_antenna_p_m", c.stack.leader.r_antenna_P_m, -10.0, 10.0);
-  c.stack.leader.r_marker_P_m =
-      ge.vec3("leader_marker_p_m", c.stack.leader.r_marker_P_m, -10.0, 10.0);
+  Section ge(root, "geometry");
+  c.stack.ekf.r_antenna_B_m = ge.vec3("gnss_antenna_b_m");
+  c.stack.planner.gate.r_gate_B_m = ge.vec3("gate_b_m");
+  c.stack.planner.gate.gate_yaw_offset_rad = ge.num("gate_yaw_offset_deg") * kDeg;
+  c.stack.leader.r_antenna_P_m = ge.vec3("leader_antenna_p_m");
+  c.stack.leader.r_marker_P_m = ge.vec3("leader_marker_p_m");
   // The platform's pendulum length (pivot to bar): the leader filter's swing / wind-deflection
   // state (LeaderFilterConfig::swing_length_m); 0 = a rigid platform.
-  c.stack.leader.swing_length_m =
-      ge.num("leader_swing_length_m", c.stack.leader.swing_length_m, 0.0, 20.0);
+  c.stack.leader.swing_length_m = ge.num("leader_swing_length_m");
   // The wind prior (core/wind_prior.hpp): the platform's mass and Cd A (0 = off), the air
   // density, the follower's own drag per unit mass (rotor drag 1/s, body drag rho CdA/(2m) 1/m).
-  c.stack.wind.platform_mass_kg = ge.num("platform_mass_kg", 0.0, 0.0, 100.0);
-  c.stack.wind.platform_cda_m2 = ge.num("platform_cda_m2", 0.0, 0.0, 10.0);
-  c.stack.wind.air_density_kgpm3 = ge.num("air_density_kgpm3", 1.225, 0.5, 1.5);
-  c.stack.wind.follower_rotor_drag_per_s =
-      ge.num("follower_rotor_drag_per_s", c.stack.wind.follower_rotor_drag_per_s, 0.0, 5.0);
-  c.stack.wind.follower_body_drag_per_m =
-      ge.num("follower_body_drag_per_m", c.stack.wind.follower_body_drag_per_m, 0.0, 1.0);
+  c.stack.wind.platform_mass_kg = ge.num("platform_mass_kg");
+  c.stack.wind.platform_cda_m2 = ge.num("platform_cda_m2");
+  c.stack.wind.air_density_kgpm3 = ge.num("air_density_kgpm3");
+  c.stack.wind.follower_rotor_drag_per_s = ge.num("follower_rotor_drag_per_s");
+  c.stack.wind.follower_body_drag_per_m = ge.num("follower_body_drag_per_m");
   c.stack.wind.enabled = c.stack.wind.platform_mass_kg > 0.0 && c.stack.wind.platform_cda_m2 > 0.0;
-  c.stack.planner.v_eps_mps = ge.vec3("contact_velocity_mps", c.stack.planner.v_eps_mps, -3.0, 3.0);
+  c.stack.planner.v_eps_mps = ge.vec3("contact_velocity_mps");
   ge.finish();
 
-  Section o(root, "origin", true);
-  c.origin.lat_rad = o.num("lat_deg", std::nullopt, -90.0, 90.0) * kDeg;
-  c.origin.lon_rad = o.num("lon_deg", std::nullopt, -180.0, 180.0) * kDeg;
-  c.origin.h_m = o.num("height_m", std::nullopt, -500.0, 9000.0);
+  Section o(root, "origin");
+  c.origin.lat_rad = o.num("lat_deg") * kDeg;
+  c.origin.lon_rad = o.num("lon_deg") * kDeg;
+  c.origin.h_m = o.num("height_m");
   o.finish();
 
-  Section g(root, "geofence", false);
-  c.geofence.north_min_m = g.num("north_min_m", -100.0, -10000.0, 0.0);
-  c.geofence.north_max_m = g.num("north_max_m", 100.0, 0.0, 10000.0);
-  c.geofence.east_min_m = g.num("east_min_m", -100.0, -10000.0, 0.0);
-  c.geofence.east_max_m = g.num("east_max_m", 100.0, 0.0, 10000.0);
-  c.geofence.up_max_m = g.num("up_max_m", 30.0, 1.0, 500.0);
-  c.stack.planner.ground_d_m = -g.num("ground_up_m", 0.0, -100.0, 100.0);  // ground height
+  Section g(root, "geofence");
+  c.geofence.north_min_m = g.num("north_min_m");
+  c.geofence.north_max_m = g.num("north_max_m");
+  c.geofence.east_min_m = g.num("east_min_m");
+  c.geofence.east_max_m = g.num("east_max_m");
+  c.geofence.up_max_m = g.num("up_max_m");
+  c.stack.planner.ground_d_m = -g.num("ground_up_m");  // ground height
   g.finish();
   using core::HalfPlane;
   using core::Vec3;
@@ -279,32 +488,32 @@ OnboardConfig parse(const YAML::Node& root) {
       HalfPlane{Vec3(0, 0, -c.geofence.up_max_m), Vec3(0, 0, 1)},
   };
 
-  Section cam(root, "camera", false);
-  c.camera_enabled = cam.flag("enabled", false);
-  c.camera_device = cam.str("device", "/dev/video0");
-  c.camera_width = static_cast<int>(cam.integer("width", 1280, 16, 8192));
-  c.camera_height = static_cast<int>(cam.integer("height", 720, 16, 8192));
-  c.camera_fps = cam.num("fps", 30.0, 1.0, 500.0);
-  c.camera_source = cam.str("source", "v4l2");
+  Section cam(root, "camera");
+  c.camera_enabled = cam.flag("enabled");
+  c.camera_device = cam.str("device");
+  c.camera_width = static_cast<int>(cam.integer("width"));
+  c.camera_height = static_cast<int>(cam.integer("height"));
+  c.camera_fps = cam.num("fps");
+  c.camera_source = cam.str("source");
   if (c.camera_source != "v4l2" && c.camera_source.rfind("frames:udp:", 0) != 0 &&
       c.camera_source.rfind("corners:udp:", 0) != 0)
     fail(ConfigErrc::BadType,
          "camera.source: '" + c.camera_source +
              "' is not v4l2, frames:udp:<host>:<port> (camera images, the detector runs here) or "
              "corners:udp:<host>:<port> (tag corner datagrams)");
-  c.camera_corner_sigma_px = cam.num("corner_sigma_px", 0.5, 0.01, 20.0);
-  c.camera_calibration =
-      cam.str("calibration", c.camera_enabled ? std::nullopt : std::optional<std::string>(""));
+  c.camera_corner_sigma_px = cam.num("corner_sigma_px");
+  c.camera_calibration = cam.str("calibration", c.camera_enabled);
+  c.camera_allow_identity_extrinsics = cam.flag("allow_identity_extrinsics");
   cam.finish();
 
-  Section d(root, "devices", true);
-  c.dev_autopilot = d.str("autopilot", std::nullopt);
-  c.dev_gnss = d.str("gnss", "");
-  c.dev_leader_gnss = d.str("leader_gnss", "");
-  c.dev_command = d.str("command", "udp:127.0.0.1:14701");
-  c.dev_gate = d.str("gate", "");
-  c.dev_clock = d.str("clock", "");
-  c.gnss_latency_min_us = secs(d.num("gnss_latency_min_s", 0.0, 0.0, 1.0));
+  Section d(root, "devices");
+  c.dev_autopilot = d.str("autopilot");
+  c.dev_gnss = d.str("gnss");
+  c.dev_leader_gnss = d.str("leader_gnss");
+  c.dev_command = d.str("command");
+  c.dev_gate = d.str("gate");
+  c.dev_clock = d.str("clock");
+  c.gnss_latency_min_us = secs(d.num("gnss_latency_min_s"));
   d.finish();
   // gatelink's transport specs (onboard/gatelink/include/gatelink/transport.hpp).
   if (!c.dev_gate.empty() && c.dev_gate != "udp" && c.dev_gate.rfind("udp:", 0) != 0 &&
@@ -321,24 +530,192 @@ OnboardConfig parse(const YAML::Node& root) {
                "' is not serial:<dev>:<baud> or udp:<host>:<port>[:<host>:<port>]");
   }
 
-  Section lp(root, "loop", false);
-  c.loop_rate_hz = lp.num("rate_hz", 50.0, 10.0, 500.0);
-  c.heartbeat_timeout_us = secs(lp.num("heartbeat_timeout_s", 1.5, 0.2, 10.0));
-  c.autopilot_wait_us = secs(lp.num("autopilot_wait_s", 10.0, 0.0, 600.0));
-  c.sim_clock = lp.choice("clock", "realtime", {"realtime", "sim"}) == "sim";
+  Section lp(root, "loop");
+  c.loop_rate_hz = lp.num("rate_hz");
+  c.heartbeat_timeout_us = secs(lp.num("heartbeat_timeout_s"));
+  c.autopilot_wait_us = secs(lp.num("autopilot_wait_s"));
+  c.sim_clock = lp.choice("clock") == "sim";
   lp.finish();
   if (c.sim_clock && c.dev_clock.rfind("udp:", 0) != 0)
     fail(ConfigErrc::BadType,
          "loop.clock: sim needs devices.clock: udp:<host>:<port>[:<host>:<port>] (the simulator)");
 
-  Section lg(root, "log", false);
-  c.log_dir = lg.str("dir", "logs");
-  c.log_camera_frames_every = static_cast<int>(lg.integer("camera_frames_every", 0, 0, 1000));
+  Section lg(root, "log");
+  c.log_dir = lg.str("dir");
+  c.log_camera_frames_every = static_cast<int>(lg.integer("camera_frames_every"));
   lg.finish();
   return c;
 }
 
+// The calibration file against the camera section: it parses, it is for the V4L2 camera's image
+// size (a frame stream's size comes from its datagrams, checked against the calibration as they
+// arrive), and its extrinsics are measured (not the identity dock_calibrate intrinsics writes).
+std::optional<std::string> check_calibration(const OnboardConfig& c) {
+  std::ifstream in(c.camera_calibration);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string where = "camera.calibration: " + c.camera_calibration;
+  if (!in && ss.str().empty()) return where + ": cannot read the file";
+  const auto k = perception::parse_calibration(ss.str());
+  if (!k) return where + ": " + perception::to_string(k.error());
+  if (c.camera_source == "v4l2" &&
+      (k->width_px != c.camera_width || k->height_px != c.camera_height))
+    return where + " is for " + std::to_string(k->width_px) + "x" + std::to_string(k->height_px) +
+           " images but camera.width x camera.height is " + std::to_string(c.camera_width) + "x" +
+           std::to_string(c.camera_height) + ": calibrate at the size the camera captures";
+  const bool identity = k->R_F_C == Eigen::Matrix3d::Identity() && k->t_F_C.isZero(0.0);
+  if (identity && !c.camera_allow_identity_extrinsics)
+    return where +
+           ": the camera-to-body extrinsics are the identity (camera at the body origin, "
+           "axes aligned: what dock_calibrate intrinsics writes); measure them with "
+           "dock_calibrate extrinsics, or set camera.allow_identity_extrinsics: true";
+  return std::nullopt;
+}
+
+// What a device spec occupies on this computer: "serial <canonical path>", "udp <host>:<port>"
+// (the local endpoint it binds), "can <iface>"; empty when it occupies nothing nameable.
+struct Endpoint {
+  std::string kind, host, id;  // host only for udp ("0.0.0.0" = every address)
+};
+std::optional<Endpoint> endpoint_of(const std::string& spec) {
+  auto split = [](const std::string& t) {
+    std::vector<std::string> f;
+    std::stringstream ss(t);
+    std::string x;
+    while (std::getline(ss, x, ':')) f.push_back(x);
+    return f;
+  };
+  if (spec.rfind("serial:", 0) == 0) {
+    const std::string rest = spec.substr(7);
+    const std::string dev = rest.substr(0, rest.rfind(':'));
+    std::error_code ec;
+    const auto canon = std::filesystem::weakly_canonical(dev, ec);  // by-id links -> ttyUSB0
+    return Endpoint{"serial", "", ec ? dev : canon.string()};
+  }
+  if (spec.rfind("udp:", 0) == 0) {
+    const auto f = split(spec);
+    if (f.size() >= 3 && f[2] != "0") return Endpoint{"udp", f[1], f[2]};
+  }
+  return std::nullopt;
+}
+// gatelink's specs (gatelink/transport.hpp): the onboard side binds 127.0.0.1:LOCAL, or BASE+1.
+std::optional<Endpoint> gate_endpoint_of(const std::string& spec) {
+  if (spec.rfind("can:", 0) == 0) return Endpoint{"can", "", spec.substr(4)};
+  if (spec == "udp") return Endpoint{"udp", "127.0.0.1", "47101"};
+  if (spec.rfind("udp:", 0) == 0) {
+    const std::string rest = spec.substr(4);
+    const auto colon = rest.find(':');
+    if (colon != std::string::npos) return Endpoint{"udp", "127.0.0.1", rest.substr(0, colon)};
+    char* end = nullptr;
+    const long base = std::strtol(rest.c_str(), &end, 10);
+    if (end != rest.c_str() && *end == '\0')
+      return Endpoint{"udp", "127.0.0.1", std::to_string(base + 1)};
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> check_device_clash(const OnboardConfig& c) {
+  std::vector<std::pair<std::string, Endpoint>> used;
+  auto add = [&](const std::string& key,
+                 const std::optional<Endpoint>& e) -> std::optional<std::string> {
+    if (!e) return std::nullopt;
+    for (const auto& [other, o] : used) {
+      const bool same_host = o.host == e->host || o.host == "0.0.0.0" || e->host == "0.0.0.0";
+      if (o.kind == e->kind && o.id == e->id && same_host)
+        return key + " and " + other + " are both on " + e->kind + " " +
+               (e->host.empty() ? "" : e->host + ":") + e->id + ": one device per port";
+    }
+    used.emplace_back(key, *e);
+    return std::nullopt;
+  };
+  const std::pair<const char*, const std::string*> devs[] = {
+      {"devices.autopilot", &c.dev_autopilot},
+      {"devices.gnss", &c.dev_gnss},
+      {"devices.leader_gnss", &c.dev_leader_gnss},
+      {"devices.command", &c.dev_command},
+      {"devices.clock", &c.dev_clock}};
+  for (const auto& [key, spec] : devs)
+    if (auto e = add(key, endpoint_of(*spec))) return e;
+  if (auto e = add("devices.gate", gate_endpoint_of(c.dev_gate))) return e;
+  if (c.camera_enabled && c.camera_source != "v4l2") {
+    const std::string spec = c.camera_source.substr(c.camera_source.find(':') + 1);
+    if (auto e = add("camera.source", endpoint_of(spec))) return e;
+  }
+  return std::nullopt;
+}
+
+std::string format_number(double d) {
+  std::ostringstream s;
+  s << d;
+  return s.str();
+}
+
 }  // namespace
+
+std::span<const ConfigKey> config_keys() {
+  return kKeys;
+}
+std::span<const ConfigSection> config_sections() {
+  return kSections;
+}
+
+std::string config_reference_markdown() {
+  std::ostringstream md;
+  md << "# dock_onboard configuration reference\n\n"
+        "Generated from the key table in `onboard/app/src/config.cpp` (`config_keys()`), the one\n"
+        "place the parser reads its keys from: regenerate with\n"
+        "`build/host/onboard/app/dock_onboard --config-reference > docs/config.md` (the test\n"
+        "`app_config_reference_matches` fails when this file is out of date).\n\n"
+        "One YAML file of sections; every key of a section is optional unless marked required.\n"
+        "Unknown sections and keys are errors (a typo never falls back to a default). Relative\n"
+        "paths are relative to the config file. `dock_onboard <config> --check-config` validates\n"
+        "the file, its calibration (parses; its image size is camera.width x camera.height for\n"
+        "source v4l2; extrinsics not the identity unless camera.allow_identity_extrinsics) and\n"
+        "that no two devices share a serial port or local UDP endpoint, then exits 0 or 2.\n";
+  for (const ConfigSection& sec : kSections) {
+    md << "\n## " << sec.name << (sec.required ? " (required)" : "") << "\n\n"
+       << static_cast<char>(std::toupper(static_cast<unsigned char>(sec.meaning[0])))
+       << (sec.meaning + 1) << ".\n\n"
+       << "| key | type | unit | default | range | meaning |\n"
+       << "| --- | --- | --- | --- | --- | --- |\n";
+    for (const ConfigKey& k : kKeys) {
+      if (std::string(k.section) != sec.name) continue;
+      static constexpr const char* kType[] = {"number", "integer", "bool",
+                                              "string", "choice",  "[x, y, z]"};
+      std::string def, range;
+      switch (k.type) {
+        case KeyType::Number:
+        case KeyType::Integer:
+          def = format_number(k.def);
+          range = "[" + format_number(k.lo) + ", " + format_number(k.hi) + "]";
+          break;
+        case KeyType::Flag:
+          def = k.def != 0.0 ? "true" : "false";
+          break;
+        case KeyType::Text:
+          def = *k.def_text ? std::string("`") + k.def_text + "`" : "(none)";
+          break;
+        case KeyType::Choice: {
+          def = k.def_text;
+          for (const auto& ch : split_choices(k.choices))
+            range += (range.empty() ? "" : ", ") + ("`" + ch + "`");
+          break;
+        }
+        case KeyType::Vec3:
+          def = "[" + format_number(k.def3[0]) + ", " + format_number(k.def3[1]) + ", " +
+                format_number(k.def3[2]) + "]";
+          range = "each in [" + format_number(k.lo) + ", " + format_number(k.hi) + "]";
+          break;
+      }
+      if (k.required) def = "required";
+      if (k.type == KeyType::Choice && !k.required && *k.def_text) def = std::string(k.def_text);
+      md << "| `" << k.key << "` | " << kType[static_cast<int>(k.type)] << " | "
+         << (*k.unit ? k.unit : "") << " | " << def << " | " << range << " | " << k.meaning
+         << " |\n";
+    }
+  }
+  return md.str();
+}
 
 Expected<OnboardConfig, ConfigError> parse_config(std::string_view text) {
   try {
@@ -376,6 +753,12 @@ Expected<OnboardConfig, ConfigError> load_config(const std::string& path) {
     return unexpected(
         ConfigError{ConfigErrc::FileMissing,
                     path + ": camera.calibration: " + c->camera_calibration + " does not exist"});
+  if (c->camera_enabled) {
+    if (auto e = check_calibration(*c))
+      return unexpected(ConfigError{ConfigErrc::BadCalibration, path + ": " + *e});
+  }
+  if (auto e = check_device_clash(*c))
+    return unexpected(ConfigError{ConfigErrc::DeviceClash, path + ": " + *e});
   return c;
 }
 

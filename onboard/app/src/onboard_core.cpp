@@ -92,6 +92,7 @@ void OnboardCore::on_record(const Record& r) {
         TagGlueConfig tc;
         tc.corner_sigma_px = cfg_.camera_corner_sigma_px;
         tag_.emplace(*c, tc);
+        if (detection_sink_) tag_->set_detection_sink(detection_sink_);
         calib_error_.clear();
       } else {
         calib_error_ = perception::to_string(c.error());

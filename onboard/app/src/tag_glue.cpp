@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "airdock/le_bytes.hpp"
+#include "airdock/perception/calibrate.hpp"
 
 namespace airdock::app {
 
@@ -59,6 +60,14 @@ void TagGlue::on_observation(const TagObservation& o, micros_t now_us, core::Doc
   if (!fix) {
     ++(fix.error() == perception::TagFixError::kTooSmall ? n_.too_small : n_.pose_failed);
     return;
+  }
+  if (sink_) {
+    perception::TagDetection d;
+    d.id = 0;
+    d.t_capture_us = o.t_capture_us;
+    d.corners_px = o.corners_px;
+    d.pose.chosen = fix->pose_C;
+    sink_(perception::format_log_line(d, veh));
   }
   const Eigen::Vector3d sig = core::tag_sigma_from_cov(fix->cov_W);
   if (core::is_fused(stack.on_leader_tag(o.t_capture_us, fix->p_W_tag, sig, now_us))) {

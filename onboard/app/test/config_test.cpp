@@ -2,9 +2,15 @@
 // Config validation: a full file maps into the flight core; each mistake gets its own clear error.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "airdock/app/config.hpp"
+#include "airdock/perception/calibration.hpp"
 
 using namespace airdock::app;
 
@@ -153,4 +159,164 @@ TEST(Config, CameraFramesIntoTheLogAreOffByDefaultAndBounded) {
   EXPECT_EQ(c->log_camera_frames_every, 3);
   EXPECT_EQ(err(std::string(kGood) + "log: {camera_frames_every: -1}\n").code,
             ConfigErrc::OutOfRange);
+}
+
+// ---- The key table (config_keys()): the parser's one source, and docs/config.md's. ----
+
+TEST(ConfigTable, MissingKeysTakeTheFlightCoresOwnDefaults) {
+  auto c = parse_config(
+      "vehicle: {autopilot: px4}\norigin: {lat_deg: 1, lon_deg: 2, height_m: 3}\n"
+      "devices: {autopilot: \"udp:0.0.0.0:14540\"}\n");
+  ASSERT_TRUE(c) << c.error().message;
+  const airdock::core::DockingStackConfig core{};
+  EXPECT_EQ(c->stack.ekf.r_antenna_B_m, core.ekf.r_antenna_B_m);
+  EXPECT_EQ(c->stack.planner.gate.r_gate_B_m, core.planner.gate.r_gate_B_m);
+  EXPECT_DOUBLE_EQ(c->stack.planner.gate.gate_yaw_offset_rad,
+                   core.planner.gate.gate_yaw_offset_rad);
+  EXPECT_EQ(c->stack.leader.r_antenna_P_m, core.leader.r_antenna_P_m);
+  EXPECT_EQ(c->stack.leader.r_marker_P_m, core.leader.r_marker_P_m);
+  EXPECT_DOUBLE_EQ(c->stack.leader.swing_length_m, core.leader.swing_length_m);
+  EXPECT_DOUBLE_EQ(c->stack.wind.air_density_kgpm3, core.wind.air_density_kgpm3);
+  EXPECT_DOUBLE_EQ(c->stack.wind.follower_rotor_drag_per_s, core.wind.follower_rotor_drag_per_s);
+  EXPECT_DOUBLE_EQ(c->stack.wind.follower_body_drag_per_m, core.wind.follower_body_drag_per_m);
+  EXPECT_EQ(c->stack.planner.v_eps_mps, core.planner.v_eps_mps);
+  // The loop flies at the bench's control rate unless told otherwise (dock_bench serve writes
+  // rate_hz: 100; the flight code's tests and campaigns run at 100 Hz).
+  EXPECT_DOUBLE_EQ(c->loop_rate_hz, 100.0);
+  EXPECT_FALSE(c->camera_allow_identity_extrinsics);
+}
+
+TEST(ConfigTable, EveryKeyInTheTableIsReadByTheParser) {
+  // A file that sets every key of the table (its default, or a valid value where required):
+  // an unknown-key error here is a key the table declares and the parser never reads.
+  std::string yaml;
+  for (const ConfigSection& s : config_sections()) {
+    yaml += std::string(s.name) + ":\n";
+    for (const ConfigKey& k : config_keys()) {
+      if (std::string(k.section) != s.name) continue;
+      std::ostringstream v;
+      switch (k.type) {
+        case KeyType::Number:
+        case KeyType::Integer:
+          v << (k.required ? k.lo : k.def);
+          break;
+        case KeyType::Flag:
+          v << (k.def != 0.0 ? "true" : "false");
+          break;
+        case KeyType::Text:
+          v << '"' << (k.required ? "udp:0.0.0.0:14540" : k.def_text) << '"';
+          break;
+        case KeyType::Choice: {
+          const std::string ch = k.choices;
+          v << ch.substr(0, ch.find('|'));
+          break;
+        }
+        case KeyType::Vec3:
+          v << "[" << k.def3[0] << ", " << k.def3[1] << ", " << k.def3[2] << "]";
+          break;
+      }
+      yaml += std::string("  ") + k.key + ": " + v.str() + "\n";
+    }
+  }
+  auto c = parse_config(yaml);
+  ASSERT_TRUE(c) << c.error().message << "\n" << yaml;
+  // And the reference lists them all.
+  const std::string md = config_reference_markdown();
+  for (const ConfigKey& k : config_keys())
+    EXPECT_NE(md.find(std::string("| `") + k.key + "` |"), std::string::npos) << k.key;
+}
+
+// ---- load_config's checks of what lies around the file (--check-config). ----
+
+namespace {
+struct TempDir {
+  std::filesystem::path p =
+      std::filesystem::temp_directory_path() / ("airdock-config-test-" + std::to_string(getpid()));
+  TempDir() { std::filesystem::create_directories(p); }
+  ~TempDir() { std::filesystem::remove_all(p); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(p / name) << text;
+    return (p / name).string();
+  }
+};
+std::string camera_config(const std::string& camera) {
+  return "vehicle: {autopilot: px4}\norigin: {lat_deg: 1, lon_deg: 2, height_m: 3}\n"
+         "devices: {autopilot: \"udp:0.0.0.0:14540\"}\ncamera: " +
+         camera + "\n";
+}
+void save(const TempDir& d, const std::string& name, bool identity) {
+  auto k = airdock::perception::pinhole(640, 480, 1.2);
+  if (!identity) k.t_F_C = Eigen::Vector3d(0.1, 0.0, 0.05);
+  ASSERT_TRUE(airdock::perception::save_calibration((d.p / name).string(), k));
+}
+}  // namespace
+
+TEST(ConfigLoad, RefusesAnUnparseableCalibration) {
+  TempDir d;
+  d.write("k.yaml", "image_width: [not, a, number\n");
+  const auto e = load_config(d.write(
+      "c.yaml", camera_config("{enabled: true, width: 640, height: 480, calibration: k.yaml}")));
+  ASSERT_FALSE(e);
+  EXPECT_EQ(e.error().code, ConfigErrc::BadCalibration);
+  EXPECT_NE(e.error().message.find("camera.calibration"), std::string::npos) << e.error().message;
+}
+
+TEST(ConfigLoad, RefusesACalibrationForAnotherImageSize) {
+  TempDir d;
+  save(d, "k.yaml", false);
+  const auto e = load_config(d.write(
+      "c.yaml", camera_config("{enabled: true, width: 1280, height: 720, calibration: k.yaml}")));
+  ASSERT_FALSE(e);
+  EXPECT_EQ(e.error().code, ConfigErrc::BadCalibration);
+  EXPECT_NE(e.error().message.find("is for 640x480 images but camera.width x camera.height is "
+                                   "1280x720"),
+            std::string::npos)
+      << e.error().message;
+  EXPECT_TRUE(load_config(d.write("ok.yaml", camera_config("{enabled: true, width: 640, height: "
+                                                           "480, calibration: k.yaml}"))))
+      << "the same calibration at its own size";
+}
+
+TEST(ConfigLoad, RefusesIdentityExtrinsicsUnlessAllowed) {
+  TempDir d;
+  save(d, "k.yaml", true);
+  const std::string cam = "{enabled: true, width: 640, height: 480, calibration: k.yaml";
+  const auto e = load_config(d.write("c.yaml", camera_config(cam + "}")));
+  ASSERT_FALSE(e);
+  EXPECT_EQ(e.error().code, ConfigErrc::BadCalibration);
+  EXPECT_NE(e.error().message.find("extrinsics are the identity"), std::string::npos);
+  EXPECT_NE(e.error().message.find("camera.allow_identity_extrinsics"), std::string::npos);
+  auto ok =
+      load_config(d.write("a.yaml", camera_config(cam + ", allow_identity_extrinsics: true}")));
+  ASSERT_TRUE(ok) << ok.error().message;
+  EXPECT_TRUE(ok->camera_allow_identity_extrinsics);
+}
+
+TEST(ConfigLoad, RefusesTwoDevicesOnOnePort) {
+  TempDir d;
+  auto clash = [&](const std::string& devices, const std::string& extra = "") {
+    const auto c = load_config(
+        d.write("c.yaml",
+                "vehicle: {autopilot: px4}\norigin: {lat_deg: 1, lon_deg: 2, height_m: 3}\n"
+                "devices: " +
+                    devices + "\n" + extra));
+    return c ? std::string() : c.error().message;
+  };
+  EXPECT_NE(
+      clash("{autopilot: \"serial:/dev/ttyAMA0:921600\", gnss: \"serial:/dev/ttyAMA0:115200\"}")
+          .find("devices.gnss and devices.autopilot are both on serial /dev/ttyAMA0"),
+      std::string::npos);
+  EXPECT_NE(clash("{autopilot: \"udp:0.0.0.0:14540\", leader_gnss: \"udp:127.0.0.1:14540\"}")
+                .find("both on udp 127.0.0.1:14540"),
+            std::string::npos);
+  EXPECT_NE(clash("{autopilot: \"udp:0.0.0.0:14540\", command: \"udp:127.0.0.1:47101\", gate: udp}")
+                .find("devices.gate and devices.command"),
+            std::string::npos);
+  EXPECT_EQ(clash("{autopilot: \"udp:0.0.0.0:14540\"}",
+                  "camera: {enabled: false, source: \"corners:udp:127.0.0.1:14701\"}\n"),
+            "")
+      << "a disabled camera occupies nothing";
+  EXPECT_EQ(clash("{autopilot: \"udp:0.0.0.0:14540\", gnss: \"serial:/dev/ttyAMA0:115200\", "
+                  "leader_gnss: \"udp:0.0.0.0:14600\", gate: \"can:can0\"}"),
+            "");
 }

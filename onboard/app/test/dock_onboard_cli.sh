@@ -33,13 +33,25 @@ base_cfg "serial:/dev/airdock-no-such-tty:921600" "" > "$WORK/no_device.yaml"
 base_cfg "udp:127.0.0.1:24540" "camera: {enabled: true, calibration: missing.yaml}" > "$WORK/no_calib.yaml"
 
 check usage 2 "usage" "$ONBOARD"
+check help 0 "usage: dock_onboard <config.yaml>" "$ONBOARD" --help
+check help-not-a-file 0 "usage: dock_onboard" "$ONBOARD" "$WORK/good.yaml" --help
+check version 0 "^dock_onboard [0-9]" "$ONBOARD" --version
+check bad-option 2 "unexpected argument '--bogus'" "$ONBOARD" "$WORK/good.yaml" --bogus
+check bad-duration 2 "is not a positive number" "$ONBOARD" "$WORK/good.yaml" --duration-s x
+check replay-help 0 "usage: dock_replay" "$REPLAY" --help
+check replay-usage 2 "no log given" "$REPLAY"
 check missing-file 2 "cannot read the file" "$ONBOARD" "$WORK/none.yaml"
 check out-of-range 2 "vehicle.sysid: 300 is outside" "$ONBOARD" "$WORK/bad_range.yaml"
 check unknown-key 2 "limits.tilt_max: unknown key" "$ONBOARD" "$WORK/typo.yaml"
 check no-calibration 2 "camera.calibration" "$ONBOARD" "$WORK/no_calib.yaml"
 check check-config 0 "config ok" "$ONBOARD" "$WORK/good.yaml" --check-config
 check missing-device 3 "No such file or directory" "$ONBOARD" "$WORK/no_device.yaml"
+rm -rf "$WORK/logs"
 check no-autopilot 4 "no heartbeat from the autopilot" "$ONBOARD" "$WORK/good.yaml"
+# A second run never overwrites the first one's log (names: start time UTC + pid).
+check no-autopilot-again 4 "no heartbeat from the autopilot" "$ONBOARD" "$WORK/good.yaml"
+n=$(ls "$WORK"/logs/onboard-*.adlog | wc -l)
+if [[ $n -ne 2 ]]; then echo "FAIL logs: two runs left $n logs"; ls -l "$WORK/logs"; fails=$((fails + 1)); else echo "ok   logs: two runs, two logs"; fi
 
 # Live run: the fake vehicle streams for 4 s; the operator says "start" after 0.5 s; dock_onboard
 # streams setpoints, requests OFFBOARD after 1 s of stream; the fake vehicle stops at 4 s and

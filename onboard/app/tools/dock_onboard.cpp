@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // dock_onboard: the program on the companion computer.
-//   dock_onboard <config.yaml> [--duration-s S] [--check-config]
+//   dock_onboard <config.yaml> [--duration-s S] [--check-config] [--record-detections F.csv]
+//   dock_onboard --config-reference | --help | --version
 // Loads and validates the config, prints a preflight report, opens the devices, waits for the
 // autopilot's heartbeat, then runs the real-time loop at loop.rate_hz with absolute deadlines
 // (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC), counting overruns. Every raw input is logged
@@ -14,12 +15,15 @@
 // 4 no autopilot / autopilot lost, 5 log cannot be written.
 #include <sched.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -41,6 +45,7 @@
 #include "airdock/app/onboard_core.hpp"
 #include "airdock/app/raw_log.hpp"
 #include "airdock/io/transport.hpp"
+#include "airdock/program.hpp"
 #include "gatelink/transport.hpp"
 #ifdef AIRDOCK_APP_V4L2
 #include <opencv2/imgproc.hpp>
@@ -83,6 +88,42 @@ struct DetectTiming {
   }
 };
 DetectTiming g_detect_timing;
+
+// Camera-to-setpoint latency of the live camera thread (CLOCK_MONOTONIC): from a frame's capture
+// stamp (V4L2: the driver's buffer time; a frame stream: the stamp in its datagrams) and from the
+// moment the frame was complete here, to the first setpoint written after its tag was fed to the
+// core. In lock-step the clocks are simulated, so nothing is measured.
+class CameraLatency {
+ public:
+  void frame_fed(micros_t t_capture_us, micros_t t_rx_us) {
+    pending_.emplace_back(t_capture_us, t_rx_us);
+  }
+  void setpoint_sent(micros_t t_us) {
+    for (const auto& [cap, rx] : pending_) {
+      from_capture_.push_back(t_us - cap);
+      from_rx_.push_back(t_us - rx);
+    }
+    pending_.clear();
+  }
+  void report() {
+    if (from_capture_.empty()) return;
+    std::printf(
+        "camera-to-setpoint latency: %zu frames; capture stamp -> setpoint p50 %.2f ms, p99 %.2f "
+        "ms, max %.2f ms; frame complete -> setpoint p50 %.2f ms, p99 %.2f ms, max %.2f ms\n",
+        from_capture_.size(), ms(from_capture_, 0.50), ms(from_capture_, 0.99),
+        ms(from_capture_, 1.0), ms(from_rx_, 0.50), ms(from_rx_, 0.99), ms(from_rx_, 1.0));
+  }
+
+ private:
+  // Nearest-rank percentile.
+  static double ms(std::vector<micros_t>& v, double q) {
+    std::sort(v.begin(), v.end());
+    const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+    return 1e-3 * static_cast<double>(v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)]);
+  }
+  std::vector<std::pair<micros_t, micros_t>> pending_;
+  std::vector<micros_t> from_capture_, from_rx_;
+};
 
 struct Input {
   app::RecordKind kind;
@@ -129,15 +170,19 @@ class CameraThread {
           std::this_thread::sleep_for(std::chrono::milliseconds(100));
           continue;
         }
+        const micros_t t_rx = app::monotonic_us();
         cv::Mat gray;
         if (f->image.channels() == 3)
           cv::cvtColor(f->image, gray, cv::COLOR_BGR2GRAY);
         else
           gray = f->image;
-        push(g_detect_timing.run(tags, [&] {
-          return tags.on_frame({gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)},
-                               f->capture_us);
-        }));
+        push(g_detect_timing.run(tags,
+                                 [&] {
+                                   return tags.on_frame({gray.data, gray.cols, gray.rows,
+                                                         static_cast<int>(gray.step)},
+                                                        f->capture_us);
+                                 }),
+             t_rx);
       }
     });
     return true;
@@ -154,16 +199,19 @@ class CameraThread {
       while (!stop_) {
         auto n = link.read(dg, 100);
         if (!n || *n == 0) continue;
-        push(g_detect_timing.run(tags, [&] { return tags.on_datagram({dg.data(), *n}); }));
+        const micros_t t_rx = app::monotonic_us();
+        push(g_detect_timing.run(tags, [&] { return tags.on_datagram({dg.data(), *n}); }), t_rx);
       }
     });
   }
   std::uint64_t grab_failures() const {
     return grab_failures_;
   }
-  std::vector<app::TagObservation> drain() {
+  // The observations found since the last drain, each with the monotonic time its frame was
+  // complete here (the detector's start).
+  std::vector<std::pair<app::TagObservation, micros_t>> drain() {
     std::lock_guard<std::mutex> l(m_);
-    std::vector<app::TagObservation> out;
+    std::vector<std::pair<app::TagObservation, micros_t>> out;
     out.swap(q_);
     return out;
   }
@@ -181,16 +229,16 @@ class CameraThread {
   }
 
  private:
-  void push(std::optional<app::TagObservation> o) {
+  void push(std::optional<app::TagObservation> o, micros_t t_rx) {
     if (!o) return;
     std::lock_guard<std::mutex> l(m_);
-    q_.push_back(*o);
+    q_.emplace_back(*o, t_rx);
   }
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> grab_failures_{0};
   std::thread th_;
   std::mutex m_;
-  std::vector<app::TagObservation> q_;
+  std::vector<std::pair<app::TagObservation, micros_t>> q_;
   std::vector<std::pair<micros_t, std::vector<std::uint8_t>>> frames_;
 };
 
@@ -294,30 +342,77 @@ class SimLink {
   std::vector<std::uint8_t> buf_ = std::vector<std::uint8_t>(io::frames::kMaxDatagram + 1);
 };
 
-int usage() {
-  std::fprintf(stderr, "usage: dock_onboard <config.yaml> [--duration-s S] [--check-config]\n");
-  return 2;
+// <dir>/onboard-<UTC start, s>-<pid>[-<n>]: the wall-clock start and the process id make every
+// run's name its own (in lock-step the loop's clock starts at the same simulated time every run);
+// -<n> only if that name was somehow taken: a log is never overwritten.
+std::string unique_log_base(const std::string& dir) {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &utc);
+  const std::string stem = dir + "/onboard-" + stamp + "-" + std::to_string(getpid());
+  std::string base = stem;
+  for (int n = 2;
+       std::filesystem::exists(base + ".adlog") || std::filesystem::exists(base + ".csv") ||
+       std::filesystem::exists(base + ".bench");
+       ++n)
+    base = stem + "-" + std::to_string(n);
+  return base;
 }
+
+constexpr const char* kUsage =
+    "usage: dock_onboard <config.yaml> [--duration-s S] [--check-config]\n"
+    "                    [--record-detections DETECTIONS.csv]\n"
+    "       dock_onboard --config-reference    the config keys (docs/config.md), markdown\n"
+    "       dock_onboard --help | --version\n"
+    "  --check-config        validate the config and its calibration, open nothing, exit 0/2\n"
+    "  --duration-s S        end the run after S seconds (default: until SIGINT/SIGTERM)\n"
+    "  --record-detections F also write every tag detection with the vehicle's pose to F\n"
+    "                        (the log dock_calibrate extrinsics reads)\n"
+    "exit status: 0 ok, 2 usage or config error, 3 device, 4 autopilot lost, 5 log\n";
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) return usage();
   // Line-buffered even into a file: the operator (and the tests) see each report line at once.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  const std::string config_path = argv[1];
+  if (auto rc = program::help_or_version(argc, argv, "dock_onboard", kUsage)) return *rc;
+  std::string config_path, detections_path;
   double duration_s = 0;
   bool check_only = false;
-  for (int i = 2; i < argc; ++i) {
+  for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--duration-s" && i + 1 < argc) {
-      duration_s = std::atof(argv[++i]);
+    if (a == "--config-reference") {
+      std::fputs(app::config_reference_markdown().c_str(), stdout);
+      return 0;
+    } else if (a == "--duration-s" || a == "--record-detections") {
+      if (i + 1 >= argc)
+        return program::usage_error("dock_onboard", (a + " needs a value").c_str(), kUsage);
+      const std::string v = argv[++i];
+      if (a == "--record-detections") {
+        detections_path = v;
+        continue;
+      }
+      char* end = nullptr;
+      duration_s = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !(duration_s > 0))
+        return program::usage_error(
+            "dock_onboard", ("--duration-s: '" + v + "' is not a positive number").c_str(), kUsage);
     } else if (a == "--check-config") {
       check_only = true;
+    } else if (a.rfind("-", 0) == 0 || !config_path.empty()) {
+      return program::usage_error("dock_onboard", ("unexpected argument '" + a + "'").c_str(),
+                                  kUsage);
     } else {
-      return usage();
+      config_path = a;
     }
   }
+  if (config_path.empty())
+    return program::usage_error("dock_onboard", "no config file given", kUsage);
+  if (!detections_path.empty() && check_only)
+    return program::usage_error("dock_onboard",
+                                "--record-detections flies; --check-config does not", kUsage);
 
   auto cfg = app::load_config(config_path);
   if (!cfg) {
@@ -325,6 +420,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::printf("dock_onboard preflight\n%s\n", app::summary(*cfg).c_str());
+  if (!detections_path.empty() && !cfg->camera_enabled) {
+    std::fprintf(stderr, "dock_onboard: --record-detections needs camera.enabled: true\n");
+    return 2;
+  }
   if (check_only) {
     std::printf("config ok\n");
     return 0;
@@ -496,7 +595,7 @@ int main(int argc, char** argv) {
   std::error_code ec;
   std::filesystem::create_directories(cfg->log_dir, ec);
   const micros_t t0 = now_us();
-  const std::string base = cfg->log_dir + "/onboard-" + std::to_string(t0);
+  const std::string base = unique_log_base(cfg->log_dir);
   auto log = app::LogWriter::open(base + ".adlog");
   std::FILE* csv = std::fopen((base + ".csv").c_str(), "w");
   if (!log || !csv) {
@@ -538,6 +637,27 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dock_onboard: the flight core rejected the configuration\n");
     return 2;
   }
+  // --record-detections: the extrinsics log (never overwriting one: "wx").
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> detections(nullptr, &std::fclose);
+  std::uint64_t detections_written = 0;
+  if (!detections_path.empty()) {
+    detections.reset(std::fopen(detections_path.c_str(), "wx"));
+    if (!detections) {
+      std::fprintf(stderr, "dock_onboard: --record-detections %s: %s\n", detections_path.c_str(),
+                   std::strerror(errno));
+      return 5;
+    }
+    std::fputs(
+        "# airdock detection log (dock_onboard --record-detections), for dock_calibrate "
+        "extrinsics:\n# t_us, tag_id, p_W_F n e d (m), q_W_F w x y z, D^C x y z (m), R_C_T "
+        "rotation vector (rad)\n",
+        detections.get());
+    core.set_detection_sink([&](const std::string& line) {
+      std::fprintf(detections.get(), "%s\n", line.c_str());
+      ++detections_written;
+    });
+    std::printf("  detections   %s (the extrinsics log)\n", detections_path.c_str());
+  }
   if (!calib_text.empty()) {
     app::Record kr{app::RecordKind::Calibration, t0,
                    std::vector<std::uint8_t>(calib_text.begin(), calib_text.end())};
@@ -558,6 +678,7 @@ int main(int argc, char** argv) {
   std::array<std::uint8_t, 4096> buf{};
   micros_t next_bench_us = t0;
   std::uint64_t grab_failures_seen = 0;
+  CameraLatency latency;
   micros_t next_grab_warning_us = 0;
   bool docked = false;
   core::MissionPhase last_phase = core::MissionPhase::kPreflight;
@@ -661,13 +782,18 @@ int main(int argc, char** argv) {
     }
     for (auto& [t_rx, rec] : camera.drain_frames())
       (void)log->write(app::RecordKind::CameraFrame, t_rx, rec);
-    for (const auto& o : camera.drain()) feed_tag(app::encode_tag(o));
+    for (const auto& [o, t_rx] : camera.drain()) {
+      feed_tag(app::encode_tag(o));
+      latency.frame_fed(o.t_capture_us, t_rx);
+    }
     const micros_t t = now_us();
     (void)log->write(app::RecordKind::Tick, t, {});
     app::TickResult res = core.tick(t);
     ++ticks;
-    if (!res.to_autopilot.empty() && ap_link && ap_link->write(res.to_autopilot) && sim)
-      sim->note_autopilot_write();
+    if (!res.to_autopilot.empty() && ap_link && ap_link->write(res.to_autopilot)) {
+      if (sim) sim->note_autopilot_write();
+      latency.setpoint_sent(app::monotonic_us());
+    }
     if (gate)
       for (const auto& f : res.to_gate)
         if (gate->send(f) && sim) sim->note_gate_send();
@@ -748,6 +874,7 @@ int main(int argc, char** argv) {
                   1e-3 * static_cast<double>(dt.max_us),
                   static_cast<unsigned long long>(dt.frames));
   }
+  latency.report();
   if (camera.grab_failures() > 0)
     std::printf("camera grab failures: %llu (the device stopped delivering frames)\n",
                 static_cast<unsigned long long>(camera.grab_failures()));
@@ -756,6 +883,9 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(tc->observations),
                 static_cast<unsigned long long>(tc->fused),
                 static_cast<unsigned long long>(tc->rejected));
+  if (detections)
+    std::printf("detections: %llu written to %s\n",
+                static_cast<unsigned long long>(detections_written), detections_path.c_str());
   std::printf("final phase %s%s\n", core::to_string(last_phase), docked ? " (docked)" : "");
   const auto& s = core.mavlink_stats();
   std::printf(

@@ -21,39 +21,49 @@
 #include "airdock/app/frame_tags.hpp"
 #include "airdock/app/onboard_core.hpp"
 #include "airdock/app/raw_log.hpp"
+#include "airdock/program.hpp"
 
 using namespace airdock;
 
+namespace {
+constexpr const char* kUsage =
+    "usage: dock_replay <run.adlog> [--out replay.csv] [--expect run.csv] [--redetect]\n"
+    "       dock_replay --help | --version\n"
+    "  --out F      write the replayed per-tick outputs to F\n"
+    "  --expect F   the replayed outputs must equal F (the run's .csv) byte for byte\n"
+    "  --redetect   re-run the tag detector on the logged camera frames and compare\n"
+    "exit status: 0 ok, 1 outputs or re-detections differ, 2 usage, 5 unreadable log\n";
+}  // namespace
+
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr,
-                 "usage: dock_replay <run.adlog> [--out replay.csv] [--expect run.csv] "
-                 "[--redetect]\n");
-    return 2;
-  }
-  std::string out_path, expect_path;
+  if (auto rc = program::help_or_version(argc, argv, "dock_replay", kUsage)) return *rc;
+  std::string log_path, out_path, expect_path;
   bool redetect = false;
-  for (int i = 2; i < argc; ++i) {
+  for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--redetect") {
       redetect = true;
-    } else if (a == "--out" && i + 1 < argc) {
-      out_path = argv[++i];
-    } else if (a == "--expect" && i + 1 < argc) {
-      expect_path = argv[++i];
+    } else if (a == "--out" || a == "--expect") {
+      if (i + 1 >= argc)
+        return program::usage_error("dock_replay", (a + " needs a file").c_str(), kUsage);
+      (a == "--out" ? out_path : expect_path) = argv[++i];
+    } else if (a.rfind("-", 0) == 0 || !log_path.empty()) {
+      return program::usage_error("dock_replay", ("unexpected argument '" + a + "'").c_str(),
+                                  kUsage);
     } else {
-      std::fprintf(stderr, "dock_replay: unknown option %s\n", a.c_str());
-      return 2;
+      log_path = a;
     }
   }
-  auto log = app::LogReader::open(argv[1]);
+  if (log_path.empty()) return program::usage_error("dock_replay", "no log given", kUsage);
+  auto log = app::LogReader::open(log_path);
   if (!log) {
-    std::fprintf(stderr, "dock_replay: %s: %s\n", argv[1], app::to_string(log.error()));
+    std::fprintf(stderr, "dock_replay: %s: %s\n", log_path.c_str(), app::to_string(log.error()));
     return 5;
   }
   auto first = log->next();
   if (!first || !first->has_value() || first->value().kind != app::RecordKind::Config) {
-    std::fprintf(stderr, "dock_replay: %s: the first record is not the configuration\n", argv[1]);
+    std::fprintf(stderr, "dock_replay: %s: the first record is not the configuration\n",
+                 log_path.c_str());
     return 5;
   }
   const auto& ct = first->value().data;

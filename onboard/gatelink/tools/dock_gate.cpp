@@ -22,6 +22,7 @@
 #include <iostream>
 #include <string>
 
+#include "airdock/program_cli11.hpp"
 #include "gatelink/link.hpp"
 #include "gatelink/node.hpp"
 #include "gatelink/transport.hpp"
@@ -171,6 +172,7 @@ int run_command(Tool& t, gc::Command c, std::uint32_t arg, const char* what) {
 int main(int argc, char** argv) {
   CLI::App app{"dock_gate: status, parameters and commands of the airdock gate"};
   app.require_subcommand(1);
+  airdock::program::add_version(app, "dock_gate");
   std::string bus = "can:can0";
   double timeout_s = 1.0;
   bool listen_only = false;
@@ -209,7 +211,7 @@ int main(int argc, char** argv) {
   std::string inject_text;
   auto* inject = app.add_subcommand("inject", "send one raw frame, cansend syntax ID#HEX");
   inject->add_option("frame", inject_text)->required();
-  CLI11_PARSE(app, argc, argv);
+  AIRDOCK_CLI_PARSE(app, argc, argv);
 
   Tool t;
   t.timeout_us = static_cast<micros_t>(timeout_s * 1e6);

@@ -41,6 +41,7 @@ Expected<TagFix, TagFixError> tag_fix(const std::array<Eigen::Vector2d, 4>& corn
   TagFix f;
   f.p_W_tag = cam.p + cam.R * pose->chosen.t_C_T;
   f.cov_W = cam.R * pose->cov_t_C * cam.R.transpose();
+  f.pose_C = pose->chosen;
   return f;
 }
 

@@ -6,7 +6,11 @@
 //       --tag-rotation rx,ry,rz --out CALIB.yml
 //       detections of a tag at a known world pose (R_W_T as a rotation vector, rad) while the
 //       vehicle moves -> R_F_C, t_F_C (log format: airdock/perception/calibrate.hpp)
-// Exit codes: 0 ok, 1 bad arguments, 2 calibration failed, 3 file error.
+//   dock_calibrate --help | --version
+// intrinsics without --base writes identity extrinsics and says so (dock_onboard refuses them
+// unless camera.allow_identity_extrinsics).
+// Exit codes: 0 ok, 2 usage error (as every airdock program), 3 file error, 4 calibration
+// failed.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -19,6 +23,7 @@
 
 #include "airdock/perception/calibrate.hpp"
 #include "airdock/perception/calibration.hpp"
+#include "airdock/program_cli11.hpp"
 
 namespace ap = airdock::perception;
 
@@ -44,6 +49,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "airdock camera calibration: intrinsics from chessboards, extrinsics from a tag log"};
   app.require_subcommand(1);
+  airdock::program::add_version(app, "dock_calibrate");
 
   auto* intr = app.add_subcommand("intrinsics", "calibrate intrinsics from chessboard images");
   std::string images;
@@ -70,13 +76,13 @@ int main(int argc, char** argv) {
   extr->add_flag("--points-only", no_orientation, "ignore the tag orientation");
   extr->add_option("--out", out, "output calibration file")->required();
 
-  CLI11_PARSE(app, argc, argv);
+  AIRDOCK_CLI_PARSE(app, argc, argv);
 
   if (intr->parsed()) {
     const auto res = ap::calibrate_intrinsics_from_folder(images, board);
     if (!res) {
       std::fprintf(stderr, "dock_calibrate: %s\n", ap::to_string(res.error()));
-      return 2;
+      return 4;
     }
     ap::CameraCalibration c = res->calibration;
     if (!base.empty()) {
@@ -95,6 +101,13 @@ int main(int argc, char** argv) {
     std::printf("intrinsics: %d of %d images used, rms %.4f px, fx %.3f fy %.3f cx %.3f cy %.3f\n",
                 res->images_used, res->images_total, res->rms_px, c.fx_px, c.fy_px, c.cx_px,
                 c.cy_px);
+    if (c.R_F_C == Eigen::Matrix3d::Identity() && c.t_F_C.isZero(0.0))
+      std::fprintf(stderr,
+                   "dock_calibrate: warning: %s has identity camera-to-body extrinsics (R_F_C = I, "
+                   "t_F_C = 0: not measured); dock_onboard refuses them unless "
+                   "camera.allow_identity_extrinsics is set. Measure them with dock_calibrate "
+                   "extrinsics, or keep measured ones with --base.\n",
+                   out.c_str());
     return 0;
   }
 
@@ -114,20 +127,20 @@ int main(int argc, char** argv) {
   const auto samples = ap::parse_log(text.str());
   if (!samples) {
     std::fprintf(stderr, "dock_calibrate: %s\n", ap::to_string(samples.error()));
-    return 2;
+    return 4;
   }
   ap::RigidPose tag;
   Eigen::Vector3d rv;
   if (!parse3(tag_pos, tag.p) || !parse3(tag_rot, rv)) {
     std::fprintf(stderr, "dock_calibrate: --tag-position/--tag-rotation need three numbers\n");
-    return 1;
+    return 2;
   }
   tag.R = rv.norm() > 0.0 ? Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix()
                           : Eigen::Matrix3d::Identity();
   const auto ex = ap::calibrate_extrinsics(*samples, tag, !no_orientation);
   if (!ex) {
     std::fprintf(stderr, "dock_calibrate: %s\n", ap::to_string(ex.error()));
-    return 2;
+    return 4;
   }
   ap::CameraCalibration c = *calib;
   c.R_F_C = ex->R_F_C;

@@ -3,13 +3,21 @@
 // calibration file, devices, loop rate, log directory), validated completely before anything is
 // opened. Every problem is reported as "<section>.<key>: <what is wrong>" — unknown keys too, so a
 // typo never silently falls back to a default. Units in key names (_deg, _s, _m, _hz).
+// Every key is declared once, in config_keys() (type, unit, default, range, meaning): the parser
+// reads through that table and docs/config.md is generated from it (config_reference_markdown(),
+// `dock_onboard --config-reference`; a test keeps the two equal).
 // Contract: parse_config() accepts any text (untrusted; fuzzed) and never throws; yaml-cpp's
 // exceptions are caught inside. load_config() also resolves relative paths (camera calibration,
-// log directory) against the config file's folder and checks that the calibration file exists.
+// log directory) against the config file's folder and checks what needs the files around it: the
+// calibration exists and parses, its image size is the V4L2 camera's, its camera-to-body
+// extrinsics are not the identity (unless camera.allow_identity_extrinsics), and no two devices
+// share a serial port or a local UDP endpoint.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,8 +36,35 @@ enum class ConfigErrc : std::uint8_t {
   BadType,
   OutOfRange,
   FileMissing,
+  BadCalibration,  // camera.calibration unparseable, wrong size or identity extrinsics
+  DeviceClash,     // two devices on one serial port or local UDP endpoint
   kCount
 };
+
+// One configuration key, as the parser reads it and docs/config.md shows it.
+enum class KeyType : std::uint8_t { Number, Integer, Flag, Text, Choice, Vec3 };
+struct ConfigKey {
+  const char* section;
+  const char* key;
+  KeyType type;
+  const char* unit;  // "" = none (a ratio, a name)
+  bool required;
+  double def;                  // Number, Integer, Flag (0 / 1)
+  std::array<double, 3> def3;  // Vec3
+  const char* def_text;        // Text, Choice; for other types a note replacing the number ("")
+  double lo, hi;               // Number, Integer, Vec3 (each component)
+  const char* choices;         // Choice: "a|b|c"
+  const char* meaning;
+};
+struct ConfigSection {
+  const char* name;
+  bool required;
+  const char* meaning;
+};
+std::span<const ConfigKey> config_keys();
+std::span<const ConfigSection> config_sections();
+// docs/config.md, generated from the two tables above.
+std::string config_reference_markdown();
 
 struct ConfigError {
   ConfigErrc code = ConfigErrc::Syntax;
@@ -65,6 +100,9 @@ struct OnboardConfig {
   std::string camera_calibration;  // path (resolved)
   // Corner noise the tag pose covariance assumes (px); the detector's, measured on the camera.
   double camera_corner_sigma_px = 0.5;
+  // Identity camera-to-body extrinsics (what dock_calibrate intrinsics writes) are refused unless
+  // this is set: a camera is never exactly at the body origin, aligned with it.
+  bool camera_allow_identity_extrinsics = false;
   // devices: transport specs (see airdock/io/transport.hpp); empty = not used
   std::string dev_autopilot = "udp:0.0.0.0:14540";
   std::string dev_gnss;
@@ -77,8 +115,8 @@ struct OnboardConfig {
   bool gate_servo_feedback_fitted = true;  // mission.servo_feedback_fitted (gate parameter 12)
   // Lock-step simulator link (loop.clock sim): its SimTick/SimAck datagrams (loop_clock.hpp).
   std::string dev_clock;
-  // real-time loop
-  double loop_rate_hz = 50;
+  // real-time loop (the bench's control rate: the rate the flight code is tested at)
+  double loop_rate_hz = 100;
   // realtime: CLOCK_MONOTONIC, absolute deadlines by clock_nanosleep. sim: the simulator's
   // clock (SIL lock-step, loop_clock.hpp); the same loop with its deadlines counted in sim time.
   bool sim_clock = false;

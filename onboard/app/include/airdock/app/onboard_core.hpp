@@ -88,6 +88,11 @@ class OnboardCore {
   const std::string& calibration_error() const { return calib_error_; }
   const TagCounters* tag_counters() const { return tag_ ? &tag_->counters() : nullptr; }
   micros_t tag_last_fused_us() const { return tag_ ? tag_->last_fused_us() : INT64_MIN; }
+  // Every tag pose as an extrinsics-log line (TagGlue::set_detection_sink), from now on.
+  void set_detection_sink(TagGlue::DetectionSink s) {
+    detection_sink_ = std::move(s);
+    if (tag_) tag_->set_detection_sink(detection_sink_);
+  }
 
  private:
   void on_mavlink(const io::mavlink::Frame& f, micros_t t_us);
@@ -115,6 +120,7 @@ class OnboardCore {
   io::mavlink::Sender tx_;
   GateGlue gate_;
   std::optional<TagGlue> tag_;
+  TagGlue::DetectionSink detection_sink_;
   std::string calib_error_;
   std::uint64_t tags_without_camera_ = 0;
   bool own_fixed_ = false;

@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -55,6 +56,13 @@ class TagGlue {
   void push_pose(micros_t t_us, const core::Vec3& p_W_m, const core::Quat& q_W_B);
   void on_observation(const TagObservation& o, micros_t now_us, core::DockingStack& stack);
   void on_malformed() { ++n_.malformed; }
+  // Extrinsics recording (dock_onboard --record-detections): every observation that gave a tag
+  // pose, as a line of the detection log dock_calibrate extrinsics reads (perception's
+  // format_log_line: capture time, tag id 0, the vehicle's estimated pose at the capture time,
+  // the tag in the camera frame). The camera-frame pose does not depend on the extrinsics being
+  // calibrated (only the choice between IPPE's two solutions uses the gravity prior).
+  using DetectionSink = std::function<void(const std::string& log_line)>;
+  void set_detection_sink(DetectionSink s) { sink_ = std::move(s); }
   const TagCounters& counters() const { return n_; }
   micros_t last_fused_us() const { return last_fused_us_; }
 
@@ -64,6 +72,7 @@ class TagGlue {
   perception::PoseHistory poses_;
   TagCounters n_;
   micros_t last_fused_us_ = INT64_MIN;
+  DetectionSink sink_;
 };
 
 }  // namespace airdock::app

@@ -21,6 +21,7 @@
 
 #include "airdock/expected.hpp"
 #include "airdock/perception/calibration.hpp"
+#include "airdock/perception/tag_pose.hpp"
 
 namespace airdock::perception {
 
@@ -34,6 +35,7 @@ struct TagFixParams {
 struct TagFix {
   Eigen::Vector3d p_W_tag = Eigen::Vector3d::Zero();  // m, NED
   Eigen::Matrix3d cov_W = Eigen::Matrix3d::Zero();    // m^2, of p_W_tag (camera part only)
+  PoseCandidate pose_C;  // the tag in the camera frame (what an extrinsics log records)
 };
 
 enum class TagFixError { kTooSmall, kPoseFailed };
