@@ -33,4 +33,12 @@ if(AIRDOCK_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/sil-realtime)
   set_tests_properties(sil_camera_realtime PROPERTIES LABELS "bench" TIMEOUT 60 RUN_SERIAL TRUE
                        SKIP_RETURN_CODE 77)
+  # The same, flying (the operator's start): dock_onboard's camera-to-setpoint latency measured.
+  add_test(NAME sil_latency_realtime
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/sil_realtime.sh $<TARGET_FILE:dock_bench>
+                   $<TARGET_FILE:dock_onboard> $<TARGET_FILE:dock_replay>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/../bench/scenarios/tests/stationary.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/sil-latency fly 24850)
+  set_tests_properties(sil_latency_realtime PROPERTIES LABELS "bench" TIMEOUT 60 RUN_SERIAL TRUE
+                       SKIP_RETURN_CODE 77)
 endif()

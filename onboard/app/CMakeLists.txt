@@ -21,7 +21,7 @@ foreach(t airdock_core airdock_io airdock_gatelink airdock_perception)
   endif()
 endforeach()
 
-add_library(airdock_app src/config.cpp src/raw_log.cpp src/onboard_core.cpp src/gate_glue.cpp
+add_library(airdock_app src/config.cpp src/config_load.cpp src/raw_log.cpp src/onboard_core.cpp src/gate_glue.cpp
   src/tag_glue.cpp src/frame_tags.cpp src/bench_csv.cpp src/loop_clock.cpp)
 target_include_directories(airdock_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_app PUBLIC airdock_core airdock_io airdock_gate_glue airdock_perception

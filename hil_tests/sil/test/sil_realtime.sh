@@ -11,10 +11,17 @@
 # Every frame also goes into the raw log (log.camera_frames_every: 1): dock_replay --redetect must
 # find in each logged frame exactly the corners the live camera thread found (bit-identical), and
 # reproduce the run's outputs from the log.
+# With MODE fly (test sil_latency_realtime) serve also sends the operator's start, the mission
+# engages offboard and setpoints stream: dock_onboard's camera-to-setpoint latency (capture stamp
+# and frame complete -> the first setpoint after the frame's tag was fed) must have been measured;
+# its figures are printed (docs/results.md), not judged.
 # usage: sil_realtime.sh <dock_bench> <dock_onboard> <dock_replay> <scenario.yaml> <workdir>
+#                        [watch (default) | fly] [base port (24820)]
 set -u
 HERE=$(cd "$(dirname "$0")" && pwd)
-BENCH=$1 ONBOARD=$2 REPLAY=$3 SCENARIO=$4 WORK=$5
+BENCH=$1 ONBOARD=$2 REPLAY=$3 SCENARIO=$4 WORK=$5 MODE=${6:-watch} PORT=${7:-24820}
+START=(--start-at-s -1)
+[ "$MODE" = fly ] && START=()
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
 # Two frames of socket buffer (dock_onboard raises it past net.core.rmem_max only as root).
 # shellcheck source=frame_stream_env.sh
@@ -23,7 +30,7 @@ if ! frame_stream_possible; then
   echo "SKIP: not root and net.core.rmem_max < $FRAME_STREAM_BUFFER_BYTES: no frame stream here"
   exit 77
 fi
-"$BENCH" serve "$SCENARIO" --base-port 24820 --realtime --write-config onboard.yaml \
+"$BENCH" serve "$SCENARIO" --base-port "$PORT" --realtime --write-config onboard.yaml \
   --config-only || { echo "FAIL: dock_bench serve wrote no config"; exit 1; }
 grep -q "clock: realtime" onboard.yaml || { echo "FAIL: the config is not real time"; exit 1; }
 sed -i 's/^log: {dir: logs}$/log: {dir: logs, camera_frames_every: 1}/' onboard.yaml
@@ -32,7 +39,7 @@ grep -q "camera_frames_every: 1" onboard.yaml || { echo "FAIL: cannot set log.ca
 "$ONBOARD" onboard.yaml --duration-s 6 > onboard.txt 2>&1 &
 ONB=$!
 sleep 0.5
-"$BENCH" serve "$SCENARIO" --base-port 24820 --realtime --start-at-s -1 --duration-s 6 \
+"$BENCH" serve "$SCENARIO" --base-port "$PORT" --realtime "${START[@]}" --duration-s 6 \
   > sil.txt 2>&1
 wait $ONB
 RC=$?
@@ -47,7 +54,9 @@ OBS=$(sed -n 's/^camera: \([0-9]*\) tag observations.*/\1/p' onboard.txt)
 [ "${OBS:-0}" -eq "$T" ] || fail "$T tags detected, ${OBS:-0} reached the tag glue"
 grep -q "^end: [1-9][0-9]* ticks" onboard.txt || fail "the loop did not run"
 # Camera-to-setpoint latency (printed, not judged: real time on a shared machine).
-grep -q "^camera-to-setpoint latency: [1-9]" onboard.txt || fail "no camera-to-setpoint latency measured"
+if [ "$MODE" = fly ]; then
+  grep -q "^camera-to-setpoint latency: [1-9]" onboard.txt || fail "no camera-to-setpoint latency measured"
+fi
 ADLOG=$(ls logs/onboard-*.adlog | head -1)
 "$REPLAY" "$ADLOG" --expect "${ADLOG%.adlog}.csv" --redetect > replay.txt 2>&1 ||
   { cat replay.txt; fail "replay or re-detection differs"; }

@@ -31,6 +31,7 @@ printf 'vehicle: {autopilot: px4, sysid: 300}\n' > "$WORK/bad_range.yaml"
 base_cfg "udp:127.0.0.1:24540" "limits: {tilt_max: 30}" > "$WORK/typo.yaml"
 base_cfg "serial:/dev/airdock-no-such-tty:921600" "" > "$WORK/no_device.yaml"
 base_cfg "udp:127.0.0.1:24540" "camera: {enabled: true, calibration: missing.yaml}" > "$WORK/no_calib.yaml"
+base_cfg "udp:127.0.0.1:24701" "" > "$WORK/clash.yaml"   # the autopilot on the command port
 
 check usage 2 "usage" "$ONBOARD"
 check help 0 "usage: dock_onboard <config.yaml>" "$ONBOARD" --help
@@ -45,6 +46,7 @@ check out-of-range 2 "vehicle.sysid: 300 is outside" "$ONBOARD" "$WORK/bad_range
 check unknown-key 2 "limits.tilt_max: unknown key" "$ONBOARD" "$WORK/typo.yaml"
 check no-calibration 2 "camera.calibration" "$ONBOARD" "$WORK/no_calib.yaml"
 check check-config 0 "config ok" "$ONBOARD" "$WORK/good.yaml" --check-config
+check device-clash 2 "devices.command and devices.autopilot are both on udp 127.0.0.1:24701" "$ONBOARD" "$WORK/clash.yaml" --check-config
 check missing-device 3 "No such file or directory" "$ONBOARD" "$WORK/no_device.yaml"
 rm -rf "$WORK/logs"
 check no-autopilot 4 "no heartbeat from the autopilot" "$ONBOARD" "$WORK/good.yaml"

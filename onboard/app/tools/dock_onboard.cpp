@@ -13,6 +13,7 @@
 // stamped with its time, so a SIL run is deterministic; the mission logic is the same code.
 // Exit status: 0 normal end (duration or SIGINT/SIGTERM), 2 bad config, 3 device cannot be opened,
 // 4 no autopilot / autopilot lost, 5 log cannot be written.
+#include <pthread.h>
 #include <sched.h>
 #include <time.h>
 #include <unistd.h>
@@ -92,7 +93,8 @@ DetectTiming g_detect_timing;
 // Camera-to-setpoint latency of the live camera thread (CLOCK_MONOTONIC): from a frame's capture
 // stamp (V4L2: the driver's buffer time; a frame stream: the stamp in its datagrams) and from the
 // moment the frame was complete here, to the first setpoint written after its tag was fed to the
-// core. In lock-step the clocks are simulated, so nothing is measured.
+// core (ticks that send no SET_ATTITUDE_TARGET, e.g. in preflight, do not count). In lock-step
+// the clocks are simulated, so nothing is measured.
 class CameraLatency {
  public:
   void frame_fed(micros_t t_capture_us, micros_t t_rx_us) {
@@ -161,6 +163,7 @@ class CameraThread {
       return false;
     }
     th_ = std::thread([this, cap = std::move(*cap), &tags]() mutable {
+      realtime_ = set_thread_fifo(kCameraPriority);
       while (!stop_) {
         auto f = cap->grab();
         if (!f) {
@@ -195,6 +198,7 @@ class CameraThread {
   }
   void start_stream(io::ByteTransport& link, app::FrameTags& tags) {
     th_ = std::thread([this, &link, &tags]() {
+      realtime_ = set_thread_fifo(kCameraPriority);
       std::vector<std::uint8_t> dg(io::frames::kMaxDatagram + 1);
       while (!stop_) {
         auto n = link.read(dg, 100);
@@ -203,6 +207,10 @@ class CameraThread {
         push(g_detect_timing.run(tags, [&] { return tags.on_datagram({dg.data(), *n}); }), t_rx);
       }
     });
+  }
+  // Whether the thread got SCHED_FIFO (root or CAP_SYS_NICE, as the unit grants).
+  bool realtime() const {
+    return realtime_;
   }
   std::uint64_t grab_failures() const {
     return grab_failures_;
@@ -234,7 +242,16 @@ class CameraThread {
     std::lock_guard<std::mutex> l(m_);
     q_.emplace_back(*o, t_rx);
   }
+  // Just below the loop's SCHED_FIFO 50: a frame is detected as soon as it is complete, and the
+  // loop still preempts the detector (the camera-to-setpoint latency, docs/results.md).
+  static constexpr int kCameraPriority = 49;
+  static bool set_thread_fifo(int priority) {
+    sched_param sp{};
+    sp.sched_priority = priority;
+    return pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+  }
   std::atomic<bool> stop_{false};
+  std::atomic<bool> realtime_{false};
   std::atomic<std::uint64_t> grab_failures_{0};
   std::thread th_;
   std::mutex m_;
@@ -625,10 +642,11 @@ int main(int argc, char** argv) {
 
   sched_param sp{};
   sp.sched_priority = 50;
-  std::printf("  realtime     %s\n", sim ? "no (the simulator's clock)"
-                                     : sched_setscheduler(0, SCHED_FIFO, &sp) == 0
-                                         ? "SCHED_FIFO 50"
-                                         : "not permitted (normal scheduling)");
+  std::printf("  realtime     %s%s\n",
+              sim                                           ? "no (the simulator's clock)"
+              : sched_setscheduler(0, SCHED_FIFO, &sp) == 0 ? "SCHED_FIFO 50"
+                                                            : "not permitted (normal scheduling)",
+              !sim && camera.realtime() ? ", camera thread SCHED_FIFO 49" : "");
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -792,7 +810,7 @@ int main(int argc, char** argv) {
     ++ticks;
     if (!res.to_autopilot.empty() && ap_link && ap_link->write(res.to_autopilot)) {
       if (sim) sim->note_autopilot_write();
-      latency.setpoint_sent(app::monotonic_us());
+      if (res.sent_setpoint && !sim) latency.setpoint_sent(app::monotonic_us());
     }
     if (gate)
       for (const auto& f : res.to_gate)

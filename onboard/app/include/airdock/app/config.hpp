@@ -11,7 +11,8 @@
 // log directory) against the config file's folder and checks what needs the files around it: the
 // calibration exists and parses, its image size is the V4L2 camera's, its camera-to-body
 // extrinsics are not the identity (unless camera.allow_identity_extrinsics), and no two devices
-// share a serial port or a local UDP endpoint.
+// share a serial port or a local UDP endpoint. (parse_config: src/config.cpp; load_config and its
+// checks: src/config_load.cpp, which needs perception's calibration parser.)
 #pragma once
 
 #include <array>
