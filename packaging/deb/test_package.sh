@@ -6,7 +6,7 @@
 # verify, the unit's own ExecStartPre (--check-config on the packaged /etc/airdock/onboard.yaml)
 # run, then the packaged dock_onboard flown in lock-step against dock_bench serve (geometric
 # camera, ports 24840-24849) with its log in the root's /var/log/airdock, and the packaged
-# dock_replay reproducing that log bit for bit.
+# dock_replay reproducing that log bit for bit; --record-detections writes the extrinsics log.
 # Not shown here (no systemd as PID 1 in this sandbox, and no changes to the machine's users):
 # systemd starting the unit, Restart=, LogsDirectory= creating /var/log/airdock, the postinst
 # creating the airdock user (it is skipped under DPKG_ROOT); docs/package.md says how to check
@@ -82,13 +82,21 @@ sed -i "s|^log: {dir: logs}\$|log: {dir: $R/var/log/airdock}|" onboard.yaml
 grep -q "dir: $R/var/log/airdock" onboard.yaml || bad "cannot point the SIL config's log at the root"
 "$BENCH" serve "$SCENARIO" --base-port 24840 --camera geometric --duration-s 16 >serve.txt 2>&1 &
 serve=$!
-"$R/usr/bin/dock_onboard" onboard.yaml --duration-s 15 >onboard.txt 2>&1
+"$R/usr/bin/dock_onboard" onboard.yaml --duration-s 15 --record-detections detections.csv \
+  >onboard.txt 2>&1
 rc=$?
 wait $serve
 src=$?
 [[ $rc -eq 0 ]] && grep -q "lock-step with the simulator" onboard.txt && ok "flown in lock-step: $(grep '^final phase' onboard.txt)" ||
   { tail -20 onboard.txt; bad "packaged dock_onboard exit $rc in lock-step"; }
 [[ $src -eq 0 ]] && ok "serve: the gate captured the bar" || { tail -5 serve.txt; bad "serve exit $src"; }
+# The extrinsics recording mode: one 15-field line per tag pose, as many as it says it wrote.
+n=$(grep -vc '^#' detections.csv 2>/dev/null)
+said=$(sed -n 's/^detections: \([0-9]*\) written.*/\1/p' onboard.txt)
+fields=$(grep -v '^#' detections.csv 2>/dev/null | awk -F, '{print NF}' | sort -u)
+[[ "${n:-0}" -gt 0 && "$n" == "$said" && "$fields" == 15 ]] &&
+  ok "--record-detections: $n detection lines for dock_calibrate extrinsics" ||
+  bad "--record-detections: $n lines, $said said, fields '$fields'"
 log=$(ls "$R"/var/log/airdock/onboard-*.adlog 2>/dev/null | head -1)
 if [[ -n "$log" ]]; then
   ok "log written: ${log#"$R"} ($(du -k "$log" | cut -f1) kB)"

@@ -98,11 +98,30 @@ TEST(Calibrate, IntrinsicsFromRenderedChessboards) {
   // The tool on the same folder writes a calibration file that loads.
   const std::string out = (dir / "calib.yml").string();
   const std::string cmd = tool_path() + " intrinsics --images " + dir.string() + " --out " + out +
-                          " > " + (dir / "log.txt").string();
+                          " > " + (dir / "log.txt").string() + " 2> " + (dir / "err.txt").string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const auto loaded = ap::load_calibration(out);
   ASSERT_TRUE(loaded.has_value());
   EXPECT_NEAR(loaded->fx_px, c.fx_px, 1e-6);
+  // It wrote identity extrinsics (no --base) and says so: dock_onboard refuses them.
+  std::stringstream err;
+  err << std::ifstream(dir / "err.txt").rdbuf();
+  EXPECT_NE(err.str().find("warning: " + out + " has identity camera-to-body extrinsics"),
+            std::string::npos)
+      << err.str();
+  // With --base the measured extrinsics are kept, and nothing is said.
+  ap::CameraCalibration measured = *loaded;
+  measured.t_F_C = Eigen::Vector3d(0.1, 0.0, 0.05);
+  ASSERT_TRUE(ap::save_calibration((dir / "base.yml").string(), measured));
+  const std::string cmd_base = tool_path() + " intrinsics --images " + dir.string() + " --base " +
+                               (dir / "base.yml").string() + " --out " + out + " > " +
+                               (dir / "log.txt").string() + " 2> " + (dir / "err.txt").string();
+  ASSERT_EQ(std::system(cmd_base.c_str()), 0);
+  std::stringstream err_base;
+  err_base << std::ifstream(dir / "err.txt").rdbuf();
+  EXPECT_EQ(err_base.str(), "");
+  ASSERT_TRUE(ap::load_calibration(out).has_value());
+  EXPECT_NEAR(ap::load_calibration(out)->t_F_C.x(), 0.1, 1e-9);
   // Too few boards is an error, not a guess.
   const fs::path few = fresh_dir("airdock_chessboards_few");
   fs::copy_file(dir / "board_00.png", few / "a.png");
