@@ -93,17 +93,22 @@ DetectTiming g_detect_timing;
 // Camera-to-setpoint latency of the live camera thread (CLOCK_MONOTONIC): from a frame's capture
 // stamp (V4L2: the driver's buffer time; a frame stream: the stamp in its datagrams) and from the
 // moment the frame was complete here, to the first setpoint written after its tag was fed to the
-// core (ticks that send no SET_ATTITUDE_TARGET, e.g. in preflight, do not count). In lock-step
-// the clocks are simulated, so nothing is measured.
+// core, measured when that tick's setpoint was written (a frame whose tick sent no
+// SET_ATTITUDE_TARGET, e.g. in preflight, is not counted). Live camera thread only: in lock-step
+// the clocks are simulated and nothing is measured.
 class CameraLatency {
  public:
   void frame_fed(micros_t t_capture_us, micros_t t_rx_us) {
     pending_.emplace_back(t_capture_us, t_rx_us);
   }
-  void setpoint_sent(micros_t t_us) {
-    for (const auto& [cap, rx] : pending_) {
-      from_capture_.push_back(t_us - cap);
-      from_rx_.push_back(t_us - rx);
+  // After each tick: a frame fed before a tick that sent no setpoint (preflight, no stream yet)
+  // has no latency to measure and is dropped, so the samples stay bounded by the ticks.
+  void tick_done(bool setpoint_sent, micros_t t_us) {
+    if (setpoint_sent) {
+      for (const auto& [cap, rx] : pending_) {
+        from_capture_.push_back(t_us - cap);
+        from_rx_.push_back(t_us - rx);
+      }
     }
     pending_.clear();
   }
@@ -808,10 +813,12 @@ int main(int argc, char** argv) {
     (void)log->write(app::RecordKind::Tick, t, {});
     app::TickResult res = core.tick(t);
     ++ticks;
+    bool setpoint_out = false;
     if (!res.to_autopilot.empty() && ap_link && ap_link->write(res.to_autopilot)) {
       if (sim) sim->note_autopilot_write();
-      if (res.sent_setpoint && !sim) latency.setpoint_sent(app::monotonic_us());
+      setpoint_out = res.sent_setpoint;
     }
+    latency.tick_done(setpoint_out, app::monotonic_us());
     if (gate)
       for (const auto& f : res.to_gate)
         if (gate->send(f) && sim) sim->note_gate_send();
@@ -861,6 +868,16 @@ int main(int argc, char** argv) {
     }
   }
   if (sim) sim->bye();
+  // What the camera thread finished after the last tick's drain: logged and fed (no tick follows
+  // them), so every frame through the detector is in the log and in the counts below.
+  camera.stop();
+  for (auto& [t_rx, rec] : camera.drain_frames())
+    (void)log->write(app::RecordKind::CameraFrame, t_rx, rec);
+  for (const auto& [o, t_rx] : camera.drain()) {
+    app::Record r{app::RecordKind::CameraTag, now_us(), app::encode_tag(o)};
+    (void)log->write(r.kind, r.t_us, r.data);
+    core.on_record(r);
+  }
   log->flush();
   std::fclose(csv);
   std::fclose(bcsv);
