@@ -542,6 +542,13 @@ OnboardConfig parse(const YAML::Node& root) {
   return c;
 }
 
+// Table-cell text: '<' would start an HTML tag in rendered markdown.
+std::string cell(const std::string& t) {
+  std::string out;
+  for (const char ch : t) out += ch == '<' ? std::string("&lt;") : std::string(1, ch);
+  return out;
+}
+
 std::string format_number(double d) {
   std::ostringstream s;
   s << d;
@@ -573,7 +580,7 @@ std::string config_reference_markdown() {
   for (const ConfigSection& sec : kSections) {
     md << "\n## " << sec.name << (sec.required ? " (required)" : "") << "\n\n"
        << static_cast<char>(std::toupper(static_cast<unsigned char>(sec.meaning[0])))
-       << (sec.meaning + 1) << ".\n\n"
+       << cell(sec.meaning + 1) << ".\n\n"
        << "| key | type | unit | default | range | meaning |\n"
        << "| --- | --- | --- | --- | --- | --- |\n";
     for (const ConfigKey& k : kKeys) {
@@ -608,7 +615,7 @@ std::string config_reference_markdown() {
       if (k.required) def = "required";
       if (k.type == KeyType::Choice && !k.required && *k.def_text) def = std::string(k.def_text);
       md << "| `" << k.key << "` | " << kType[static_cast<int>(k.type)] << " | "
-         << (*k.unit ? k.unit : "") << " | " << def << " | " << range << " | " << k.meaning
+         << (*k.unit ? k.unit : "") << " | " << def << " | " << range << " | " << cell(k.meaning)
          << " |\n";
     }
   }
