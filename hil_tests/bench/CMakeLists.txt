@@ -19,10 +19,15 @@ add_library(airdock_bench
   src/gate_loop.cpp
   src/trial.cpp
   src/setup.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/faults.cpp
+  src/fault_injection.cpp
+  src/realism.cpp
+  src/config_error.cpp)
 target_include_directories(airdock_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_bench PUBLIC airdock_world airdock_core airdock_camera
-  airdock_perception airdock_gate_host airdock_gate_glue yaml-cpp Threads::Threads)
+  airdock_perception airdock_gate_host airdock_gate_glue yaml-cpp Threads::Threads
+  airdock::opencv_imgcodecs)
 airdock_warnings(airdock_bench)
 
 add_executable(dock_bench src/main.cpp)
@@ -42,6 +47,7 @@ endif()
 if(AIRDOCK_TESTS)
   airdock_gtest(bench_unit_test LABEL bench
     SOURCES test/scenario_test.cpp test/can_port_test.cpp test/report_test.cpp
+            test/faults_test.cpp test/realism_test.cpp test/config_error_test.cpp
     LIBS airdock_bench)
   target_compile_definitions(bench_unit_test PRIVATE
     AIRDOCK_BENCH_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
@@ -49,6 +55,29 @@ if(AIRDOCK_TESTS)
     SOURCES test/mission_test.cpp LIBS airdock_bench)
   target_compile_definitions(bench_mission_test PRIVATE
     AIRDOCK_BENCH_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+  # Command-line usage errors and bad input exit 2 (docs/bench.md), not CLI11's own codes.
+  set(_bad ${CMAKE_CURRENT_BINARY_DIR}/bad_input)
+  foreach(case
+      "negative_trials|campaign tests --trials -3|--trials"
+      "negative_seed|campaign tests --seed -1|--seed"
+      "unknown_option|campaign tests --trails 3|--trails"
+      "bad_sensors|run x.yaml --sensors perfect|--sensors"
+      "missing_file|run /nonexistent/s.yaml|/nonexistent/s.yaml")
+    string(REPLACE "|" ";" _c "${case}")
+    list(GET _c 0 _name)
+    list(GET _c 1 _args)
+    list(GET _c 2 _expect)
+    add_test(NAME bench_cli_exit2_${_name}
+      COMMAND sh -c "$<TARGET_FILE:dock_bench> ${_args} --out ${_bad} >/dev/null 2>${_bad}_${_name}.err; rc=$?; cat ${_bad}_${_name}.err; test $rc -eq 2 && grep -q -- '${_expect}' ${_bad}_${_name}.err")
+    set_tests_properties(bench_cli_exit2_${_name} PROPERTIES LABELS bench TIMEOUT 60)
+  endforeach()
+  # A small held-out field campaign (realistic sensors + configuration errors, fresh seed);
+  # its floor is set by the integrator from what it measures (docs/results.md).
+  add_test(NAME bench_campaign_field_small
+    COMMAND dock_bench campaign field --trials 30 --seed 1766390400 --jobs 2 --no-logs --no-plots
+            --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_field_small)
+  set_tests_properties(bench_campaign_field_small PROPERTIES LABELS "bench;bench-long" TIMEOUT 1800
+    PASS_REGULAR_EXPRESSION "docked [0-9]+/30")
   # The paper's campaign, geometric camera, both estimators: long (ASan skips bench-long).
   add_test(NAME bench_campaign_paper
     COMMAND dock_bench campaign paper --jobs 2 --no-logs --no-plots

@@ -86,7 +86,8 @@ void ServoModel::update(micros_t now_us) {
     pending_ = false;
     from = move_from_us_;
   }
-  const float speed_dps = 60.0f / o_.s_per_60deg;
+  if (stuck_) return;
+  const float speed_dps = 60.0f / (o_.s_per_60deg * slow_factor_);
   const float max_step = speed_dps * static_cast<float>(now_us - from) * 1.0e-6f;
   const float d = target_ - angle_;
   angle_ += d > max_step ? max_step : (d < -max_step ? -max_step : d);

@@ -2,6 +2,7 @@
 #include "airdock/bench/campaign.hpp"
 
 #include <filesystem>
+#include <set>
 
 #include "airdock/world/rng.hpp"
 
@@ -19,6 +20,29 @@ std::uint64_t trial_seed(std::uint64_t campaign_seed, std::uint64_t scenario_see
 
 namespace {
 
+std::string line_of(const YAML::Node& n) {
+  return n && n.Mark().line >= 0 ? " (line " + std::to_string(n.Mark().line + 1) + ")" : "";
+}
+
+// The keys a campaign file may have (docs/bench.md §Campaigns); anything else is a typo.
+Expected<bool, ScenarioError> check_campaign_keys(const YAML::Node& root, const std::string& f) {
+  static const std::set<std::string> kKeys{"campaign", "description", "trials", "base",  "count",
+                                           "seed",     "vary",        "grid",   "repeat"};
+  std::string errs;
+  for (const auto& e : duplicate_keys(root, f)) errs += (errs.empty() ? "" : "\n") + e;
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>("?");
+    if (!kKeys.count(k)) {
+      errs += (errs.empty() ? "" : "\n") + f + ": " + k +
+              ": unknown campaign key (campaign, description, trials, base, count, seed, vary, "
+              "grid, repeat)" +
+              line_of(kv.first);
+    }
+  }
+  if (!errs.empty()) return unexpected(ScenarioError{errs});
+  return true;
+}
+
 Expected<YAML::Node, ScenarioError> resolve_base(const YAML::Node& base, const fs::path& dir,
                                                  const std::string& file) {
   if (!base) return unexpected(ScenarioError{file + ": base: missing"});
@@ -34,19 +58,21 @@ Expected<YAML::Node, ScenarioError> sample(const YAML::Node& spec, world::Rng& r
     double lo = 0, hi = 0;
     if (!u.IsSequence() || u.size() != 2 || !YAML::convert<double>::decode(u[0], lo) ||
         !YAML::convert<double>::decode(u[1], hi) || hi < lo) {
-      return unexpected(ScenarioError{where + ": uniform: expected [lo, hi] with lo <= hi"});
+      return unexpected(
+          ScenarioError{where + ": uniform: expected [lo, hi] with lo <= hi" + line_of(u)});
     }
     return YAML::Node(rng.uniform(lo, hi));
   }
   if (spec.IsMap() && spec["choice"]) {
     const YAML::Node c = spec["choice"];
     if (!c.IsSequence() || c.size() == 0) {
-      return unexpected(ScenarioError{where + ": choice: expected a non-empty list"});
+      return unexpected(ScenarioError{where + ": choice: expected a non-empty list" + line_of(c)});
     }
     const auto i = static_cast<std::size_t>(rng.uniform() * static_cast<double>(c.size()));
     return YAML::Clone(c[std::min(i, c.size() - 1)]);
   }
-  return unexpected(ScenarioError{where + ": expected {uniform: [lo, hi]} or {choice: [...]}"});
+  return unexpected(
+      ScenarioError{where + ": expected {uniform: [lo, hi]} or {choice: [...]}" + line_of(spec)});
 }
 
 }  // namespace
@@ -83,6 +109,7 @@ Expected<Campaign, ScenarioError> load_campaign(const std::string& set,
       }
       return c;
     }
+    if (auto ok = check_campaign_keys(root, fname); !ok) return unexpected(ok.error());
     c.name = root["campaign"].as<std::string>();
     if (root["description"]) c.description = root["description"].as<std::string>();
 

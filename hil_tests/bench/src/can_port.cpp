@@ -14,7 +14,7 @@ void CanPort::send(const gatecan::CanFrame& f, micros_t now_us) {
   const bool corrupt = rng_.bernoulli(cfg_.corrupt_prob);
   const auto bit = static_cast<int>(rng_.uniform() * 64.0);
   const double jit = rng_.uniform();
-  if (lose) {
+  if (lose || burst_) {
     ++n_.lost;
     return;
   }
@@ -26,7 +26,7 @@ void CanPort::send(const gatecan::CanFrame& f, micros_t now_us) {
   }
   const micros_t start = std::max(now_us, bus_free_us_);
   bus_free_us_ = start + cfg_.frame_time_us;
-  micros_t arrive = bus_free_us_ + cfg_.delay_us +
+  micros_t arrive = bus_free_us_ + cfg_.delay_us + extra_delay_us_ +
                     static_cast<micros_t>(jit * static_cast<double>(cfg_.jitter_us));
   if (!q_.empty()) arrive = std::max(arrive, q_.back().second);
   q_.emplace_back(g, arrive);

@@ -65,7 +65,8 @@ void GateLoop::step(micros_t t_us, const world::StrainGauge& /*gauge*/, double f
     fault_applied_ = true;
     hung_ = apply_gate_fault(*host_, fault_);
   }
-  if (hung_) return;  // the MCU hangs: no loop, no frames (its servo holds its position)
+  if (hung_ || timeline_.silent)
+    return;  // the MCU hangs: no loop, no frames (its servo holds its position)
   host_->set_force_n(static_cast<float>(force_n));
   host_->run_until(t_us + gate_offset_us_);
   gatecan::CanFrame f;
@@ -81,13 +82,26 @@ void GateLoop::deliver_to_stack(micros_t t_us, core::DockingStack& stack) {
   glue_->poll(t_us, tx_);
   for (const auto& f : tx_) up_.send(f, t_us);
   while (auto rx = up_.receive(t_us)) {
-    if (!hung_) host_->push_rx(rx->first);
+    if (!hung_ && !timeline_.silent) host_->push_rx(rx->first);
   }
 }
 
 void GateLoop::command(micros_t t_us, core::GateCommand c, core::MissionPhase phase,
                        bool terminal_rise) {
   glue_->command(t_us, c, phase, terminal_rise);
+}
+
+void GateLoop::set_faults(const GateFaults& f) {
+  timeline_ = f;
+  auto& lc = host_->hal().loadcell;
+  // The scenario's single fault stays on once applied; the timeline's end with their duration.
+  const bool legacy = fault_applied_;
+  lc.set_connected(
+      !(f.load_cell_disconnected || (legacy && fault_ == GateFault::kLoadCellDisconnected)));
+  lc.set_stuck(f.load_cell_stuck || (legacy && fault_ == GateFault::kLoadCellStuck));
+  host_->hal().servo.set_fault(f.servo_stuck, static_cast<float>(f.servo_slow_factor));
+  up_.set_fault(f.can_loss, f.can_delay_us);
+  down_.set_fault(f.can_loss, f.can_delay_us);
 }
 
 core::GateState GateLoop::state() const {

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // dock_bench: the bench's runner (docs/bench.md).
-//   dock_bench run SCENARIO.yaml [--camera rendered|geometric] [--estimator ours|paper] --out DIR
+//   dock_bench run SCENARIO.yaml [--camera rendered|geometric] [--estimator ours|paper]
+//              [--sensors nominal|realistic] [--config-error none|realistic] --out DIR
 //   dock_bench campaign SET [--trials N] [--seed S] [--jobs J] [--camera ...] [--estimator ...]
-//              [--no-logs] [--no-plots] --out DIR
+//              [--sensors ...] [--config-error ...] [--no-logs] [--no-plots] --out DIR
 //   dock_bench serve SCENARIO.yaml [--duration-s S] [--base-port P] [--realtime] [--start-at-s T]
 //              [--camera rendered|geometric] [--start-via-mavlink] [--gate can:IFACE]
 //              [--origin LAT LON H] [--write-config FILE [--config-only]]   (also: --serve)
@@ -10,7 +11,8 @@
 // serve: the SIL server (serve.hpp, docs/sil.md): the scenario's simulated vehicle behind
 // MAVLink/UBX/tag/CAN sockets for dock_onboard; its exit status is serve()'s.
 // The last line printed is the verdict: "docked N/M ...". Exit status 0 when the run completed
-// (whatever the verdict), 2 on bad input (scenario errors are printed with file, key and line).
+// (whatever the verdict), 2 on bad input (scenario errors are printed with file, key and line)
+// and on any command-line usage error (not CLI11's own exit codes); 0 for --help.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -69,6 +71,22 @@ int execute(const Campaign& c, const RunOptions& ro, const std::string& out, boo
   return 0;
 }
 
+// CLI11's parse with the documented exit codes: -1 to go on, 0 after --help, 2 on a usage error
+// (CLI11's own codes - 105, 106, 109 - are not the bench's).
+int parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "dock_bench: " << e.what() << " (dock_bench --help for the usage)\n";
+    return 2;
+  }
+  return -1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,6 +96,8 @@ int main(int argc, char** argv) {
   std::string camera = "geometric", estimator = "ours";
   std::string scenarios = AIRDOCK_BENCH_SCENARIOS;
   bool no_logs = false, no_plots = false;
+  // --sensors / --config-error: forced on every trial; "" keeps each scenario's own key.
+  std::string sensors, config_error;
   auto add_common = [&](CLI::App* sc) {
     sc->add_option("--out", out, "output directory")->capture_default_str();
     sc->add_option("--camera", camera, "rendered (real images + AprilTag detector) | geometric")
@@ -89,6 +109,13 @@ int main(int argc, char** argv) {
     sc->add_flag("--no-logs", no_logs, "do not write the per-trial signal CSVs");
     sc->add_flag("--no-plots", no_plots, "do not run the plot script");
     sc->add_option("--scenarios", scenarios, "scenario directory")->capture_default_str();
+    sc->add_option("--sensors", sensors,
+                   "nominal | realistic sensor errors on every trial (default: each scenario's)")
+        ->check(CLI::IsMember({"nominal", "realistic"}));
+    sc->add_option("--config-error", config_error,
+                   "none | realistic measurement errors of the flight code's configuration "
+                   "(default: each scenario's)")
+        ->check(CLI::IsMember({"none", "realistic"}));
   };
   std::string scenario_file;
   auto* run = app.add_subcommand("run", "run one scenario file");
@@ -99,8 +126,24 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 0;
   auto* camp = app.add_subcommand("campaign", "run a campaign set");
   camp->add_option("SET", set, "paper | montecarlo | envelope | stress | tests | FILE")->required();
-  camp->add_option("--trials", trials, "number of trials (default: the set's)");
-  camp->add_option("--seed", seed, "re-seed every trial from S (0: the files' own seeds)");
+  // Digits only: "-3" is not a count, and CLI11 would wrap "-1" into a 64-bit seed.
+  auto digits = [](bool zero_ok) {
+    return CLI::Validator(
+        [zero_ok](std::string& v) -> std::string {
+          const bool all_digits =
+              !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+          if (!all_digits || (!zero_ok && v.find_first_not_of('0') == std::string::npos)) {
+            return "'" + v + "' is not " + (zero_ok ? "a non-negative" : "a positive") +
+                   " integer";
+          }
+          return {};
+        },
+        zero_ok ? "UINT" : "N>=1");
+  };
+  camp->add_option("--trials", trials, "number of trials (default: the set's)")
+      ->check(digits(false));
+  camp->add_option("--seed", seed, "re-seed every trial from S (0: the files' own seeds)")
+      ->check(digits(true));
   camp->add_option("--jobs", jobs, "worker threads (default: the number of cores)");
   add_common(camp);
 #ifdef AIRDOCK_BENCH_SERVE
@@ -134,7 +177,9 @@ int main(int argc, char** argv) {
   // The spelling: dock_bench --serve SCENARIO ...
   std::vector<char*> args(argv, argv + argc);
   if (argc > 1 && std::string(argv[1]) == "--serve") args[1] = const_cast<char*>("serve");
-  CLI11_PARSE(app, argc, args.data());
+  if (const int rc = parse_command_line(app, static_cast<int>(args.size()), args.data()); rc >= 0) {
+    return rc;
+  }
   if (srv->parsed()) {
     so.camera = serve_camera == "rendered" ? CameraMode::kRendered : CameraMode::kGeometric;
     if (origin.size() == 3) {
@@ -145,7 +190,7 @@ int main(int argc, char** argv) {
     return serve(so);
   }
 #else
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
 #endif
 
   RunOptions ro;
@@ -161,6 +206,15 @@ int main(int argc, char** argv) {
   if (!c) {
     std::cerr << "dock_bench: " << c.error().message << "\n";
     return 2;
+  }
+  for (Scenario& t : c->trials) {
+    if (!sensors.empty()) {
+      t.sensors = sensors == "realistic" ? SensorProfile::kRealistic : SensorProfile::kNominal;
+    }
+    if (!config_error.empty()) {
+      t.config_error =
+          config_error == "realistic" ? ConfigErrorMode::kRealistic : ConfigErrorMode::kNone;
+    }
   }
   return execute(*c, ro, out, !no_plots);
 }

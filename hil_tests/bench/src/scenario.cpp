@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "airdock/bench/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -40,7 +41,38 @@ const char* to_string(GateFault f) {
   return "?";
 }
 
+const char* to_string(SensorProfile p) {
+  return p == SensorProfile::kRealistic ? "realistic" : "nominal";
+}
+const char* to_string(ConfigErrorMode m) {
+  return m == ConfigErrorMode::kRealistic ? "realistic" : "none";
+}
+
 namespace {
+
+void find_duplicates(const YAML::Node& n, const std::string& path, const std::string& source,
+                     std::vector<std::string>& out) {
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      find_duplicates(n[i], path + "[" + std::to_string(i) + "]", source, out);
+    }
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& kv : n) {
+    const std::string k = kv.first.as<std::string>("?");
+    const std::string key = path.empty() ? k : path + "." + k;
+    if (!seen.insert(k).second) {
+      std::ostringstream os;
+      os << source << ": " << key << ": duplicate key";
+      if (kv.first.Mark().line >= 0) os << " (line " << kv.first.Mark().line + 1 << ")";
+      out.push_back(os.str());
+      continue;
+    }
+    find_duplicates(kv.second, key, source, out);
+  }
+}
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -160,6 +192,16 @@ class Reader {
     out = it->second;
   }
   YAML::Node sub(const char* key) { return get(key); }
+  // A range pair read into lo and hi: hi below lo is an error at hi's line (or lo's).
+  void range_pair(const char* lo_key, const char* hi_key, double lo, double hi) {
+    if (hi >= lo) return;
+    YAML::Node v = n_ && n_.IsMap() ? n_[hi_key] : YAML::Node();
+    if (!v) v = n_ && n_.IsMap() ? n_[lo_key] : YAML::Node();
+    std::ostringstream os;
+    os << hi << " smaller than " << path(lo_key) << " (" << lo << ")";
+    fail(hi_key, os.str(), v ? v.Mark() : YAML::Mark::null_mark());
+  }
+  [[nodiscard]] YAML::Mark mark() const { return n_ ? n_.Mark() : YAML::Mark::null_mark(); }
   std::string path(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
   void fail(const std::string& key, const std::string& what,
             const YAML::Mark& m = YAML::Mark::null_mark()) {
@@ -196,11 +238,91 @@ void read_gnss(Reader& r, world::GnssParams& g) {
   r.num("outlier_prob", g.outlier_prob, 0.0, 1.0);
   r.num("outlier_min_m", g.outlier_min_m, 0.0, 20.0);
   r.num("outlier_max_m", g.outlier_max_m, 0.0, 20.0);
+  r.range_pair("latency_min_s", "latency_max_s", g.latency_min_s, g.latency_max_s);
+  r.range_pair("dropout_min_s", "dropout_max_s", g.dropout_min_s, g.dropout_max_s);
+  r.range_pair("outlier_min_m", "outlier_max_m", g.outlier_min_m, g.outlier_max_m);
+}
+
+// `faults:` a list of maps (faults.hpp, docs/bench.md §Faults).
+void read_faults(const YAML::Node& list, const std::string& source, std::vector<std::string>& errs,
+                 std::vector<Fault>& out) {
+  if (!list) return;
+  if (!list.IsSequence()) {
+    std::ostringstream os;
+    os << source << ": faults: expected a list of faults";
+    if (list.Mark().line >= 0) os << " (line " << list.Mark().line + 1 << ")";
+    errs.push_back(os.str());
+    return;
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    Reader r(list[i], "faults[" + std::to_string(i) + "]", source, errs);
+    Fault f;
+    std::string kind, phase, receiver;
+    r.str("kind", kind);
+    r.str("phase", phase);
+    r.str("receiver", receiver);
+    r.num("at_s", f.at_s, 0.0, 600.0);
+    r.num("after_s", f.after_s, 0.0, 600.0);
+    r.num("duration_s", f.duration_s, 0.0, 600.0);
+    r.num("delay_ms", f.delay_ms, 0.0, 5000.0);
+    r.num("factor", f.slow_factor, 1.0, 1000.0);
+    r.num("offset_m", f.offset_m, 0.0, 20.0);
+    const YAML::Node n = list[i];
+    const auto kind_e = fault_kind_from(kind);
+    if (!kind_e) {
+      r.fail("kind",
+             (kind.empty() ? std::string("missing: one of ") : "expected one of ") +
+                 fault_kind_names(),
+             n.IsMap() && n["kind"] ? n["kind"].Mark() : r.mark());
+      continue;
+    }
+    f.kind = *kind_e;
+    if (!phase.empty()) {
+      f.phase = mission_phase_from(phase);
+      if (!f.phase) {
+        r.fail("phase", "unknown mission phase '" + phase + "' (observe, approach, captured, ...)",
+               n["phase"].Mark());
+      }
+      if (n["at_s"]) r.fail("at_s", "give at_s or phase, not both", n["at_s"].Mark());
+    } else if (n["after_s"]) {
+      r.fail("after_s", "only with phase (at_s is the start time)", n["after_s"].Mark());
+    }
+    const bool gnss = f.kind == FaultKind::kGnssOutage || f.kind == FaultKind::kRtkFloat ||
+                      f.kind == FaultKind::kFalseFix;
+    if (!receiver.empty()) {
+      if (!gnss) {
+        r.fail("receiver", "only for gnss_outage, rtk_float and false_fix", n["receiver"].Mark());
+      } else if (receiver == "leader") {
+        f.receiver = Receiver::kLeader;
+      } else if (receiver == "follower") {
+        f.receiver = Receiver::kFollower;
+      } else if (receiver != "both") {
+        r.fail("receiver", "expected one of leader | follower | both", n["receiver"].Mark());
+      }
+    }
+    out.push_back(f);
+  }
+}
+
+// The follower's centre of mass at t = 0 with the bar at rest (line, sag, hang length); the
+// world's ground is z = 0 (NED, down positive).
+double start_com_z(const Scenario& s) {
+  const auto& z = s.world.zipline;
+  const double x = std::clamp(z.s0_m / z.span_m, 0.0, 1.0);
+  const double bar_z = -z.line_height_m + 4.0 * z.sag_m * x * (1.0 - x) + z.hang_length_m;
+  return bar_z + s.start.below_m - s.world.gate.r_gate_b.z();
 }
 
 void parse_into(const YAML::Node& root, Scenario& s, std::vector<std::string>& errs) {
   Reader r(root, "", s.source, errs);
   r.str("name", s.name);
+  r.choice("sensors", s.sensors,
+           std::map<std::string, SensorProfile>{{"nominal", SensorProfile::kNominal},
+                                                {"realistic", SensorProfile::kRealistic}});
+  r.choice("config_error", s.config_error,
+           std::map<std::string, ConfigErrorMode>{{"none", ConfigErrorMode::kNone},
+                                                  {"realistic", ConfigErrorMode::kRealistic}});
+  read_faults(r.sub("faults"), s.source, errs, s.faults);
   r.str("description", s.description);
   r.u64("seed", s.seed);
   r.num("duration_s", s.duration_s, 1.0, 600.0);
@@ -303,11 +425,15 @@ void parse_into(const YAML::Node& root, Scenario& s, std::vector<std::string>& e
     r.fail("leader.start_s_m", "beyond the far pulley (leader.span_m)");
   }
   if (s.name.empty()) r.fail("name", "missing (every scenario needs a name)");
-  if (s.leader_gnss.latency_max_s < s.leader_gnss.latency_min_s) {
-    r.fail("gnss.latency_max_s", "smaller than gnss.latency_min_s");
-  }
-  if (s.leader_gnss.outlier_max_m < s.leader_gnss.outlier_min_m) {
-    r.fail("gnss.outlier_max_m", "smaller than gnss.outlier_min_m");
+  if (errs.empty() && start_com_z(s) > 0.0) {
+    const YAML::Node f = root["follower"];
+    const YAML::Node st = f && f.IsMap() ? f["start"] : YAML::Node();
+    const YAML::Node b = st && st.IsMap() ? st["below_m"] : YAML::Node();
+    std::ostringstream os;
+    os << "the follower would start " << start_com_z(s) << " m under the ground (bar at rest "
+       << s.start.below_m - start_com_z(s) - s.world.gate.r_gate_b.z()
+       << " m up; lower below_m or raise leader.line_height_m)";
+    r.fail("follower.start.below_m", os.str(), b ? b.Mark() : YAML::Mark::null_mark());
   }
 }
 
@@ -322,6 +448,7 @@ Expected<Scenario, ScenarioError> parse_scenario(const YAML::Node& node,
     return unexpected(ScenarioError{source + ": not a YAML map (a scenario is a map of keys)"});
   }
   try {
+    find_duplicates(node, "", source, errs);
     parse_into(node, s, errs);
   } catch (const YAML::Exception& e) {
     errs.push_back(source + ": " + e.what());
@@ -359,6 +486,12 @@ Expected<Scenario, ScenarioError> load_scenario(const std::string& path) {
   auto n = load_yaml(path);
   if (!n) return unexpected(n.error());
   return parse_scenario(*n, path);
+}
+
+std::vector<std::string> duplicate_keys(const YAML::Node& node, const std::string& source) {
+  std::vector<std::string> out;
+  find_duplicates(node, "", source, out);
+  return out;
 }
 
 void set_dotted(YAML::Node& node, const std::string& dotted, const YAML::Node& value) {
@@ -421,6 +554,30 @@ std::string to_yaml(const Scenario& s) {
   e << YAML::Key << "fault" << YAML::Value << YAML::Flow << YAML::BeginMap;
   e << YAML::Key << "gate" << YAML::Value << to_string(s.fault.gate);
   e << YAML::Key << "time_s" << YAML::Value << s.fault.time_s << YAML::EndMap;
+  if (s.sensors != SensorProfile::kNominal) {
+    e << YAML::Key << "sensors" << YAML::Value << to_string(s.sensors);
+  }
+  if (s.config_error != ConfigErrorMode::kNone) {
+    e << YAML::Key << "config_error" << YAML::Value << to_string(s.config_error);
+  }
+  if (!s.faults.empty()) {
+    e << YAML::Key << "faults" << YAML::Value << YAML::BeginSeq;
+    for (const auto& f : s.faults) {
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << to_string(f.kind);
+      if (f.phase) {
+        e << YAML::Key << "phase" << YAML::Value << core::to_string(*f.phase);
+        e << YAML::Key << "after_s" << YAML::Value << f.after_s;
+      } else {
+        e << YAML::Key << "at_s" << YAML::Value << f.at_s;
+      }
+      if (f.duration_s >= 0.0) e << YAML::Key << "duration_s" << YAML::Value << f.duration_s;
+      if (f.receiver != Receiver::kBoth) {
+        e << YAML::Key << "receiver" << YAML::Value << to_string(f.receiver);
+      }
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

@@ -94,15 +94,16 @@ Sensors::Sensors(const Scenario& s, const world::Rng& root)
       gauge(s.gauge, root.stream(kStreamGauge)),
       cam_clock(s.camera, root.stream(kStreamCamera)) {}
 
-double Sensors::sample(const Scenario& s, const world::World& w) {
+double Sensors::sample(const Scenario& s, const world::World& w, const world::GnssForce& leader,
+                       const world::GnssForce& follower) {
   const world::WorldTruth& T = w.truth();
   const micros_t t = w.now_us();
   const auto& F = T.follower;
   const auto& L = T.leader;
-  leader_gnss.sample(t, L.antenna_ned, L.antenna_vel_ned);
+  leader_gnss.sample(t, L.antenna_ned, L.antenna_vel_ned, leader);
   const Vector3d ant = F.p_ned + F.q_W_B * s.follower_antenna_b;
   const Vector3d ant_v = F.v_ned + F.q_W_B * F.w_b.cross(s.follower_antenna_b);
-  follower_gnss.sample(t, ant, ant_v);
+  follower_gnss.sample(t, ant, ant_v, follower);
   imu.sample(t, w.follower().specific_force_b(), F.w_b, F.q_W_B);
   const double thrust_ratio = F.thrust_n / (s.world.follower.mass_kg * 9.80665);
   return gauge.force_n(to_seconds(t), T.contact.gauge_force_n, w.follower().specific_force_b(),
@@ -110,13 +111,14 @@ double Sensors::sample(const Scenario& s, const world::World& w) {
 }
 
 Expected<camera::SyntheticCamera, camera::CameraError> make_camera(
-    const perception::CameraCalibration& calib, const world::World& w, const world::Rng& root) {
+    const perception::CameraCalibration& calib, const world::World& w, const world::Rng& root,
+    const camera::ImageEffects* effects) {
   perception::DetectorConfig dcfg;
   camera::PlatformGeometry pg;
   pg.tag_size_m = dcfg.tag_size_m;
   pg.bar_centre_T = dcfg.bar_offset_T;
   pg.a_frame_height_m = w.zipline().params().hang_length_m;
-  camera::ImageEffects fx;
+  camera::ImageEffects fx = effects ? *effects : camera::ImageEffects{};
   fx.seed = root.stream(kStreamCamNoise).next_u64();
   return camera::SyntheticCamera::create(calib, pg, fx);
 }

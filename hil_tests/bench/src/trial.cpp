@@ -13,7 +13,10 @@
 #include <time.h>
 
 #include "airdock/bench/can_port.hpp"
+#include "airdock/bench/config_error.hpp"
+#include "airdock/bench/fault_injection.hpp"
 #include "airdock/bench/gate_loop.hpp"
+#include "airdock/bench/realism.hpp"
 #include "airdock/bench/setup.hpp"
 #include "airdock/camera/synthetic_camera.hpp"
 #include "airdock/core/docking_stack.hpp"
@@ -69,6 +72,7 @@ double percentile(std::vector<float> v, double q) {
 struct PendingFrame {
   micros_t t_capture_us;
   micros_t t_arrival_us;
+  micros_t t_stamp_us;               // what the onboard side is told (realistic: the UVC stamp)
   perception::RigidPose camera_W_C;  // truth
   perception::RigidPose tag_W_T;     // truth
   camera::Twist cam_twist, tag_twist;
@@ -84,13 +88,25 @@ double thread_cpu_s() {
 }
 }  // namespace
 
-TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
+TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = thread_cpu_s();
   TrialResult r;
-  r.name = s.name;
-  r.seed = s.seed;
-  world::Rng root(s.seed);
+  r.name = scenario.name;
+  r.seed = scenario.seed;
+  world::Rng root(scenario.seed);
+  // Realistic sensors: this trial's sensor parameters (a nominal scenario stays as it is).
+  Scenario s = scenario;
+  apply_realistic_sensors(s, root.stream(kStreamRealism));
+  const CameraRealism cam_real = camera_realism(s, root.stream(kStreamCameraRealism));
+  const perception::CameraCalibration world_calib = world_calibration(cam_real);
+  // What the flight code is configured with (measured values, nominal noise models), with
+  // their measurement errors when asked.
+  FlightConfig fc = flight_config(s, opt, world_calib);
+  if (s.config_error == ConfigErrorMode::kRealistic) {
+    draw_config_error(fc, root.stream(kStreamConfigError));
+  }
+  FaultInjector faults(s);
 
   world::World w(s.world, s.seed);
   const auto [start, yaw0, q0] = place_follower(s, w);
@@ -100,10 +116,11 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   // The autopilot's own position error in POSCTL (its EKF on the same RTK): a few cm.
   const Vector3d ap_err(ap_rng.normal(0, 0.02), ap_rng.normal(0, 0.02), ap_rng.normal(0, 0.03));
 
-  // Camera and detector.
-  const perception::CameraCalibration calib = bench_calibration();
+  // Camera and detector: the world renders with its own lens; the detector and the tag fix use
+  // the onboard calibration file (fc.calib).
+  const perception::CameraCalibration& calib = fc.calib;
   perception::DetectorConfig dcfg;
-  auto cam_e = make_camera(calib, w, root);
+  auto cam_e = make_camera(world_calib, w, root, cam_real.enabled ? &cam_real.effects : nullptr);
   std::unique_ptr<perception::TagDetector> detector;
   if (opt.camera == CameraMode::kRendered) {
     auto d = perception::TagDetector::create(dcfg, calib);
@@ -119,7 +136,8 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   tfp.tag_size_m = dcfg.tag_size_m;
   tfp.min_side_px = dcfg.min_side_px;
   tfp.down_T = dcfg.down_T;
-  tfp.corner_sigma_px = std::max(0.2, s.noise.camera_sigma_px);
+  // The flight code's noise model: nominal, not the scenario's (hidden) pixel noise.
+  tfp.corner_sigma_px = std::max(0.2, fc.tag_corner_sigma_px);
 
   // Gate: firmware logic on its host HAL, the onboard link, the CAN ports.
   CanPortConfig up_cfg;  // onboard -> gate
@@ -130,7 +148,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   GateLoop gate(s, up_cfg, root.stream(kStreamCanUp), root.stream(kStreamCanDown));
 
   // The onboard stack.
-  auto st = core::DockingStack::create(stack_config(s, opt));
+  auto st = core::DockingStack::create(fc.stack);
   if (!st) {
     r.outcome = Outcome::kAbort;
     r.cause = std::string("bench:stack_config:") + core::to_string(st.error());
@@ -182,7 +200,12 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
       last_sp_rx_us = now;
       offboard_sp = true;
     }
-    const bool offboard = now >= handover;
+    // A pilot takeover switches the autopilot out of offboard (it holds position).
+    const bool offboard = now >= handover && !faults.pilot_takeover(now);
+    if (faults.pilot_takeover(now) && offboard_sp) {
+      hold_point = w.truth().follower.p_ned;
+      offboard_sp = false;
+    }
     if (!offboard || !offboard_sp || now - last_sp_rx_us > 500'000) {
       // PX4 offboard loss failsafe (COM_OF_LOSS_T 0.5 s) -> position hold where it is.
       if (offboard_sp && now - last_sp_rx_us > 500'000) {
@@ -202,22 +225,25 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
     const auto& L = T.leader;
 
     // ---- sensors
-    const double gauge_n = sensors.sample(s, w);
-    gate.step(t, gauge, gauge_n);
+    const double gauge_n = sensors.sample(s, w, faults.gnss(t, Receiver::kLeader),
+                                          faults.gnss(t, Receiver::kFollower));
+    if (faults.any()) gate.set_faults(faults.gate(t));
+    gate.step(t, gauge, gauge_n * fc.gauge_sensitivity_ratio);
 
     while (auto fx1 = leader_gnss.pop(t)) {
       ++r.leader_fixes;
-      const auto fs = stack.on_leader_gnss(
-          fx1->t_valid_us, fx1->p_ned, Vector3d(fx1->sigma_h_m, fx1->sigma_h_m, fx1->sigma_v_m), t);
+      const auto fs =
+          stack.on_leader_gnss(fx1->t_valid_us + from_seconds(fc.gnss_stamp_error_s), fx1->p_ned,
+                               Vector3d(fx1->sigma_h_m, fx1->sigma_h_m, fx1->sigma_v_m), t);
       if (!core::is_fused(fs)) ++r.leader_fix_rejects;
     }
     while (auto fx2 = follower_gnss.pop(t)) {
       core::GnssFix g;
-      g.t_capture_us = fx2->t_valid_us;
+      g.t_capture_us = fx2->t_valid_us + from_seconds(fc.gnss_stamp_error_s);
       g.p_m = fx2->p_ned;
       g.v_mps = fx2->v_ned;
       g.sigma_p_m = Vector3d(fx2->sigma_h_m, fx2->sigma_h_m, fx2->sigma_v_m);
-      g.sigma_v_mps = Vector3d::Constant(s.follower_gnss.sigma_vel_mps * 1.5);
+      g.sigma_v_mps = Vector3d::Constant(fc.gnss_vel_sigma_mps);  // nominal model
       g.rtk_fixed = fx2->rtk_fixed;
       ++r.own_fixes;
       if (stack.on_follower_gnss(g, t) != core::EkfUpdate::kFused) ++r.own_fix_rejects;
@@ -228,14 +254,17 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
       m.f_B_mps2 = im->accel_b;
       m.omega_B_rps = im->gyro_b;
       m.q_W_B = im->q_W_B;
+      if (faults.imu_lost(t)) continue;  // the stream stopped (or the whole MAVLink link)
       last_att = im->q_W_B;
       stack.on_imu(m);
     }
     // Camera: capture now (truth poses), deliver after the latency.
-    if (auto tc = cam_clock.capture_due(t); tc && s.noise.camera_enabled) {
+    if (auto tc = cam_clock.capture_due(t);
+        tc && s.noise.camera_enabled && !faults.camera_blackout(*tc)) {
       PendingFrame pf;
       pf.t_capture_us = *tc;
       pf.t_arrival_us = cam_clock.arrival_us(*tc);
+      pf.t_stamp_us = cam_clock.stamp_us(*tc);
       pf.camera_W_C = perception::camera_pose_in_world(
           perception::RigidPose{F.q_W_B.toRotationMatrix(), F.p_ned}, calib);
       pf.tag_W_T = perception::RigidPose{L.R_W_Tag, L.marker_ned};
@@ -249,32 +278,39 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
       frames.pop_front();
       ++r.frames;
       perception::RigidPose veh;
-      if (!poses.at(pf.t_capture_us, veh)) continue;  // no own estimate yet
+      // The onboard side knows the frame by its stamp (realistic: the UVC stamp, biased).
+      const micros_t t_stamp = pf.t_stamp_us;
+      if (!poses.at(t_stamp, veh)) continue;  // no own estimate yet
       if (opt.camera == CameraMode::kRendered) {
         // A tag not wholly inside the frame cannot be decoded: skip rendering that frame (the
         // detector would find nothing in it; it still forgets the track after its timeout).
         if (!cam.project_corners(pf.camera_W_C, pf.tag_W_T, pf.t_capture_us, 0.0).in_view) continue;
-        const cv::Mat img = cam.render(pf.camera_W_C, pf.tag_W_T, pf.t_capture_us);
+        const cv::Mat img = cam_real.enabled
+                                ? mjpg_roundtrip(cam.render(pf.camera_W_C, pf.cam_twist, pf.tag_W_T,
+                                                            pf.tag_twist, pf.t_capture_us),
+                                                 cam_real.mjpg_quality)
+                                : cam.render(pf.camera_W_C, pf.tag_W_T, pf.t_capture_us);
         perception::ImageView view{img.data, img.cols, img.rows, static_cast<int>(img.step)};
-        auto res = detector->detect(view, pf.t_capture_us, veh);
+        auto res = detector->detect(view, t_stamp, veh);
         if (res && !res->detections.empty()) {
           const auto& d = res->detections.front();
           const Vector3d sig = core::tag_sigma_from_cov(d.cov_W);
-          if (!core::is_fused(stack.on_leader_tag(pf.t_capture_us, d.p_W_tag, sig, t))) {
+          if (!core::is_fused(stack.on_leader_tag(t_stamp, d.p_W_tag, sig, t))) {
             ++r.tag_rejects;
           }
           ++r.tags_detected;
         }
       } else {
-        const auto obs = cam.project_corners(pf.camera_W_C, pf.tag_W_T, pf.t_capture_us,
-                                             s.noise.camera_sigma_px);
+        const auto obs =
+            rolling_shutter_corners(cam, pf.camera_W_C, pf.cam_twist, pf.tag_W_T, pf.tag_twist,
+                                    pf.t_capture_us, s.noise.camera_sigma_px, s.camera.readout_s);
         if (!obs.in_view) continue;
         // dock_onboard's TagGlue placement (perception::tag_fix), with the detector's bounds.
         const auto fix = perception::tag_fix(obs.corners_px, calib, veh, tfp);
         if (!fix) continue;  // too small: the detector would not find it either
         const Vector3d p_tag = fix->p_W_tag;
         const Vector3d sig = core::tag_sigma_from_cov(fix->cov_W);
-        if (!core::is_fused(stack.on_leader_tag(pf.t_capture_us, p_tag, sig, t))) ++r.tag_rejects;
+        if (!core::is_fused(stack.on_leader_tag(t_stamp, p_tag, sig, t))) ++r.tag_rejects;
         ++r.tags_detected;
       }
     }
@@ -285,12 +321,14 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
     // ---- onboard control loop
     if (t >= next_ctrl) {
       next_ctrl += kControlPeriodUs;
-      stack.on_vehicle(core::VehicleStatus{t, offboard, true});
+      // Without the MAVLink link no HEARTBEAT arrives: the stack's vehicle status goes stale.
+      if (!faults.autopilot_link_lost(t)) stack.on_vehicle(core::VehicleStatus{t, offboard, true});
       out = stack.step(t);
+      faults.on_phase(out.phase, t);
       // Only an initialised own estimate can place a tag in the world (before it p_hat is 0 and
       // the first frames put the tag metres off).
       if (stack.ekf().initialised()) poses.push(t, out.diag.p_hat_m, last_att);
-      if (out.send_setpoint && offboard) {
+      if (out.send_setpoint && offboard && !faults.autopilot_link_lost(t)) {
         world::AttitudeTarget a;
         a.q_W_Bsp = out.setpoint.q_W_B;
         a.thrust_norm = out.setpoint.thrust_norm;

@@ -57,5 +57,17 @@ TEST(CanPort, DeadPortDropsEverything) {
   EXPECT_FALSE(p.receive(1'000'000).has_value());
 }
 
+TEST(CanPort, FaultBurstAndExtraDelay) {
+  CanPort p(CanPortConfig{}, world::Rng(3));
+  p.set_fault(true, 0);
+  p.send(frame(0), 0);
+  EXPECT_FALSE(p.receive(1'000'000).has_value());
+  EXPECT_EQ(p.counters().lost, 1u);
+  p.set_fault(false, 200'000);
+  p.send(frame(1), 1'000'000);
+  EXPECT_FALSE(p.receive(1'199'000).has_value());
+  EXPECT_TRUE(p.receive(1'201'000).has_value());
+}
+
 }  // namespace
 }  // namespace airdock::bench

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "airdock/bench/campaign.hpp"
 
 namespace airdock::bench {
@@ -114,6 +117,97 @@ TEST(Campaign, EveryShippedSetLoadsAndIsDeterministic) {
   ASSERT_EQ(p->trials.size(), 30u);
   EXPECT_EQ(p->trials[27].world.zipline.s0_m, p->trials[0].world.zipline.s0_m);
   EXPECT_NE(p->trials[27].seed, p->trials[0].seed);
+}
+
+std::string error_of(const std::string& text) {
+  auto s = parse_scenario_text(text, "f.yaml");
+  return s ? std::string("parsed") : s.error().message;
+}
+
+TEST(BadInput, DuplicateKeysAnywhere) {
+  EXPECT_NE(error_of("name: t\nseed: 1\nseed: 2\n").find("f.yaml: seed: duplicate key (line 3)"),
+            std::string::npos)
+      << error_of("name: t\nseed: 1\nseed: 2\n");
+  EXPECT_NE(error_of("name: t\nleader:\n  speed_mps: 1\n  speed_mps: 0.5\n")
+                .find("f.yaml: leader.speed_mps: duplicate key (line 4)"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: t\nfaults:\n  - {kind: imu_stop, kind: gate_silent}\n")
+                .find("faults[0].kind: duplicate key (line 3)"),
+            std::string::npos);
+}
+
+TEST(BadInput, FollowerUnderTheGround) {
+  // Line 4 m, sag 0.35 m at mid-span, bar 0.5 m under the pivot: the bar hangs ~3.15 m up at
+  // mid-span; 3.5 m below it the follower would be under the ground.
+  const std::string e =
+      error_of("name: t\nleader: {start_s_m: 8.5}\nfollower:\n  start: {below_m: 3.5}\n");
+  EXPECT_NE(e.find("f.yaml: follower.start.below_m: the follower would start"), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("under the ground"), std::string::npos);
+  EXPECT_NE(e.find("(line 4)"), std::string::npos);
+  EXPECT_EQ(error_of("name: t\nleader: {start_s_m: 8.5}\nfollower: {start: {below_m: 2.5}}\n"),
+            "parsed");
+  // A low line makes the same start illegal.
+  EXPECT_NE(error_of("name: t\nleader: {line_height_m: 2.0}\nfollower: {start: {below_m: 1.5}}\n")
+                .find("under the ground"),
+            std::string::npos);
+}
+
+TEST(BadInput, MinAboveMaxInEveryRangePair) {
+  for (const char* pair :
+       {"latency_min_s: 0.2, latency_max_s: 0.1", "dropout_min_s: 3, dropout_max_s: 1",
+        "outlier_min_m: 0.9, outlier_max_m: 0.5"}) {
+    const std::string e = error_of(std::string("name: t\ngnss: {") + pair + "}\n");
+    EXPECT_NE(e.find("smaller than gnss."), std::string::npos) << pair << ": " << e;
+    EXPECT_NE(e.find("(line 2)"), std::string::npos) << e;
+  }
+}
+
+// A campaign file in a temporary directory.
+std::string campaign_error(const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "airdock_bad_campaign";
+  std::filesystem::create_directories(dir);
+  const auto f = dir / "c.yaml";
+  std::ofstream(f) << text;
+  auto c = load_campaign(f.string(), kDir, {});
+  return c ? std::string("loaded") : c.error().message;
+}
+
+TEST(BadInput, CampaignKeysAndRanges) {
+  const std::string base = "campaign: c\nbase: {name: b}\ncount: 2\n";
+  EXPECT_EQ(campaign_error(base + "vary: {leader.speed_mps: {uniform: [0.3, 0.6]}}\n"), "loaded");
+  const std::string unknown =
+      campaign_error(base + "vary: {leader.speed_mps: {uniform: [0.3, 0.6]}}\nsead: 4\n");
+  EXPECT_NE(unknown.find("c.yaml: sead: unknown campaign key"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("(line 5)"), std::string::npos) << unknown;
+  const std::string dup =
+      campaign_error(base + "count: 3\nvary: {leader.speed_mps: {uniform: [0.3, 0.6]}}\n");
+  EXPECT_NE(dup.find("c.yaml: count: duplicate key (line 4)"), std::string::npos) << dup;
+  const std::string range =
+      campaign_error(base + "vary:\n  leader.speed_mps: {uniform: [0.6, 0.3]}\n");
+  EXPECT_NE(range.find("vary.leader.speed_mps: uniform: expected [lo, hi] with lo <= hi (line 5)"),
+            std::string::npos)
+      << range;
+}
+
+TEST(BadInput, EveryShippedScenarioStillParsesWithoutFaultsOrProfiles) {
+  for (const auto& e : std::filesystem::recursive_directory_iterator(kDir)) {
+    if (e.path().extension() != ".yaml") continue;
+    auto n = load_yaml(e.path().string());
+    ASSERT_TRUE(n.has_value());
+    if ((*n)["campaign"]) {
+      CampaignOptions o;
+      o.trials = 3;
+      auto c = load_campaign(e.path().string(), kDir, o);
+      ASSERT_TRUE(c.has_value()) << c.error().message;
+      continue;
+    }
+    auto s = parse_scenario(*n, e.path().string());
+    ASSERT_TRUE(s.has_value()) << s.error().message;
+    EXPECT_TRUE(s->faults.empty()) << e.path();
+    EXPECT_EQ(s->sensors, SensorProfile::kNominal) << e.path();
+    EXPECT_EQ(s->config_error, ConfigErrorMode::kNone) << e.path();
+  }
 }
 
 }  // namespace

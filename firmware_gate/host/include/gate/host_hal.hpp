@@ -83,9 +83,17 @@ class ServoModel {
   [[nodiscard]] float angle_deg() const { return angle_; }
   [[nodiscard]] std::uint16_t pulse_us() const { return pulse_; }
   [[nodiscard]] const ServoOptions& options() const { return o_; }
+  // Bench fault injection: a stuck servo does not move; a slow one moves `slow_factor` times
+  // slower than its rating (brown-out, binding linkage).
+  void set_fault(bool stuck, float slow_factor) {
+    stuck_ = stuck;
+    slow_factor_ = slow_factor < 1.0f ? 1.0f : slow_factor;
+  }
 
  private:
   ServoOptions o_;
+  bool stuck_ = false;
+  float slow_factor_ = 1.0f;
   std::uint16_t pulse_ = 0;
   float angle_ = 0.0f;
   float target_ = 0.0f;

@@ -37,6 +37,11 @@ class CanPort {
   [[nodiscard]] const CanPortCounters& counters() const { return n_; }
   // Fault injection: drop everything sent from now on (a silent node).
   void set_dead(bool dead) { dead_ = dead; }
+  // Fault injection (faults.hpp): lose every frame sent while `burst`; add `extra_delay_us`.
+  void set_fault(bool burst, micros_t extra_delay_us) {
+    burst_ = burst;
+    extra_delay_us_ = extra_delay_us;
+  }
 
  private:
   CanPortConfig cfg_;
@@ -45,6 +50,8 @@ class CanPort {
   micros_t bus_free_us_ = 0;
   CanPortCounters n_;
   bool dead_ = false;
+  bool burst_ = false;
+  micros_t extra_delay_us_ = 0;
 };
 
 }  // namespace airdock::bench

@@ -39,6 +39,17 @@ double servo_closed_fraction(gate::host::GateHost& g);
 // Injects the scenario's gate fault; true when the gate MCU hangs (no loop, no frames from then).
 bool apply_gate_fault(gate::host::GateHost& g, GateFault f);
 
+// The gate's part of the fault timeline (faults.hpp), as active at one step.
+struct GateFaults {
+  bool load_cell_stuck = false;
+  bool load_cell_disconnected = false;
+  bool silent = false;  // the MCU's loop stalls: no frames either way, its servo holds
+  bool servo_stuck = false;
+  double servo_slow_factor = 1.0;
+  bool can_loss = false;      // both directions
+  micros_t can_delay_us = 0;  // both directions, extra
+};
+
 class GateLoop {
  public:
   GateLoop(const Scenario& s, const CanPortConfig& can, world::Rng up_rng, world::Rng down_rng);
@@ -48,6 +59,8 @@ class GateLoop {
 
   // Advances the gate to onboard time t (1 kHz loop) with the force on its strain gauge.
   void step(micros_t t_us, const world::StrainGauge& gauge, double force_n);
+  // The timeline's gate faults from now on (on top of the scenario's single `fault:`).
+  void set_faults(const GateFaults& f);
   // Moves frames both ways and hands the link's news to the stack.
   void deliver_to_stack(micros_t t_us, core::DockingStack& stack);
   // The stack's request of this control step.
@@ -71,6 +84,7 @@ class GateLoop {
   micros_t fault_us_;
   bool fault_applied_ = false;
   bool hung_ = false;
+  GateFaults timeline_;
 };
 
 }  // namespace airdock::bench

@@ -2,8 +2,9 @@
 // airdock::bench scenarios: one trial described as a YAML file (docs/bench.md §Scenarios):
 // leader motion, follower start, observation window and horizon (or automatic), v_eps, noise,
 // wind, faults, the seed, and what the trial is expected to end in (for the bench tests).
-// Every key is optional (the frozen world defaults apply) except `name`; unknown keys, wrong
-// types and out-of-range values are errors that name the file, the key and the line.
+// Every key is optional (the frozen world defaults apply) except `name`; unknown keys, duplicate
+// keys, wrong types, out-of-range values, a range pair's min above its max and a follower that
+// would start under the ground are errors that name the file, the key and the line.
 // Overrides: a campaign may set any key by its dotted path (e.g. "leader.speed_mps") on the YAML
 // before it is parsed, so a campaign's variation is itself a valid scenario.
 // Pure parsing: no I/O except load_scenario(), which reads the file. No exceptions escape.
@@ -12,9 +13,11 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
+#include "airdock/bench/faults.hpp"
 #include "airdock/expected.hpp"
 #include "airdock/world/sensors.hpp"
 #include "airdock/world/world.hpp"
@@ -67,6 +70,17 @@ struct FaultSpec {
   double time_s = 5.0;
 };
 
+// `sensors:` nominal (the frozen defaults, perfect time stamps, a pinhole camera) or realistic
+// (realism.hpp: RTK float / false-fix episodes, clock offsets, UVC stamps, rolling shutter, lens
+// distortion, motion blur, a backlit sky, MJPG, gyro-driven attitude errors, the sensor
+// parameters drawn around their nominal values per trial).
+enum class SensorProfile : std::uint8_t { kNominal = 0, kRealistic };
+// `config_error:` none (the flight code is told the world's values) or realistic
+// (config_error.hpp: every configured value drawn from its measurement-error distribution).
+enum class ConfigErrorMode : std::uint8_t { kNone = 0, kRealistic };
+const char* to_string(SensorProfile p);
+const char* to_string(ConfigErrorMode m);
+
 // The follower's own receiver: the frozen GNSS defaults without the telemetry dropouts (it is
 // wired to the companion computer; see docs/bench.md §Sensors).
 inline world::GnssParams wired_receiver() {
@@ -93,7 +107,10 @@ struct Scenario {
   MissionSpec mission;
   NoiseSpec noise;
   CanSpec can;
-  FaultSpec fault;
+  FaultSpec fault;            // the older single gate fault (kept: it means what it meant)
+  std::vector<Fault> faults;  // `faults:` the timeline (faults.hpp)
+  SensorProfile sensors = SensorProfile::kNominal;
+  ConfigErrorMode config_error = ConfigErrorMode::kNone;
   Expect expect = Expect::kAny;
   bool stationary() const { return world.zipline.speed_mps <= 0.0; }
 };
@@ -111,6 +128,9 @@ Expected<Scenario, ScenarioError> parse_scenario_text(const std::string& text,
 Expected<Scenario, ScenarioError> load_scenario(const std::string& path);
 // Loads a YAML file as a node (for campaigns), with a clear error.
 Expected<YAML::Node, ScenarioError> load_yaml(const std::string& path);
+// Duplicate keys anywhere in a YAML tree (yaml-cpp keeps both and reads the first): one message
+// "<source>: <dotted key>: duplicate key (line N)" per repeat.
+std::vector<std::string> duplicate_keys(const YAML::Node& node, const std::string& source);
 // Sets node[a][b][c] = value for the dotted path "a.b.c" (creating maps as needed).
 void set_dotted(YAML::Node& node, const std::string& dotted, const YAML::Node& value);
 // Writes the scenario back as YAML (every key, resolved defaults included).

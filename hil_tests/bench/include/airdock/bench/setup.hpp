@@ -38,6 +38,9 @@ enum : std::uint64_t {
   kStreamCanDown,
   kStreamCamNoise,
   kStreamAutopilot,
+  kStreamRealism,        // realism.hpp: the trial's sensor parameters
+  kStreamCameraRealism,  // realism.hpp: lens, exposure, MJPG
+  kStreamConfigError,    // config_error.hpp: the measurement errors of the configuration
 };
 
 // The companion's setpoint reaches the autopilot's attitude loop this late (MAVLink serial link +
@@ -57,14 +60,18 @@ StartPose place_follower(const Scenario& s, world::World& w);
 struct Sensors {
   Sensors(const Scenario& s, const world::Rng& root);
   // After w.step(): samples every sensor at t = w.now_us(); returns the gauge's force (N).
-  double sample(const Scenario& s, const world::World& w);
+  // GNSS faults of this step (faults.hpp) are forced on the receivers.
+  double sample(const Scenario& s, const world::World& w, const world::GnssForce& leader = {},
+                const world::GnssForce& follower = {});
   world::Gnss leader_gnss, follower_gnss;
   world::Imu imu;
   world::StrainGauge gauge;
   world::CameraClock cam_clock;
 };
 
+// `effects`: the rendered image's effects (realism.hpp); nullptr: the camera's defaults.
 Expected<camera::SyntheticCamera, camera::CameraError> make_camera(
-    const perception::CameraCalibration& calib, const world::World& w, const world::Rng& root);
+    const perception::CameraCalibration& calib, const world::World& w, const world::Rng& root,
+    const camera::ImageEffects* effects = nullptr);
 
 }  // namespace airdock::bench

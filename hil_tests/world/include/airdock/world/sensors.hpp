@@ -34,6 +34,32 @@ struct GnssParams {
   double outlier_prob = 0.004;    // per fix; brief: rare 0.3-1 m outliers (ambiguity slips)
   double outlier_min_m = 0.3;
   double outlier_max_m = 1.0;
+  // Realistic-sensor errors (docs/bench.md §Realistic sensors): off by default, so a scenario
+  // means what it meant; the `realistic` profile (realism.hpp) sets them.
+  double float_rate_hz = 0.0;      // RTK float episode starts per second
+  double float_min_s = 2.0;        // episode length; ZED-F9P re-fix after a slip takes seconds
+  double float_max_s = 10.0;       // (u-blox F9 integration manual: float typ. 1-10 s after a slip)
+  double float_sigma_h_m = 0.15;   // float error per axis, slow (tau 5 s); F9P float: dm level
+  double false_fix_rate_hz = 0.0;  // wrong-integer fix episode starts per second
+  double false_fix_min_s = 1.0;    // a wrong fix lasts until the ambiguity check rejects it
+  double false_fix_max_s = 5.0;
+  double false_fix_min_m = 0.1;  // one or more wavelengths (L1 19 cm) off
+  double false_fix_max_m = 0.5;
+  // The reported accuracy (hAcc/vAcc) is the receiver's model, not the true error: it is the
+  // nominal sigma times exp(N(0, s)) per epoch (and during a false fix it still says "fixed").
+  double accuracy_log_sigma = 0.0;
+  // Time stamp error: the onboard side's time of validity minus the truth (clock map of the
+  // GPS time + the assumed minimum latency), constant over a trial.
+  double stamp_offset_s = 0.0;
+};
+
+// Faults the bench forces on a receiver for one epoch (faults.hpp): no fix, RTK float, a false
+// fix of false_fix_offset_m.
+struct GnssForce {
+  bool outage = false;
+  bool rtk_float = false;
+  bool false_fix = false;
+  double false_fix_offset_m = 0.3;
 };
 
 struct GnssFix {
@@ -51,14 +77,23 @@ class Gnss {
  public:
   Gnss(const GnssParams& p, Rng rng);
   // Call every simulation step: samples an epoch if one falls due in (last call, now].
-  void sample(micros_t now_us, const Eigen::Vector3d& p_true, const Eigen::Vector3d& v_true);
+  void sample(micros_t now_us, const Eigen::Vector3d& p_true, const Eigen::Vector3d& v_true,
+              const GnssForce& force = {});
   // The oldest fix whose arrival time is <= now, if any.
   std::optional<GnssFix> pop(micros_t now_us);
   [[nodiscard]] const GnssParams& params() const { return p_; }
 
  private:
+  // The realistic errors of one epoch at t (episodes, reported accuracy); own Rng stream, so the
+  // nominal draws above stay what they were.
+  void episodes(micros_t t, double dt, const GnssForce& force, GnssFix& f);
   GnssParams p_;
   Rng rng_;
+  Rng episode_rng_;
+  micros_t float_until_us_ = -1, false_until_us_ = -1;
+  Eigen::Vector3d float_err_{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d false_offset_{Eigen::Vector3d::Zero()};
+  bool forced_false_ = false;
   micros_t next_epoch_us_;
   micros_t dropout_until_us_ = -1;
   Eigen::Vector3d wander_{Eigen::Vector3d::Zero()};
@@ -75,6 +110,11 @@ struct ImuParams {
   double att_sigma_rad = 0.008;    // autopilot EKF roll/pitch error ~0.5 deg; assumed
   double yaw_sigma_rad = 0.02;     // yaw error ~1 deg (RTK dual or mag); assumed
   double att_tau_s = 5.0;          // the attitude error wanders slowly; assumed
+  // Realistic-sensor errors (off by default): the reported attitude is the gyro integrated with
+  // its bias and noise, pulled back by the estimator's accelerometer / heading corrections with
+  // att_tau_s (a complementary-filter view of the autopilot's EKF), on top of the wander above.
+  bool attitude_from_gyro = false;
+  double stamp_offset_s = 0.0;  // onboard time of validity minus the truth (MAVLink TIMESYNC)
 };
 
 struct ImuSample {
@@ -98,6 +138,7 @@ class Imu {
   micros_t next_us_ = 0;
   Eigen::Vector3d accel_bias_, gyro_bias_;
   Eigen::Vector3d att_err_{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d gyro_att_err_{Eigen::Vector3d::Zero()};
   micros_t last_us_ = 0;
   std::deque<ImuSample> queue_;
 };
@@ -136,6 +177,12 @@ struct CameraTimingParams {
   double rate_hz = 30.0;     // perception issue: 640x480 at 30 Hz
   double latency_s = 0.040;  // perception issue: 40 ms from exposure to the frame in memory
   double jitter_s = 0.003;   // USB/V4L2 frame-time jitter; assumed
+  // Realistic-sensor errors (off by default): the frame's time stamp as the onboard side gets it
+  // (uvcvideo stamps a frame when its first USB packet arrives, after the exposure and part of
+  // the readout: a constant bias) with a per-frame jitter (USB (micro)frame + IRQ scheduling).
+  double stamp_bias_s = 0.0;
+  double stamp_jitter_s = 0.0;
+  double readout_s = 0.0;  // rolling-shutter readout, first row to last (0: global shutter)
 };
 
 // Frame schedule of the camera: capture times and arrival times.
@@ -146,10 +193,15 @@ class CameraClock {
   std::optional<micros_t> capture_due(micros_t now_us);
   // Arrival time of a frame captured at t_capture.
   micros_t arrival_us(micros_t t_capture_us);
+  // The capture time the onboard side is told for a frame captured at t_capture (the truth when
+  // stamp_bias_s and stamp_jitter_s are 0).
+  micros_t stamp_us(micros_t t_capture_us);
+  [[nodiscard]] const CameraTimingParams& params() const { return p_; }
 
  private:
   CameraTimingParams p_;
   Rng rng_;
+  Rng stamp_rng_;
   micros_t next_us_;
 };
 
