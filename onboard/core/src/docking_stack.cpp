@@ -60,7 +60,9 @@ FusionStatus DockingStack::on_leader_gnss(airdock::micros_t t_capture_us, const 
     // The paper's estimator fits one point, the bar: both of its sources are moved there with
     // the platform's configured lever arms (as our filter does inside), so that comparing the
     // two estimators measures the filters, not the geometry.
-    const Vec3 p_bar = p_antenna_m - rot_z(cfg_.bar_yaw_rad) * cfg_.leader.r_antenna_P_m;
+    const Vec3 p_bar = cfg_.paper_lever_arms
+                           ? Vec3(p_antenna_m - rot_z(cfg_.bar_yaw_rad) * cfg_.leader.r_antenna_P_m)
+                           : p_antenna_m;
     if (!paper_.add_gps(t_capture_us, p_bar)) return FusionStatus::kRejectBadInput;
     leader_last_us_ = std::max(leader_last_us_, now_us);
     return FusionStatus::kFusedCurrent;
@@ -79,7 +81,9 @@ FusionStatus DockingStack::on_leader_tag(airdock::micros_t t_capture_us, const V
   if (!ekf_.initialised() || t_capture_us < ekf_ready_us_) return FusionStatus::kRejectBadInput;
   if (p_tag_m.allFinite()) tag_last_us_ = std::max(tag_last_us_, t_capture_us);
   if (cfg_.use_paper_leader) {
-    const Vec3 p_bar = p_tag_m - rot_z(cfg_.bar_yaw_rad) * cfg_.leader.r_marker_P_m;
+    const Vec3 p_bar = cfg_.paper_lever_arms
+                           ? Vec3(p_tag_m - rot_z(cfg_.bar_yaw_rad) * cfg_.leader.r_marker_P_m)
+                           : p_tag_m;
     if (!paper_.add_camera(t_capture_us, p_bar)) return FusionStatus::kRejectBadInput;
     leader_last_us_ = std::max(leader_last_us_, now_us);
     return FusionStatus::kFusedCurrent;

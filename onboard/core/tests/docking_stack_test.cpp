@@ -316,6 +316,39 @@ TEST(DockingStack, TagBeforeTheOwnEstimateIsRejected) {
   EXPECT_TRUE(st.leader_filter().initialised());
 }
 
+// Issue 13: the paper's estimator fits the bar from antenna fixes and tag positions moved there
+// with the platform's lever arms (before, it fitted a blend of points 0.2-0.65 m above it).
+TEST(DockingStack, PaperEstimatorGetsTheLeverArms) {
+  for (const bool arms : {true, false}) {
+    DockingStackConfig c;
+    c.use_paper_leader = true;
+    c.paper_lever_arms = arms;
+    c.bar_yaw_rad = 0.3;
+    c.leader.r_antenna_P_m = Vec3(0.0, 0.0, -0.65);
+    c.leader.r_marker_P_m = Vec3(0.05, 0.0, -0.2);
+    DockingStack st(c);
+    GnssFix f;
+    f.t_capture_us = 100'000;
+    f.p_m = Vec3(8.5, 5.0, -2.0);
+    ASSERT_EQ(st.on_follower_gnss(f, 200'000), EkfUpdate::kFused);
+    const Vec3 bar(8.5, 0.0, -3.15);
+    const Vec3 marker = bar + rot_z(0.3) * c.leader.r_marker_P_m;
+    const Vec3 antenna = bar + rot_z(0.3) * c.leader.r_antenna_P_m;
+    for (int k = 0; k < 40; ++k) {
+      const airdock::micros_t t = 300'000 + k * 100'000;
+      st.on_leader_gnss(t, antenna, Vec3::Constant(0.01), t + 50'000);
+      st.on_leader_tag(t + 30'000, marker, Vec3::Constant(0.02), t + 70'000);
+    }
+    const auto p = st.leader().predict(4'500'000);
+    ASSERT_TRUE(p.has_value());
+    if (arms) {
+      EXPECT_LT((p->p_m - bar).norm(), 0.01) << p->p_m.transpose();
+    } else {
+      EXPECT_GT((p->p_m - bar).norm(), 0.15) << p->p_m.transpose();
+    }
+  }
+}
+
 TEST(DockingStack, BadInputsAreRejected) {
   DockingStack st;
   EXPECT_EQ(st.on_leader_tag(0, Vec3(std::nan(""), 0, 0), Vec3::Constant(0.01), 0),

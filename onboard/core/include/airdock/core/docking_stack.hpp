@@ -45,6 +45,9 @@ struct DockingStackConfig {
   // at the terminal rise (Planner::set_wind: the gate point moves upwind with the tilt).
   bool wind_tilts_gate = true;
   bool use_paper_leader = false;  // baseline: the seed paper's estimator instead
+  // The baseline's inputs moved to the bar with leader.r_antenna_P_m / r_marker_P_m (issue 13:
+  // the comparison measures the filters, not the geometry); false: the paper's raw positions.
+  bool paper_lever_arms = true;
   PaperLeaderConfig paper{};
   FollowerEkfConfig ekf{};
   PlannerConfig planner{};
