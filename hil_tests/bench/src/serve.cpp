@@ -14,6 +14,7 @@
 
 #include "airdock/app/loop_clock.hpp"
 #include "airdock/app/tag_glue.hpp"
+#include "airdock/bench/config_error.hpp"
 #include "airdock/bench/gate_loop.hpp"
 #include "airdock/bench/scenario.hpp"
 #include "airdock/bench/setup.hpp"
@@ -159,14 +160,15 @@ bool write_onboard_config(const Scenario& s, const ServeOptions& o, std::string&
                "geofence: {north_min_m: -5000, north_max_m: 5000, east_min_m: -5000, "
                "east_max_m: 5000, up_max_m: 400, ground_up_m: %.9g}\n",
                -c.planner.ground_d_m);
-  // Rendered: images, the detector's corner noise (the bench's rendered mode assumes the same);
-  // geometric: the corners with the scenario's pixel noise.
+  // Rendered: images; geometric: the corners with the scenario's pixel noise. Either way the
+  // configured corner sigma is the nominal model (config_error.hpp), as run_trial's.
   const bool frames = o.camera == CameraMode::kRendered;
   std::fprintf(f,
                "camera: {enabled: true, source: \"%s:udp:127.0.0.1:%d\", calibration: %s,\n"
                "         corner_sigma_px: %.9g}\n",
                frames ? "frames" : "corners", p + 4, calib_path.filename().c_str(),
-               std::max(0.2, s.noise.camera_sigma_px));
+               // The flight code's nominal noise model, not the scenario's hidden pixel noise.
+               std::max(0.2, FlightConfig{}.tag_corner_sigma_px));
   // The gate: UDP CAN on the serve ports, or the CAN bus both sides share (--gate can:IFACE).
   const std::string gate_dev = o.gate_device.empty()
                                    ? "udp:" + std::to_string(p + 6) + ":" + std::to_string(p + 5)
