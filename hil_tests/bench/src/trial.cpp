@@ -266,7 +266,8 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
       pf.t_arrival_us = cam_clock.arrival_us(*tc);
       pf.t_stamp_us = cam_clock.stamp_us(*tc);
       pf.camera_W_C = perception::camera_pose_in_world(
-          perception::RigidPose{F.q_W_B.toRotationMatrix(), F.p_ned}, calib);
+          perception::RigidPose{F.q_W_B.toRotationMatrix(), F.p_ned},
+          world_calib);  // truth: the real mount
       pf.tag_W_T = perception::RigidPose{L.R_W_Tag, L.marker_ned};
       pf.cam_twist.v_W_mps = F.v_ned;
       pf.cam_twist.w_W_radps = F.q_W_B * F.w_b;
