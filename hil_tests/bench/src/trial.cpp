@@ -118,12 +118,12 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
 
   // Camera and detector: the world renders with its own lens; the detector and the tag fix use
   // the onboard calibration file (fc.calib).
-  const perception::CameraCalibration& calib = fc.calib;
+  const perception::CameraCalibration& onboard_calib = fc.calib;
   perception::DetectorConfig dcfg;
   auto cam_e = make_camera(world_calib, w, root, cam_real.enabled ? &cam_real.effects : nullptr);
   std::unique_ptr<perception::TagDetector> detector;
   if (opt.camera == CameraMode::kRendered) {
-    auto d = perception::TagDetector::create(dcfg, calib);
+    auto d = perception::TagDetector::create(dcfg, onboard_calib);
     if (d) detector = std::move(*d);
   }
   if (!cam_e || (opt.camera == CameraMode::kRendered && !detector)) {
@@ -307,7 +307,7 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
                                     pf.t_capture_us, s.noise.camera_sigma_px, s.camera.readout_s);
         if (!obs.in_view) continue;
         // dock_onboard's TagGlue placement (perception::tag_fix), with the detector's bounds.
-        const auto fix = perception::tag_fix(obs.corners_px, calib, veh, tfp);
+        const auto fix = perception::tag_fix(obs.corners_px, onboard_calib, veh, tfp);
         if (!fix) continue;  // too small: the detector would not find it either
         const Vector3d p_tag = fix->p_W_tag;
         const Vector3d sig = core::tag_sigma_from_cov(fix->cov_W);
