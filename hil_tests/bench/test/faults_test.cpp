@@ -8,6 +8,7 @@
 #include "airdock/bench/fault_injection.hpp"
 #include "airdock/bench/scenario.hpp"
 #include "airdock/bench/trial.hpp"
+#include "gate/host_hal.hpp"
 
 namespace airdock::bench {
 namespace {
@@ -144,6 +145,21 @@ TEST(FaultInjection, EachFaultActsOnTheTrial) {
   // No setpoint reaches the autopilot from the approach on: it holds, nothing is captured.
   const TrialResult link = trial_with("faults: [{kind: autopilot_link_loss, phase: approach}]\n");
   EXPECT_FALSE(link.captured);
+}
+
+TEST(FaultInjection, ServoSlowAndStuck) {
+  using gate::host::ServoModel;
+  auto angle_after = [](bool stuck, float slow, airdock::micros_t t) {
+    ServoModel m;
+    m.set_fault(stuck, slow);
+    m.command(2'000, 0);  // close: 60 deg at 0.08 s / 60 deg, after the next edge + dead time
+    m.update(t);
+    return m.angle_deg();
+  };
+  EXPECT_NEAR(angle_after(false, 1.0f, 102'000), 60.0f, 1e-3f);  // 20 ms edge + 2 ms + 80 ms
+  EXPECT_NEAR(angle_after(false, 1.0f, 42'000), 15.0f, 0.1f);
+  EXPECT_NEAR(angle_after(false, 5.0f, 42'000), 3.0f, 0.1f);  // five times slower
+  EXPECT_EQ(angle_after(true, 1.0f, 500'000), 0.0f);          // stuck
 }
 
 TEST(FaultInjection, InjectorMapsKindsToConsumers) {
