@@ -19,7 +19,8 @@ add_library(airdock_bench
   src/gate_loop.cpp
   src/trial.cpp
   src/setup.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/shard.cpp)
 target_include_directories(airdock_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_bench PUBLIC airdock_world airdock_core airdock_camera
   airdock_perception airdock_gate_host airdock_gate_glue yaml-cpp Threads::Threads)
@@ -42,6 +43,7 @@ endif()
 if(AIRDOCK_TESTS)
   airdock_gtest(bench_unit_test LABEL bench
     SOURCES test/scenario_test.cpp test/can_port_test.cpp test/report_test.cpp
+            test/shard_test.cpp
     LIBS airdock_bench)
   target_compile_definitions(bench_unit_test PRIVATE
     AIRDOCK_BENCH_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
@@ -55,4 +57,24 @@ if(AIRDOCK_TESTS)
             --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_paper)
   set_tests_properties(bench_campaign_paper PROPERTIES LABELS "bench;bench-long" TIMEOUT 1800
     PASS_REGULAR_EXPRESSION "docked [0-9]+/[0-9]+")
+endif()
+
+if(AIRDOCK_TESTS)
+  # Campaigns beyond one machine (docs/scale.md): shards merged == the unsharded run, byte for
+  # byte (the paper with trial logs and plots; 500 Monte Carlo trials), resumable; the shards as a
+  # Slurm job array on a single-node Slurm started by the test, and through GNU parallel (local
+  # and over ssh to an sshd of the test's own on 127.0.0.1). Exit 77 = skipped, with the reason.
+  set(scale_dir ${CMAKE_CURRENT_SOURCE_DIR}/scale)
+  add_test(NAME bench_scale_identity_paper
+    COMMAND ${scale_dir}/shard_identity_test.sh $<TARGET_FILE:dock_bench> paper 4)
+  add_test(NAME bench_scale_identity_montecarlo
+    COMMAND ${scale_dir}/shard_identity_test.sh $<TARGET_FILE:dock_bench> montecarlo 5
+            --trials 500 --no-logs)
+  add_test(NAME bench_scale_parallel
+    COMMAND ${scale_dir}/parallel_test.sh $<TARGET_FILE:dock_bench> paper 3 --no-logs)
+  add_test(NAME bench_scale_slurm
+    COMMAND ${scale_dir}/slurm_test.sh $<TARGET_FILE:dock_bench> paper 3 --no-logs)
+  set_tests_properties(bench_scale_identity_paper bench_scale_identity_montecarlo
+    bench_scale_parallel bench_scale_slurm PROPERTIES
+    LABELS "bench;bench-long;scale" TIMEOUT 1800 SKIP_RETURN_CODE 77)
 endif()

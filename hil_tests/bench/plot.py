@@ -14,6 +14,7 @@ import csv
 import math
 import os
 import sys
+import zlib
 
 import matplotlib
 
@@ -138,7 +139,9 @@ def main(out):
                                   ("err_vertical_m", None))):
         for r in summary:
             v = float(r[col])
-            ax.plot(k + 0.1 * (hash(r["name"]) % 7 - 3) / 3.0, v, "o", ms=4,
+            # Jitter from a CRC of the name, not hash(): str hashes change per process
+            # (PYTHONHASHSEED), and two runs of one campaign must plot the same bytes.
+            ax.plot(k + 0.1 * (zlib.crc32(r["name"].encode()) % 7 - 3) / 3.0, v, "o", ms=4,
                     color="g" if r["docked"] == "1" else "r")
         if m:
             ax.hlines([-m, m], k - 0.4, k + 0.4, colors="k", linestyles="--", lw=1)

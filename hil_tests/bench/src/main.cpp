@@ -2,7 +2,9 @@
 // dock_bench: the bench's runner (docs/bench.md).
 //   dock_bench run SCENARIO.yaml [--camera rendered|geometric] [--estimator ours|paper] --out DIR
 //   dock_bench campaign SET [--trials N] [--seed S] [--jobs J] [--camera ...] [--estimator ...]
-//              [--no-logs] [--no-plots] --out DIR
+//              [--no-logs] [--no-plots] [--shard K/N] --out DIR
+//   dock_bench merge SHARD_DIR... [--no-plots] --out DIR      (docs/scale.md)
+//   dock_bench progress SHARD_DIR...
 //   dock_bench serve SCENARIO.yaml [--duration-s S] [--base-port P] [--realtime] [--start-at-s T]
 //              [--camera rendered|geometric] [--start-via-mavlink] [--gate can:IFACE]
 //              [--origin LAT LON H] [--write-config FILE [--config-only]]   (also: --serve)
@@ -10,7 +12,9 @@
 // serve: the SIL server (serve.hpp, docs/sil.md): the scenario's simulated vehicle behind
 // MAVLink/UBX/tag/CAN sockets for dock_onboard; its exit status is serve()'s.
 // The last line printed is the verdict: "docked N/M ...". Exit status 0 when the run completed
-// (whatever the verdict), 2 on bad input (scenario errors are printed with file, key and line).
+// (whatever the verdict), 2 on bad input (scenario errors are printed with file, key and line),
+// 1 when a shard could not write its records, 3 when merge finds shards missing, failed or
+// unfinished (listed on stderr).
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -18,10 +22,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "airdock/bench/campaign.hpp"
 #include "airdock/bench/report.hpp"
+#include "airdock/bench/shard.hpp"
 #ifdef AIRDOCK_BENCH_SERVE
 #include "airdock/bench/serve.hpp"
 #endif
@@ -37,12 +43,21 @@ namespace {
 
 using namespace airdock::bench;
 
-int execute(const Campaign& c, const RunOptions& ro, const std::string& out, bool plots) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<TrialResult> rs = run_campaign(c, ro);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+void print_verdict(const CampaignStats& st) {
+  std::printf(
+      "docked %d/%d (%.1f %%, 95 %% CI %.1f-%.1f %%), prediction error median %.3f m, "
+      "tracking p80 %.3f m / %.3f m/s\n",
+      st.docked, st.n, 100.0 * st.rate, 100.0 * st.lo95, 100.0 * st.hi95, st.pred_err_median_m,
+      st.track_p80_m, st.track_v_p80_mps);
+}
+
+// The outputs of a whole campaign from its trials' results, in trial order: one code path for an
+// unsharded run and for a merge of shards, so both write the same bytes (timing.txt aside).
+int emit(const Campaign& c, const RunOptions& ro, const std::vector<TrialResult>& rs,
+         const std::string& out, bool plots, const std::string& timing) {
   const CampaignStats st = campaign_stats(rs);
-  const std::string err = write_outputs(c, ro, rs, st, out, wall);
+  std::string err = write_outputs(c, ro, rs, st, out);
+  if (err.empty()) err = write_timing(out, timing);
   std::cout << format_report(c, ro, rs, st) << "\n";
   if (!err.empty()) {
     std::cerr << "dock_bench: " << err << "\n";
@@ -59,14 +74,91 @@ int execute(const Campaign& c, const RunOptions& ro, const std::string& out, boo
   std::cout << "outputs: " << out << "/report.md, " << out << "/summary.csv, " << out
             << "/samples.csv" << (ro.write_logs ? ", " + out + "/trials/*.csv" : "")
             << (plotted ? ", " + out + "/fig*.png" : "") << "\n";
-  std::printf("simulated %.0f s in %.1f s wall (%.1fx real time; %.1fx per CPU core)\n", st.sim_s,
-              wall, wall > 0 ? st.sim_s / wall : 0.0, st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0);
-  std::printf(
-      "docked %d/%d (%.1f %%, 95 %% CI %.1f-%.1f %%), prediction error median %.3f m, "
-      "tracking p80 %.3f m / %.3f m/s\n",
-      st.docked, st.n, 100.0 * st.rate, 100.0 * st.lo95, 100.0 * st.hi95, st.pred_err_median_m,
-      st.track_p80_m, st.track_v_p80_mps);
+  std::cout << timing;
+  print_verdict(st);
   return 0;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int execute(const Campaign& c, const RunOptions& ro, const std::string& out, bool plots) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<TrialResult> rs = run_campaign(c, ro);
+  const double wall = seconds_since(t0);
+  const CampaignStats st = campaign_stats(rs);
+  char b[256];
+  std::snprintf(b, sizeof b, "simulated %.0f s in %.1f s wall (%.1fx real time; %.1fx per CPU core)\n",
+                st.sim_s, wall, wall > 0 ? st.sim_s / wall : 0.0,
+                st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0);
+  return emit(c, ro, rs, out, plots, b);
+}
+
+// dock_bench campaign ... --shard K/N: the shard's records into out (docs/scale.md).
+int execute_shard(const Campaign& c, const CampaignSource& src, const RunOptions& ro,
+                  const ShardSpec& spec, const std::string& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto rs = run_shard(c, src, ro, spec, out);
+  if (!rs) {
+    std::cerr << "dock_bench: shard " << spec.k << "/" << spec.n << ": " << rs.error() << "\n";
+    return 1;
+  }
+  const CampaignStats st = campaign_stats(*rs);
+  std::printf("shard %d/%d of %s: %d of %zu trials in %s/records (%.1f s wall, %.1fx real time "
+              "per CPU core)\n",
+              spec.k, spec.n, c.name.c_str(), st.n, c.trials.size(), out.c_str(), seconds_since(t0),
+              st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0);
+  print_verdict(st);
+  return 0;
+}
+
+// dock_bench merge DIR... --out OUT: the whole campaign's outputs from complete shards.
+int execute_merge(const std::vector<std::string>& dirs, const std::string& out, bool plots) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto set = scan_shards(dirs);
+  if (!set) {
+    std::cerr << "dock_bench merge: " << set.error() << "\n";
+    return 2;
+  }
+  if (!set->complete()) {
+    std::cerr << "dock_bench merge: " << set->campaign << ": shards not done (re-run them with "
+              << "the same options and --shard K/" << set->n << ", then merge again):\n"
+              << set->incomplete_list();
+    return 3;
+  }
+  CampaignOptions co;
+  if (set->source.trials > 0) co.trials = set->source.trials;
+  co.seed = set->source.seed;
+  auto c = load_campaign(set->source.set, set->source.scenarios_dir, co);
+  if (!c) {
+    std::cerr << "dock_bench merge: cannot load the shards' campaign again: " << c.error().message
+              << "\n";
+    return 2;
+  }
+  RunOptions ro;
+  ro.trial.camera = set->camera == "rendered" ? CameraMode::kRendered : CameraMode::kGeometric;
+  ro.trial.estimator = set->estimator == "paper" ? Estimator::kPaper : Estimator::kOurs;
+  ro.write_logs = set->logs;
+  if (campaign_fingerprint(*c, ro) != set->fingerprint) {
+    std::cerr << "dock_bench merge: " << set->source.set << " no longer gives the trials the "
+              << "shards ran (fingerprint " << campaign_fingerprint(*c, ro) << ", shards "
+              << set->fingerprint << "): the campaign or scenario files changed\n";
+    return 2;
+  }
+  auto rs = merge_records(*set);
+  if (!rs) {
+    std::cerr << "dock_bench merge: " << rs.error() << "\n";
+    return 2;
+  }
+  const CampaignStats st = campaign_stats(*rs);
+  const double read_s = seconds_since(t0);
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "merged %d shards: simulated %.0f s in %.1f s of trial CPU time (%.1fx real time "
+                "per CPU core); reading the %d records took %.2f s\n",
+                set->n, st.sim_s, st.cpu_s, st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0, st.n, read_s);
+  return emit(*c, ro, *rs, out, plots, b);
 }
 
 }  // namespace
@@ -102,7 +194,18 @@ int main(int argc, char** argv) {
   camp->add_option("--trials", trials, "number of trials (default: the set's)");
   camp->add_option("--seed", seed, "re-seed every trial from S (0: the files' own seeds)");
   camp->add_option("--jobs", jobs, "worker threads (default: the number of cores)");
+  std::string shard;
+  camp->add_option("--shard", shard,
+                   "K/N: run only shard K of N (trials i with i % N == K-1) into --out as "
+                   "records for `dock_bench merge` (docs/scale.md)");
   add_common(camp);
+  std::vector<std::string> shard_dirs;
+  auto* merge = app.add_subcommand("merge", "merge shard directories into the campaign's outputs");
+  merge->add_option("DIR", shard_dirs, "shard directories, or directories of them")->required();
+  merge->add_option("--out", out, "output directory")->capture_default_str();
+  merge->add_flag("--no-plots", no_plots, "do not run the plot script");
+  auto* progress = app.add_subcommand("progress", "show the shards' progress (done, running, failed)");
+  progress->add_option("DIR", shard_dirs, "shard directories, or directories of them")->required();
 #ifdef AIRDOCK_BENCH_SERVE
   ServeOptions so;
   std::vector<double> origin;
@@ -148,6 +251,25 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 #endif
 
+  if (merge->parsed()) return execute_merge(shard_dirs, out, !no_plots);
+  if (progress->parsed()) {
+    auto st = scan_shards(shard_dirs);
+    if (!st) {
+      std::cerr << "dock_bench progress: " << st.error() << "\n";
+      return 2;
+    }
+    std::cout << format_progress(*st);
+    return 0;
+  }
+  std::optional<ShardSpec> spec;
+  if (!shard.empty()) {
+    auto sp = parse_shard(shard);
+    if (!sp) {
+      std::cerr << "dock_bench: " << sp.error() << "\n";
+      return 2;
+    }
+    spec = *sp;
+  }
   RunOptions ro;
   ro.trial.camera = camera == "rendered" ? CameraMode::kRendered : CameraMode::kGeometric;
   ro.trial.estimator = estimator == "paper" ? Estimator::kPaper : Estimator::kOurs;
@@ -160,7 +282,17 @@ int main(int argc, char** argv) {
   auto c = load_campaign(what, scenarios, co);
   if (!c) {
     std::cerr << "dock_bench: " << c.error().message << "\n";
+    if (spec) mark_shard_failed(out, *spec, c.error().message);
     return 2;
+  }
+  if (spec) {
+    // What merge needs to load the same campaign again, wherever it runs.
+    CampaignSource src;
+    src.set = std::filesystem::exists(set) ? std::filesystem::absolute(set).string() : set;
+    src.scenarios_dir = std::filesystem::absolute(scenarios).string();
+    src.trials = trials;
+    src.seed = seed;
+    return execute_shard(*c, src, ro, *spec, out);
   }
   return execute(*c, ro, out, !no_plots);
 }

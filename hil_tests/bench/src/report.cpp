@@ -57,6 +57,7 @@ std::vector<TrialResult> run_campaign(const Campaign& c, const RunOptions& o) {
       if (i >= n) return;
       TrialResult r = run_trial(c.trials[static_cast<std::size_t>(i)], to);
       if (r.docked) docked.fetch_add(1);
+      if (o.on_trial) o.on_trial(i, r);
       out[static_cast<std::size_t>(i)] = std::move(r);
       const int d = done.fetch_add(1) + 1;
       if (o.progress && (tty || d == n || (d * 10 / n) != ((d - 1) * 10 / n))) {
@@ -172,7 +173,7 @@ std::string format_report(const Campaign& c, const RunOptions& o,
 
 std::string write_outputs(const Campaign& c, const RunOptions& o,
                           const std::vector<TrialResult>& rs, const CampaignStats& st,
-                          const std::string& out_dir, double wall_total_s) {
+                          const std::string& out_dir) {
   std::error_code ec;
   fs::create_directories(fs::path(out_dir) / "trials", ec);
   if (ec) return "cannot create " + out_dir + ": " + ec.message();
@@ -211,15 +212,14 @@ std::string write_outputs(const Campaign& c, const RunOptions& o,
     f << "# dock_bench: " << c.name << "\n\n";
     if (!c.description.empty()) f << c.description << "\n\n";
     f << format_report(c, o, rs, st);
-    char b[256];
-    std::snprintf(b, sizeof b,
-                  "\nsimulated %.0f s in %.1f s of wall time (%.1fx real time overall); %.1fx "
-                  "real time per CPU core (thread CPU time)\n",
-                  st.sim_s, wall_total_s, wall_total_s > 0 ? st.sim_s / wall_total_s : 0.0,
-                  st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0);
-    f << b;
   }
   return "";
+}
+
+std::string write_timing(const std::string& out_dir, const std::string& text) {
+  std::ofstream f(fs::path(out_dir) / "timing.txt");
+  f << text;
+  return f ? "" : "cannot write " + out_dir + "/timing.txt";
 }
 
 }  // namespace airdock::bench

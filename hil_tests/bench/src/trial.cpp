@@ -147,6 +147,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   micros_t last_sp_rx_us = INT64_MIN;
   std::deque<PendingFrame> frames;
   perception::PoseHistory poses;  // the onboard side's own pose (capture-time camera pose)
+  cv::Mat img;  // the rendered frame, reused: rendering allocates no image memory per frame
   Quaterniond last_att = q0;
   MissionPhase phase = MissionPhase::kPreflight, prev_phase = MissionPhase::kPreflight;
   micros_t t_observe = -1, t_approach = -1, t_tf = -1, t_terminal = -1;
@@ -254,7 +255,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
         // A tag not wholly inside the frame cannot be decoded: skip rendering that frame (the
         // detector would find nothing in it; it still forgets the track after its timeout).
         if (!cam.project_corners(pf.camera_W_C, pf.tag_W_T, pf.t_capture_us, 0.0).in_view) continue;
-        const cv::Mat img = cam.render(pf.camera_W_C, pf.tag_W_T, pf.t_capture_us);
+        cam.render_into(img, pf.camera_W_C, pf.tag_W_T, pf.t_capture_us);
         perception::ImageView view{img.data, img.cols, img.rows, static_cast<int>(img.step)};
         auto res = detector->detect(view, pf.t_capture_us, veh);
         if (res && !res->detections.empty()) {

@@ -205,55 +205,69 @@ detail::Scene SyntheticCamera::scene(const RigidPose& camera_W_C, const RigidPos
   return s;
 }
 
-cv::Mat SyntheticCamera::radiance(const RigidPose& camera_W_C, const RigidPose& tag_W_T) const {
-  cv::Mat img = state_->background.clone();
+void SyntheticCamera::radiance(const RigidPose& camera_W_C, const RigidPose& tag_W_T) const {
+  // Into the object's buffer: copyTo() reuses its memory (no allocation, no page faults).
+  cv::Mat& img = buffers_.radiance;
+  state_->background.copyTo(img);
   detail::Scene s = scene(camera_W_C, tag_W_T);
   const cv::Rect roi = detail::finish_scene(s, calib_);
-  if (roi.area() <= 0) return img;
+  if (roi.area() <= 0) return;
   // Paint on the sharp background around the objects, blur that region (plus the kernel radius)
   // and put it into the pre-blurred background: the blur costs the region, not the frame.
   const int k = fx_.blur_sigma_px > 0.0 ? static_cast<int>(std::ceil(4.0 * fx_.blur_sigma_px)) : 0;
   const cv::Rect pad = cv::Rect(roi.x - k, roi.y - k, roi.width + 2 * k, roi.height + 2 * k) &
                        cv::Rect(0, 0, img.cols, img.rows);
-  cv::Mat region = state_->sharp_background(pad).clone();
+  cv::Mat& region = buffers_.region;
+  state_->sharp_background(pad).copyTo(region);
   detail::cast(s, *state_->rays, roi, fx_.supersample, region, pad.tl());
   if (k > 0) {
     cv::GaussianBlur(region, region, cv::Size(0, 0), fx_.blur_sigma_px, 0.0, cv::BORDER_REPLICATE);
   }
   region.copyTo(img(pad));
-  return img;
 }
 
-cv::Mat SyntheticCamera::finish(const cv::Mat& radiance_img, micros_t t_us) const {
+void SyntheticCamera::finish(const cv::Mat& radiance_img, micros_t t_us, cv::Mat& out) const {
   const double t_s = to_seconds(t_us);
   const double gain = fx_.gain * (1.0 + fx_.gain_drift_amplitude *
                                             std::sin(2.0 * M_PI * t_s / fx_.gain_drift_period_s));
-  cv::Mat f;
+  // The same OpenCV operations as ever, on reused buffers: the frames are bit-identical.
+  cv::Mat& f = buffers_.exposed;
   radiance_img.convertTo(f, CV_32FC1, gain, fx_.offset);
   if (fx_.noise_sigma > 0.0) {
-    cv::Mat n(f.size(), CV_32FC1);
+    cv::Mat& n = buffers_.noise;
+    n.create(f.size(), CV_32FC1);
     cv::RNG rng(mix(fx_.seed, static_cast<std::uint64_t>(t_us)));
     rng.fill(n, cv::RNG::NORMAL, 0.0, fx_.noise_sigma);
     f += n;
   }
-  cv::Mat out;
   f.convertTo(out, CV_8UC1);  // rounds and saturates: the ADC
-  return out;
 }
 
-cv::Mat SyntheticCamera::render(const RigidPose& camera_W_C, const RigidPose& tag_W_T,
-                                micros_t t_us) const {
-  if (!state_) return {};
-  return finish(radiance(camera_W_C, tag_W_T), t_us);
+void SyntheticCamera::render_into(cv::Mat& out, const RigidPose& camera_W_C,
+                                  const RigidPose& tag_W_T, micros_t t_us) const {
+  if (!state_) {
+    out.release();
+    return;
+  }
+  radiance(camera_W_C, tag_W_T);
+  finish(buffers_.radiance, t_us, out);
 }
 
-cv::Mat SyntheticCamera::render(const RigidPose& camera_W_C, const Twist& camera_twist,
-                                const RigidPose& tag_W_T, const Twist& tag_twist,
-                                micros_t t_us) const {
-  if (!state_) return {};
+void SyntheticCamera::render_into(cv::Mat& out, const RigidPose& camera_W_C,
+                                  const Twist& camera_twist, const RigidPose& tag_W_T,
+                                  const Twist& tag_twist, micros_t t_us) const {
+  if (!state_) {
+    out.release();
+    return;
+  }
   const int n = fx_.motion_blur_subframes;
-  if (n < 2 || !(fx_.exposure_s > 0.0)) return render(camera_W_C, tag_W_T, t_us);
-  cv::Mat acc = cv::Mat::zeros(calib_.height_px, calib_.width_px, CV_32FC1);
+  if (n < 2 || !(fx_.exposure_s > 0.0)) {
+    render_into(out, camera_W_C, tag_W_T, t_us);
+    return;
+  }
+  cv::Mat& acc = buffers_.accumulated;
+  acc.create(calib_.height_px, calib_.width_px, CV_32FC1);
+  acc.setTo(0.0);
   for (int k = 0; k < n; ++k) {
     // Sub-frames evenly over the exposure centred on t (box shutter).
     const double tau = fx_.exposure_s * ((k + 0.5) / n - 0.5);
@@ -263,15 +277,33 @@ cv::Mat SyntheticCamera::render(const RigidPose& camera_W_C, const Twist& camera
     RigidPose g = tag_W_T;
     g.p += tau * tag_twist.v_W_mps;
     g.R = exp_so3(tau * tag_twist.w_W_radps) * g.R;
-    acc += radiance(c, g);
+    radiance(c, g);
+    acc += buffers_.radiance;
   }
   acc /= n;
-  return finish(acc, t_us);
+  finish(acc, t_us, out);
+}
+
+cv::Mat SyntheticCamera::render(const RigidPose& camera_W_C, const RigidPose& tag_W_T,
+                                micros_t t_us) const {
+  cv::Mat out;
+  render_into(out, camera_W_C, tag_W_T, t_us);
+  return out;
+}
+
+cv::Mat SyntheticCamera::render(const RigidPose& camera_W_C, const Twist& camera_twist,
+                                const RigidPose& tag_W_T, const Twist& tag_twist,
+                                micros_t t_us) const {
+  cv::Mat out;
+  render_into(out, camera_W_C, camera_twist, tag_W_T, tag_twist, t_us);
+  return out;
 }
 
 cv::Mat SyntheticCamera::render_background(micros_t t_us) const {
   if (!state_) return {};
-  return finish(state_->background, t_us);
+  cv::Mat out;
+  finish(state_->background, t_us, out);
+  return out;
 }
 
 GeometricObservation SyntheticCamera::project_corners(const RigidPose& camera_W_C,

@@ -146,6 +146,40 @@ TEST(SyntheticCamera, DeterministicNoiseAndExposure) {
   EXPECT_GT(mn, 120.0);
 }
 
+// The camera reuses its frame buffers (and render_into the caller's frame): a frame must not
+// depend on what was rendered before it, nor on which copy of the camera renders it.
+TEST(SyntheticCamera, ReusedBuffersGiveTheSameFrames) {
+  ac::ImageEffects fx;  // blur and noise on
+  fx.motion_blur_subframes = 4;
+  auto cam = ac::SyntheticCamera::create(ac::default_calibration(), {}, fx);
+  ASSERT_TRUE(cam.has_value());
+  const ap::RigidPose near = ac::upright_tag_pose({1.5, 0.0, -0.3}, -Eigen::Vector3d::UnitX());
+  const ap::RigidPose far = ac::upright_tag_pose({6.0, 0.5, -0.8}, -Eigen::Vector3d::UnitX());
+  ac::Twist moving;
+  moving.v_W_mps = Eigen::Vector3d(0.5, 0.2, 0.0);
+  const ac::Twist still;
+  const ac::SyntheticCamera fresh = *cam;
+  const cv::Mat ref_far = fresh.render(camera_looking_north(), far, 3000);
+  const cv::Mat ref_blur = ac::SyntheticCamera(*cam).render(camera_looking_north(), moving, near,
+                                                            still, 4000);
+  cv::Mat frame;
+  cam->render_into(frame, camera_looking_north(), near, 1000);  // a large region first
+  const uchar* data = frame.data;
+  cam->render_into(frame, camera_looking_north(), far, 3000);  // then a small one
+  EXPECT_EQ(frame.data, data);                                 // the same memory
+  EXPECT_EQ(cv::norm(frame, ref_far, cv::NORM_INF), 0.0);
+  cam->render_into(frame, camera_looking_north(), moving, near, still, 4000);
+  EXPECT_EQ(cv::norm(frame, ref_blur, cv::NORM_INF), 0.0);
+  // A frame kept from render() is not overwritten by later renders.
+  const cv::Mat kept = cam->render(camera_looking_north(), far, 3000);
+  cam->render_into(frame, camera_looking_north(), near, 1000);
+  EXPECT_EQ(cv::norm(kept, ref_far, cv::NORM_INF), 0.0);
+  // A wrong-sized output is replaced.
+  cv::Mat small(10, 10, CV_8UC3);
+  cam->render_into(small, camera_looking_north(), far, 3000);
+  EXPECT_EQ(cv::norm(small, ref_far, cv::NORM_INF), 0.0);
+}
+
 TEST(SyntheticCamera, MotionBlurSmearsAlongTheMotion) {
   ac::ImageEffects fx = clean();
   fx.motion_blur_subframes = 8;

@@ -6,6 +6,8 @@
 //   <out>/trials/<name>.csv  every signal of every trial at 50 Hz (when logging)
 //   <out>/samples.csv        tracking-error samples and prediction error over time (for plots)
 //   <out>/report.md          the table, the campaign statistics, the paper's figures beside ours
+//   <out>/timing.txt         simulated time, wall time, speed per CPU core (not in report.md: the
+//                            other files depend only on the trials, so runs can be compared)
 // Campaign statistics: success rate with a Wilson 95 % interval, failures by cause, medians and
 // percentiles of the prediction error at T_f and the tracking errors.
 #pragma once
@@ -24,6 +26,9 @@ struct RunOptions {
   int jobs = 1;
   bool progress = true;
   bool write_logs = true;
+  // Called from the worker thread as each trial ends, with its index in the campaign's list
+  // (shards record it at once: docs/scale.md). May run on several threads at a time.
+  std::function<void(int, const TrialResult&)> on_trial;
 };
 
 struct CampaignStats {
@@ -46,10 +51,13 @@ void wilson95(int k, int n, double& lo, double& hi);
 std::vector<TrialResult> run_campaign(const Campaign& c, const RunOptions& o);
 CampaignStats campaign_stats(const std::vector<TrialResult>& rs);
 
-// Writes the files above into out_dir (created). Returns "" or an error message.
+// Writes the files above into out_dir (created). Returns "" or an error message. They depend on
+// the trials' results only (no times), so a merged sharded run writes the same bytes.
 std::string write_outputs(const Campaign& c, const RunOptions& o,
                           const std::vector<TrialResult>& rs, const CampaignStats& st,
-                          const std::string& out_dir, double wall_total_s);
+                          const std::string& out_dir);
+// <out>/timing.txt: how long it took (simulated s, wall s, speed per core); differs per run.
+std::string write_timing(const std::string& out_dir, const std::string& text);
 // The human-readable table + statistics (also the body of report.md).
 std::string format_report(const Campaign& c, const RunOptions& o,
                           const std::vector<TrialResult>& rs, const CampaignStats& st);

@@ -11,6 +11,10 @@
 // Geometric mode: project_corners() gives the tag corners with pixel noise, without rendering,
 // for fast Monte Carlo runs (the detector's pose code can consume them, see docs/perception.md).
 // Determinism: noise is seeded from (effects.seed, t_us), so a frame depends only on its inputs.
+// Buffers: each camera object keeps its frame buffers (radiance, exposure, noise) and reuses them
+// from frame to frame, so rendering allocates nothing after the first frame (render_into() also
+// reuses the caller's output); hence one camera object renders on one thread at a time. A copy
+// of the camera has buffers of its own.
 // Frames: world NED; camera OpenCV (x right, y down, z forward); tag frame T as in tag_pose.hpp
 // (x right, y down the printed tag, z into it), origin at the tag centre.
 // Errors: bad configuration returns CameraError; render() never throws (poses behind the camera
@@ -108,6 +112,12 @@ class SyntheticCamera {
   [[nodiscard]] cv::Mat render(const RigidPose& camera_W_C, const Twist& camera_twist,
                                const RigidPose& tag_W_T, const Twist& tag_twist,
                                micros_t t_us) const;
+  // The same into `out` (reallocated only when not CV_8UC1 of the calibration size): a trial that
+  // keeps one frame and renders into it allocates no image memory per frame.
+  void render_into(cv::Mat& out, const RigidPose& camera_W_C, const RigidPose& tag_W_T,
+                   micros_t t_us) const;
+  void render_into(cv::Mat& out, const RigidPose& camera_W_C, const Twist& camera_twist,
+                   const RigidPose& tag_W_T, const Twist& tag_twist, micros_t t_us) const;
   // Geometric mode: corners with isotropic Gaussian pixel noise sigma_px (seeded by seed, t_us).
   [[nodiscard]] GeometricObservation project_corners(const RigidPose& camera_W_C,
                                                      const RigidPose& tag_W_T, micros_t t_us,
@@ -124,8 +134,19 @@ class SyntheticCamera {
 
  private:
   [[nodiscard]] detail::Scene scene(const RigidPose& camera_W_C, const RigidPose& tag_W_T) const;
-  [[nodiscard]] cv::Mat radiance(const RigidPose& camera_W_C, const RigidPose& tag_W_T) const;
-  [[nodiscard]] cv::Mat finish(const cv::Mat& radiance_img, micros_t t_us) const;
+  // The scene's radiance (CV_32FC1) into buffers_.radiance.
+  void radiance(const RigidPose& camera_W_C, const RigidPose& tag_W_T) const;
+  // Exposure, noise and quantisation of a radiance image into out (CV_8UC1).
+  void finish(const cv::Mat& radiance_img, micros_t t_us, cv::Mat& out) const;
+
+  // Frame buffers reused by every render of this object; a copy starts with empty ones (so
+  // copies never share them).
+  struct FrameBuffers {
+    cv::Mat radiance, region, exposed, noise, accumulated;  // CV_32FC1
+    FrameBuffers() = default;
+    FrameBuffers(const FrameBuffers&) {}
+    FrameBuffers& operator=(const FrameBuffers&) { return *this; }
+  };
 
   CameraCalibration calib_;
   PlatformGeometry geom_;
@@ -135,6 +156,7 @@ class SyntheticCamera {
   double cell_m_ = 0.0;
   // Rays through the lens and the background, immutable, shared by copies of the camera.
   std::shared_ptr<const SyntheticCameraState> state_;
+  mutable FrameBuffers buffers_;
 };
 
 // Non-owning view of a CV_8UC1 matrix for the detector.
