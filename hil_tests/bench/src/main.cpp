@@ -89,9 +89,9 @@ int execute(const Campaign& c, const RunOptions& ro, const std::string& out, boo
   const double wall = seconds_since(t0);
   const CampaignStats st = campaign_stats(rs);
   char b[256];
-  std::snprintf(b, sizeof b, "simulated %.0f s in %.1f s wall (%.1fx real time; %.1fx per CPU core)\n",
-                st.sim_s, wall, wall > 0 ? st.sim_s / wall : 0.0,
-                st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0);
+  std::snprintf(b, sizeof b,
+                "simulated %.0f s in %.1f s wall (%.1fx real time; %.1fx per CPU core)\n", st.sim_s,
+                wall, wall > 0 ? st.sim_s / wall : 0.0, st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0);
   return emit(c, ro, rs, out, plots, b);
 }
 
@@ -105,10 +105,11 @@ int execute_shard(const Campaign& c, const CampaignSource& src, const RunOptions
     return 1;
   }
   const CampaignStats st = campaign_stats(*rs);
-  std::printf("shard %d/%d of %s: %d of %zu trials in %s/records (%.1f s wall, %.1fx real time "
-              "per CPU core)\n",
-              spec.k, spec.n, c.name.c_str(), st.n, c.trials.size(), out.c_str(), seconds_since(t0),
-              st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0);
+  std::printf(
+      "shard %d/%d of %s: %d of %zu trials in %s/records (%.1f s wall, %.1fx real time "
+      "per CPU core)\n",
+      spec.k, spec.n, c.name.c_str(), st.n, c.trials.size(), out.c_str(), seconds_since(t0),
+      st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0);
   print_verdict(st);
   return 0;
 }
@@ -204,7 +205,8 @@ int main(int argc, char** argv) {
   merge->add_option("DIR", shard_dirs, "shard directories, or directories of them")->required();
   merge->add_option("--out", out, "output directory")->capture_default_str();
   merge->add_flag("--no-plots", no_plots, "do not run the plot script");
-  auto* progress = app.add_subcommand("progress", "show the shards' progress (done, running, failed)");
+  auto* progress =
+      app.add_subcommand("progress", "show the shards' progress (done, running, failed)");
   progress->add_option("DIR", shard_dirs, "shard directories, or directories of them")->required();
 #ifdef AIRDOCK_BENCH_SERVE
   ServeOptions so;

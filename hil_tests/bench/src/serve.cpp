@@ -285,6 +285,7 @@ int serve(const ServeOptions& o) {
     perception::RigidPose cam_W_C, tag_W_T;
   };
   std::deque<Pending> frames;
+  cv::Mat img;  // the rendered frame, reused (rendering allocates no image memory per frame)
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -565,7 +566,7 @@ int serve(const ServeOptions& o) {
       const micros_t t_capture_companion = (o.realtime ? t0 : app::kSimEpochUs) + pf.t_capture;
       if (o.camera == CameraMode::kRendered) {
         // Every frame, as a camera sends it, tag in view or not.
-        const cv::Mat img = cam.render(pf.cam_W_C, pf.tag_W_T, pf.t_capture);
+        cam.render_into(img, pf.cam_W_C, pf.tag_W_T, pf.t_capture);
         const auto dgs = io::frames::encode_frame(
             {img.data, img.total()}, static_cast<std::uint16_t>(img.cols),
             static_cast<std::uint16_t>(img.rows), frame_seq++, t_capture_companion);

@@ -85,7 +85,9 @@ void for_each_field(R& r, F&& f) {
   f("log_csv", r.log_csv);
 }
 
-Unexpected<std::string> fail(std::string why) { return unexpected(std::move(why)); }
+Unexpected<std::string> fail(std::string why) {
+  return unexpected(std::move(why));
+}
 
 void put_hex(std::string& out, double v) {
   char b[40];
@@ -122,8 +124,7 @@ struct Encoder {
     out += '\n';
   }
   template <class T>
-    requires(std::is_integral_v<T> || std::is_enum_v<T>)
-  void operator()(const char* key, T v) const {
+  requires(std::is_integral_v<T> || std::is_enum_v<T>) void operator()(const char* key, T v) const {
     out += key;
     if constexpr (std::is_enum_v<T>) {
       out += ' ' + std::to_string(static_cast<long long>(v));
@@ -242,8 +243,7 @@ struct Decoder {
     if (key(k) && number(v)) eol();
   }
   template <class T>
-    requires(std::is_integral_v<T> || std::is_enum_v<T>)
-  void operator()(const char* k, T& v) {
+  requires(std::is_integral_v<T> || std::is_enum_v<T>) void operator()(const char* k, T& v) {
     if (!key(k)) return;
     long long s = 0;
     unsigned long long u = 0;
@@ -343,9 +343,13 @@ Expected<Manifest, std::string> read_manifest(const fs::path& file) {
   return m;
 }
 
-std::string spec_text(const ShardSpec& s) { return std::to_string(s.k) + "/" + std::to_string(s.n); }
+std::string spec_text(const ShardSpec& s) {
+  return std::to_string(s.k) + "/" + std::to_string(s.n);
+}
 
-bool process_alive(long pid) { return pid > 0 && (kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
+bool process_alive(long pid) {
+  return pid > 0 && (kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
+}
 
 int owned_count(int total, int k, int n) {
   return total >= k ? (total - k) / n + 1 : 0;
@@ -355,15 +359,12 @@ int owned_count(int total, int k, int n) {
 
 Expected<ShardSpec, std::string> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
-  auto bad = [&] {
-    return fail("--shard " + text + ": expected K/N with 1 <= K <= N (e.g. 3/8)");
-  };
+  auto bad = [&] { return fail("--shard " + text + ": expected K/N with 1 <= K <= N (e.g. 3/8)"); };
   if (slash == std::string::npos || slash == 0 || slash + 1 >= text.size()) return bad();
   const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
   auto digits = [](const std::string& s) {
-    return !s.empty() && s.size() <= 9 && std::all_of(s.begin(), s.end(), [](char c) {
-      return c >= '0' && c <= '9';
-    });
+    return !s.empty() && s.size() <= 9 &&
+           std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
   };
   if (!digits(a) || !digits(b)) return bad();
   ShardSpec s{std::stoi(a), std::stoi(b)};
@@ -538,8 +539,7 @@ std::string ShardSet::incomplete_list() const {
   std::string out;
   for (const auto& s : shards) {
     if (s.state == ShardState::kDone && s.recorded == s.owned) continue;
-    out += "  shard " + std::to_string(s.k) + "/" + std::to_string(s.n) + ": " +
-           to_string(s.state);
+    out += "  shard " + std::to_string(s.k) + "/" + std::to_string(s.n) + ": " + to_string(s.state);
     if (!s.dir.empty()) out += " (" + s.dir + ")";
     if (!s.detail.empty()) out += ": " + s.detail;
     out += "\n";
@@ -561,8 +561,9 @@ Expected<ShardSet, std::string> scan_shards(const std::vector<std::string>& dirs
     for (const auto& e : fs::directory_iterator(p, ec)) {
       if (e.is_directory() && fs::exists(e.path() / kManifest)) sub.push_back(e.path());
     }
-    if (sub.empty()) return fail(d + ": neither a shard directory (no " + kManifest +
-                                 ") nor a directory of shards");
+    if (sub.empty())
+      return fail(d + ": neither a shard directory (no " + kManifest +
+                  ") nor a directory of shards");
     std::sort(sub.begin(), sub.end());
     found.insert(found.end(), sub.begin(), sub.end());
   }
@@ -630,8 +631,8 @@ Expected<ShardSet, std::string> scan_shards(const std::vector<std::string>& dirs
     by_k[spec->k] = st;
   }
   for (int k = 1; k <= set.n; ++k) {
-    ShardStatus st = by_k.count(k) ? by_k[k] : ShardStatus{k, set.n, "", ShardState::kMissing, "",
-                                                           0, 0, 0};
+    ShardStatus st =
+        by_k.count(k) ? by_k[k] : ShardStatus{k, set.n, "", ShardState::kMissing, "", 0, 0, 0};
     st.owned = owned_count(set.total, k, set.n);
     if (st.state == ShardState::kDone && st.recorded < st.owned) {
       st.state = ShardState::kFailed;

@@ -189,8 +189,7 @@ TEST_F(ShardRun, MergeNamesMissingAndFailedShardsAndARerunCompletesTheSet) {
   EXPECT_EQ(list.find("shard 1/3"), std::string::npos) << list;
   EXPECT_FALSE(merge_records(*set));
   const std::string progress = format_progress(*set);
-  EXPECT_NE(progress.find("1 done, 0 running, 1 failed, 1 missing"), std::string::npos)
-      << progress;
+  EXPECT_NE(progress.find("1 done, 0 running, 1 failed, 1 missing"), std::string::npos) << progress;
 
   // Re-run the two; the failed one's directory is reused.
   ASSERT_TRUE(run_shard(c_, src_, ro_, ShardSpec{2, 3}, shard_dir(2, 3)));

@@ -160,8 +160,8 @@ TEST(SyntheticCamera, ReusedBuffersGiveTheSameFrames) {
   const ac::Twist still;
   const ac::SyntheticCamera fresh = *cam;
   const cv::Mat ref_far = fresh.render(camera_looking_north(), far, 3000);
-  const cv::Mat ref_blur = ac::SyntheticCamera(*cam).render(camera_looking_north(), moving, near,
-                                                            still, 4000);
+  const cv::Mat ref_blur =
+      ac::SyntheticCamera(*cam).render(camera_looking_north(), moving, near, still, 4000);
   cv::Mat frame;
   cam->render_into(frame, camera_looking_north(), near, 1000);  // a large region first
   const uchar* data = frame.data;

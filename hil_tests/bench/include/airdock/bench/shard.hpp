@@ -87,7 +87,6 @@ struct ShardSet {
   bool logs = false;
   int n = 0, total = 0;
   std::vector<ShardStatus> shards;  // k = 1..n, missing ones included
-  // Record directories of each shard found (k -> dir), for merge.
   [[nodiscard]] bool complete() const;
   [[nodiscard]] std::string incomplete_list() const;  // "2/8 (missing) 5/8 (failed: ...)"
 };
