@@ -123,7 +123,8 @@ int execute_merge(const std::vector<std::string>& dirs, const std::string& out, 
     return 2;
   }
   if (!set->complete()) {
-    std::cerr << "dock_bench merge: " << set->campaign << ": shards not done (re-run them with "
+    std::cerr << "dock_bench merge: " << (set->campaign.empty() ? "?" : set->campaign)
+              << ": shards not done (re-run them with "
               << "the same options and --shard K/" << set->n << ", then merge again):\n"
               << set->incomplete_list();
     return 3;
