@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # compare_dirs.sh WHOLE MERGED: the campaign outputs of an unsharded run and of a merge must be
-# byte-identical (every file but timing.txt and plot.log, which hold times). Sourced by the
+# byte-identical (every file but timing.txt and plot.log, which hold times). Run by the
 # scale tests; exits non-zero with the differing files named.
 set -euo pipefail
 whole=$1 merged=$2
@@ -11,4 +11,4 @@ if ! diff -r -q -x timing.txt -x plot.log "$whole" "$merged"; then
   echo "FAIL: sharded != unsharded ($whole vs $merged)"
   exit 1
 fi
-echo "identical: $n files ($(cd "$whole" && ls | tr '\n' ' '))"
+echo "identical: $n files (timing.txt and plot.log aside)"
