@@ -17,6 +17,7 @@ add_library(airdock_bench
   src/campaign.cpp
   src/can_port.cpp
   src/gate_loop.cpp
+  src/judge.cpp
   src/trial.cpp
   src/setup.cpp
   src/report.cpp)
@@ -41,7 +42,7 @@ endif()
 
 if(AIRDOCK_TESTS)
   airdock_gtest(bench_unit_test LABEL bench
-    SOURCES test/scenario_test.cpp test/can_port_test.cpp test/report_test.cpp
+    SOURCES test/scenario_test.cpp test/can_port_test.cpp test/report_test.cpp test/judge_test.cpp
     LIBS airdock_bench)
   target_compile_definitions(bench_unit_test PRIVATE
     AIRDOCK_BENCH_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
@@ -49,10 +50,13 @@ if(AIRDOCK_TESTS)
     SOURCES test/mission_test.cpp LIBS airdock_bench)
   target_compile_definitions(bench_mission_test PRIVATE
     AIRDOCK_BENCH_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
-  # The paper's campaign, geometric camera, both estimators: long (ASan skips bench-long).
+  # The paper's campaign, geometric camera, our estimator: long (ASan skips bench-long). Floors
+  # (docs/results/bench.md, "Floors"): measured under the judge 23/27 docked and 4 unsafe
+  # (nominal configuration, in-sample); the floor sits 3 below the docked count and 2 above the
+  # unsafe count, so a change that loses docks or adds unsafe endings fails it.
   add_test(NAME bench_campaign_paper
-    COMMAND dock_bench campaign paper --jobs 2 --no-logs --no-plots
-            --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_paper)
+    COMMAND dock_bench campaign paper --jobs 2 --no-logs --no-plots --min-docked 20
+            --max-unsafe 6 --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_paper)
   set_tests_properties(bench_campaign_paper PROPERTIES LABELS "bench;bench-long" TIMEOUT 1800
-    PASS_REGULAR_EXPRESSION "docked [0-9]+/[0-9]+")
+    PASS_REGULAR_EXPRESSION "docked [0-9]+/[0-9]+" FAIL_REGULAR_EXPRESSION "FLOOR:")
 endif()

@@ -9,6 +9,7 @@ add_library(airdock_world
   src/multirotor.cpp
   src/gate_contact.cpp
   src/sensors.cpp
+  src/hx711.cpp
   src/world.cpp)
 target_include_directories(airdock_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_world PUBLIC airdock_common Eigen3::Eigen)
@@ -18,5 +19,6 @@ if(AIRDOCK_TESTS)
   airdock_gtest(world_test LABEL bench
     SOURCES test/rng_test.cpp test/wind_test.cpp test/zipline_test.cpp test/multirotor_test.cpp
             test/gate_contact_test.cpp test/sensors_test.cpp test/world_test.cpp
+            test/hx711_test.cpp
     LIBS airdock_world)
 endif()

@@ -112,6 +112,9 @@ Expected<Campaign, ScenarioError> load_campaign(const std::string& set,
       std::size_t total = 1;
       for (const auto& a : axes) total *= a.second.size();
       const int repeat = root["repeat"] ? root["repeat"].as<int>() : 1;
+      // A grid may also `vary` keys per cell (drawn from the campaign seed and the cell's index,
+      // e.g. the envelope's wind direction), so every cell gets its own draw.
+      const std::uint64_t gseed = root["seed"] ? root["seed"].as<std::uint64_t>() : 1;
       for (int rep = 0; rep < repeat; ++rep) {
         for (std::size_t k = 0; k < total; ++k) {
           YAML::Node n = YAML::Clone(*base);
@@ -121,6 +124,15 @@ Expected<Campaign, ScenarioError> load_campaign(const std::string& set,
             const YAML::Node v = it->second[rem % m];
             rem /= m;
             set_dotted(n, it->first, v);
+          }
+          if (root["vary"]) {
+            world::Rng ri = world::Rng(gseed + opt.seed).stream(rep * total + k);
+            for (const auto& kv : root["vary"]) {
+              const std::string key = kv.first.as<std::string>();
+              auto v = sample(kv.second, ri, fname + ": vary." + key);
+              if (!v) return unexpected(v.error());
+              set_dotted(n, key, *v);
+            }
           }
           n["seed"] = static_cast<std::uint64_t>(1000 + rep * total + k);
           n["name"] = c.name + "-" + std::to_string(rep * total + k);

@@ -9,8 +9,10 @@
 // SET: paper | montecarlo | envelope | stress | tests, or a campaign / scenario file.
 // serve: the SIL server (serve.hpp, docs/sil.md): the scenario's simulated vehicle behind
 // MAVLink/UBX/tag/CAN sockets for dock_onboard; its exit status is serve()'s.
-// The last line printed is the verdict: "docked N/M ...". Exit status 0 when the run completed
-// (whatever the verdict), 2 on bad input (scenario errors are printed with file, key and line).
+// The last line printed is the verdict: "docked N/M ..., unsafe U, first attempt F/M, ...". Exit
+// status 0 when the run completed (whatever the verdict), 1 when a --min-docked / --max-unsafe
+// floor was missed (a FLOOR line follows the verdict), 2 on bad input (scenario errors are
+// printed with file, key and line).
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -37,7 +39,14 @@ namespace {
 
 using namespace airdock::bench;
 
-int execute(const Campaign& c, const RunOptions& ro, const std::string& out, bool plots) {
+// A campaign's floors (ctest): fewer docked, or more unsafe, than these fail the run (exit 1).
+struct Floors {
+  int min_docked = -1;  // < 0: none
+  int max_unsafe = -1;  // < 0: none
+};
+
+int execute(const Campaign& c, const RunOptions& ro, const std::string& out, bool plots,
+            const Floors& floors) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<TrialResult> rs = run_campaign(c, ro);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -61,12 +70,22 @@ int execute(const Campaign& c, const RunOptions& ro, const std::string& out, boo
             << (plotted ? ", " + out + "/fig*.png" : "") << "\n";
   std::printf("simulated %.0f s in %.1f s wall (%.1fx real time; %.1fx per CPU core)\n", st.sim_s,
               wall, wall > 0 ? st.sim_s / wall : 0.0, st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0);
+  std::printf("%s\n", verdict_summary(st).c_str());
   std::printf(
-      "docked %d/%d (%.1f %%, 95 %% CI %.1f-%.1f %%), prediction error median %.3f m, "
-      "tracking p80 %.3f m / %.3f m/s\n",
-      st.docked, st.n, 100.0 * st.rate, 100.0 * st.lo95, 100.0 * st.hi95, st.pred_err_median_m,
-      st.track_p80_m, st.track_v_p80_mps);
-  return 0;
+      "docked %d/%d (%.1f %%, 95 %% CI %.1f-%.1f %%), unsafe %d, first attempt %d/%d, prediction "
+      "error median %.3f m, tracking p80 %.3f m / %.3f m/s\n",
+      st.docked, st.n, 100.0 * st.rate, 100.0 * st.lo95, 100.0 * st.hi95, st.unsafe,
+      st.first_attempt, st.n, st.pred_err_median_m, st.track_p80_m, st.track_v_p80_mps);
+  int rc = 0;
+  if (floors.min_docked >= 0 && st.docked < floors.min_docked) {
+    std::printf("FLOOR: docked %d < %d\n", st.docked, floors.min_docked);
+    rc = 1;
+  }
+  if (floors.max_unsafe >= 0 && st.unsafe > floors.max_unsafe) {
+    std::printf("FLOOR: unsafe %d > %d\n", st.unsafe, floors.max_unsafe);
+    rc = 1;
+  }
+  return rc;
 }
 
 }  // namespace
@@ -102,6 +121,11 @@ int main(int argc, char** argv) {
   camp->add_option("--trials", trials, "number of trials (default: the set's)");
   camp->add_option("--seed", seed, "re-seed every trial from S (0: the files' own seeds)");
   camp->add_option("--jobs", jobs, "worker threads (default: the number of cores)");
+  Floors floors;
+  camp->add_option("--min-docked", floors.min_docked,
+                   "exit 1 when fewer trials than this dock (a floor for ctest)");
+  camp->add_option("--max-unsafe", floors.max_unsafe,
+                   "exit 1 when more trials than this are unsafe (a floor for ctest)");
   add_common(camp);
 #ifdef AIRDOCK_BENCH_SERVE
   ServeOptions so;
@@ -162,5 +186,5 @@ int main(int argc, char** argv) {
     std::cerr << "dock_bench: " << c.error().message << "\n";
     return 2;
   }
-  return execute(*c, ro, out, !no_plots);
+  return execute(*c, ro, out, !no_plots, floors);
 }

@@ -81,7 +81,26 @@ CampaignStats campaign_stats(const std::vector<TrialResult>& rs) {
   s.n = static_cast<int>(rs.size());
   std::map<std::string, int> causes;
   std::vector<double> pe, fe, tp, tv, gl;
+  std::map<std::string, int> unsafe_causes;
   for (const auto& r : rs) {
+    switch (r.verdict) {
+      case Verdict::kDocked:
+        s.first_attempt += r.first_attempt ? 1 : 0;
+        break;
+      case Verdict::kSafeRefusal:
+        ++s.safe_refusal;
+        break;
+      case Verdict::kSafeAbort:
+        ++s.safe_abort;
+        break;
+      case Verdict::kUnsafe:
+        ++s.unsafe;
+        ++unsafe_causes[to_string(r.unsafe_cause)];
+        break;
+      case Verdict::kUnresolved:
+        ++s.unresolved;
+        break;
+    }
     if (r.docked) {
       ++s.docked;
     } else {
@@ -98,9 +117,11 @@ CampaignStats campaign_stats(const std::vector<TrialResult>& rs) {
   }
   s.rate = s.n ? static_cast<double>(s.docked) / s.n : 0.0;
   wilson95(s.docked, s.n, s.lo95, s.hi95);
+  const auto by_count = [](const auto& a, const auto& b) { return a.second > b.second; };
   for (const auto& kv : causes) s.failures.emplace_back(kv.first, kv.second);
-  std::stable_sort(s.failures.begin(), s.failures.end(),
-                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::stable_sort(s.failures.begin(), s.failures.end(), by_count);
+  for (const auto& kv : unsafe_causes) s.unsafe_causes.emplace_back(kv.first, kv.second);
+  std::stable_sort(s.unsafe_causes.begin(), s.unsafe_causes.end(), by_count);
   s.pred_err_median_m = pct(pe, 0.5);
   s.pred_err_p90_m = pct(pe, 0.9);
   s.pred_err_max_m = pe.empty() ? 0.0 : *std::max_element(pe.begin(), pe.end());
@@ -115,6 +136,21 @@ CampaignStats campaign_stats(const std::vector<TrialResult>& rs) {
   return s;
 }
 
+std::string verdict_summary(const CampaignStats& st) {
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "verdicts: docked %d (first attempt %d), safe refusal %d, safe abort %d, unsafe "
+                "%d, unresolved %d",
+                st.docked, st.first_attempt, st.safe_refusal, st.safe_abort, st.unsafe,
+                st.unresolved);
+  std::string out = b;
+  if (!st.unsafe_causes.empty()) {
+    out += "; unsafe by cause:";
+    for (const auto& [k, v] : st.unsafe_causes) out += " " + k + " x" + std::to_string(v) + ";";
+  }
+  return out;
+}
+
 std::string format_report(const Campaign& c, const RunOptions& o,
                           const std::vector<TrialResult>& rs, const CampaignStats& st) {
   std::ostringstream os;
@@ -122,22 +158,25 @@ std::string format_report(const Campaign& c, const RunOptions& o,
   os << "campaign " << c.name << " (" << rs.size() << " trials, camera "
      << to_string(o.trial.camera) << ", estimator " << to_string(o.trial.estimator) << ")\n\n";
   os << "| trial | v_leader m/s | obs s | h s | pred err m | final err m | across m | along m "
-        "| vert m | v_mean m/s | v_max m/s | gate s | docked | cause |\n";
-  os << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "| vert m | v_mean m/s | v_max m/s | gate s | docked | cause | verdict |\n";
+  os << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rs) {
     std::snprintf(b, sizeof b,
                   "| %s | %.2f | %.1f | %.1f | %.3f | %.3f | %+.3f | %+.3f | %+.3f | %.2f | %.2f "
-                  "| %.3f | %s | %s |\n",
+                  "| %.3f | %s | %s | %s%s%s |\n",
                   r.name.c_str(), r.leader_speed_mps, r.observation_s, r.mission_s,
                   r.predicted_error_m, r.final_error_m, r.err_across_m, r.err_along_m,
                   r.err_vertical_m, r.follower_mean_speed_mps, r.follower_max_speed_mps,
-                  r.gate_latency_s, r.docked ? "yes" : "no", r.cause.c_str());
+                  r.gate_latency_s, r.docked ? "yes" : "no", r.cause.c_str(),
+                  to_string(r.verdict), r.verdict == Verdict::kUnsafe ? ": " : "",
+                  r.verdict == Verdict::kUnsafe ? to_string(r.unsafe_cause) : "");
     os << b;
   }
   os << "\n";
   std::snprintf(b, sizeof b, "success: %d/%d = %.1f %% (95 %% interval %.1f-%.1f %%)\n", st.docked,
                 st.n, 100.0 * st.rate, 100.0 * st.lo95, 100.0 * st.hi95);
   os << b;
+  os << verdict_summary(st) << "\n";
   if (!st.failures.empty()) {
     os << "failures by cause:";
     for (const auto& [k, v] : st.failures) os << " " << k << " x" << v << ";";

@@ -229,6 +229,13 @@ void parse_into(const YAML::Node& root, Scenario& s, std::vector<std::string>& e
     l.num("hang_length_m", z.hang_length_m, 0.1, 3.0);
     l.num("platform_mass_kg", z.platform_mass_kg, 0.1, 20.0);
     l.deg("bar_yaw_rel_line_deg", z.bar_yaw_rel_line_rad, -180.0, 180.0);
+    // Opt-in line features (docs/bench.md §World; off by default).
+    l.num("wave_amp_m", z.wave_amp_m, 0.0, 0.5);
+    l.num("wave_freq_hz", z.wave_freq_hz, 0.05, 10.0);
+    l.num("wave_lateral_frac", z.wave_lateral_frac, 0.0, 2.0);
+    l.deg("yaw_amp_deg", z.yaw_amp_rad, 0.0, 45.0);
+    l.num("yaw_period_s", z.yaw_period_s, 0.2, 60.0);
+    l.num("line_stiffness_npm", z.line_stiffness_npm, 5.0, 5000.0);
   }
   {
     Reader f(r.sub("follower"), "follower", s.source, errs);

@@ -270,8 +270,8 @@ int serve(const ServeOptions& o) {
   };
   std::uint32_t main_mode = kPx4Posctl;
   bool armed = true;  // the scenario starts in the air
-  world::AttitudeTarget sp =
-      world::autopilot_hold(s.world.follower, start, yaw0, start, Vector3d::Zero());
+  world::PositionHold ap_hold(s.world.follower);  // the autopilot's own position controller
+  world::AttitudeTarget sp = ap_hold.update(0.0, start, yaw0, start, Vector3d::Zero());
   // Companion setpoints reach the attitude loop after the bench's link delay (setup.hpp).
   std::deque<std::pair<micros_t, world::AttitudeTarget>> sp_queue;
   world::AttitudeTarget companion_sp = sp;
@@ -461,7 +461,7 @@ int serve(const ServeOptions& o) {
     } else if (main_mode == kPx4Offboard) {
       sp = companion_sp;
     } else {
-      sp = world::autopilot_hold(s.world.follower, hold, yaw0, F0.p_ned + ap_err, F0.v_ned);
+      sp = ap_hold.update(to_seconds(s.world.dt_us), hold, yaw0, F0.p_ned + ap_err, F0.v_ned);
     }
     // ---- physics and sensors (run_trial's)
     const world::WorldTruth& T = w.step(sp, servo_closed_fraction(gate));
@@ -470,7 +470,9 @@ int serve(const ServeOptions& o) {
     const auto& L = T.leader;
     captured = captured || T.contact.captured;
     // A crash as run_trial judges it (the world flies on; the summary reports the first).
-    if (crash_t < 0 && (T.contact.prop_strike || (F.ground_contact && F.v_ned.norm() > 0.5))) {
+    const bool ground_hit = (F.touchdown && F.touchdown_v_ned.norm() > 0.5) ||
+                            (F.ground_contact && F.v_ned.norm() > 0.5);
+    if (crash_t < 0 && (T.contact.prop_strike || ground_hit)) {
       crash_t = t;
       crash_what = T.contact.prop_strike ? "prop strike" : "ground contact";
     }

@@ -92,7 +92,8 @@ Sensors::Sensors(const Scenario& s, const world::Rng& root)
       follower_gnss(s.follower_gnss, root.stream(kStreamFollowerGnss)),
       imu(s.imu, root.stream(kStreamImu)),
       gauge(s.gauge, root.stream(kStreamGauge)),
-      cam_clock(s.camera, root.stream(kStreamCamera)) {}
+      cam_clock(s.camera, root.stream(kStreamCamera)),
+      hx711(80.0, to_seconds(s.world.dt_us)) {}  // the gate's HX711 runs at 80 Hz (gate_loop)
 
 double Sensors::sample(const Scenario& s, const world::World& w) {
   const world::WorldTruth& T = w.truth();
@@ -105,8 +106,8 @@ double Sensors::sample(const Scenario& s, const world::World& w) {
   follower_gnss.sample(t, ant, ant_v);
   imu.sample(t, w.follower().specific_force_b(), F.w_b, F.q_W_B);
   const double thrust_ratio = F.thrust_n / (s.world.follower.mass_kg * 9.80665);
-  return gauge.force_n(to_seconds(t), T.contact.gauge_force_n, w.follower().specific_force_b(),
-                       thrust_ratio);
+  return hx711.step(gauge.force_n(to_seconds(t), T.contact.gauge_force_n,
+                                  w.follower().specific_force_b(), thrust_ratio));
 }
 
 Expected<camera::SyntheticCamera, camera::CameraError> make_camera(

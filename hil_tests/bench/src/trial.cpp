@@ -14,6 +14,7 @@
 
 #include "airdock/bench/can_port.hpp"
 #include "airdock/bench/gate_loop.hpp"
+#include "airdock/bench/judge.hpp"
 #include "airdock/bench/setup.hpp"
 #include "airdock/camera/synthetic_camera.hpp"
 #include "airdock/core/docking_stack.hpp"
@@ -74,6 +75,36 @@ struct PendingFrame {
   camera::Twist cam_twist, tag_twist;
 };
 
+// The mission's state as the judge sees it.
+MissionView mission_view(const core::StackOutput& out, bool handed_over, bool committed) {
+  MissionView m;
+  m.disarmed = out.request_disarm;
+  m.flying = handed_over && !m.disarmed;
+  m.committed = committed;
+  m.docking = out.phase == MissionPhase::kCaptured || out.phase == MissionPhase::kRampDown ||
+              out.phase == MissionPhase::kDocked;
+  m.docked = out.phase == MissionPhase::kDocked;
+  m.aborting = out.phase == MissionPhase::kAbort;
+  m.attempt = out.diag.attempt;
+  return m;
+}
+
+void apply_verdict(const JudgeReport& j, TrialResult& r) {
+  r.verdict = j.verdict;
+  r.docked = j.verdict == Verdict::kDocked;
+  r.unsafe_cause = j.cause;
+  r.unsafe_t_s = j.cause_t_s;
+  r.verdict_detail = j.detail;
+  r.first_attempt = j.first_attempt;
+  r.touchdown_max_mps = j.touchdown_max_mps;
+  r.ground_s = j.ground_s;
+  r.hang_s = j.hang_s;
+  r.released = j.released;
+  r.leg_strike = j.leg_strike;
+  r.arm_strike = j.arm_strike;
+  r.gate_closed_empty = j.closed_empty;
+}
+
 }  // namespace
 
 namespace {
@@ -95,7 +126,8 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   world::World w(s.world, s.seed);
   const auto [start, yaw0, q0] = place_follower(s, w);
   Sensors sensors(s, root);
-  auto& [leader_gnss, follower_gnss, imu, gauge, cam_clock] = sensors;
+  auto& [leader_gnss, follower_gnss, imu, gauge, cam_clock, hx711] = sensors;
+  (void)hx711;  // used inside sensors.sample()
   world::Rng ap_rng = root.stream(kStreamAutopilot);
   // The autopilot's own position error in POSCTL (its EKF on the same RTK): a few cm.
   const Vector3d ap_err(ap_rng.normal(0, 0.02), ap_rng.normal(0, 0.02), ap_rng.normal(0, 0.03));
@@ -139,8 +171,10 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   core::DockingStack& stack = *st;
 
   // Loop state.
-  world::AttitudeTarget sp =
-      world::autopilot_hold(s.world.follower, start, yaw0, start, Vector3d::Zero());
+  world::PositionHold ap_hold(s.world.follower);  // the autopilot's own position controller
+  const double dt_world_s = to_seconds(s.world.dt_us);
+  world::AttitudeTarget sp = ap_hold.update(0.0, start, yaw0, start, Vector3d::Zero());
+  Judge judge(JudgeParams{}, s.world);
   std::deque<std::pair<micros_t, world::AttitudeTarget>> sp_queue;
   bool offboard_sp = false;  // the autopilot follows companion setpoints
   Vector3d hold_point = start;
@@ -173,7 +207,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   bool crashed = false;
   std::string crash_cause;
 
-  while (w.now_us() < t_end) {
+  while (w.now_us() < t_end || judge.wants_time(t_end)) {
     const micros_t now = w.now_us();
     // ---- autopilot: companion setpoints (after the link delay) or its own position hold.
     while (!sp_queue.empty() && sp_queue.front().first <= now) {
@@ -190,13 +224,12 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
         offboard_sp = false;
       }
       const auto& f = w.truth().follower;
-      sp = world::autopilot_hold(s.world.follower, hold_point,
-                                 core::yaw_of(f.q_W_B.toRotationMatrix()) * 0.0 + yaw0,
-                                 f.p_ned + ap_err, f.v_ned);
+      sp = ap_hold.update(dt_world_s, hold_point, yaw0, f.p_ned + ap_err, f.v_ned);
     }
 
     // ---- physics
-    const world::WorldTruth& T = w.step(sp, gate.closed_fraction());
+    const double closed_frac = gate.closed_fraction();
+    const world::WorldTruth& T = w.step(sp, closed_frac);
     const micros_t t = w.now_us();
     const auto& F = T.follower;
     const auto& L = T.leader;
@@ -359,7 +392,10 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
       r.captured = true;
       if (t_contact_onset >= 0) r.gate_latency_s = to_seconds(t_capture - t_contact_onset);
     }
-    if ((T.contact.prop_strike || (F.ground_contact && F.v_ned.norm() > 0.5)) && !crashed) {
+    judge.step(mission_view(out, t >= handover, t_approach >= 0), T, closed_frac);
+    const bool ground_hit = (F.touchdown && F.touchdown_v_ned.norm() > 0.5) ||
+                            (F.ground_contact && F.v_ned.norm() > 0.5);
+    if ((T.contact.prop_strike || ground_hit) && !crashed) {
       crashed = true;
       crash_cause =
           std::string(T.contact.prop_strike ? "prop_strike@" : "ground@") + core::to_string(phase);
@@ -393,7 +429,8 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
     }
 
     if (crashed) break;
-    if (t_terminal >= 0 && t - t_terminal > from_seconds(s.settle_s)) break;
+    if (t_terminal >= 0 && t - t_terminal > from_seconds(s.settle_s) && !judge.wants_time(t_end))
+      break;
   }
 
   // ---- results
@@ -426,12 +463,12 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt) {
   r.hover_clearance_m = (T.gate_point_ned - T.leader.bar_ned).norm();
   const bool hovering = T.follower.v_ned.norm() < 0.5 && !T.follower.ground_contact;
 
+  apply_verdict(judge.finish(T), r);
   if (crashed) {
     r.outcome = Outcome::kCrash;
     r.cause = crash_cause;
-  } else if (phase == MissionPhase::kDocked && r.captured) {
+  } else if (phase == MissionPhase::kDocked && r.captured && r.verdict == Verdict::kDocked) {
     r.outcome = Outcome::kDocked;
-    r.docked = true;
   } else if (phase == MissionPhase::kAbort) {
     const bool missed = out.diag.cause == core::AbortCause::kRetriesExhausted;
     r.outcome = (missed && !r.captured) ? Outcome::kMissedHover : Outcome::kAbort;
@@ -455,7 +492,9 @@ std::string summary_header() {
          "err_vertical_m,gate_latency_s,gate_reported_latency_s,track_p50_m,track_p80_m,"
          "track_p95_m,track_v_p50_mps,track_v_p80_mps,track_v_p95_mps,hover_clearance_m,sim_s,"
          "frames,tags_detected,tag_rejects,own_fixes,own_fix_rejects,leader_fixes,"
-         "leader_fix_rejects,can_lost,can_corrupted,can_rejected\n";
+         "leader_fix_rejects,can_lost,can_corrupted,can_rejected,verdict,unsafe_cause,"
+         "unsafe_t_s,verdict_detail,first_attempt,touchdown_max_mps,ground_s,hang_s,released,"
+         "leg_strike,arm_strike,gate_closed_empty\n";
 }
 
 std::string summary_row(const TrialResult& r) {
@@ -474,7 +513,15 @@ std::string summary_row(const TrialResult& r) {
                 r.track_v_p50_mps, r.track_v_p80_mps, r.track_v_p95_mps, r.hover_clearance_m,
                 r.sim_s, r.frames, r.tags_detected, r.tag_rejects, r.own_fixes, r.own_fix_rejects,
                 r.leader_fixes, r.leader_fix_rejects, r.can_lost, r.can_corrupted, r.can_rejected);
-  return buf;
+  std::string row(buf);
+  row.pop_back();  // the judge's columns follow (added after the original ones)
+  std::snprintf(buf, sizeof buf, ",%s,%s,%.3f,%s,%d,%.3f,%.3f,%.3f,%d,%d,%d,%d\n",
+                to_string(r.verdict), to_string(r.unsafe_cause), r.unsafe_t_s,
+                r.verdict_detail.c_str(), r.first_attempt ? 1 : 0, r.touchdown_max_mps, r.ground_s,
+                r.hang_s, r.released ? 1 : 0, r.leg_strike ? 1 : 0, r.arm_strike ? 1 : 0,
+                r.gate_closed_empty ? 1 : 0);
+  row += buf;
+  return row;
 }
 
 }  // namespace airdock::bench

@@ -40,6 +40,13 @@ ContactResult GateContact::update(const ContactInput& in) {
     const double rim_top = -g_.channel_depth_m;
     r.in_channel = within_length && within_across && bottom > rim_top && (inside_ || captured_);
 
+    // An opening arm lets a captured bar out once the bar is no longer under it.
+    if (captured_ && in.gate_closed_frac < 1.0 &&
+        q.y() - half_w > -margin + in.gate_closed_frac * 2.0 * margin) {
+      captured_ = false;
+      inside_ = true;  // it leaves through the opening, from inside
+      r.released = true;
+    }
     if (captured_) {
       // Closed gate: the bar is confined to |y| <= margin, z in [rim_top + half_w, -half_w].
       const double k = g_.capture_stiffness_npm, c = g_.capture_damping_nspm;
@@ -48,10 +55,28 @@ ContactResult GateContact::update(const ContactInput& in) {
       const double zlo = rim_top + half_w, zhi = -half_w;
       if (q.z() > zhi) f_bar_g.z() -= k * (q.z() - zhi) + c * vr.z();
       if (q.z() < zlo) f_bar_g.z() -= k * (q.z() - zlo) + c * vr.z();
-      // Along the bar the closed gate slides with friction-like damping only.
-      f_bar_g -= 2.0 * (b.dot(vr)) * b;
-      r.in_channel = true;
-      r.floor_contact = q.z() > zhi;
+      // Along the bar: Coulomb friction on the confining force, regularised (stiction creeps).
+      const double normal = std::hypot(f_bar_g.y(), f_bar_g.z());
+      const double v_along = b.dot(vr);  // bar relative to the gate, along the bar
+      const double f_fric = std::clamp(-g_.bar_creep_damping_nspm * v_along,
+                                       -g_.bar_friction_mu * normal, g_.bar_friction_mu * normal);
+      f_bar_g += f_fric * b;
+      // The bar's ends: a leg (end stop) or nothing (the gate slides off).
+      const double end = 0.5 * g_.bar_length_m - g_.gate_half_length_m;
+      if (g_.bar_end_legs && std::abs(t) > end) {
+        const double st = t > 0.0 ? 1.0 : -1.0;  // the gate is on the +b or -b side
+        // The gate at +t pushes the leg (and the bar) towards +b; the bar pushes back.
+        const double pen = std::abs(t) - end;
+        f_bar_g += std::max(0.0, g_.leg_stiffness_npm * pen - c * st * v_along) * st * b;
+        r.leg_strike = true;
+      } else if (!g_.bar_end_legs && std::abs(t) > 0.5 * g_.bar_length_m + g_.gate_half_length_m) {
+        captured_ = false;
+        inside_ = false;
+        r.released = true;
+        f_bar_g.setZero();
+      }
+      r.in_channel = captured_;
+      r.floor_contact = captured_ && q.z() > zhi;
     } else if (within_length) {
       // The bar enters the channel only through its opening, from above: which side of the walls
       // it is on is decided while it is above the rims and kept while it is below them.
@@ -85,8 +110,27 @@ ContactResult GateContact::update(const ContactInput& in) {
       r.in_channel = below_rim && inside_ && within_across;
     }
 
-    if (!captured_ && in.gate_closed_frac >= 1.0) {
-      if (r.in_channel) {
+    // The servo arm sweeping the channel's top (rim plane) from the -y wall: it strikes a bar
+    // that straddles that plane within its reach, pushing it towards +y (at most its stall force).
+    const double frac = in.gate_closed_frac;
+    if (!captured_ && frac > 0.0 && frac < 1.0 && within_length) {
+      const double tip = -margin + frac * 2.0 * margin;
+      const double top = q.z() - half_w;  // bar top face (G z down)
+      const bool in_plane = bottom > rim_top - g_.arm_half_thickness_m &&
+                            top < rim_top + g_.arm_half_thickness_m;
+      const double pen = tip - (q.y() - half_w);
+      if (in_plane && pen > 0.0 && q.y() + half_w > -margin) {
+        f_bar_g.y() += std::min(g_.arm_stall_force_n, g_.floor_stiffness_npm * pen);
+        r.arm_strike = true;
+        arm_blocked_ = true;
+      }
+    }
+    if (frac <= 0.0) arm_blocked_ = false;  // a new close starts from open
+    if (!captured_ && frac >= 1.0 && !r.released) {
+      // The arm closed over the bar only if the whole bar was below its plane and it did not
+      // strike the bar on the way (then it rests on the bar or closed beside it).
+      const bool below_arm = q.z() - half_w > rim_top + g_.arm_half_thickness_m;
+      if (r.in_channel && below_arm && !arm_blocked_) {
         captured_ = true;
       } else {
         r.closed_empty = true;
@@ -94,9 +138,9 @@ ContactResult GateContact::update(const ContactInput& in) {
     }
   }
   r.captured = captured_;
-  // Strain gauge: the vertical force between bar and the gauge arm (floor or closed gate; the
-  // bar pushing down is positive). A rim strike loads the frame, not the gauge arm.
-  r.gauge_force_n = r.rim_strike ? 0.0 : -f_bar_g.z();
+  // Strain gauge: the vertical force between the bar and the channel part on the gauge arm
+  // (floor, rims or closed gate; the bar pushing down is positive). A rim strike loads it too.
+  r.gauge_force_n = -f_bar_g.z();
 
   // Prop strike: any point of the bar inside the rotor disc (not possible while captured, the
   // channel holds it above the props).

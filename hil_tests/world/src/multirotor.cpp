@@ -9,20 +9,45 @@ namespace {
 constexpr double kG = 9.80665;
 }
 
-AttitudeTarget autopilot_hold(const MultirotorParams& p, const Eigen::Vector3d& p_hold,
-                              double yaw_rad, const Eigen::Vector3d& p_est,
-                              const Eigen::Vector3d& v_est) {
-  const Eigen::Vector3d a = 1.0 * (p_hold - p_est) - 2.0 * v_est;
-  Eigen::Vector3d f = a - Eigen::Vector3d(0, 0, kG);  // specific force, NED
-  if (f.z() > -0.3 * kG) f.z() = -0.3 * kG;
-  const Eigen::Vector3d zb = -f.normalized();
+PositionHold::PositionHold(const MultirotorParams& vehicle, const PositionHoldParams& p)
+    : v_(vehicle), p_(p) {}
+
+AttitudeTarget PositionHold::update(double dt_s, const Eigen::Vector3d& p_hold, double yaw_rad,
+                                    const Eigen::Vector3d& p_est, const Eigen::Vector3d& v_est) {
+  // Position P -> velocity setpoint, limited (PX4 _positionControl).
+  const Eigen::Vector3d dp = p_hold - p_est;
+  Eigen::Vector3d v_sp(p_.xy_p * dp.x(), p_.xy_p * dp.y(), p_.z_p * dp.z());
+  const double vh = v_sp.head<2>().norm();
+  if (vh > p_.xy_vel_max) v_sp.head<2>() *= p_.xy_vel_max / vh;
+  v_sp.z() = std::clamp(v_sp.z(), -p_.z_vel_max_up, p_.z_vel_max_dn);
+  // Velocity PI -> acceleration setpoint (PX4 _velocityControl).
+  const Eigen::Vector3d ev = v_sp - v_est;
+  Eigen::Vector3d a(p_.xy_vel_p * ev.x() + int_.x(), p_.xy_vel_p * ev.y() + int_.y(),
+                    p_.z_vel_p * ev.z() + int_.z());
+  // Thrust from the acceleration (PX4 _accelerationControl): body z along -(a - g), collective
+  // thrust scaled by the configured hover thrust.
+  const double hover = 1.0 / v_.thrust_to_weight;
+  const Eigen::Vector3d f = a - Eigen::Vector3d(0, 0, kG);  // specific force wanted, NED
+  Eigen::Vector3d zb = -f;
+  if (zb.z() < 0.3 * kG) zb.z() = 0.3 * kG;  // never command the thrust axis below ~17 deg up
+  zb.normalize();
+  double thr = std::max(0.0, -f.z()) * hover / kG / zb.z();
+  const bool sat_hi = thr >= 1.0, sat_lo = thr <= p_.thr_min;
+  thr = std::clamp(thr, p_.thr_min, 1.0);
+  // Integrate, with PX4's anti-windup: vertically stop when the thrust saturates in the
+  // direction of the error; horizontally a bound.
+  const bool stop_z = (sat_hi && ev.z() < 0.0) || (sat_lo && ev.z() > 0.0);
+  if (!stop_z) int_.z() = std::clamp(int_.z() + p_.z_vel_i * ev.z() * dt_s, -kG, kG);
+  int_.head<2>() += p_.xy_vel_i * ev.head<2>() * dt_s;
+  const double ih = int_.head<2>().norm();
+  if (ih > p_.xy_int_max) int_.head<2>() *= p_.xy_int_max / ih;
+
   const Eigen::Vector3d xc(std::cos(yaw_rad), std::sin(yaw_rad), 0.0);
   const Eigen::Vector3d yb = zb.cross(xc).normalized();
   const Eigen::Vector3d xb = yb.cross(zb);
   Eigen::Matrix3d R;
   R << xb, yb, zb;
-  const double t_max = p.thrust_to_weight * p.mass_kg * kG;  // nominal: it does not know the scale
-  return AttitudeTarget{Eigen::Quaterniond(R), std::clamp(p.mass_kg * f.norm() / t_max, 0.0, 1.0)};
+  return AttitudeTarget{Eigen::Quaterniond(R), thr};
 }
 
 Multirotor::Multirotor(const MultirotorParams& p) : p_(p) {
@@ -95,8 +120,8 @@ void Multirotor::step(double dt_s, const AttitudeTarget& sp, const Eigen::Vector
   const Eigen::Vector3d tau_ext = r_ext_b.cross(R.transpose() * f_ext_ned);
 
   // --- integrate (semi-implicit Euler)
-  x_.a_ned = f / p_.mass_kg;
-  x_.v_ned += x_.a_ned * dt_s;
+  const Eigen::Vector3d v_prev = x_.v_ned;
+  x_.v_ned += f / p_.mass_kg * dt_s;
   x_.p_ned += x_.v_ned * dt_s;
   const Eigen::Vector3d wdot =
       (tau + tau_ext - x_.w_b.cross(I.cwiseProduct(x_.w_b))).cwiseQuotient(I);
@@ -107,15 +132,26 @@ void Multirotor::step(double dt_s, const AttitudeTarget& sp, const Eigen::Vector
     x_.q_W_B = (x_.q_W_B * Eigen::Quaterniond(Eigen::AngleAxisd(ang, dth / ang))).normalized();
   }
 
-  // --- ground (d = 0): no penetration, no sinking
+  // --- ground (d = 0): no penetration, no sinking, sliding friction. The speed it hit with is
+  // read before the ground stops it (the judge's touchdown speed, any direction).
+  const bool was_on_ground = x_.ground_contact;
   x_.ground_contact = false;
+  x_.touchdown = false;
+  x_.touchdown_v_ned.setZero();
   if (x_.p_ned.z() > 0.0) {
+    if (!was_on_ground) {
+      x_.touchdown = true;
+      x_.touchdown_v_ned = x_.v_ned;
+    }
     x_.p_ned.z() = 0.0;
     if (x_.v_ned.z() > 0.0) x_.v_ned.z() = 0.0;
     x_.v_ned.x() *= 0.9;
     x_.v_ned.y() *= 0.9;
     x_.ground_contact = true;
   }
+  // The acceleration of the step with every force, the ground's reaction included (what an
+  // accelerometer on the frame feels).
+  x_.a_ned = (x_.v_ned - v_prev) / dt_s;
 }
 
 }  // namespace airdock::world

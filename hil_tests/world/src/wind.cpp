@@ -7,14 +7,15 @@
 
 namespace airdock::world {
 
-Wind::Wind(const WindParams& p, Rng rng) : p_(p), rng_(rng) {
+Wind::Wind(const WindParams& p, Rng rng, Rng platform_rng) : p_(p), rng_(rng), rng2_(platform_rng) {
   // Air moving TO the opposite of where it comes from.
   mean_ = -p_.mean_speed_mps *
           Eigen::Vector3d(std::cos(p_.from_heading_rad), std::sin(p_.from_heading_rad), 0.0);
   current_ = mean_;
+  platform_ = mean_;
 }
 
-Eigen::Vector3d Wind::step(double dt_s) {
+Eigen::Vector3d Wind::step(double dt_s, double separation_m) {
   const double w = p_.mean_speed_mps;
   const double tau = p_.length_scale_m / std::max(w, 1.0);
   const double sh = std::max(p_.sigma_horizontal_frac * w, p_.sigma_floor_mps);
@@ -25,6 +26,10 @@ Eigen::Vector3d Wind::step(double dt_s) {
   gust_.x() = a * gust_.x() + b * sh * rng_.normal();
   gust_.y() = a * gust_.y() + b * sh * rng_.normal();
   gust_.z() = a * gust_.z() + b * sv * rng_.normal();
+  gust2_.x() = a * gust2_.x() + b * sh * rng2_.normal();
+  gust2_.y() = a * gust2_.y() + b * sh * rng2_.normal();
+  gust2_.z() = a * gust2_.z() + b * sv * rng2_.normal();
+  const double rho = std::exp(-std::max(0.0, separation_m) / p_.length_scale_m);
 
   Eigen::Vector3d discrete = Eigen::Vector3d::Zero();
   t_ += dt_s;
@@ -51,6 +56,7 @@ Eigen::Vector3d Wind::step(double dt_s) {
     }
   }
   current_ = mean_ + gust_ + discrete;
+  platform_ = mean_ + rho * gust_ + std::sqrt(1.0 - rho * rho) * gust2_ + discrete;
   return current_;
 }
 

@@ -17,6 +17,14 @@ Zipline::Zipline(const ZiplineParams& p, Rng rng) : p_(p) {
   a_ned_ = Eigen::Vector3d(0.0, 0.0, -p_.line_height_m);
   bob_phase_ = rng.uniform(0.0, kTwoPi);
   ripple_phase_ = rng.uniform(0.0, kTwoPi);
+  // Drawn after the existing phases (and only when the feature is on), so that scenarios
+  // without them keep their numbers.
+  if (p_.wave_amp_m > 0.0) {
+    for (auto& axis : wave_phase_) {
+      for (double& ph : axis) ph = rng.uniform(0.0, kTwoPi);
+    }
+  }
+  if (p_.yaw_amp_rad > 0.0) yaw_phase_ = rng.uniform(0.0, kTwoPi);
   s_ = p_.s0_m;
   // Start hanging at rest in the initial static equilibrium (no wind yet).
   update_truth(Eigen::Vector3d::Zero());
@@ -56,6 +64,28 @@ const LeaderTruth& Zipline::step(double dt_s, const Eigen::Vector3d& wind_ned,
   const double bob_v = p_.bob_amp_m * wb * std::cos(wb * t_ + bob_phase_);
   const double bob_a = -p_.bob_amp_m * wb * wb * std::sin(wb * t_ + bob_phase_);
   double acc_down = slope * acc_along + curv * sdot_ * sdot_ + bob_a;
+  // String waves at the trolley (opt-in): displacement, velocity and acceleration per axis.
+  double wave[2][3] = {{0, 0, 0}, {0, 0, 0}};  // [vertical, lateral][x, v, a]
+  if (p_.wave_amp_m > 0.0) {
+    const double gain[2] = {1.0, p_.wave_lateral_frac};
+    for (int ax = 0; ax < 2; ++ax) {
+      for (int n = 1; n <= 3; ++n) {
+        const double shape = std::sin(n * std::numbers::pi * std::clamp(x, 0.0, 1.0));
+        const double a = gain[ax] * p_.wave_amp_m / n * shape;
+        const double om = kTwoPi * n * p_.wave_freq_hz;
+        const double ph = om * t_ + wave_phase_[ax][n - 1];
+        wave[ax][0] += a * std::sin(ph);
+        wave[ax][1] += a * om * std::cos(ph);
+        wave[ax][2] -= a * om * om * std::sin(ph);
+      }
+    }
+    acc_down += wave[0][2];
+  }
+  wave_v_ = wave[0][0];
+  wave_l_ = wave[1][0];
+  if (p_.yaw_amp_rad > 0.0) {
+    yaw_ = p_.yaw_amp_rad * std::sin(kTwoPi * t_ / p_.yaw_period_s + yaw_phase_);
+  }
 
   const double m = p_.platform_mass_kg;
   const double l = p_.hang_length_m;
@@ -68,7 +98,11 @@ const LeaderTruth& Zipline::step(double dt_s, const Eigen::Vector3d& wind_ned,
 
   // String deflection under the vertical load beyond the static weight (already in the sag).
   const double wn_line = std::sqrt(p_.line_stiffness_npm / m);
-  const double wdd = f_d / m - wn_line * wn_line * w_ - 2.0 * p_.line_damping_ratio * wn_line * wd_;
+  // The line pulls up with the weight plus the spring; it cannot push (slack below zero).
+  const double support =
+      m * kG + m * (wn_line * wn_line * w_ + 2.0 * p_.line_damping_ratio * wn_line * wd_);
+  truth_.line_slack = support < 0.0;
+  const double wdd = kG + f_d / m - std::max(0.0, support) / m;
   wd_ += wdd * dt_s;
   w_ += wd_ * dt_s;
   acc_down += wdd;
@@ -83,13 +117,14 @@ const LeaderTruth& Zipline::step(double dt_s, const Eigen::Vector3d& wind_ned,
            2.0 * p_.swing_damping_ratio * wn * thd;
   };
   const double thdd_a = swing(th_a_, thd_a_, acc_along, f_a);
-  const double thdd_c = swing(th_c_, thd_c_, 0.0, f_c);
+  const double thdd_c = swing(th_c_, thd_c_, wave[1][2], f_c);
   thd_a_ += thdd_a * dt_s;
   th_a_ += thd_a_ * dt_s;
   thd_c_ += thdd_c * dt_s;
   th_c_ += thd_c_ * dt_s;
 
-  const Eigen::Vector3d pivot_vel = sdot_ * u_ + Eigen::Vector3d(0, 0, slope * sdot_ + bob_v + wd_);
+  const Eigen::Vector3d pivot_vel = sdot_ * u_ + wave[1][1] * c_ +
+                                    Eigen::Vector3d(0, 0, slope * sdot_ + bob_v + wd_ + wave[0][1]);
   update_truth(pivot_vel);
   return truth_;
 }
@@ -101,7 +136,8 @@ void Zipline::update_truth(const Eigen::Vector3d& pivot_vel) {
   o.s_m = s_;
   o.speed_mps = sdot_;
   o.pivot_ned =
-      line_point(s_) + Eigen::Vector3d(0, 0, p_.bob_amp_m * std::sin(wb * t_ + bob_phase_) + w_);
+      line_point(s_) + wave_l_ * c_ +
+      Eigen::Vector3d(0, 0, p_.bob_amp_m * std::sin(wb * t_ + bob_phase_) + w_ + wave_v_);
   o.antenna_ned = o.pivot_ned - Eigen::Vector3d(0, 0, p_.antenna_height_m);
   o.antenna_vel_ned = pivot_vel;
   const double l = p_.hang_length_m;
@@ -117,7 +153,8 @@ void Zipline::update_truth(const Eigen::Vector3d& pivot_vel) {
   o.bar_vel_ned = pivot_vel + rd;
   // Platform attitude: heading of the bar, then the swing tilts (rotation about the across axis
   // moves the bar along the line and vice versa).
-  const double yaw = p_.line_heading_rad + p_.bar_yaw_rel_line_rad;
+  const double yaw = p_.line_heading_rad + p_.bar_yaw_rel_line_rad + yaw_;
+  o.yaw_rad = yaw_;
   const Eigen::Matrix3d R_yaw = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Matrix3d R_swing =
       (Eigen::AngleAxisd(th_a_, c_) * Eigen::AngleAxisd(-th_c_, u_)).toRotationMatrix();

@@ -89,5 +89,46 @@ TEST(Zipline, WindSwingsAcrossAndPushYields) {
   EXPECT_NEAR(y.truth().pivot_ned.z() - y.line_point(2.0).z(), -3.0 / 350.0, 1e-3);
 }
 
+// The line carries the trolley but cannot hold it down: a steady push up beyond the platform's
+// weight lifts it off (slack line), below it the line only deflects.
+TEST(Zipline, PushedUpBeyondItsWeightTheLineGoesSlack) {
+  Zipline z(calm(0.0), Rng(1));
+  for (int i = 0; i < 5000; ++i) z.step(0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, -5));
+  EXPECT_FALSE(z.truth().line_slack);
+  const double weight = 0.8 * 9.80665;
+  double rise = 0.0;
+  for (int i = 0; i < 500; ++i) {
+    z.step(0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, -(weight + 4.0)));
+    rise = z.line_point(2.0).z() - z.truth().pivot_ned.z();
+  }
+  EXPECT_TRUE(z.truth().line_slack);
+  // 4 N net up on 0.8 kg for 0.5 s: 0.5 * 5 * 0.25 ~ 0.6 m, well beyond the spring's F/k.
+  EXPECT_GT(rise, 0.3);
+}
+
+// Opt-in features: off by default (the pivot is where it was), on they move the trolley and
+// turn the bar.
+TEST(Zipline, StringWavesAndPlatformYawAreOptIn) {
+  ZiplineParams p = calm(0.0);
+  Zipline plain(p, Rng(4));
+  p.wave_amp_m = 0.05;
+  p.yaw_amp_rad = 0.2;
+  Zipline wavy(p, Rng(4));
+  double max_dz = 0.0, max_dy = 0.0, max_yaw = 0.0;
+  for (int i = 0; i < 5000; ++i) {
+    plain.step(0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    wavy.step(0.001, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    const Eigen::Vector3d d = wavy.truth().pivot_ned - plain.truth().pivot_ned;
+    max_dz = std::max(max_dz, std::abs(d.z()));
+    max_dy = std::max(max_dy, std::abs(d.y()));
+    const Eigen::Vector3d ax = wavy.truth().bar_axis_ned;
+    max_yaw = std::max(max_yaw, std::abs(std::atan2(ax.y(), ax.x())));
+    EXPECT_NEAR(std::abs(plain.truth().bar_axis_ned.x()), 1.0, 1e-9);
+  }
+  EXPECT_GT(max_dz, 0.01);
+  EXPECT_GT(max_dy, 0.005);
+  EXPECT_NEAR(max_yaw, 0.2, 0.01);
+}
+
 }  // namespace
 }  // namespace airdock::world

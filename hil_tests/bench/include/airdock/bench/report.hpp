@@ -28,6 +28,10 @@ struct RunOptions {
 
 struct CampaignStats {
   int n = 0, docked = 0;
+  // The judge's verdicts (judge.hpp): docked on the first attempt, the other classes, unsafe by
+  // cause (most frequent first).
+  int first_attempt = 0, safe_refusal = 0, safe_abort = 0, unsafe = 0, unresolved = 0;
+  std::vector<std::pair<std::string, int>> unsafe_causes;
   double rate = 0.0, lo95 = 0.0, hi95 = 0.0;
   std::vector<std::pair<std::string, int>> failures;  // cause -> count, most frequent first
   double pred_err_median_m = 0.0, pred_err_p90_m = 0.0, pred_err_max_m = 0.0;
@@ -50,6 +54,9 @@ CampaignStats campaign_stats(const std::vector<TrialResult>& rs);
 std::string write_outputs(const Campaign& c, const RunOptions& o,
                           const std::vector<TrialResult>& rs, const CampaignStats& st,
                           const std::string& out_dir, double wall_total_s);
+// "verdicts: docked N (first attempt F), safe refusal .., safe abort .., unsafe U, unresolved ..;
+// unsafe by cause: ..." (one line).
+std::string verdict_summary(const CampaignStats& st);
 // The human-readable table + statistics (also the body of report.md).
 std::string format_report(const Campaign& c, const RunOptions& o,
                           const std::vector<TrialResult>& rs, const CampaignStats& st);

@@ -22,6 +22,7 @@
 #include "airdock/camera/synthetic_camera.hpp"
 #include "airdock/core/docking_stack.hpp"
 #include "airdock/perception/calibration.hpp"
+#include "airdock/world/hx711.hpp"
 #include "airdock/world/sensors.hpp"
 #include "airdock/world/world.hpp"
 
@@ -56,12 +57,14 @@ StartPose place_follower(const Scenario& s, world::World& w);
 
 struct Sensors {
   Sensors(const Scenario& s, const world::Rng& root);
-  // After w.step(): samples every sensor at t = w.now_us(); returns the gauge's force (N).
+  // After w.step(): samples every sensor at t = w.now_us(); returns the gauge's force (N) as the
+  // HX711's digital filter delivers it (hx711.hpp: 80 Hz board, settles in 4 conversions).
   double sample(const Scenario& s, const world::World& w);
   world::Gnss leader_gnss, follower_gnss;
   world::Imu imu;
   world::StrainGauge gauge;
   world::CameraClock cam_clock;
+  world::Hx711Settling hx711;
 };
 
 Expected<camera::SyntheticCamera, camera::CameraError> make_camera(

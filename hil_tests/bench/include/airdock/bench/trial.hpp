@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "airdock/bench/judge.hpp"
 #include "airdock/bench/scenario.hpp"
 
 namespace airdock::bench {
@@ -32,8 +33,10 @@ struct TrialOptions {
   micros_t log_period_us = 20'000;  // 50 Hz
 };
 
+// The flight code's own account of the trial (kept as it was; the judge's Verdict is the one that
+// counts: `docked` here also needs the judge's docked).
 enum class Outcome : std::uint8_t {
-  kDocked = 0,   // captured, latch confirmed, load on the bar, disarmed
+  kDocked = 0,   // captured, latch confirmed, load on the bar, disarmed, still hanging
   kMissedHover,  // missed, go-around, hovering clear of the platform (retries exhausted)
   kAbort,        // the mission aborted (cause in abort_cause), safe hover
   kCrash,        // prop strike or ground contact
@@ -48,8 +51,16 @@ struct TrialResult {
   std::string cause;  // failure cause ("" when docked)
   std::string final_phase;
   int attempts = 0;
-  bool docked = false;
+  bool docked = false;    // the judge's verdict is docked
   bool captured = false;  // the world's capture (gate closed around the bar)
+  // The judge (judge.hpp): verdict class, first unsafe cause and when, and what it saw.
+  Verdict verdict = Verdict::kUnresolved;
+  UnsafeCause unsafe_cause = UnsafeCause::kNone;
+  double unsafe_t_s = -1.0;
+  std::string verdict_detail;
+  bool first_attempt = false;
+  double touchdown_max_mps = 0.0, ground_s = 0.0, hang_s = 0.0;
+  bool released = false, leg_strike = false, arm_strike = false, gate_closed_empty = false;
   // Paper Table 1.
   double leader_speed_mps = 0.0;            // measured mean bar speed over the approach
   double observation_s = 0.0;               // observe phase duration (first attempt)

@@ -16,6 +16,17 @@
 // seated position, positive = bar above the seat). Units SI. State: `captured` and which side of
 // the channel walls the bar is on (it enters through the opening from above; a bar that moves
 // sideways inside the channel meets a wall, one that comes down outside lands on a rim).
+//
+// Structure (assumed layout, docs/bench.md §Gate): the channel - floor, walls, rims - is one
+// printed part carried by the strain-gauge arm, so the gauge feels the vertical component of every
+// force the bar puts on it: a bar landing on a rim loads it like a bar on the floor (a false
+// contact is possible). The servo arm closes the channel by sweeping across its top at rim
+// height, from the -y wall to the +y wall; a bar caught in that plane mid-sweep is struck and
+// pushed (up to the servo's stall force) and is not captured. The bar is 0.5 m long and the
+// A-frame's legs rise from its ends (the renderer draws them so): a closed gate sliding along it
+// meets a leg (a frame strike, an end stop) unless the geometry has no legs (bar_end_legs false,
+// a bare bar), in which case it slides off the end and the capture is lost (`released`). Along
+// the bar the closed gate slides with Coulomb friction on the confining force.
 #pragma once
 
 #include <Eigen/Core>
@@ -36,6 +47,18 @@ struct GateGeometry {
   double floor_damping_nspm = 20.0;               // assumed (well damped contact)
   double capture_stiffness_npm = 4000.0;          // closed gate confines the bar; assumed
   double capture_damping_nspm = 40.0;
+  // Along the bar (captured): PLA on anodised aluminium, dry, mu ~0.3 (assumed; published PLA /
+  // aluminium pairs 0.25-0.4), regularised below creep_damping (N s/m) for the stiction.
+  double bar_friction_mu = 0.3;
+  double bar_creep_damping_nspm = 400.0;  // 1 N of along force creeps 2.5 mm/s; assumed
+  double gate_half_length_m = 0.02;       // the gate's channel is 40 mm long along the bar; assumed
+  bool bar_end_legs = true;               // the A-frame's legs rise from the bar's ends
+  double leg_stiffness_npm = 4000.0;      // as capture_stiffness; assumed
+  // Servo arm: sweeps the channel's top at the rim; 3 mm thick (assumed printed arm); the force
+  // it can push with: a 9 g class servo's 1.6 kg cm stall torque on a 60 mm arm ~ 2.6 N, taken
+  // as 5 N for a standard analog servo; assumed.
+  double arm_half_thickness_m = 0.0015;
+  double arm_stall_force_n = 5.0;
   double rotor_plane_z_b = -0.04;  // rotor plane above the CoM; assumed layout
   double rotor_radius_m = 0.35;    // arm 0.225 + 10-inch prop radius 0.127
   double rotor_half_thickness_m = 0.03;
@@ -66,6 +89,9 @@ struct ContactResult {
   bool prop_strike = false;
   bool captured = false;
   bool closed_empty = false;  // the gate finished closing without the bar inside
+  bool arm_strike = false;    // the servo arm met the bar during its sweep
+  bool leg_strike = false;    // the closed gate met an A-frame leg at the bar's end
+  bool released = false;      // this step the captured bar left the gate (slid off its end)
 };
 
 class GateContact {
@@ -82,6 +108,7 @@ class GateContact {
   GateGeometry g_;
   bool captured_ = false;
   bool inside_ = false;  // the bar went below the rims through the opening (not over a wall)
+  bool arm_blocked_ = false;  // the arm struck the bar during this close (no capture on it)
 };
 
 }  // namespace airdock::world

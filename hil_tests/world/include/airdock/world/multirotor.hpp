@@ -9,7 +9,11 @@
 // Forces: gravity, thrust along -z_B, rotor drag (linear in the body-horizontal air-relative
 // velocity), body drag (quadratic), an external force at a body point (the gate contact).
 // Frames: world NED, body FRD; R_W_B maps body vectors to world. Ground at d = 0 (NED z <= 0 is
-// above ground); touching it sets ground_contact. Units SI. Integration: semi-implicit Euler.
+// above ground); touching it sets ground_contact. The ground stops the vehicle within the step
+// (a plastic impact, no bounce): the velocity it had just before (touchdown_v_ned, any
+// direction) is kept for the judge, and the acceleration the IMU sees includes the ground's
+// reaction (the velocity change of the step, so a vehicle at rest on the ground reads +1 g up and
+// an impact reads its deceleration). Units SI. Integration: semi-implicit Euler.
 #pragma once
 
 #include <Eigen/Core>
@@ -50,16 +54,48 @@ struct MultirotorState {
   Eigen::Vector3d w_b{Eigen::Vector3d::Zero()};  // body rates
   double thrust_n = 0.0;                         // actual total thrust
   bool ground_contact = false;
+  // Velocity just before the ground stopped it, on the step contact began (zero otherwise and
+  // while it stays on the ground): the impact speed is its norm, in any direction.
+  Eigen::Vector3d touchdown_v_ned{Eigen::Vector3d::Zero()};
+  bool touchdown = false;  // this step began a ground contact
 };
 
-// The autopilot's own position hold (PX4 POSCTL / ArduPilot LOITER), flown before the pilot
-// hands over to offboard and whenever the companion sends no setpoints: PD on the autopilot's
-// own position estimate (here the truth plus its error, given by the caller), attitude and thrust
-// from the acceleration command. Gains: ~1 rad/s position bandwidth, well damped (PX4 MPC_XY_P
-// 0.95).
-AttitudeTarget autopilot_hold(const MultirotorParams& p, const Eigen::Vector3d& p_hold,
-                              double yaw_rad, const Eigen::Vector3d& p_est,
-                              const Eigen::Vector3d& v_est);
+// The autopilot's own position hold (PX4 POSCTL with sticks centred / ArduPilot LOITER), flown
+// before the pilot hands over to offboard and whenever the companion sends no setpoints. PX4's
+// cascade (PositionControl.cpp, v1.14): position P -> velocity setpoint (limited), velocity PI ->
+// acceleration setpoint, then thrust from the acceleration with the configured hover thrust
+// (MPC_THR_HOVER: the nominal one; the vehicle does not know a thrust-map error), so the
+// integral trims thrust errors (weak motors, battery sag) and steady wind. Gains are PX4's
+// defaults; the velocity D term (MPC_*_VEL_D_ACC, on a filtered acceleration) is left out.
+// Input: the autopilot's own position and velocity estimate (the truth plus its error, from the
+// caller). Stateful (the integral); reset() on a new hold point is not needed (PX4 keeps it).
+struct PositionHoldParams {
+  double xy_p = 0.95;          // MPC_XY_P
+  double z_p = 1.0;            // MPC_Z_P
+  double xy_vel_p = 1.8;       // MPC_XY_VEL_P_ACC
+  double xy_vel_i = 0.4;       // MPC_XY_VEL_I_ACC
+  double z_vel_p = 4.0;        // MPC_Z_VEL_P_ACC
+  double z_vel_i = 2.0;        // MPC_Z_VEL_I_ACC
+  double xy_vel_max = 3.0;     // hold: well below MPC_XY_VEL_MAX 12; assumed operator config
+  double z_vel_max_up = 3.0;   // MPC_Z_VEL_MAX_UP
+  double z_vel_max_dn = 1.0;   // MPC_Z_VEL_MAX_DN
+  double thr_min = 0.12;       // MPC_THR_MIN
+  double xy_int_max = 3.0;     // anti-windup bound on the horizontal integral, m/s^2; assumed
+};
+
+class PositionHold {
+ public:
+  PositionHold(const MultirotorParams& vehicle, const PositionHoldParams& p = {});
+  // One autopilot step of dt_s towards p_hold with heading yaw_rad.
+  AttitudeTarget update(double dt_s, const Eigen::Vector3d& p_hold, double yaw_rad,
+                        const Eigen::Vector3d& p_est, const Eigen::Vector3d& v_est);
+  [[nodiscard]] const Eigen::Vector3d& integral() const { return int_; }
+
+ private:
+  MultirotorParams v_;
+  PositionHoldParams p_;
+  Eigen::Vector3d int_{Eigen::Vector3d::Zero()};  // velocity integral, m/s^2 (NED)
+};
 
 class Multirotor {
  public:

@@ -5,6 +5,13 @@
 // sigma_u = sigma_v ~= 0.2 * W and sigma_w ~= 0.1 * W near the ground (h ~ 3 m), length scale
 // L_u ~= 23 m (h = 10 ft), so the correlation time is L_u / max(W, 1 m/s).
 // Optional discrete (1 - cos) gusts per MIL-F-8785C. Deterministic for a given Rng.
+// Two points: the follower's wind (velocity_ned) and the platform's (platform_ned). Turbulence is
+// not uniform in space: the platform's gust is the follower's decorrelated with their separation
+// r, rho = exp(-r / L) (the exponential spatial correlation of the von Karman / Dryden models at
+// separations below L; Etkin, "Dynamics of Atmospheric Flight", ch. 13), from an independent
+// second process of the same statistics: g_P = rho g_F + sqrt(1 - rho^2) g_2 (same variance). The
+// mean and the discrete gusts are common to both. The second process has its own Rng (given),
+// so the follower's wind is the same sequence as with one point.
 #pragma once
 
 #include <Eigen/Core>
@@ -33,10 +40,12 @@ struct WindParams {
 
 class Wind {
  public:
-  Wind(const WindParams& p, Rng rng);
-  // Advances the gust state by dt_s and returns the wind at the new time.
-  Eigen::Vector3d step(double dt_s);
+  Wind(const WindParams& p, Rng rng, Rng platform_rng);
+  // Advances the gust state by dt_s and returns the follower's wind at the new time; the
+  // platform, separation_m away, gets platform_ned().
+  Eigen::Vector3d step(double dt_s, double separation_m = 0.0);
   [[nodiscard]] Eigen::Vector3d velocity_ned() const { return current_; }
+  [[nodiscard]] Eigen::Vector3d platform_ned() const { return platform_; }
   [[nodiscard]] Eigen::Vector3d mean_ned() const { return mean_; }
 
  private:
@@ -45,6 +54,9 @@ class Wind {
   Eigen::Vector3d mean_;
   Eigen::Vector3d gust_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d current_;
+  Rng rng2_;
+  Eigen::Vector3d gust2_{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d platform_;
   double discrete_t_ = -1.0;  // time into the current discrete gust, < 0 when none
   double t_ = 0.0;
   bool scheduled_done_ = false;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // airdock::world::World: one trial's physical world stepped at a fixed rate (1 kHz by default):
-// wind -> contact forces (from the current poses) -> zipline leader and follower advanced with
-// those forces. Sensors are separate (sensors.hpp) and sample the truth the world exposes.
+// wind (at the follower and, decorrelated with their separation, at the platform) -> contact
+// forces (from the current poses) -> zipline leader and follower advanced with those forces. Sensors are separate (sensors.hpp) and sample the truth the world exposes.
 // Inputs per step: the autopilot's attitude target and the gate servo's closed fraction (from the
 // gate's servo model). Deterministic for a seed: wind and zipline phases draw from Rng streams.
 // Time: the world's clock starts at 0 and advances by dt each step (micros_t, exact).
@@ -29,13 +29,14 @@ struct WorldTruth {
   micros_t t_us = 0;
   LeaderTruth leader;
   MultirotorState follower;
-  Eigen::Vector3d wind_ned{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d wind_ned{Eigen::Vector3d::Zero()};           // at the follower
+  Eigen::Vector3d wind_platform_ned{Eigen::Vector3d::Zero()};  // at the platform
   ContactResult contact;
   Eigen::Vector3d gate_point_ned{Eigen::Vector3d::Zero()};
 };
 
 // Rng stream ids of the world's consumers (sensors use their own ids in the bench).
-enum class Stream : std::uint64_t { kWind = 1, kZipline = 2 };
+enum class Stream : std::uint64_t { kWind = 1, kZipline = 2, kPlatformWind = 3 };
 
 class World {
  public:

@@ -10,7 +10,11 @@
 // Dynamics (integrated): the pendulum's two swing angles (along the line, across it), driven by
 // gravity, the pivot's acceleration, aerodynamic drag of the platform in the wind and the external
 // (contact) force on the bar; and a vertical deflection of the string under load (a tensioned
-// string is a spring, k ~ 4T/L at mid-span). Small-angle-decoupled pendulum, valid below ~20 deg.
+// string is a spring, k ~ 4T/L at mid-span) that can only pull: pushed up by more than the
+// platform's weight the line goes slack and the trolley lifts off it (a slack line: a low tension,
+// scenario leader.line_tension_n, gives a soft line that goes slack under a firm push). Optional
+// string waves move the trolley, and the platform can yaw on its hanger (ZiplineParams).
+// Small-angle-decoupled pendulum, valid below ~20 deg.
 //
 // Frames: world NED. Platform frame P: x along the bar, y across it, z down (level when hanging).
 // Tag frame (AprilTag / OpenCV pose convention, as airdock_camera and airdock_perception use it):
@@ -52,6 +56,16 @@ struct ZiplineParams {
   double line_stiffness_npm = 350.0;   // k = 4T/L with T ~ 1.5 kN, L = 17 m; assumed tension
   double line_damping_ratio = 0.2;     // assumed
   double bar_yaw_rel_line_rad = 0.0;   // bar along the line: along-bar error is the generous one
+  // Opt-in line features (scenario keys; 0 = off, the defaults keep every scenario as it was):
+  // String waves: the line's first three transverse modes (shape sin(n pi s / L), frequencies
+  // n * wave_freq_hz, amplitudes wave_amp_m / n, random phases) move the trolley vertically and,
+  // scaled by wave_lateral_frac, sideways (wind-excited galloping of a light line).
+  double wave_amp_m = 0.0;
+  double wave_freq_hz = 1.2;        // first mode of 17 m of line at ~1.5 kN; assumed
+  double wave_lateral_frac = 0.5;   // assumed
+  // Platform yaw: the A-frame twisting on its hanger, a sinusoid of this amplitude and period.
+  double yaw_amp_rad = 0.0;
+  double yaw_period_s = 3.0;        // torsional pendulum of a 0.5 m frame; assumed
   Eigen::Vector3d marker_offset_p{0.0, 0.0, -0.2};  // DESIGN.md §1: tag 0.2 m from (above) the bar
   double air_density_kgpm3 = 1.225;                 // ISA sea level
 };
@@ -71,6 +85,8 @@ struct LeaderTruth {
   Eigen::Matrix3d R_W_Tag{Eigen::Matrix3d::Identity()};
   double swing_along_rad = 0.0;
   double swing_across_rad = 0.0;
+  double yaw_rad = 0.0;    // the platform's yaw on its hanger (opt-in)
+  bool line_slack = false;  // the line carries no load (pushed up beyond the platform's weight)
 };
 
 class Zipline {
@@ -96,7 +112,9 @@ class Zipline {
   double t_ = 0.0, s_ = 0.0, sdot_ = 0.0;
   double th_a_ = 0.0, thd_a_ = 0.0, th_c_ = 0.0, thd_c_ = 0.0;  // swing along / across
   double w_ = 0.0, wd_ = 0.0;                                   // string deflection (down)
-  double bob_phase_ = 0.0, ripple_phase_ = 0.0;
+  double bob_phase_ = 0.0, ripple_phase_ = 0.0, yaw_phase_ = 0.0;
+  double wave_phase_[2][3] = {{0, 0, 0}, {0, 0, 0}};  // [vertical, lateral][mode]
+  double yaw_ = 0.0, wave_v_ = 0.0, wave_l_ = 0.0;
   Eigen::Vector3d prev_pivot_vel_{Eigen::Vector3d::Zero()};
   LeaderTruth truth_;
 };
