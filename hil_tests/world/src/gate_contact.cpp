@@ -26,10 +26,15 @@ ContactResult GateContact::update(const ContactInput& in) {
 
   // Where the bar line crosses the gate's cross-section x_G = 0.
   Eigen::Vector3d f_bar_g = Eigen::Vector3d::Zero();  // force on the bar, in G
-  if (std::abs(b.x()) > 0.3) {                        // within ~72 deg of the channel axis
-    const double t = -d.x() / b.x();
+  // Within ~72 deg of the channel axis the bar crosses the gate's cross-section; a captured bar
+  // turned further (a hanging follower yawing about the bar) is still inside the closed gate:
+  // it is held at its point closest to the capture point (the channel walls would also stop the
+  // yaw; that torque is not modelled, so the follower may turn, but it cannot fall through).
+  const bool crossing = std::abs(b.x()) > 0.3;
+  if (crossing || captured_) {
+    const double t = crossing ? -d.x() / b.x() : -d.dot(b);
     const Eigen::Vector3d q = d + t * b;
-    r.crossing_valid = true;
+    r.crossing_valid = crossing;
     r.across_m = q.y();
     r.along_m = t;
     r.vertical_m = q.z() + half_w;  // 0 when the bar sits on the floor; < 0 above it (z down)
@@ -55,6 +60,11 @@ ContactResult GateContact::update(const ContactInput& in) {
       const double zlo = rim_top + half_w, zhi = -half_w;
       if (q.z() > zhi) f_bar_g.z() -= k * (q.z() - zhi) + c * vr.z();
       if (q.z() < zlo) f_bar_g.z() -= k * (q.z() - zlo) + c * vr.z();
+      // Turned beyond the crossing's range, the bar's closest point is also held within the
+      // channel's length (|x_G| <= its half length).
+      const double xl = g_.gate_half_length_m;
+      if (q.x() > xl) f_bar_g.x() -= k * (q.x() - xl) + c * vr.x();
+      if (q.x() < -xl) f_bar_g.x() -= k * (q.x() + xl) + c * vr.x();
       // Along the bar: Coulomb friction on the confining force, regularised (stiction creeps).
       const double normal = std::hypot(f_bar_g.y(), f_bar_g.z());
       const double v_along = b.dot(vr);  // bar relative to the gate, along the bar

@@ -176,6 +176,19 @@ TEST(GateContact, ServoArmStrikesABarMidSweep) {
   EXPECT_TRUE(closed.closed_empty);
 }
 
+// A hanging follower that turns about the bar beyond the crossing's range still hangs (before,
+// the constraint vanished past ~72 deg and it fell through a "captured" gate).
+TEST(GateContact, CapturedBarHoldsAtAnyYaw) {
+  GateGeometry g;
+  GateContact c = captured_at(g, 0.0);
+  ContactInput in = at(g, 0.0, 0.0, -g.channel_depth_m + g.bar_width_m - 0.004, 1.0);
+  in.bar_axis_ned = Eigen::Vector3d::UnitX();  // bar turned 90 deg to the channel
+  const ContactResult r = c.update(in);
+  EXPECT_TRUE(r.captured);
+  EXPECT_FALSE(r.crossing_valid);
+  EXPECT_GT(r.force_on_bar_ned.z(), 10.0);  // still carries the hanging load
+}
+
 // An opening arm lets the bar out once it no longer covers it.
 TEST(GateContact, OpeningTheGateReleasesTheBar) {
   GateGeometry g;

@@ -51,7 +51,8 @@ struct JudgeParams {
                                 // commanded (a touch-and-go is shorter); assumed
   double hang_check_s = 3.0;    // DESIGN.md §7.1 "a few seconds after disarm"; brief: 3 s
   double leader_rest_mps = 0.02;  // leader at rest (its end stop or stationary); assumed
-  double max_extra_s = 60.0;      // the docked check runs at most this far past duration_s
+  double max_extra_s = 300.0;  // the docked check runs at most this far past duration_s (an
+                               // 80 m line at 0.3 m/s needs ~230 s to its end stop)
   double clear_m = 0.5;           // safe abort/refusal: gate point this far from the bar
   double hover_mps = 0.5;         // "hovering": slower than this at the end
   double tether_s = 1.0;    // captured and pushing this long outside the docking phases; assumed
