@@ -106,6 +106,20 @@ TEST(Campaign, EveryShippedSetLoadsAndIsDeterministic) {
   auto env = load_campaign("envelope", kDir, {});
   ASSERT_TRUE(env.has_value());
   EXPECT_EQ(env->trials.size(), 96u);
+  // The envelope's wind blows from every direction (a `vary` per grid cell): each quadrant of
+  // the compass gets cells, and a second load draws the same directions.
+  int quadrant[4] = {0, 0, 0, 0};
+  auto env2 = load_campaign("envelope", kDir, {});
+  ASSERT_TRUE(env2.has_value());
+  for (std::size_t i = 0; i < env->trials.size(); ++i) {
+    const double deg = env->trials[i].world.wind.from_heading_rad * 180.0 / 3.141592653589793;
+    ASSERT_GE(deg, 0.0);
+    ASSERT_LT(deg, 360.0);
+    ++quadrant[static_cast<int>(deg / 90.0)];
+    EXPECT_EQ(env->trials[i].world.wind.from_heading_rad,
+              env2->trials[i].world.wind.from_heading_rad);
+  }
+  for (int q : quadrant) EXPECT_GE(q, 10);
   // --trials beyond a list cycles it with fresh seeds.
   CampaignOptions more;
   more.trials = 30;
