@@ -86,7 +86,7 @@ TEST(Campaign, PaperSetIsTheBriefsTrials) {
 }
 
 TEST(Campaign, EveryShippedSetLoadsAndIsDeterministic) {
-  for (const char* set : {"paper", "tests", "stress", "envelope"}) {
+  for (const char* set : {"paper", "tests", "stress", "envelope", "line"}) {
     auto c = load_campaign(set, kDir, {});
     ASSERT_TRUE(c.has_value()) << set << ": " << c.error().message;
     EXPECT_FALSE(c->trials.empty());
