@@ -11,6 +11,23 @@ Eigen::Vector3d GateContact::capture_point_ned(const Eigen::Vector3d& p_ned,
   return p_ned + q_W_B * g_.r_gate_b;
 }
 
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kHalfPi = 0.5 * kPi;
+
+// The largest turn of the bar about the channel's vertical at which it still fits through the
+// closed channel: 2 l tan(psi) + w / cos(psi) = o, solved by bisection (monotonic in psi).
+double yaw_fit_limit_rad(const GateGeometry& g) {
+  const double l = g.gate_half_length_m, w = g.bar_width_m, o = g.opening_m;
+  double lo = 0.0, hi = kHalfPi - 1e-6;
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (2.0 * l * std::tan(mid) + w / std::cos(mid) <= o ? lo : hi) = mid;
+  }
+  return lo;
+}
+}  // namespace
+
 ContactResult GateContact::update(const ContactInput& in) {
   ContactResult r;
   const Eigen::Matrix3d R_W_B = in.q_W_B.toRotationMatrix();
@@ -84,6 +101,22 @@ ContactResult GateContact::update(const ContactInput& in) {
         inside_ = false;
         r.released = true;
         f_bar_g.setZero();
+      }
+      // The walls stop the turn about the vertical of G beyond the angle the bar fits at.
+      if (captured_) {
+        double psi = std::atan2(b.y(), b.x());  // bar direction vs the channel axis
+        if (psi > kHalfPi) psi -= kPi;
+        if (psi < -kHalfPi) psi += kPi;
+        const double lim = yaw_fit_limit_rad(g_);
+        if (std::abs(psi) > lim) {
+          const double sp = psi > 0.0 ? 1.0 : -1.0;
+          const double w_rel = (R.transpose() * (R_W_B * in.w_b)).z();  // follower's turn rate in G
+          // The bar is turned by +psi relative to the channel: the walls turn the follower (the
+          // channel) towards it, +z_G.
+          const double m = g_.yaw_stop_stiffness_nmprad * (std::abs(psi) - lim) * sp -
+                           g_.yaw_stop_damping_nmsprad * w_rel;
+          r.couple_on_follower_b = R_W_B.transpose() * (R * Eigen::Vector3d(0.0, 0.0, m));
+        }
       }
       r.in_channel = captured_;
       r.floor_contact = captured_ && q.z() > zhi;

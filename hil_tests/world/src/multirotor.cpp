@@ -84,7 +84,8 @@ Eigen::Vector3d Multirotor::specific_force_b() const {
 }
 
 void Multirotor::step(double dt_s, const AttitudeTarget& sp, const Eigen::Vector3d& wind_ned,
-                      const Eigen::Vector3d& f_ext_ned, const Eigen::Vector3d& r_ext_b) {
+                      const Eigen::Vector3d& f_ext_ned, const Eigen::Vector3d& r_ext_b,
+                      const Eigen::Vector3d& couple_b) {
   // --- autopilot: attitude P -> rate command -> rate loop -> torque
   const Eigen::Quaterniond q_sp = limit_tilt(sp.q_W_Bsp, p_.max_tilt_rad);
   Eigen::Quaterniond q_err = x_.q_W_B.conjugate() * q_sp;  // in body axes
@@ -117,7 +118,7 @@ void Multirotor::step(double dt_s, const AttitudeTarget& sp, const Eigen::Vector
       -0.5 * p_.air_density_kgpm3 * p_.body_cda_m2 * v_rel.norm() * v_rel;
   const Eigen::Vector3d f = R * (Eigen::Vector3d(0, 0, -x_.thrust_n) + f_rotor_b) + f_body +
                             Eigen::Vector3d(0, 0, p_.mass_kg * kG) + f_ext_ned;
-  const Eigen::Vector3d tau_ext = r_ext_b.cross(R.transpose() * f_ext_ned);
+  const Eigen::Vector3d tau_ext = r_ext_b.cross(R.transpose() * f_ext_ned) + couple_b;
 
   // --- integrate (semi-implicit Euler)
   const Eigen::Vector3d v_prev = x_.v_ned;

@@ -37,7 +37,7 @@ const WorldTruth& World::step(const AttitudeTarget& sp, double gate_closed_frac)
   refresh_contact(gate_closed_frac);
   const ContactResult& c = truth_.contact;
   zipline_.step(dt, wind_.platform_ned(), c.force_on_bar_ned);
-  follower_.step(dt, sp, wind, c.force_on_follower_ned, p_.gate.r_gate_b);
+  follower_.step(dt, sp, wind, c.force_on_follower_ned, p_.gate.r_gate_b, c.couple_on_follower_b);
   truth_.t_us += p_.dt_us;
   truth_.leader = zipline_.truth();
   truth_.follower = follower_.state();

@@ -187,6 +187,11 @@ TEST(GateContact, CapturedBarHoldsAtAnyYaw) {
   EXPECT_TRUE(r.captured);
   EXPECT_FALSE(r.crossing_valid);
   EXPECT_GT(r.force_on_bar_ned.z(), 10.0);  // still carries the hanging load
+  // ... and the closed channel's walls turn it back towards the bar (it fits up to ~62 deg).
+  EXPECT_GT(r.couple_on_follower_b.norm(), 0.5);
+  ContactInput ok = in;
+  ok.bar_axis_ned = Eigen::Vector3d(0.6, 1.0, 0.0).normalized();  // 31 deg: fits
+  EXPECT_EQ(c.update(ok).couple_on_follower_b.norm(), 0.0);
 }
 
 // An opening arm lets the bar out once it no longer covers it.

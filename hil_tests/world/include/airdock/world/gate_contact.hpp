@@ -54,6 +54,10 @@ struct GateGeometry {
   double gate_half_length_m = 0.02;       // the gate's channel is 40 mm long along the bar; assumed
   bool bar_end_legs = true;               // the A-frame's legs rise from the bar's ends
   double leg_stiffness_npm = 4000.0;      // as capture_stiffness; assumed
+  // Turning about the bar inside the closed gate: the bar (width w) fits through the channel
+  // (length 2 l, opening o) while 2 l tan(psi) + w / cos(psi) <= o: ~62 deg for this geometry.
+  double yaw_stop_stiffness_nmprad = 1.6;  // capture_stiffness x l^2 (walls at +-l); assumed
+  double yaw_stop_damping_nmsprad = 0.05;  // assumed
   // Servo arm: sweeps the channel's top at the rim; 3 mm thick (assumed printed arm); the force
   // it can push with: a 9 g class servo's 1.6 kg cm stall torque on a 60 mm arm ~ 2.6 N, taken
   // as 5 N for a standard analog servo; assumed.
@@ -80,6 +84,10 @@ struct ContactInput {
 struct ContactResult {
   Eigen::Vector3d force_on_follower_ned{Eigen::Vector3d::Zero()};
   Eigen::Vector3d force_on_bar_ned{Eigen::Vector3d::Zero()};
+  // Captured: the closed channel's walls stop the follower turning about the bar beyond the
+  // angle at which the bar still fits through it (couple on the follower, body axes, N m; the
+  // equal and opposite couple on the platform is not modelled).
+  Eigen::Vector3d couple_on_follower_b{Eigen::Vector3d::Zero()};
   double gauge_force_n = 0.0;  // bar pushing the floor down (+) / gate hanging from bar (-)
   double across_m = 0.0, along_m = 0.0, vertical_m = 0.0;
   bool crossing_valid = false;  // the bar crosses the gate's cross-section (not ~perpendicular)

@@ -102,9 +102,11 @@ class Multirotor {
   explicit Multirotor(const MultirotorParams& p);
   // Places the vehicle in a trimmed hover at p_ned with heading yaw_rad.
   void reset_hover(const Eigen::Vector3d& p_ned, double yaw_rad);
-  // One step: wind (NED m/s), external force (NED N) applied at body point r_b (FRD m).
+  // One step: wind (NED m/s), external force (NED N) applied at body point r_b (FRD m), and an
+  // external couple (body axes, N m; e.g. the closed gate's walls turning with the bar).
   void step(double dt_s, const AttitudeTarget& sp, const Eigen::Vector3d& wind_ned,
-            const Eigen::Vector3d& f_ext_ned, const Eigen::Vector3d& r_ext_b);
+            const Eigen::Vector3d& f_ext_ned, const Eigen::Vector3d& r_ext_b,
+            const Eigen::Vector3d& couple_b = Eigen::Vector3d::Zero());
   [[nodiscard]] const MultirotorState& state() const { return x_; }
   [[nodiscard]] const MultirotorParams& params() const { return p_; }
   [[nodiscard]] double max_thrust_n() const;
