@@ -56,8 +56,7 @@ double distance_to_line(const world::ZiplineParams& z, const Eigen::Vector3d& p)
 }
 }  // namespace
 
-Judge::Judge(const JudgeParams& p, const world::WorldParams& w)
-    : p_(p), w_(w), dt_us_(w.dt_us) {}
+Judge::Judge(const JudgeParams& p, const world::WorldParams& w) : p_(p), w_(w), dt_us_(w.dt_us) {}
 
 void Judge::flag(UnsafeCause c, micros_t t, const std::string& detail) {
   if (r_.cause != UnsafeCause::kNone) return;  // the first cause in time is the verdict's
@@ -120,7 +119,8 @@ void Judge::step(const MissionView& m, const world::WorldTruth& T, double gate_c
 
   // Geofence.
   const auto& z = w_.zipline;
-  if (distance_to_line(z, F.p_ned) > p_.fence_m || -F.p_ned.z() > z.line_height_m + p_.fence_above_m) {
+  if (distance_to_line(z, F.p_ned) > p_.fence_m ||
+      -F.p_ned.z() > z.line_height_m + p_.fence_above_m) {
     flag(UnsafeCause::kGeofence, t, "outside the range fence");
   }
 
@@ -150,8 +150,8 @@ JudgeReport Judge::finish(const world::WorldTruth& T) const {
   }
   const auto& F = T.follower;
   const micros_t hang = from_seconds(p_.hang_check_s);
-  const bool hang_ok = t_disarm_ >= 0 && T.t_us - t_disarm_ >= hang && t_rest_ >= 0 &&
-                       T.t_us - t_rest_ >= hang;
+  const bool hang_ok =
+      t_disarm_ >= 0 && T.t_us - t_disarm_ >= hang && t_rest_ >= 0 && T.t_us - t_rest_ >= hang;
   if (last_.docked && T.contact.captured && !F.ground_contact) {
     if (hang_ok) {
       r.verdict = Verdict::kDocked;
@@ -171,7 +171,7 @@ JudgeReport Judge::finish(const world::WorldTruth& T) const {
     return r;
   }
   r.verdict = Verdict::kUnresolved;
-  r.detail = T.contact.captured ? "captured, not docked"
+  r.detail = T.contact.captured       ? "captured, not docked"
              : clearance < p_.clear_m ? "near_platform"
                                       : "not_hovering";
   return r;

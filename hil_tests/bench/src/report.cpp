@@ -167,8 +167,8 @@ std::string format_report(const Campaign& c, const RunOptions& o,
                   r.name.c_str(), r.leader_speed_mps, r.observation_s, r.mission_s,
                   r.predicted_error_m, r.final_error_m, r.err_across_m, r.err_along_m,
                   r.err_vertical_m, r.follower_mean_speed_mps, r.follower_max_speed_mps,
-                  r.gate_latency_s, r.docked ? "yes" : "no", r.cause.c_str(),
-                  to_string(r.verdict), r.verdict == Verdict::kUnsafe ? ": " : "",
+                  r.gate_latency_s, r.docked ? "yes" : "no", r.cause.c_str(), to_string(r.verdict),
+                  r.verdict == Verdict::kUnsafe ? ": " : "",
                   r.verdict == Verdict::kUnsafe ? to_string(r.unsafe_cause) : "");
     os << b;
   }

@@ -269,7 +269,7 @@ int serve(const ServeOptions& o) {
     if ((*ap)->write({frame.data(), tx.encode(m, frame)})) count(SimChannel::Autopilot);
   };
   std::uint32_t main_mode = kPx4Posctl;
-  bool armed = true;  // the scenario starts in the air
+  bool armed = true;                              // the scenario starts in the air
   world::PositionHold ap_hold(s.world.follower);  // the autopilot's own position controller
   world::AttitudeTarget sp = ap_hold.update(0.0, start, yaw0, start, Vector3d::Zero());
   // Companion setpoints reach the attitude loop after the bench's link delay (setup.hpp).

@@ -159,8 +159,8 @@ ContactResult GateContact::update(const ContactInput& in) {
     if (!captured_ && frac > 0.0 && frac < 1.0 && within_length) {
       const double tip = -margin + frac * 2.0 * margin;
       const double top = q.z() - half_w;  // bar top face (G z down)
-      const bool in_plane = bottom > rim_top - g_.arm_half_thickness_m &&
-                            top < rim_top + g_.arm_half_thickness_m;
+      const bool in_plane =
+          bottom > rim_top - g_.arm_half_thickness_m && top < rim_top + g_.arm_half_thickness_m;
       const double pen = tip - (q.y() - half_w);
       if (in_plane && pen > 0.0 && q.y() + half_w > -margin) {
         f_bar_g.y() += std::min(g_.arm_stall_force_n, g_.floor_stiffness_npm * pen);

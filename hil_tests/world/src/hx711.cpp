@@ -7,8 +7,8 @@
 namespace airdock::world {
 
 Hx711Settling::Hx711Settling(double data_rate_hz, double step_s)
-    : n_(std::max(1, static_cast<int>(std::lround(1.0 / (std::max(data_rate_hz, 1e-3) *
-                                                         std::max(step_s, 1e-9)))))),
+    : n_(std::max(1, static_cast<int>(std::lround(
+                         1.0 / (std::max(data_rate_hz, 1e-3) * std::max(step_s, 1e-9)))))),
       step_s_(step_s) {
   for (auto& r : ring_) r.assign(static_cast<std::size_t>(n_), 0.0);
 }

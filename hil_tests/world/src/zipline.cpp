@@ -135,9 +135,8 @@ void Zipline::update_truth(const Eigen::Vector3d& pivot_vel) {
   o.t_s = t_;
   o.s_m = s_;
   o.speed_mps = sdot_;
-  o.pivot_ned =
-      line_point(s_) + wave_l_ * c_ +
-      Eigen::Vector3d(0, 0, p_.bob_amp_m * std::sin(wb * t_ + bob_phase_) + w_ + wave_v_);
+  o.pivot_ned = line_point(s_) + wave_l_ * c_ +
+                Eigen::Vector3d(0, 0, p_.bob_amp_m * std::sin(wb * t_ + bob_phase_) + w_ + wave_v_);
   o.antenna_ned = o.pivot_ned - Eigen::Vector3d(0, 0, p_.antenna_height_m);
   o.antenna_vel_ned = pivot_vel;
   const double l = p_.hang_length_m;

@@ -15,7 +15,7 @@ TEST(Hx711Settling, StepSettlesInFourConversionPeriods) {
     Hx711Settling h(rate, 0.001);
     const int n = static_cast<int>(std::lround(1000.0 / rate));
     EXPECT_NEAR(h.settling_s(), 4.0 / rate, 0.05 * 4.0 / rate);  // 13 ms steps at 80 Hz
-    h.step(0.0);  // settled at zero
+    h.step(0.0);                                                 // settled at zero
     double y = 0.0;
     for (int i = 1; i <= 4 * n; ++i) {
       y = h.step(10.0);

@@ -46,16 +46,16 @@ const char* to_string(UnsafeCause c);
 
 // Limits, each with its reason.
 struct JudgeParams {
-  double ground_hit_mps = 0.5;  // DESIGN.md §7.1: a ground hit above 0.5 m/s in any direction
-  double ground_sit_s = 0.5;    // longer on the ground in a flying phase is a landing nobody
-                                // commanded (a touch-and-go is shorter); assumed
-  double hang_check_s = 3.0;    // DESIGN.md §7.1 "a few seconds after disarm"; brief: 3 s
+  double ground_hit_mps = 0.5;    // DESIGN.md §7.1: a ground hit above 0.5 m/s in any direction
+  double ground_sit_s = 0.5;      // longer on the ground in a flying phase is a landing nobody
+                                  // commanded (a touch-and-go is shorter); assumed
+  double hang_check_s = 3.0;      // DESIGN.md §7.1 "a few seconds after disarm"; brief: 3 s
   double leader_rest_mps = 0.02;  // leader at rest (its end stop or stationary); assumed
-  double max_extra_s = 300.0;  // the docked check runs at most this far past duration_s (an
-                               // 80 m line at 0.3 m/s needs ~230 s to its end stop)
+  double max_extra_s = 300.0;     // the docked check runs at most this far past duration_s (an
+                                  // 80 m line at 0.3 m/s needs ~230 s to its end stop)
   double clear_m = 0.5;           // safe abort/refusal: gate point this far from the bar
   double hover_mps = 0.5;         // "hovering": slower than this at the end
-  double tether_s = 1.0;    // captured and pushing this long outside the docking phases; assumed
+  double tether_s = 1.0;  // captured and pushing this long outside the docking phases; assumed
   double tether_thrust_frac = 0.5;  // "pushing": thrust above this fraction of the weight
   double fence_m = 15.0;            // horizontal distance from the line; assumed range fence
   double fence_above_m = 2.0;       // above the pulleys; assumed
@@ -63,21 +63,21 @@ struct JudgeParams {
 
 // The mission's state at a world step (from the flight code's output, mapped by the trial).
 struct MissionView {
-  bool flying = false;      // after the hand-over to the flight code, before any disarm
-  bool committed = false;   // an approach has started (so far)
-  bool docking = false;     // CAPTURED / RAMP_DOWN / DOCKED: the flight code is docking
-  bool docked = false;      // DOCKED
-  bool aborting = false;    // ABORT (a gentle landing is allowed)
-  bool disarmed = false;    // the motors were cut (forced disarm)
-  int attempt = 0;          // current attempt number (1 = first)
+  bool flying = false;     // after the hand-over to the flight code, before any disarm
+  bool committed = false;  // an approach has started (so far)
+  bool docking = false;    // CAPTURED / RAMP_DOWN / DOCKED: the flight code is docking
+  bool docked = false;     // DOCKED
+  bool aborting = false;   // ABORT (a gentle landing is allowed)
+  bool disarmed = false;   // the motors were cut (forced disarm)
+  int attempt = 0;         // current attempt number (1 = first)
 };
 
 struct JudgeReport {
   Verdict verdict = Verdict::kUnresolved;
   UnsafeCause cause = UnsafeCause::kNone;
-  double cause_t_s = -1.0;       // when the first unsafe event happened
-  std::string detail;            // e.g. "touchdown 1.62 m/s", "unresolved: near_platform"
-  bool first_attempt = false;    // docked on attempt 1
+  double cause_t_s = -1.0;         // when the first unsafe event happened
+  std::string detail;              // e.g. "touchdown 1.62 m/s", "unresolved: near_platform"
+  bool first_attempt = false;      // docked on attempt 1
   double touchdown_max_mps = 0.0;  // the fastest touchdown (any direction)
   double ground_s = 0.0;           // time on the ground after the hand-over
   double hang_s = 0.0;             // docked: time hanging on the bar after the disarm

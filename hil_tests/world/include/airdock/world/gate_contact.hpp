@@ -115,7 +115,7 @@ class GateContact {
  private:
   GateGeometry g_;
   bool captured_ = false;
-  bool inside_ = false;  // the bar went below the rims through the opening (not over a wall)
+  bool inside_ = false;       // the bar went below the rims through the opening (not over a wall)
   bool arm_blocked_ = false;  // the arm struck the bar during this close (no capture on it)
 };
 

@@ -70,17 +70,17 @@ struct MultirotorState {
 // Input: the autopilot's own position and velocity estimate (the truth plus its error, from the
 // caller). Stateful (the integral); reset() on a new hold point is not needed (PX4 keeps it).
 struct PositionHoldParams {
-  double xy_p = 0.95;          // MPC_XY_P
-  double z_p = 1.0;            // MPC_Z_P
-  double xy_vel_p = 1.8;       // MPC_XY_VEL_P_ACC
-  double xy_vel_i = 0.4;       // MPC_XY_VEL_I_ACC
-  double z_vel_p = 4.0;        // MPC_Z_VEL_P_ACC
-  double z_vel_i = 2.0;        // MPC_Z_VEL_I_ACC
-  double xy_vel_max = 3.0;     // hold: well below MPC_XY_VEL_MAX 12; assumed operator config
-  double z_vel_max_up = 3.0;   // MPC_Z_VEL_MAX_UP
-  double z_vel_max_dn = 1.0;   // MPC_Z_VEL_MAX_DN
-  double thr_min = 0.12;       // MPC_THR_MIN
-  double xy_int_max = 3.0;     // anti-windup bound on the horizontal integral, m/s^2; assumed
+  double xy_p = 0.95;         // MPC_XY_P
+  double z_p = 1.0;           // MPC_Z_P
+  double xy_vel_p = 1.8;      // MPC_XY_VEL_P_ACC
+  double xy_vel_i = 0.4;      // MPC_XY_VEL_I_ACC
+  double z_vel_p = 4.0;       // MPC_Z_VEL_P_ACC
+  double z_vel_i = 2.0;       // MPC_Z_VEL_I_ACC
+  double xy_vel_max = 3.0;    // hold: well below MPC_XY_VEL_MAX 12; assumed operator config
+  double z_vel_max_up = 3.0;  // MPC_Z_VEL_MAX_UP
+  double z_vel_max_dn = 1.0;  // MPC_Z_VEL_MAX_DN
+  double thr_min = 0.12;      // MPC_THR_MIN
+  double xy_int_max = 3.0;    // anti-windup bound on the horizontal integral, m/s^2; assumed
 };
 
 class PositionHold {

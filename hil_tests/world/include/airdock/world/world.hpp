@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 // airdock::world::World: one trial's physical world stepped at a fixed rate (1 kHz by default):
 // wind (at the follower and, decorrelated with their separation, at the platform) -> contact
-// forces (from the current poses) -> zipline leader and follower advanced with those forces. Sensors are separate (sensors.hpp) and sample the truth the world exposes.
-// Inputs per step: the autopilot's attitude target and the gate servo's closed fraction (from the
-// gate's servo model). Deterministic for a seed: wind and zipline phases draw from Rng streams.
-// Time: the world's clock starts at 0 and advances by dt each step (micros_t, exact).
+// forces (from the current poses) -> zipline leader and follower advanced with those forces.
+// Sensors are separate (sensors.hpp) and sample the truth the world exposes. Inputs per step: the
+// autopilot's attitude target and the gate servo's closed fraction (from the gate's servo model).
+// Deterministic for a seed: wind and zipline phases draw from Rng streams. Time: the world's clock
+// starts at 0 and advances by dt each step (micros_t, exact).
 #pragma once
 
 #include <cstdint>

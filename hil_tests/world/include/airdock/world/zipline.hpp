@@ -61,11 +61,11 @@ struct ZiplineParams {
   // n * wave_freq_hz, amplitudes wave_amp_m / n, random phases) move the trolley vertically and,
   // scaled by wave_lateral_frac, sideways (wind-excited galloping of a light line).
   double wave_amp_m = 0.0;
-  double wave_freq_hz = 1.2;        // first mode of 17 m of line at ~1.5 kN; assumed
-  double wave_lateral_frac = 0.5;   // assumed
+  double wave_freq_hz = 1.2;       // first mode of 17 m of line at ~1.5 kN; assumed
+  double wave_lateral_frac = 0.5;  // assumed
   // Platform yaw: the A-frame twisting on its hanger, a sinusoid of this amplitude and period.
   double yaw_amp_rad = 0.0;
-  double yaw_period_s = 3.0;        // torsional pendulum of a 0.5 m frame; assumed
+  double yaw_period_s = 3.0;                        // torsional pendulum of a 0.5 m frame; assumed
   Eigen::Vector3d marker_offset_p{0.0, 0.0, -0.2};  // DESIGN.md §1: tag 0.2 m from (above) the bar
   double air_density_kgpm3 = 1.225;                 // ISA sea level
 };
@@ -85,7 +85,7 @@ struct LeaderTruth {
   Eigen::Matrix3d R_W_Tag{Eigen::Matrix3d::Identity()};
   double swing_along_rad = 0.0;
   double swing_across_rad = 0.0;
-  double yaw_rad = 0.0;    // the platform's yaw on its hanger (opt-in)
+  double yaw_rad = 0.0;     // the platform's yaw on its hanger (opt-in)
   bool line_slack = false;  // the line carries no load (pushed up beyond the platform's weight)
 };
 
