@@ -12,11 +12,12 @@
 // SET: paper | montecarlo | envelope | stress | tests, or a campaign / scenario file.
 // serve: the SIL server (serve.hpp, docs/sil.md): the scenario's simulated vehicle behind
 // MAVLink/UBX/tag/CAN sockets for dock_onboard; its exit status is serve()'s.
-// The last line printed is the verdict: "docked N/M ...". Exit status 0 when the run completed
-// (whatever the verdict), 2 on bad input (scenario errors are printed with file, key and line)
-// and on any command-line usage error (not CLI11's own exit codes); 0 for --help; 1 when a
-// shard could not write its records, 3 when merge finds shards missing, failed or unfinished
-// (listed on stderr).
+// The last line printed is the verdict: "docked N/M ..., unsafe U, first attempt F/M, ...". Exit
+// status 0 when the run completed (whatever the verdict), 1 when a --min-docked / --max-unsafe
+// floor was missed (a FLOOR line follows the verdict) or a shard could not write its records, 2
+// on bad input (scenario errors are printed with file, key and line) and on any command-line
+// usage error (not CLI11's own exit codes); 0 for --help; 3 when merge finds shards missing,
+// failed or unfinished (listed on stderr).
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -46,18 +47,41 @@ namespace {
 
 using namespace airdock::bench;
 
+// A campaign's floors (ctest): fewer docked, or more unsafe, than these fail the run (exit 1).
+struct Floors {
+  int min_docked = -1;  // < 0: none
+  int max_unsafe = -1;  // < 0: none
+};
+
+// The verdict classes, then the verdict line (the last line, docked N/M first).
 void print_verdict(const CampaignStats& st) {
+  std::printf("%s\n", verdict_summary(st).c_str());
   std::printf(
-      "docked %d/%d (%.1f %%, 95 %% CI %.1f-%.1f %%), prediction error median %.3f m, "
-      "tracking p80 %.3f m / %.3f m/s\n",
-      st.docked, st.n, 100.0 * st.rate, 100.0 * st.lo95, 100.0 * st.hi95, st.pred_err_median_m,
-      st.track_p80_m, st.track_v_p80_mps);
+      "docked %d/%d (%.1f %%, 95 %% CI %.1f-%.1f %%), unsafe %d, first attempt %d/%d, prediction "
+      "error median %.3f m, tracking p80 %.3f m / %.3f m/s\n",
+      st.docked, st.n, 100.0 * st.rate, 100.0 * st.lo95, 100.0 * st.hi95, st.unsafe,
+      st.first_attempt, st.n, st.pred_err_median_m, st.track_p80_m, st.track_v_p80_mps);
+}
+
+// After the verdict: a FLOOR line per missed floor; 1 when one was missed.
+int check_floors(const CampaignStats& st, const Floors& floors) {
+  int rc = 0;
+  if (floors.min_docked >= 0 && st.docked < floors.min_docked) {
+    std::printf("FLOOR: docked %d < %d\n", st.docked, floors.min_docked);
+    rc = 1;
+  }
+  if (floors.max_unsafe >= 0 && st.unsafe > floors.max_unsafe) {
+    std::printf("FLOOR: unsafe %d > %d\n", st.unsafe, floors.max_unsafe);
+    rc = 1;
+  }
+  return rc;
 }
 
 // The outputs of a whole campaign from its trials' results, in trial order: one code path for an
 // unsharded run and for a merge of shards, so both write the same bytes (timing.txt aside).
 int emit(const Campaign& c, const RunOptions& ro, const std::vector<TrialResult>& rs,
-         const std::string& out, bool plots, const std::string& timing) {
+         const std::string& out, bool plots, const std::string& timing,
+         const Floors& floors = {}) {
   const CampaignStats st = campaign_stats(rs);
   std::string err = write_outputs(c, ro, rs, st, out);
   if (err.empty()) err = write_timing(out, timing);
@@ -79,14 +103,15 @@ int emit(const Campaign& c, const RunOptions& ro, const std::vector<TrialResult>
             << (plotted ? ", " + out + "/fig*.png" : "") << "\n";
   std::cout << timing;
   print_verdict(st);
-  return 0;
+  return check_floors(st, floors);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-int execute(const Campaign& c, const RunOptions& ro, const std::string& out, bool plots) {
+int execute(const Campaign& c, const RunOptions& ro, const std::string& out, bool plots,
+            const Floors& floors) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<TrialResult> rs = run_campaign(c, ro);
   const double wall = seconds_since(t0);
@@ -95,7 +120,7 @@ int execute(const Campaign& c, const RunOptions& ro, const std::string& out, boo
   std::snprintf(b, sizeof b,
                 "simulated %.0f s in %.1f s wall (%.1fx real time; %.1fx per CPU core)\n", st.sim_s,
                 wall, wall > 0 ? st.sim_s / wall : 0.0, st.cpu_s > 0 ? st.sim_s / st.cpu_s : 0.0);
-  return emit(c, ro, rs, out, plots, b);
+  return emit(c, ro, rs, out, plots, b, floors);
 }
 
 // dock_bench campaign ... --shard K/N: the shard's records into out (docs/scale.md).
@@ -229,6 +254,11 @@ int main(int argc, char** argv) {
   camp->add_option("--shard", shard,
                    "K/N: run only shard K of N (trials i with i % N == K-1) into --out as "
                    "records for `dock_bench merge` (docs/scale.md)");
+  Floors floors;
+  camp->add_option("--min-docked", floors.min_docked,
+                   "exit 1 when fewer trials than this dock (a floor for ctest)");
+  camp->add_option("--max-unsafe", floors.max_unsafe,
+                   "exit 1 when more trials than this are unsafe (a floor for ctest)");
   add_common(camp);
   std::vector<std::string> shard_dirs;
   auto* merge = app.add_subcommand("merge", "merge shard directories into the campaign's outputs");
@@ -335,5 +365,5 @@ int main(int argc, char** argv) {
     src.seed = seed;
     return execute_shard(*c, src, ro, *spec, out);
   }
-  return execute(*c, ro, out, !no_plots);
+  return execute(*c, ro, out, !no_plots, floors);
 }

@@ -11,6 +11,23 @@ Eigen::Vector3d GateContact::capture_point_ned(const Eigen::Vector3d& p_ned,
   return p_ned + q_W_B * g_.r_gate_b;
 }
 
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kHalfPi = 0.5 * kPi;
+
+// The largest turn of the bar about the channel's vertical at which it still fits through the
+// closed channel: 2 l tan(psi) + w / cos(psi) = o, solved by bisection (monotonic in psi).
+double yaw_fit_limit_rad(const GateGeometry& g) {
+  const double l = g.gate_half_length_m, w = g.bar_width_m, o = g.opening_m;
+  double lo = 0.0, hi = kHalfPi - 1e-6;
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (2.0 * l * std::tan(mid) + w / std::cos(mid) <= o ? lo : hi) = mid;
+  }
+  return lo;
+}
+}  // namespace
+
 ContactResult GateContact::update(const ContactInput& in) {
   ContactResult r;
   const Eigen::Matrix3d R_W_B = in.q_W_B.toRotationMatrix();
@@ -26,10 +43,15 @@ ContactResult GateContact::update(const ContactInput& in) {
 
   // Where the bar line crosses the gate's cross-section x_G = 0.
   Eigen::Vector3d f_bar_g = Eigen::Vector3d::Zero();  // force on the bar, in G
-  if (std::abs(b.x()) > 0.3) {                        // within ~72 deg of the channel axis
-    const double t = -d.x() / b.x();
+  // Within ~72 deg of the channel axis the bar crosses the gate's cross-section; a captured bar
+  // turned further (a hanging follower yawing about the bar) is still inside the closed gate:
+  // it is held at its point closest to the capture point (the channel walls would also stop the
+  // yaw; that torque is not modelled, so the follower may turn, but it cannot fall through).
+  const bool crossing = std::abs(b.x()) > 0.3;
+  if (crossing || captured_) {
+    const double t = crossing ? -d.x() / b.x() : -d.dot(b);
     const Eigen::Vector3d q = d + t * b;
-    r.crossing_valid = true;
+    r.crossing_valid = crossing;
     r.across_m = q.y();
     r.along_m = t;
     r.vertical_m = q.z() + half_w;  // 0 when the bar sits on the floor; < 0 above it (z down)
@@ -40,6 +62,13 @@ ContactResult GateContact::update(const ContactInput& in) {
     const double rim_top = -g_.channel_depth_m;
     r.in_channel = within_length && within_across && bottom > rim_top && (inside_ || captured_);
 
+    // An opening arm lets a captured bar out once the bar is no longer under it.
+    if (captured_ && in.gate_closed_frac < 1.0 &&
+        q.y() - half_w > -margin + in.gate_closed_frac * 2.0 * margin) {
+      captured_ = false;
+      inside_ = true;  // it leaves through the opening, from inside
+      r.released = true;
+    }
     if (captured_) {
       // Closed gate: the bar is confined to |y| <= margin, z in [rim_top + half_w, -half_w].
       const double k = g_.capture_stiffness_npm, c = g_.capture_damping_nspm;
@@ -48,10 +77,49 @@ ContactResult GateContact::update(const ContactInput& in) {
       const double zlo = rim_top + half_w, zhi = -half_w;
       if (q.z() > zhi) f_bar_g.z() -= k * (q.z() - zhi) + c * vr.z();
       if (q.z() < zlo) f_bar_g.z() -= k * (q.z() - zlo) + c * vr.z();
-      // Along the bar the closed gate slides with friction-like damping only.
-      f_bar_g -= 2.0 * (b.dot(vr)) * b;
-      r.in_channel = true;
-      r.floor_contact = q.z() > zhi;
+      // Turned beyond the crossing's range, the bar's closest point is also held within the
+      // channel's length (|x_G| <= its half length).
+      const double xl = g_.gate_half_length_m;
+      if (q.x() > xl) f_bar_g.x() -= k * (q.x() - xl) + c * vr.x();
+      if (q.x() < -xl) f_bar_g.x() -= k * (q.x() + xl) + c * vr.x();
+      // Along the bar: Coulomb friction on the confining force, regularised (stiction creeps).
+      const double normal = std::hypot(f_bar_g.y(), f_bar_g.z());
+      const double v_along = b.dot(vr);  // bar relative to the gate, along the bar
+      const double f_fric = std::clamp(-g_.bar_creep_damping_nspm * v_along,
+                                       -g_.bar_friction_mu * normal, g_.bar_friction_mu * normal);
+      f_bar_g += f_fric * b;
+      // The bar's ends: a leg (end stop) or nothing (the gate slides off).
+      const double end = 0.5 * g_.bar_length_m - g_.gate_half_length_m;
+      if (g_.bar_end_legs && std::abs(t) > end) {
+        const double st = t > 0.0 ? 1.0 : -1.0;  // the gate is on the +b or -b side
+        // The gate at +t pushes the leg (and the bar) towards +b; the bar pushes back.
+        const double pen = std::abs(t) - end;
+        f_bar_g += std::max(0.0, g_.leg_stiffness_npm * pen - c * st * v_along) * st * b;
+        r.leg_strike = true;
+      } else if (!g_.bar_end_legs && std::abs(t) > 0.5 * g_.bar_length_m + g_.gate_half_length_m) {
+        captured_ = false;
+        inside_ = false;
+        r.released = true;
+        f_bar_g.setZero();
+      }
+      // The walls stop the turn about the vertical of G beyond the angle the bar fits at.
+      if (captured_) {
+        double psi = std::atan2(b.y(), b.x());  // bar direction vs the channel axis
+        if (psi > kHalfPi) psi -= kPi;
+        if (psi < -kHalfPi) psi += kPi;
+        const double lim = yaw_fit_limit_rad(g_);
+        if (std::abs(psi) > lim) {
+          const double sp = psi > 0.0 ? 1.0 : -1.0;
+          const double w_rel = (R.transpose() * (R_W_B * in.w_b)).z();  // follower's turn rate in G
+          // The bar is turned by +psi relative to the channel: the walls turn the follower (the
+          // channel) towards it, +z_G.
+          const double m = g_.yaw_stop_stiffness_nmprad * (std::abs(psi) - lim) * sp -
+                           g_.yaw_stop_damping_nmsprad * w_rel;
+          r.couple_on_follower_b = R_W_B.transpose() * (R * Eigen::Vector3d(0.0, 0.0, m));
+        }
+      }
+      r.in_channel = captured_;
+      r.floor_contact = captured_ && q.z() > zhi;
     } else if (within_length) {
       // The bar enters the channel only through its opening, from above: which side of the walls
       // it is on is decided while it is above the rims and kept while it is below them.
@@ -85,8 +153,27 @@ ContactResult GateContact::update(const ContactInput& in) {
       r.in_channel = below_rim && inside_ && within_across;
     }
 
-    if (!captured_ && in.gate_closed_frac >= 1.0) {
-      if (r.in_channel) {
+    // The servo arm sweeping the channel's top (rim plane) from the -y wall: it strikes a bar
+    // that straddles that plane within its reach, pushing it towards +y (at most its stall force).
+    const double frac = in.gate_closed_frac;
+    if (!captured_ && frac > 0.0 && frac < 1.0 && within_length) {
+      const double tip = -margin + frac * 2.0 * margin;
+      const double top = q.z() - half_w;  // bar top face (G z down)
+      const bool in_plane =
+          bottom > rim_top - g_.arm_half_thickness_m && top < rim_top + g_.arm_half_thickness_m;
+      const double pen = tip - (q.y() - half_w);
+      if (in_plane && pen > 0.0 && q.y() + half_w > -margin) {
+        f_bar_g.y() += std::min(g_.arm_stall_force_n, g_.floor_stiffness_npm * pen);
+        r.arm_strike = true;
+        arm_blocked_ = true;
+      }
+    }
+    if (frac <= 0.0) arm_blocked_ = false;  // a new close starts from open
+    if (!captured_ && frac >= 1.0 && !r.released) {
+      // The arm closed over the bar only if the whole bar was below its plane and it did not
+      // strike the bar on the way (then it rests on the bar or closed beside it).
+      const bool below_arm = q.z() - half_w > rim_top + g_.arm_half_thickness_m;
+      if (r.in_channel && below_arm && !arm_blocked_) {
         captured_ = true;
       } else {
         r.closed_empty = true;
@@ -94,9 +181,9 @@ ContactResult GateContact::update(const ContactInput& in) {
     }
   }
   r.captured = captured_;
-  // Strain gauge: the vertical force between bar and the gauge arm (floor or closed gate; the
-  // bar pushing down is positive). A rim strike loads the frame, not the gauge arm.
-  r.gauge_force_n = r.rim_strike ? 0.0 : -f_bar_g.z();
+  // Strain gauge: the vertical force between the bar and the channel part on the gauge arm
+  // (floor, rims or closed gate; the bar pushing down is positive). A rim strike loads it too.
+  r.gauge_force_n = -f_bar_g.z();
 
   // Prop strike: any point of the bar inside the rotor disc (not possible while captured, the
   // channel holds it above the props).

@@ -33,6 +33,10 @@ struct RunOptions {
 
 struct CampaignStats {
   int n = 0, docked = 0;
+  // The judge's verdicts (judge.hpp): docked on the first attempt, the other classes, unsafe by
+  // cause (most frequent first).
+  int first_attempt = 0, safe_refusal = 0, safe_abort = 0, unsafe = 0, unresolved = 0;
+  std::vector<std::pair<std::string, int>> unsafe_causes;
   double rate = 0.0, lo95 = 0.0, hi95 = 0.0;
   std::vector<std::pair<std::string, int>> failures;  // cause -> count, most frequent first
   double pred_err_median_m = 0.0, pred_err_p90_m = 0.0, pred_err_max_m = 0.0;
@@ -58,6 +62,9 @@ std::string write_outputs(const Campaign& c, const RunOptions& o,
                           const std::string& out_dir);
 // <out>/timing.txt: how long it took (simulated s, wall s, speed per core); differs per run.
 std::string write_timing(const std::string& out_dir, const std::string& text);
+// "verdicts: docked N (first attempt F), safe refusal .., safe abort .., unsafe U, unresolved ..;
+// unsafe by cause: ..." (one line).
+std::string verdict_summary(const CampaignStats& st);
 // The human-readable table + statistics (also the body of report.md).
 std::string format_report(const Campaign& c, const RunOptions& o,
                           const std::vector<TrialResult>& rs, const CampaignStats& st);
