@@ -23,14 +23,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kRecordMagic = "airdock-trial-record 1";
+constexpr const char* kRecordMagic = "airdock-trial-record 2";  // 2: the judge's verdict fields
 constexpr const char* kManifestMagic = "airdock-shard 1";
 constexpr const char* kManifest = "shard.txt";
 
 // A record must carry every field of TrialResult, or a merged campaign silently loses it. Adding
 // a field to TrialResult changes its size: add it to for_each_field() below, then update this.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(TrialResult) == 456,
+static_assert(sizeof(TrialResult) == 536,
               "TrialResult changed: add the new field to for_each_field() in shard.cpp");
 #endif
 
@@ -45,6 +45,18 @@ void for_each_field(R& r, F&& f) {
   f("attempts", r.attempts);
   f("docked", r.docked);
   f("captured", r.captured);
+  f("verdict", r.verdict);
+  f("unsafe_cause", r.unsafe_cause);
+  f("unsafe_t_s", r.unsafe_t_s);
+  f("verdict_detail", r.verdict_detail);
+  f("first_attempt", r.first_attempt);
+  f("touchdown_max_mps", r.touchdown_max_mps);
+  f("ground_s", r.ground_s);
+  f("hang_s", r.hang_s);
+  f("released", r.released);
+  f("leg_strike", r.leg_strike);
+  f("arm_strike", r.arm_strike);
+  f("gate_closed_empty", r.gate_closed_empty);
   f("leader_speed_mps", r.leader_speed_mps);
   f("observation_s", r.observation_s);
   f("mission_s", r.mission_s);
