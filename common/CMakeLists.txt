@@ -41,6 +41,18 @@ if(AIRDOCK_TESTS)
              COMMAND ${AIRDOCK_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/doc_decoder.py
                      ${CMAKE_CURRENT_SOURCE_DIR}/golden/gatecan_vectors.txt)
     set_tests_properties(common_protocol_doc_decoder PROPERTIES LABELS common)
+    # The DBC read by an independent npm DBC parser (candied, pinned by interop/package-lock.json;
+    # ./dock runs `npm ci` there): decodes equal ours on the golden vectors.
+    find_program(AIRDOCK_NODE node)
+    if(AIRDOCK_NODE)
+      add_test(NAME common_interop_dbc
+               COMMAND ${AIRDOCK_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/interop/dbc_interop.js
+                       ${CMAKE_CURRENT_SOURCE_DIR}/gatecan.dbc
+                       ${CMAKE_CURRENT_SOURCE_DIR}/golden/gatecan_vectors.txt)
+      set_tests_properties(common_interop_dbc PROPERTIES LABELS interop TIMEOUT 60)
+    else()
+      message(WARNING "node not found: the DBC interop test is not registered (install nodejs)")
+    endif()
   endif()
 endif()
 

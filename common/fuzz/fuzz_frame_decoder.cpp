@@ -17,8 +17,8 @@ namespace gc = airdock::gatecan;
 namespace {
 
 template <typename M>
-void roundtrip(const gc::CanFrame& f) {
-  auto m = gc::decode<M>(f);
+void roundtrip(const gc::CanFrame& f, gc::Freshness fresh) {
+  auto m = gc::decode<M>(f, fresh);
   if (!m) return;
   const gc::CanFrame g = gc::encode(*m, gc::frame_counter(f));
   if (g.id != f.id || g.dlc != f.dlc || std::memcmp(g.data, f.data, f.dlc) != 0) std::abort();
@@ -35,21 +35,25 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::memcpy(f.data, data + 3, n);
 
   (void)gc::check_frame(f);
-  roundtrip<gc::GateCommand>(f);
-  roundtrip<gc::OnboardHeartbeat>(f);
-  roundtrip<gc::ParamSet>(f);
-  roundtrip<gc::ParamGet>(f);
-  roundtrip<gc::ParamAck>(f);
-  roundtrip<gc::GateStatus>(f);
-  roundtrip<gc::GateTime>(f);
-  roundtrip<gc::GateCounters>(f);
-  roundtrip<gc::GateInfo>(f);
-  roundtrip<gc::GateEvent>(f);
-  roundtrip<gc::BenchLoadCell>(f);
+  // Request frames against a gate clock taken from the input too (any FV).
+  const gc::Freshness fresh{true, static_cast<std::uint16_t>(data[0] | (data[2] << 8))};
+  (void)gc::check_frame(f, fresh);
+  roundtrip<gc::GateCommand>(f, fresh);
+  roundtrip<gc::OnboardHeartbeat>(f, fresh);
+  roundtrip<gc::ParamSet>(f, fresh);
+  roundtrip<gc::ParamGet>(f, fresh);
+  roundtrip<gc::ParamAck>(f, fresh);
+  roundtrip<gc::GateStatus>(f, fresh);
+  roundtrip<gc::GateTime>(f, fresh);
+  roundtrip<gc::GateCounters>(f, fresh);
+  roundtrip<gc::GateInfo>(f, fresh);
+  roundtrip<gc::GateEvent>(f, fresh);
+  roundtrip<gc::BenchLoadCell>(f, fresh);
 
   char text[256];
   (void)gc::to_text(f, text, sizeof text);
   (void)gc::to_text(f, text, 7);  // truncation path
+  (void)gc::to_text(f, text, sizeof text, fresh);
   if (const gc::MessageInfo* m = gc::find_message(f.id)) {
     for (std::uint8_t i = 0; i < m->signal_count; ++i) (void)gc::read_signal(f, m->signals[i]);
   }

@@ -43,7 +43,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (flags & 1u) {
       if (const gc::MessageInfo* m = gc::find_message(f.id)) {
         f.dlc = gc::dlc_of(*m);
-        gc::protect(f, m->data_id, static_cast<std::uint8_t>(flags >> 4));
+        if (m->request) {  // stamped with the receiver's clock, give or take the input's byte
+          gc::protect(f, m->data_id, static_cast<std::uint8_t>(flags >> 4),
+                      static_cast<std::uint16_t>(gc::freshness_at(static_cast<std::uint32_t>(now)) +
+                                                 static_cast<std::int8_t>(r[7])));
+        } else {
+          gc::protect(f, m->data_id, static_cast<std::uint8_t>(flags >> 4));
+        }
       }
     }
     for (auto& x : rx) {
@@ -53,7 +59,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       before[i] = rx[i].counters();
       const gc::Verdict v = rx[i].accept(f, now);
       if (total(rx[i].counters()) != total(before[i]) + 1) std::abort();
-      if (v == gc::Verdict::Accepted && !gc::check_frame(f).has_value()) std::abort();
+      const auto fresh = gc::Freshness::at(static_cast<std::uint32_t>(now));
+      if (v == gc::Verdict::Accepted && !gc::check_frame(f, fresh).has_value()) std::abort();
       if (rx[i].counters().lost_frames < before[i].lost_frames) std::abort();
       (void)gc::to_string(v);
     }

@@ -51,9 +51,9 @@ int main(int argc, char** argv) {
   const std::string dir = argv[1];
   gc::Sender s;
   std::vector<gc::CanFrame> frames;
-  frames.push_back(s.make(gc::GateCommand{gc::Command::Arm, 1, 0x12345678u}));
+  frames.push_back(s.make(gc::GateCommand{gc::Command::Arm, 0, 0x12345678u}, 0x12345678u));
   frames.push_back(s.make(gc::OnboardHeartbeat{gc::MissionPhase::Approach, 1, 123456u}));
-  frames.push_back(s.make(gc::ParamSet{0, 3, 4500}));
+  frames.push_back(s.make(gc::ParamSet{0, 0, 4500}, 0x12345678u));
   frames.push_back(s.make(gc::ParamGet{8, 4}));
   frames.push_back(s.make(gc::ParamAck{0, gc::ParamStatus::Ok, 3, 4500}));
   frames.push_back(s.make(gc::GateStatus{gc::GateState::Armed, 0x0C, 0, -250, 90}));

@@ -39,6 +39,23 @@ std::uint8_t frame_crc(const CanFrame& frame, std::uint16_t data_id) {
   return static_cast<std::uint8_t>(crc ^ 0xFFu);
 }
 
+std::uint8_t frame_crc(const CanFrame& frame, std::uint16_t data_id, std::uint16_t freshness) {
+  const std::uint8_t head[4] = {
+      static_cast<std::uint8_t>(data_id & 0xFFu), static_cast<std::uint8_t>(data_id >> 8),
+      static_cast<std::uint8_t>(freshness & 0xFFu), static_cast<std::uint8_t>(freshness >> 8)};
+  std::uint8_t crc = crc8_j1850_update(0xFF, head, 4);
+  const std::size_t n = frame.dlc > 8 ? 8 : frame.dlc;
+  if (n > 1) crc = crc8_j1850_update(crc, &frame.data[1], n - 1);
+  return static_cast<std::uint8_t>(crc ^ 0xFFu);
+}
+
+void protect(CanFrame& frame, std::uint16_t data_id, std::uint8_t counter,
+             std::uint16_t freshness) {
+  frame.data[kFreshnessByte] = static_cast<std::uint8_t>(freshness & 0xFFu);
+  frame.data[1] = static_cast<std::uint8_t>((kLayoutVersion << 4) | (counter & 0x0Fu));
+  frame.data[0] = frame_crc(frame, data_id, freshness);
+}
+
 void protect(CanFrame& frame, std::uint16_t data_id, std::uint8_t counter) {
   frame.data[1] = static_cast<std::uint8_t>((kLayoutVersion << 4) | (counter & 0x0Fu));
   frame.data[0] = frame_crc(frame, data_id);

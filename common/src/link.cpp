@@ -9,12 +9,12 @@ std::size_t slot_of(const MessageInfo* m) {
 }
 
 // Payload range checks shared with decode<M>() (enum fields).
-bool payload_ok(const CanFrame& f) {
+bool payload_ok(const CanFrame& f, Freshness fresh) {
   switch (static_cast<MsgId>(f.id)) {
     case MsgId::GateEvent:
       return decode<GateEvent>(f).has_value();
     case MsgId::GateCommand:
-      return decode<GateCommand>(f).has_value();
+      return decode<GateCommand>(f, fresh).has_value();
     case MsgId::OnboardHeartbeat:
       return decode<OnboardHeartbeat>(f).has_value();
     case MsgId::ParamAck:
@@ -47,9 +47,9 @@ const char* to_string(Verdict v) {
     case Verdict::BadPayload:
       return "field out of range";
     case Verdict::RepeatedCounter:
-      return "repeated alive counter";
+      return "repeated";
     case Verdict::StaleCounter:
-      return "stale alive counter";
+      return "stale";
     case Verdict::Count:
       break;
   }
@@ -122,10 +122,12 @@ Verdict Receiver::accept(const CanFrame& frame, micros_t now_us) {
   if (m == nullptr || m->direction != accepts_) return count(Verdict::UnknownId);
   if (frame.dlc != dlc_of(*m)) return count(Verdict::WrongDlc);
   if (frame_version(frame) != kLayoutVersion) return count(Verdict::BadVersion);
-  if (frame_crc(frame, m->data_id) != frame.data[0]) return count(Verdict::BadCrc);
-  if (!payload_ok(frame)) return count(Verdict::BadPayload);
+  const Freshness fresh = Freshness::at(static_cast<std::uint32_t>(now_us & 0xFFFFFFFF));
+  if (auto c = check_frame(frame, fresh); !c) return count(Verdict::BadCrc);
+  if (!payload_ok(frame, fresh)) return count(Verdict::BadPayload);
 
   Track& t = tracks_[slot_of(m)];
+  if (m->request) return count(judge_request(t, frame, now_us));
   const std::uint8_t c = frame_counter(frame);
   const bool silent_long = t.valid && (now_us - t.last_us) > kResyncAfter_us;
   if (t.valid && !silent_long) {
@@ -143,6 +145,49 @@ Verdict Receiver::accept(const CanFrame& frame, micros_t now_us) {
   t.last_us = now_us;
   t.stale_run = 0;
   return count(Verdict::Accepted);
+}
+
+Verdict Receiver::judge_request(Track& t, const CanFrame& frame, micros_t now_us) {
+  // The stamp's FV, placed on the gate's extended tick line (-128..+127 ticks from now).
+  const std::int64_t now_tick = now_us >> kFreshnessShift;
+  const auto d = static_cast<std::int8_t>(static_cast<std::uint8_t>(
+      frame.data[kFreshnessByte] - static_cast<std::uint8_t>(now_tick & 0xFF)));
+  if (d < -kFreshnessMaxAge || d > kFreshnessMaxLead) return Verdict::StaleCounter;
+  const std::int64_t tick = now_tick + d;
+  if (t.valid && tick == t.last_tick) return Verdict::RepeatedCounter;
+  if (t.valid && tick < t.last_tick) return Verdict::StaleCounter;
+  t.valid = true;
+  t.last_tick = tick;
+  t.last_counter = frame_counter(frame);
+  t.last_us = now_us;
+  return Verdict::Accepted;
+}
+
+std::uint16_t Sender::next_freshness(MsgId id, std::uint32_t gate_time_us) {
+  const MessageInfo* m = find_message(static_cast<std::uint32_t>(id));
+  if (m == nullptr) return 0;
+  const std::size_t k = slot_of(m);
+  std::uint16_t fv = freshness_at(gate_time_us);
+  if (fv_sent_[k] && freshness_diff(static_cast<std::uint16_t>(last_fv_[k] + 1u), fv) > 0) {
+    fv = static_cast<std::uint16_t>(last_fv_[k] + 1u);
+  }
+  last_fv_[k] = fv;
+  fv_sent_[k] = true;
+  return fv;
+}
+
+std::int32_t Sender::freshness_lead(MsgId id, std::uint32_t gate_time_us) const {
+  const MessageInfo* m = find_message(static_cast<std::uint32_t>(id));
+  if (m == nullptr) return 0;
+  const std::size_t k = slot_of(m);
+  if (!fv_sent_[k]) return 0;
+  const std::int32_t lead =
+      freshness_diff(static_cast<std::uint16_t>(last_fv_[k] + 1u), freshness_at(gate_time_us));
+  return lead > 0 ? lead : 0;
+}
+
+void Sender::reset_freshness() {
+  for (auto& s : fv_sent_) s = false;
 }
 
 std::uint8_t Sender::next_counter(MsgId id) {

@@ -26,26 +26,74 @@ constexpr std::uint8_t u8(E e) {
   return static_cast<std::uint8_t>(e);
 }
 
+// --- enumeration names -------------------------------------------------------------------------
+constexpr ValueName kStateN[] = {{0, "BOOT"},    {1, "SELF_TEST"}, {2, "OPEN"}, {3, "ARMED"},
+                                 {4, "CLOSING"}, {5, "CLOSED"},    {6, "FAULT"}};
+constexpr ValueName kCommandN[] = {{1, "Arm"},         {2, "Disarm"},      {3, "Tare"},
+                                   {4, "ManualClose"}, {5, "Release"},     {6, "SelfTest"},
+                                   {7, "Calibrate"},   {8, "RequestInfo"}, {9, "ClearFault"}};
+constexpr ValueName kPhaseN[] = {{0, "Preflight"}, {1, "ArmGate"}, {2, "Observe"},  {3, "Approach"},
+                                 {4, "Docked"},    {5, "Missed"},  {6, "GoAround"}, {7, "Hover"},
+                                 {8, "Abort"},     {9, "Ground"}};
+constexpr ValueName kEventN[] = {{1, "Contact"},  {2, "Closed"},        {3, "LatchConfirmed"},
+                                 {4, "Fault"},    {5, "CommandAck"},    {6, "CommandReject"},
+                                 {7, "Boot"},     {8, "HeartbeatLost"}, {9, "HeartbeatRestored"},
+                                 {10, "Released"}};
+constexpr ValueName kReasonN[] = {{1, "WrongState"},      {2, "HashMismatch"}, {3, "SensorFault"},
+                                  {4, "BadConfirmation"}, {5, "PhaseForbids"}, {6, "BadArgument"},
+                                  {7, "NotBenchBuild"}};
+constexpr ValueName kParamStatusN[] = {
+    {0, "Ok"}, {1, "UnknownIndex"}, {2, "OutOfRange"}, {3, "NotWritableNow"}, {4, "FlashError"}};
+constexpr ValueName kCounterN[] = {
+    {0, "rx_accepted"},    {1, "rx_bad_crc"},       {2, "rx_wrong_dlc"},
+    {3, "rx_unknown_id"},  {4, "rx_repeated"},      {5, "rx_stale"},
+    {6, "rx_bad_version"}, {7, "rx_lost_frames"},   {8, "rx_bad_payload"},
+    {9, "bus_errors"},     {10, "bus_off_events"},  {11, "tx_dropped"},
+    {12, "resets"},        {13, "watchdog_resets"}, {14, "heartbeat_losses"},
+    {15, "loop_overruns"}};
+constexpr ValueName kInfoPageN[] = {
+    {0, "Version"}, {1, "BuildId"}, {2, "BootCount"}, {3, "ResetCause"}, {4, "ConfigHash"}};
+#define AIRDOCK_VALUES(arr) \
+  { arr, static_cast<std::uint8_t>(sizeof(arr) / sizeof(arr[0])) }
+}  // namespace
+const ValueTable kGateStateNames = AIRDOCK_VALUES(kStateN);
+const ValueTable kCommandNames = AIRDOCK_VALUES(kCommandN);
+const ValueTable kMissionPhaseNames = AIRDOCK_VALUES(kPhaseN);
+const ValueTable kEventNames = AIRDOCK_VALUES(kEventN);
+const ValueTable kRejectReasonNames = AIRDOCK_VALUES(kReasonN);
+const ValueTable kParamStatusNames = AIRDOCK_VALUES(kParamStatusN);
+const ValueTable kCounterIndexNames = AIRDOCK_VALUES(kCounterN);
+const ValueTable kInfoPageNames = AIRDOCK_VALUES(kInfoPageN);
+#undef AIRDOCK_VALUES
+
+const char* name_of(const ValueTable& t, std::uint32_t value) {
+  for (std::uint8_t i = 0; i < t.count; ++i)
+    if (t.names[i].value == value) return t.names[i].name;
+  return nullptr;
+}
+
+namespace {
+
 // --- signal tables ---------------------------------------------------------------------------
-// {name, start byte, start bit, bits, signed, scale, unit}
+// {name, start byte, start bit, bits, signed, scale, unit, value names}
 constexpr Signal kEventSignals[] = {
-    {"event", 2, 0, 8, false, 1.0, ""},
+    {"event", 2, 0, 8, false, 1.0, "", &kEventNames},
     {"detail", 3, 0, 8, false, 1.0, ""},
     {"value", 4, 0, 32, false, 1.0, ""},
 };
 constexpr Signal kCommandSignals[] = {
-    {"command", 2, 0, 8, false, 1.0, ""},
-    {"sequence", 3, 0, 8, false, 1.0, ""},
+    {"command", 2, 0, 8, false, 1.0, "", &kCommandNames},
+    {"freshness_lo", 3, 0, 8, false, 1.0, ""},
     {"arg", 4, 0, 32, false, 1.0, ""},
 };
 constexpr Signal kHeartbeatSignals[] = {
-    {"phase", 2, 0, 8, false, 1.0, ""},
+    {"phase", 2, 0, 8, false, 1.0, "", &kMissionPhaseNames},
     {"flags", 3, 0, 8, false, 1.0, ""},
     {"onboard_time_ms", 4, 0, 32, false, 0.001, "s"},
 };
 constexpr Signal kParamSetSignals[] = {
     {"index", 2, 0, 8, false, 1.0, ""},
-    {"sequence", 3, 0, 8, false, 1.0, ""},
+    {"freshness_lo", 3, 0, 8, false, 1.0, ""},
     {"value", 4, 0, 32, true, 1.0, ""},
 };
 constexpr Signal kParamGetSignals[] = {
@@ -54,12 +102,12 @@ constexpr Signal kParamGetSignals[] = {
 };
 constexpr Signal kParamAckSignals[] = {
     {"index", 2, 0, 8, false, 1.0, ""},
-    {"status", 3, 0, 4, false, 1.0, ""},
+    {"status", 3, 0, 4, false, 1.0, "", &kParamStatusNames},
     {"sequence", 3, 4, 4, false, 1.0, ""},
     {"value", 4, 0, 32, true, 1.0, ""},
 };
 constexpr Signal kStatusSignals[] = {
-    {"state", 2, 0, 8, false, 1.0, ""},
+    {"state", 2, 0, 8, false, 1.0, "", &kGateStateNames},
     {"flags", 3, 0, 8, false, 1.0, ""},
     {"faults", 4, 0, 8, false, 1.0, ""},
     {"force_cN", 5, 0, 16, true, 0.01, "N"},
@@ -70,11 +118,11 @@ constexpr Signal kTimeSignals[] = {
     {"loop_max_us", 6, 0, 16, false, 1e-6, "s"},
 };
 constexpr Signal kCounterSignals[] = {
-    {"index", 2, 0, 8, false, 1.0, ""},
+    {"index", 2, 0, 8, false, 1.0, "", &kCounterIndexNames},
     {"value", 3, 0, 32, false, 1.0, ""},
 };
 constexpr Signal kInfoSignals[] = {
-    {"page", 2, 0, 8, false, 1.0, ""},
+    {"page", 2, 0, 8, false, 1.0, "", &kInfoPageNames},
     {"value", 3, 0, 32, false, 1.0, ""},
     {"extra", 7, 0, 8, false, 1.0, ""},
 };
@@ -90,11 +138,11 @@ constexpr MessageInfo kMessages[kMessageCount] = {
     {MsgId::GateEvent, "GateEvent", Direction::GateToOnboard, 6, 0x40A0, 0, 15,
      AIRDOCK_SIGNALS(kEventSignals)},
     {MsgId::GateCommand, "GateCommand", Direction::OnboardToGate, 6, 0x40C0, 0, 15,
-     AIRDOCK_SIGNALS(kCommandSignals)},
+     AIRDOCK_SIGNALS(kCommandSignals), true},
     {MsgId::OnboardHeartbeat, "OnboardHeartbeat", Direction::OnboardToGate, 6, 0x40D0, 100, 5,
      AIRDOCK_SIGNALS(kHeartbeatSignals)},
     {MsgId::ParamSet, "ParamSet", Direction::OnboardToGate, 6, 0x40E0, 0, 15,
-     AIRDOCK_SIGNALS(kParamSetSignals)},
+     AIRDOCK_SIGNALS(kParamSetSignals), true},
     {MsgId::ParamGet, "ParamGet", Direction::OnboardToGate, 2, 0x40E1, 0, 15,
      AIRDOCK_SIGNALS(kParamGetSignals)},
     {MsgId::ParamAck, "ParamAck", Direction::GateToOnboard, 6, 0x40F0, 0, 15,
@@ -150,6 +198,11 @@ CanFrame finish(CanFrame f, std::uint8_t counter) {
   return f;
 }
 
+CanFrame finish_request(CanFrame f, std::uint8_t counter, std::uint16_t freshness) {
+  protect(f, info(static_cast<MsgId>(f.id)).data_id, counter, freshness);
+  return f;
+}
+
 }  // namespace
 
 const MessageInfo* message_table() {
@@ -174,15 +227,23 @@ const char* to_string(DecodeError e) {
       return "CRC-8 mismatch";
     case DecodeError::BadPayload:
       return "field out of range";
+    case DecodeError::NoFreshness:
+      return "request frame: its CRC needs the gate clock";
   }
   return "unknown decode error";
 }
 
-Expected<const MessageInfo*, DecodeError> check_frame(const CanFrame& f) {
+Expected<const MessageInfo*, DecodeError> check_frame(const CanFrame& f, Freshness fresh) {
   const MessageInfo* m = find_message(f.id);
   if (m == nullptr) return unexpected(DecodeError::WrongId);
   if (f.dlc != dlc_of(*m)) return unexpected(DecodeError::WrongDlc);
   if (frame_version(f) != kLayoutVersion) return unexpected(DecodeError::BadVersion);
+  if (m->request) {
+    if (!fresh.known) return unexpected(DecodeError::NoFreshness);
+    const std::uint16_t fv = reconstruct_freshness(f.data[kFreshnessByte], fresh.now_fv);
+    if (frame_crc(f, m->data_id, fv) != f.data[0]) return unexpected(DecodeError::BadCrc);
+    return m;
+  }
   if (frame_crc(f, m->data_id) != f.data[0]) return unexpected(DecodeError::BadCrc);
   return m;
 }
@@ -191,9 +252,8 @@ Expected<const MessageInfo*, DecodeError> check_frame(const CanFrame& f) {
 CanFrame encode(const GateCommand& m, std::uint8_t counter) {
   CanFrame f = start(MsgId::GateCommand);
   f.data[2] = u8(m.command);
-  f.data[3] = m.sequence;
   put_u32(&f.data[4], m.arg);
-  return finish(f, counter);
+  return finish_request(f, counter, m.freshness);
 }
 CanFrame encode(const OnboardHeartbeat& m, std::uint8_t counter) {
   CanFrame f = start(MsgId::OnboardHeartbeat);
@@ -205,9 +265,8 @@ CanFrame encode(const OnboardHeartbeat& m, std::uint8_t counter) {
 CanFrame encode(const ParamSet& m, std::uint8_t counter) {
   CanFrame f = start(MsgId::ParamSet);
   f.data[2] = m.index;
-  f.data[3] = m.sequence;
   put_u32(&f.data[4], static_cast<std::uint32_t>(m.value));
-  return finish(f, counter);
+  return finish_request(f, counter, m.freshness);
 }
 CanFrame encode(const ParamGet& m, std::uint8_t counter) {
   CanFrame f = start(MsgId::ParamGet);
@@ -267,9 +326,9 @@ CanFrame encode(const BenchLoadCell& m, std::uint8_t counter) {
 // --- decoders ----------------------------------------------------------------------------
 namespace {
 template <typename M>
-Expected<const MessageInfo*, DecodeError> precheck(const CanFrame& f) {
+Expected<const MessageInfo*, DecodeError> precheck(const CanFrame& f, Freshness fresh) {
   if (f.id != static_cast<std::uint32_t>(IdOf<M>::value)) return unexpected(DecodeError::WrongId);
-  return check_frame(f);
+  return check_frame(f, fresh);
 }
 template <typename E>
 bool in_range(std::uint8_t raw, E first) {
@@ -278,20 +337,21 @@ bool in_range(std::uint8_t raw, E first) {
 }  // namespace
 
 #define AIRDOCK_PRECHECK(M) \
-  if (auto c = precheck<M>(f); !c) return unexpected(c.error())
+  if (auto c = precheck<M>(f, fresh); !c) return unexpected(c.error())
 
 template <>
-Expected<GateCommand, DecodeError> decode<GateCommand>(const CanFrame& f) {
+Expected<GateCommand, DecodeError> decode<GateCommand>(const CanFrame& f, Freshness fresh) {
   AIRDOCK_PRECHECK(GateCommand);
   if (!in_range(f.data[2], Command::Arm)) return unexpected(DecodeError::BadPayload);
   GateCommand m;
   m.command = static_cast<Command>(f.data[2]);
-  m.sequence = f.data[3];
+  m.freshness = reconstruct_freshness(f.data[kFreshnessByte], fresh.now_fv);
   m.arg = get_u32(&f.data[4]);
   return m;
 }
 template <>
-Expected<OnboardHeartbeat, DecodeError> decode<OnboardHeartbeat>(const CanFrame& f) {
+Expected<OnboardHeartbeat, DecodeError> decode<OnboardHeartbeat>(const CanFrame& f,
+                                                                 Freshness fresh) {
   AIRDOCK_PRECHECK(OnboardHeartbeat);
   if (!in_range(f.data[2], MissionPhase::Preflight)) return unexpected(DecodeError::BadPayload);
   OnboardHeartbeat m;
@@ -301,16 +361,16 @@ Expected<OnboardHeartbeat, DecodeError> decode<OnboardHeartbeat>(const CanFrame&
   return m;
 }
 template <>
-Expected<ParamSet, DecodeError> decode<ParamSet>(const CanFrame& f) {
+Expected<ParamSet, DecodeError> decode<ParamSet>(const CanFrame& f, Freshness fresh) {
   AIRDOCK_PRECHECK(ParamSet);
   ParamSet m;
   m.index = f.data[2];
-  m.sequence = f.data[3];
+  m.freshness = reconstruct_freshness(f.data[kFreshnessByte], fresh.now_fv);
   m.value = static_cast<std::int32_t>(get_u32(&f.data[4]));
   return m;
 }
 template <>
-Expected<ParamGet, DecodeError> decode<ParamGet>(const CanFrame& f) {
+Expected<ParamGet, DecodeError> decode<ParamGet>(const CanFrame& f, Freshness fresh) {
   AIRDOCK_PRECHECK(ParamGet);
   ParamGet m;
   m.index = f.data[2];
@@ -318,7 +378,7 @@ Expected<ParamGet, DecodeError> decode<ParamGet>(const CanFrame& f) {
   return m;
 }
 template <>
-Expected<ParamAck, DecodeError> decode<ParamAck>(const CanFrame& f) {
+Expected<ParamAck, DecodeError> decode<ParamAck>(const CanFrame& f, Freshness fresh) {
   AIRDOCK_PRECHECK(ParamAck);
   const std::uint8_t status = f.data[3] & 0x0Fu;
   if (!in_range(status, ParamStatus::Ok)) return unexpected(DecodeError::BadPayload);
@@ -330,7 +390,7 @@ Expected<ParamAck, DecodeError> decode<ParamAck>(const CanFrame& f) {
   return m;
 }
 template <>
-Expected<GateStatus, DecodeError> decode<GateStatus>(const CanFrame& f) {
+Expected<GateStatus, DecodeError> decode<GateStatus>(const CanFrame& f, Freshness fresh) {
   AIRDOCK_PRECHECK(GateStatus);
   if (!in_range(f.data[2], GateState::Boot)) return unexpected(DecodeError::BadPayload);
   GateStatus m;
@@ -342,7 +402,7 @@ Expected<GateStatus, DecodeError> decode<GateStatus>(const CanFrame& f) {
   return m;
 }
 template <>
-Expected<GateTime, DecodeError> decode<GateTime>(const CanFrame& f) {
+Expected<GateTime, DecodeError> decode<GateTime>(const CanFrame& f, Freshness fresh) {
   AIRDOCK_PRECHECK(GateTime);
   GateTime m;
   m.gate_time_us = get_u32(&f.data[2]);
@@ -350,7 +410,7 @@ Expected<GateTime, DecodeError> decode<GateTime>(const CanFrame& f) {
   return m;
 }
 template <>
-Expected<GateCounters, DecodeError> decode<GateCounters>(const CanFrame& f) {
+Expected<GateCounters, DecodeError> decode<GateCounters>(const CanFrame& f, Freshness fresh) {
   AIRDOCK_PRECHECK(GateCounters);
   if (!in_range(f.data[2], CounterIndex::RxAccepted)) return unexpected(DecodeError::BadPayload);
   GateCounters m;
@@ -359,7 +419,7 @@ Expected<GateCounters, DecodeError> decode<GateCounters>(const CanFrame& f) {
   return m;
 }
 template <>
-Expected<GateInfo, DecodeError> decode<GateInfo>(const CanFrame& f) {
+Expected<GateInfo, DecodeError> decode<GateInfo>(const CanFrame& f, Freshness fresh) {
   AIRDOCK_PRECHECK(GateInfo);
   if (!in_range(f.data[2], InfoPage::Version)) return unexpected(DecodeError::BadPayload);
   GateInfo m;
@@ -369,7 +429,7 @@ Expected<GateInfo, DecodeError> decode<GateInfo>(const CanFrame& f) {
   return m;
 }
 template <>
-Expected<GateEvent, DecodeError> decode<GateEvent>(const CanFrame& f) {
+Expected<GateEvent, DecodeError> decode<GateEvent>(const CanFrame& f, Freshness fresh) {
   AIRDOCK_PRECHECK(GateEvent);
   if (!in_range(f.data[2], Event::Contact)) return unexpected(DecodeError::BadPayload);
   GateEvent m;
@@ -379,7 +439,7 @@ Expected<GateEvent, DecodeError> decode<GateEvent>(const CanFrame& f) {
   return m;
 }
 template <>
-Expected<BenchLoadCell, DecodeError> decode<BenchLoadCell>(const CanFrame& f) {
+Expected<BenchLoadCell, DecodeError> decode<BenchLoadCell>(const CanFrame& f, Freshness fresh) {
   AIRDOCK_PRECHECK(BenchLoadCell);
   BenchLoadCell m;
   m.raw_counts = static_cast<std::int32_t>(get_u32(&f.data[2]));
@@ -401,10 +461,10 @@ std::int64_t read_signal(const CanFrame& f, const Signal& s) {
   return static_cast<std::int64_t>(raw);
 }
 
-std::size_t to_text(const CanFrame& f, char* out, std::size_t cap) {
+std::size_t to_text(const CanFrame& f, char* out, std::size_t cap, Freshness fresh) {
   if (cap == 0) return 0;
   out[0] = '\0';
-  auto m = check_frame(f);
+  auto m = check_frame(f, fresh);
   if (!m) return 0;
   const MessageInfo& mi = **m;
   std::size_t n = 0;
@@ -413,6 +473,11 @@ std::size_t to_text(const CanFrame& f, char* out, std::size_t cap) {
     if (n >= cap) n = cap - 1;
   };
   emit(std::snprintf(out, cap, "%s counter=%u", mi.name, static_cast<unsigned>(frame_counter(f))));
+  if (mi.request && n < cap - 1) {
+    emit(std::snprintf(
+        out + n, cap - n, " freshness=%u",
+        static_cast<unsigned>(reconstruct_freshness(f.data[kFreshnessByte], fresh.now_fv))));
+  }
   for (std::uint8_t i = 0; i < mi.signal_count && n < cap - 1; ++i) {
     emit(std::snprintf(out + n, cap - n, " %s=%lld", mi.signals[i].name,
                        static_cast<long long>(read_signal(f, mi.signals[i]))));

@@ -17,35 +17,96 @@ using namespace airdock::gatecan;
 
 namespace {
 
-std::string line_of(const CanFrame& f) {
+const Freshness kGoldenClock = Freshness::at(golden::kGateTimeUs);
+
+std::string dump_of(const CanFrame& f) {
   char dump[40];
-  char text[256];
   format_candump(f, dump, sizeof dump);
-  EXPECT_GT(to_text(f, text, sizeof text), 0u);
-  return std::string(dump) + "  " + text;
+  return dump;
 }
 
-std::vector<std::string> read_vector_lines() {
+std::string line_of(const CanFrame& f) {
+  char text[256];
+  EXPECT_GT(to_text(f, text, sizeof text, kGoldenClock), 0u);
+  return dump_of(f) + "  " + text;
+}
+
+// The verdict a fresh receiver of the frame's direction gives it at the golden gate clock.
+Verdict fresh_verdict(const CanFrame& f) {
+  const MessageInfo* m = find_message(f.id);
+  Receiver rx(m != nullptr ? m->direction : Direction::OnboardToGate);
+  return rx.accept(f, golden::kGateTimeUs);
+}
+
+// The whole vector file as golden_table.hpp makes it (the header comment excepted).
+std::vector<std::string> generated_lines() {
+  std::vector<std::string> out;
+  std::ostringstream head;
+  head << "@gate_time_us=" << golden::kGateTimeUs;
+  out.push_back(head.str());
+  for (const auto& f : golden::frames()) out.push_back(line_of(f));
+  for (const auto& r : golden::rejected()) {
+    std::ostringstream l;
+    l << '!' << dump_of(r.frame) << "  " << to_string(fresh_verdict(r.frame)) << "  (" << r.why
+      << ')';
+    out.push_back(l.str());
+  }
+  for (const auto& s : golden::sequence()) {
+    std::ostringstream l;
+    l << '~' << s.gate_time_us << ' ' << dump_of(s.frame) << "  " << to_string(s.verdict);
+    out.push_back(l.str());
+  }
+  return out;
+}
+
+std::vector<std::string> read_vector_lines(char kind = ' ') {
   std::ifstream in(AIRDOCK_GOLDEN_VECTORS);
   std::vector<std::string> lines;
   std::string l;
-  while (std::getline(in, l))
-    if (!l.empty() && l[0] != '#') lines.push_back(l);
+  while (std::getline(in, l)) {
+    if (l.empty() || l[0] == '#') continue;
+    const bool marked = l[0] == '@' || l[0] == '!' || l[0] == '~';
+    if (kind == '*' || (kind == ' ' && !marked) || (kind != ' ' && l[0] == kind))
+      lines.push_back(l);
+  }
   return lines;
 }
 
 }  // namespace
 
-// Encoding the golden messages gives exactly the committed bytes and texts (regenerate with
+// The committed vector file is exactly what golden_table.hpp makes (regenerate with
 // AIRDOCK_PRINT_GOLDEN=1 ./common_messages_test --gtest_filter=Golden.* after a deliberate change).
 TEST(Golden, EncodeMatchesCommittedVectors) {
-  const auto frames = golden::frames();
+  const auto want = generated_lines();
   if (std::getenv("AIRDOCK_PRINT_GOLDEN")) {
-    for (const auto& f : frames) std::printf("%s\n", line_of(f).c_str());
+    for (const auto& l : want) std::printf("%s\n", l.c_str());
   }
-  const auto lines = read_vector_lines();
-  ASSERT_EQ(lines.size(), frames.size()) << "golden file: " << AIRDOCK_GOLDEN_VECTORS;
-  for (std::size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(line_of(frames[i]), lines[i]);
+  const auto lines = read_vector_lines('*');
+  ASSERT_EQ(lines.size(), want.size()) << "golden file: " << AIRDOCK_GOLDEN_VECTORS;
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_EQ(want[i], lines[i]);
+}
+
+// Each negative vector fails for the reason it was built for, and one reason only.
+TEST(Golden, NegativeVectorsFailForTheirOwnReason) {
+  const auto rej = golden::rejected();
+  const Verdict expected[] = {
+      Verdict::UnknownId,    Verdict::WrongDlc,     Verdict::WrongDlc,   Verdict::BadVersion,
+      Verdict::BadVersion,   Verdict::BadCrc,       Verdict::BadCrc,     Verdict::BadPayload,
+      Verdict::BadPayload,   Verdict::BadPayload,   Verdict::BadPayload, Verdict::BadPayload,
+      Verdict::BadPayload,   Verdict::BadPayload,   Verdict::BadPayload, Verdict::BadPayload,
+      Verdict::StaleCounter, Verdict::StaleCounter, Verdict::BadCrc,     Verdict::StaleCounter};
+  ASSERT_EQ(rej.size(), sizeof expected / sizeof expected[0]);
+  for (std::size_t i = 0; i < rej.size(); ++i)
+    EXPECT_EQ(fresh_verdict(rej[i].frame), expected[i]) << rej[i].why;
+}
+
+// One gate-side receiver judges the sequence in order (replays, reordering, stale counters).
+TEST(Golden, SequenceVerdicts) {
+  Receiver rx(Direction::OnboardToGate);
+  for (const auto& s : golden::sequence()) {
+    EXPECT_EQ(rx.accept(s.frame, s.gate_time_us), s.verdict)
+        << dump_of(s.frame) << " at " << s.gate_time_us;
+  }
 }
 
 TEST(Golden, CoversEveryMessage) {
@@ -58,9 +119,9 @@ TEST(Golden, DecodeCommittedBytes) {
   for (const auto& l : read_vector_lines()) {
     CanFrame f;
     ASSERT_TRUE(parse_candump(l.substr(0, l.find(' ')).c_str(), f)) << l;
-    ASSERT_TRUE(check_frame(f).has_value()) << l;
+    ASSERT_TRUE(check_frame(f, kGoldenClock).has_value()) << l;
     char text[256];
-    to_text(f, text, sizeof text);
+    to_text(f, text, sizeof text, kGoldenClock);
     EXPECT_EQ(l.substr(l.find("  ") + 2), std::string(text));
   }
 }
@@ -86,7 +147,12 @@ void round_trip(Gen gen, std::mt19937& rng) {
     const auto counter = static_cast<std::uint8_t>(rng() & 0x0F);
     const CanFrame f = encode(m, counter);
     EXPECT_EQ(frame_counter(f), counter);
-    auto d = decode<M>(f);
+    // Request frames: decoded against a gate clock within 127 ticks of their FV.
+    Freshness fresh{};
+    if constexpr (IdOf<M>::request) {
+      fresh = Freshness{true, static_cast<std::uint16_t>(m.freshness + 100)};
+    }
+    auto d = decode<M>(f, fresh);
     ASSERT_TRUE(d.has_value()) << to_string(d.error());
     const CanFrame again = encode(*d, counter);
     EXPECT_TRUE(again == f);
@@ -177,7 +243,10 @@ TEST(Codec, SignalTableMatchesStructFields) {
 
 TEST(Codec, RejectsEachBadFrameWithItsOwnError) {
   const CanFrame good = encode(GateCommand{Command::Tare, 1, 0}, 2);
-  ASSERT_TRUE(decode<GateCommand>(good).has_value());
+  const Freshness fresh{true, 1};
+  ASSERT_TRUE(decode<GateCommand>(good, fresh).has_value());
+  EXPECT_EQ(decode<GateCommand>(good).error(), DecodeError::NoFreshness);
+  EXPECT_EQ(decode<GateCommand>(good, Freshness{true, 1 + 256}).error(), DecodeError::BadCrc);
 
   CanFrame other = encode(GateEvent{Event::Contact, 0, 1}, 0);
   EXPECT_EQ(decode<GateCommand>(other).error(), DecodeError::WrongId);
@@ -188,28 +257,28 @@ TEST(Codec, RejectsEachBadFrameWithItsOwnError) {
 
   CanFrame short_dlc = good;
   short_dlc.dlc = 7;
-  EXPECT_EQ(decode<GateCommand>(short_dlc).error(), DecodeError::WrongDlc);
+  EXPECT_EQ(decode<GateCommand>(short_dlc, fresh).error(), DecodeError::WrongDlc);
   CanFrame long_dlc = good;
   long_dlc.dlc = 9;  // impossible on the wire, must still be safe
-  EXPECT_EQ(decode<GateCommand>(long_dlc).error(), DecodeError::WrongDlc);
+  EXPECT_EQ(decode<GateCommand>(long_dlc, fresh).error(), DecodeError::WrongDlc);
 
   CanFrame version = good;
-  version.data[1] = static_cast<std::uint8_t>((2u << 4) | frame_counter(good));
-  version.data[0] = frame_crc(version, find_message(good.id)->data_id);
-  EXPECT_EQ(decode<GateCommand>(version).error(), DecodeError::BadVersion);
+  version.data[1] = static_cast<std::uint8_t>((1u << 4) | frame_counter(good));
+  version.data[0] = frame_crc(version, find_message(good.id)->data_id, 1);
+  EXPECT_EQ(decode<GateCommand>(version, fresh).error(), DecodeError::BadVersion);
 
   CanFrame crc = good;
   crc.data[5] ^= 0x40;
-  EXPECT_EQ(decode<GateCommand>(crc).error(), DecodeError::BadCrc);
+  EXPECT_EQ(decode<GateCommand>(crc, fresh).error(), DecodeError::BadCrc);
 
   CanFrame payload = good;
   payload.data[2] = 0xEE;  // no such command
-  payload.data[0] = frame_crc(payload, find_message(good.id)->data_id);
-  EXPECT_EQ(decode<GateCommand>(payload).error(), DecodeError::BadPayload);
+  payload.data[0] = frame_crc(payload, find_message(good.id)->data_id, 1);
+  EXPECT_EQ(decode<GateCommand>(payload, fresh).error(), DecodeError::BadPayload);
   CanFrame zero = good;
   zero.data[2] = 0;  // commands start at 1
-  zero.data[0] = frame_crc(zero, find_message(good.id)->data_id);
-  EXPECT_EQ(decode<GateCommand>(zero).error(), DecodeError::BadPayload);
+  zero.data[0] = frame_crc(zero, find_message(good.id)->data_id, 1);
+  EXPECT_EQ(decode<GateCommand>(zero, fresh).error(), DecodeError::BadPayload);
 }
 
 TEST(Codec, RandomBytesNeverCrashAndRarelyPass) {

@@ -5,6 +5,8 @@
 
 #include <cstring>
 
+#include "gatecan/messages.hpp"
+
 using namespace airdock::gatecan;
 
 TEST(Params, TableIsCompleteAndDefaultsValid) {
@@ -39,4 +41,12 @@ TEST(ConfigHash, ChangesWithAnyValueAndIsStable) {
     p.v[i] += 1;
     EXPECT_NE(config_hash(p), h) << "parameter " << i;
   }
+}
+
+// The test value docs/protocol.md gives, over the values of its default column (written out
+// here, not taken from default_params(), so that the documented number stays checkable).
+TEST(ConfigHash, DocumentedTestValue) {
+  const ParamValues p = {{3000, 2, 16, 1000, 2000, 50, 6000, 80000, 500, 10000, 0, 0, 0, 0, 40}};
+  EXPECT_EQ(config_hash(p), 0x1338004Eu);
+  EXPECT_EQ(release_code(config_hash(p)), 0x417D4C1Du);
 }

@@ -79,9 +79,9 @@ NodeScenarioResult run_node_scenario(void (*before)(), void (*after)()) {
     return r;
   }
   const auto thr = static_cast<std::uint8_t>(gc::ParamIndex::ContactThreshold_mN);
-  g_hal.push(tx.make(gc::ParamSet{thr, 1, 2500}));
+  g_hal.push(tx.make(gc::ParamSet{thr, 1, 2500}, g_hal.now));
   iterate(2);
-  g_hal.push(tx.make(gc::GateCommand{gc::Command::Arm, 0, node.config().config_hash}));
+  g_hal.push(tx.make(gc::GateCommand{gc::Command::Arm, 0, node.config().config_hash}, g_hal.now));
   iterate(100);
   if (node.state().state != State::kArmed) {
     r.failure = "ARM refused";
@@ -90,9 +90,9 @@ NodeScenarioResult run_node_scenario(void (*before)(), void (*after)()) {
   // The worst receive case: 8 frames waiting (commands, params, gets, a bad one) at once.
   for (int k = 0; k < 2; ++k) {
     g_hal.push(tx.make(gc::ParamGet{thr, 2}));
-    g_hal.push(tx.make(gc::ParamSet{thr, 3, 2600}));  // refused: armed
-    g_hal.push(tx.make(gc::GateCommand{gc::Command::Tare, 1, 0}));
-    gc::CanFrame bad = tx.make(gc::GateCommand{gc::Command::ManualClose, 2, 0});
+    g_hal.push(tx.make(gc::ParamSet{thr, 3, 2600}, g_hal.now));  // refused: armed
+    g_hal.push(tx.make(gc::GateCommand{gc::Command::Tare, 1, 0}, g_hal.now));
+    gc::CanFrame bad = tx.make(gc::GateCommand{gc::Command::ManualClose, 2, 0}, g_hal.now);
     bad.data[0] ^= 1u;  // bad CRC
     g_hal.push(bad);
   }

@@ -86,14 +86,9 @@ TEST(GateHil, BoardAnswersRequestInfoAndStreamsStatus) {
   const int s = open_can(can_ifname());
   ASSERT_GE(s, 0) << "cannot open " << can_ifname();
   gc::Sender tx;
-  const gc::CanFrame f = tx.make(gc::GateCommand{gc::Command::RequestInfo, 0, 0});
-  can_frame out{};
-  out.can_id = f.id;
-  out.can_dlc = f.dlc;
-  std::memcpy(out.data, f.data, 8);
-  ASSERT_EQ(write(s, &out, sizeof out), static_cast<ssize_t>(sizeof out));
   gc::Receiver rx(gc::Direction::GateToOnboard);
   int info = 0, status = 0;
+  bool sent = false;
   for (int i = 0; i < 200 && (info < 5 || status < 10); ++i) {
     can_frame in{};
     if (read(s, &in, sizeof in) != static_cast<ssize_t>(sizeof in)) continue;
@@ -104,6 +99,18 @@ TEST(GateHil, BoardAnswersRequestInfoAndStreamsStatus) {
     if (rx.accept(g, i * 10'000) != gc::Verdict::Accepted) continue;
     info += g.id == static_cast<std::uint32_t>(gc::MsgId::GateInfo);
     status += g.id == static_cast<std::uint32_t>(gc::MsgId::GateStatus);
+    // RequestInfo is a request frame: stamped with the gate clock of the GateTime just heard.
+    if (!sent && g.id == static_cast<std::uint32_t>(gc::MsgId::GateTime)) {
+      const auto t = gc::decode<gc::GateTime>(g);
+      const gc::CanFrame f =
+          tx.make(gc::GateCommand{gc::Command::RequestInfo, 0, 0}, t->gate_time_us);
+      can_frame out{};
+      out.can_id = f.id;
+      out.can_dlc = f.dlc;
+      std::memcpy(out.data, f.data, 8);
+      ASSERT_EQ(write(s, &out, sizeof out), static_cast<ssize_t>(sizeof out));
+      sent = true;
+    }
   }
   close(s);
   EXPECT_GE(info, 5);

@@ -59,7 +59,7 @@ Result measure(const Case& c) {
     GateHost g(o);
     gc::Sender tx;
     auto set = [&](gc::ParamIndex i, std::int32_t v) {
-      g.push_rx(tx.make(gc::ParamSet{static_cast<std::uint8_t>(i), 0, v}));
+      g.push_rx(tx.make(gc::ParamSet{static_cast<std::uint8_t>(i), 0, v}, g.now_us32()));
       g.step();
     };
     g.run_for(300'000);
@@ -71,7 +71,8 @@ Result measure(const Case& c) {
     set(gc::ParamIndex::ServoRate_Hz, c.servo_hz);
     set(gc::ParamIndex::DebounceSamples, c.debounce);
     g.run_for(100'000);
-    g.push_rx(tx.make(gc::GateCommand{gc::Command::Arm, 0, g.node().config().config_hash}));
+    g.push_rx(
+        tx.make(gc::GateCommand{gc::Command::Arm, 0, g.node().config().config_hash}, g.now_us32()));
     const std::uint8_t flags =
         c.terminal ? static_cast<std::uint8_t>(
                          1u << static_cast<unsigned>(gc::HeartbeatFlag::TerminalRise))

@@ -74,7 +74,7 @@ struct Onboard {
     return n;
   }
   void command(GateHost& g, gc::Command c, std::uint32_t arg = 0) {
-    g.push_rx(tx.make(gc::GateCommand{c, 0, arg}));
+    g.push_rx(tx.make(gc::GateCommand{c, 0, arg}, g.now_us32()));
   }
   void heartbeat(GateHost& g, gc::MissionPhase p) {
     g.push_rx(tx.make(gc::OnboardHeartbeat{p, 0, 0}));
@@ -208,7 +208,7 @@ TEST(Node, EveryRejectedFrameClassIsCounted) {
   Onboard ob;
   run(g, ob, 400);
   const auto before = g.node().rx_counters();
-  gc::CanFrame good = ob.tx.make(gc::GateCommand{gc::Command::ManualClose, 0, 0});
+  gc::CanFrame good = ob.tx.make(gc::GateCommand{gc::Command::ManualClose, 0, 0}, g.now_us32());
   gc::CanFrame bad_crc = good;
   bad_crc.data[0] ^= 0x5A;
   g.push_rx(bad_crc);
@@ -223,10 +223,12 @@ TEST(Node, EveryRejectedFrameClassIsCounted) {
   gc::CanFrame bad_version = good;
   bad_version.data[1] = static_cast<std::uint8_t>((bad_version.data[1] & 0x0F) | 0x70);
   g.push_rx(bad_version);
-  gc::CanFrame bad_payload = ob.tx.make(gc::GateCommand{gc::Command::Disarm, 0, 0});
+  gc::CanFrame bad_payload = ob.tx.make(gc::GateCommand{gc::Command::Disarm, 0, 0}, g.now_us32());
   bad_payload.data[2] = 200;  // command enum out of range, CRC recomputed
   gc::protect(bad_payload, gc::find_message(bad_payload.id)->data_id,
-              gc::frame_counter(bad_payload));
+              gc::frame_counter(bad_payload),
+              gc::reconstruct_freshness(bad_payload.data[gc::kFreshnessByte],
+                                        gc::freshness_at(g.now_us32())));
   g.push_rx(bad_payload);
   run(g, ob, 3);
   // Repeated counter: the same accepted heartbeat twice.
@@ -262,9 +264,9 @@ TEST(Node, ParametersOnlyWhileOpenAndStoredInFlash) {
   Onboard ob;
   run(g, ob, 400);
   const auto idx = static_cast<std::uint8_t>(gc::ParamIndex::ContactThreshold_mN);
-  g.push_rx(ob.tx.make(gc::ParamSet{idx, 1, 2500}));
-  g.push_rx(ob.tx.make(gc::ParamSet{idx, 2, 5}));  // below min
-  g.push_rx(ob.tx.make(gc::ParamSet{99, 3, 1}));   // unknown index
+  g.push_rx(ob.tx.make(gc::ParamSet{idx, 1, 2500}, g.now_us32()));
+  g.push_rx(ob.tx.make(gc::ParamSet{idx, 2, 5}, g.now_us32()));  // below min
+  g.push_rx(ob.tx.make(gc::ParamSet{99, 3, 1}, g.now_us32()));   // unknown index
   g.push_rx(ob.tx.make(gc::ParamGet{idx, 4}));
   run(g, ob, 3);
   ASSERT_EQ(ob.acks.size(), 4u);
@@ -283,7 +285,7 @@ TEST(Node, ParametersOnlyWhileOpenAndStoredInFlash) {
   ob.command(g, gc::Command::Arm, gc::config_hash(p));
   run(g, ob, 3);
   EXPECT_EQ(g.node().state().state, State::kArmed);
-  g.push_rx(ob.tx.make(gc::ParamSet{idx, 5, 3000}));
+  g.push_rx(ob.tx.make(gc::ParamSet{idx, 5, 3000}, g.now_us32()));
   run(g, ob, 3);
   EXPECT_EQ(ob.acks.back().status, gc::ParamStatus::NotWhileArmed);
   EXPECT_EQ(g.hal().flash_writes, 1);
@@ -295,7 +297,7 @@ TEST(Node, ParametersOnlyWhileOpenAndStoredInFlash) {
   Onboard ob2;
   run(g, ob2, 400);
   g.hal().flash_fails = true;
-  g.push_rx(ob2.tx.make(gc::ParamSet{idx, 6, 2700}));
+  g.push_rx(ob2.tx.make(gc::ParamSet{idx, 6, 2700}, g.now_us32()));
   run(g, ob2, 3);
   EXPECT_EQ(ob2.acks.back().status, gc::ParamStatus::FlashError);
   ASSERT_NE(ob2.find(gc::Event::Fault), nullptr);
@@ -430,20 +432,30 @@ TEST(Node, GoldenVectorsDecodedByFirmware) {
   ASSERT_TRUE(in.good()) << AIRDOCK_GOLDEN_VECTORS;
   std::string line;
   int o2g = 0;
+  std::uint32_t golden_clock = 0;
+  std::vector<std::string> negative, sequence;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
+    if (line.rfind("@gate_time_us=", 0) == 0) {
+      golden_clock = static_cast<std::uint32_t>(std::stoul(line.substr(14)));
+      continue;
+    }
+    if (line[0] == '!') negative.push_back(line.substr(1));
+    if (line[0] == '~') sequence.push_back(line.substr(1));
+    if (line[0] == '!' || line[0] == '~') continue;
     const std::string dump = line.substr(0, line.find("  "));
     const std::string text = line.substr(line.find("  ") + 2);
     gc::CanFrame f;
     ASSERT_TRUE(gc::parse_candump(dump.c_str(), f)) << dump;
     char buf[160];
-    ASSERT_GT(gc::to_text(f, buf, sizeof buf), 0u);
+    ASSERT_GT(gc::to_text(f, buf, sizeof buf, gc::Freshness::at(golden_clock)), 0u);
     EXPECT_EQ(text, std::string(buf));
     const gc::MessageInfo* m = gc::find_message(f.id);
     ASSERT_NE(m, nullptr);
     if (m->direction != gc::Direction::OnboardToGate) continue;
-    // A fresh gate accepts the frame (first frame of its ID: any counter).
-    GateHost g = make_gate();
+    // A fresh gate at the vectors' gate clock accepts the frame (first frame of its ID: any
+    // counter; request frames: inside the freshness window).
+    GateHost g = make_gate(false, golden_clock);
     g.push_rx(f);
     g.step();
     EXPECT_EQ(g.node().rx_counters().accepted, 1u) << line;
@@ -456,6 +468,49 @@ TEST(Node, GoldenVectorsDecodedByFirmware) {
     }
   }
   EXPECT_GE(o2g, 5);
+
+  // Negative vectors sent to the gate: none accepted, each counted under its class.
+  const auto total_rejected = [](const gc::RxCounters& c) {
+    return c.unknown_id + c.wrong_dlc + c.bad_version + c.bad_crc + c.bad_payload +
+           c.repeated_counter + c.stale_counter;
+  };
+  int to_gate = 0;
+  for (const auto& l : negative) {
+    gc::CanFrame f;
+    ASSERT_TRUE(gc::parse_candump(l.substr(0, l.find("  ")).c_str(), f)) << l;
+    const gc::MessageInfo* m = gc::find_message(f.id);
+    if (m != nullptr && m->direction != gc::Direction::OnboardToGate) continue;
+    GateHost g = make_gate(false, golden_clock);
+    g.push_rx(f);
+    g.step();
+    EXPECT_EQ(g.node().rx_counters().accepted, 0u) << l;
+    EXPECT_EQ(total_rejected(g.node().rx_counters()), 1u) << l;
+    ++to_gate;
+  }
+  EXPECT_GE(to_gate, 8);
+
+  // The sequence (replays, reordering, stale counters) through one gate, on its own clock.
+  ASSERT_FALSE(sequence.empty());
+  const auto first = static_cast<micros_t>(std::stoul(sequence[0]));
+  GateHost g = make_gate(false, first);
+  for (const auto& l : sequence) {
+    const auto t = static_cast<micros_t>(std::stoul(l));
+    const std::string dump = l.substr(l.find(' ') + 1, l.find("  ") - l.find(' ') - 1);
+    const std::string verdict = l.substr(l.find("  ") + 2);
+    gc::CanFrame f;
+    ASSERT_TRUE(gc::parse_candump(dump.c_str(), f)) << l;
+    if (g.now_us() < t) g.run_until(t);
+    const gc::RxCounters before = g.node().rx_counters();
+    g.push_rx(f);
+    g.step();
+    const gc::RxCounters& after = g.node().rx_counters();
+    const char* got = after.accepted > before.accepted                   ? "accepted"
+                      : after.repeated_counter > before.repeated_counter ? "repeated"
+                      : after.stale_counter > before.stale_counter       ? "stale"
+                      : after.bad_crc > before.bad_crc                   ? "bad CRC"
+                                                                         : "other";
+    EXPECT_EQ(verdict, got) << l;
+  }
 }
 
 }  // namespace

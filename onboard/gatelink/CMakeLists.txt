@@ -18,6 +18,20 @@ endif()
 find_package(CLI11 CONFIG QUIET)
 add_executable(dock_gate tools/dock_gate.cpp)
 target_link_libraries(dock_gate PRIVATE airdock_gatelink)
+# `dock_gate --version`: git describe of the tree at configure time (reconfigure to refresh).
+find_package(Git QUIET)
+set(AIRDOCK_GIT_DESCRIBE "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --tags
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE airdock_describe
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE airdock_describe_rc)
+  if(airdock_describe_rc EQUAL 0 AND airdock_describe)
+    set(AIRDOCK_GIT_DESCRIBE "${airdock_describe}")
+  endif()
+endif()
+configure_file(tools/dock_gate_version.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/dock_gate_version.hpp @ONLY)
+target_include_directories(dock_gate PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 if(TARGET CLI11::CLI11)
   target_link_libraries(dock_gate PRIVATE CLI11::CLI11)
 endif()

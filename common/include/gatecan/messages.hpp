@@ -9,8 +9,11 @@
 // kHeaderBytes + its payload size. Lower ID = higher bus priority: contact events first.
 //
 // encode() never fails for a valid struct; decode() checks ID, DLC, version, CRC and enum ranges
-// and returns a specific DecodeError (it does not judge the alive counter: that is the
-// Receiver's job, receiver.hpp). No heap, no exceptions, no RTTI: builds for the MCU.
+// and returns a specific DecodeError (it does not judge the alive counter or the freshness
+// window: that is the Receiver's job, link.hpp). Request frames (GateCommand, ParamSet) carry
+// the freshness stamp of e2e.hpp in byte 3; their CRC covers the full freshness value, so
+// checking one needs what the receiver knows of the gate clock (Freshness below).
+// No heap, no exceptions, no RTTI: builds for the MCU.
 #pragma once
 
 #include <cstddef>
@@ -21,7 +24,7 @@
 
 namespace airdock::gatecan {
 
-inline constexpr std::uint8_t kProtocolMajor = 1;
+inline constexpr std::uint8_t kProtocolMajor = 2;  // 2: request freshness (layout 2)
 inline constexpr std::uint8_t kProtocolMinor = 0;
 inline constexpr std::uint32_t kBitrate = 1'000'000;
 
@@ -191,9 +194,10 @@ enum class InfoPage : std::uint8_t {
 
 // ---------------------------------------------------------------------------------------------
 // Message structs (SI-scaled meaning in the comments; the struct holds wire units).
-struct GateCommand {               // 0x0C0, payload 6
+struct GateCommand {               // 0x0C0, payload 6, a request frame
   Command command = Command::Arm;  // byte 2
-  std::uint8_t sequence = 0;       // byte 3, echoed by nobody; for logs
+  std::uint16_t freshness = 0;     // FV (e2e.hpp): low byte in byte 3, high byte only in the CRC
+                                   // (Sender::make(m, gate_time_us) sets it)
   std::uint32_t arg = 0;           // bytes 4..7
 };
 struct OnboardHeartbeat {                        // 0x0D0, payload 6
@@ -201,10 +205,10 @@ struct OnboardHeartbeat {                        // 0x0D0, payload 6
   std::uint8_t flags = 0;                        // byte 3, HeartbeatFlag bits
   std::uint32_t onboard_time_ms = 0;             // bytes 4..7, onboard monotonic clock, ms (wraps)
 };
-struct ParamSet {             // 0x0E0, payload 6
-  std::uint8_t index = 0;     // byte 2, ParamIndex
-  std::uint8_t sequence = 0;  // byte 3, low 4 bits echoed in ParamAck
-  std::int32_t value = 0;     // bytes 4..7, units of the parameter (params.hpp)
+struct ParamSet {               // 0x0E0, payload 6, a request frame
+  std::uint8_t index = 0;       // byte 2, ParamIndex
+  std::uint16_t freshness = 0;  // FV as in GateCommand; its low nibble is echoed in ParamAck
+  std::int32_t value = 0;       // bytes 4..7, units of the parameter (params.hpp)
 };
 struct ParamGet {             // 0x0E1, payload 2
   std::uint8_t index = 0;     // byte 2
@@ -213,7 +217,7 @@ struct ParamGet {             // 0x0E1, payload 2
 struct ParamAck {                        // 0x0F0, payload 6
   std::uint8_t index = 0;                // byte 2
   ParamStatus status = ParamStatus::Ok;  // byte 3 bits 3..0
-  std::uint8_t sequence = 0;             // byte 3 bits 7..4 (low nibble of the request's)
+  std::uint8_t sequence = 0;             // byte 3 bits 7..4: low nibble of the request's byte 3
   std::int32_t value = 0;                // bytes 4..7, value now in force
 };
 struct GateStatus {                   // 0x100, payload 6, 50 Hz
@@ -248,6 +252,14 @@ struct BenchLoadCell {           // 0x140, payload 6
 
 // ---------------------------------------------------------------------------------------------
 // Signal tables: the field layout as data (drives the DBC, to_text and the layout tests).
+struct ValueName {
+  std::uint32_t value;
+  const char* name;  // one word, as dock_gate prints it and the DBC's VAL_ table names it
+};
+struct ValueTable {
+  const ValueName* names;
+  std::uint8_t count;
+};
 struct Signal {
   const char* name;
   std::uint8_t start_byte;  // first byte in the frame (2.. for payload)
@@ -256,7 +268,20 @@ struct Signal {
   bool is_signed;
   double scale;  // physical = raw * scale
   const char* unit;
+  const ValueTable* values = nullptr;  // an enumeration's names (every value it defines)
 };
+
+// The names of each wire enumeration; nullptr from name_of() for a value it does not define.
+// (The parameter index is named by params.hpp's table.)
+extern const ValueTable kGateStateNames;
+extern const ValueTable kCommandNames;
+extern const ValueTable kMissionPhaseNames;
+extern const ValueTable kEventNames;
+extern const ValueTable kRejectReasonNames;
+extern const ValueTable kParamStatusNames;
+extern const ValueTable kCounterIndexNames;
+extern const ValueTable kInfoPageNames;
+const char* name_of(const ValueTable& t, std::uint32_t value);
 
 struct MessageInfo {
   MsgId id;
@@ -268,6 +293,7 @@ struct MessageInfo {
   std::uint8_t max_counter_delta;  // receiver accepts counter jumps up to this (lost frames)
   const Signal* signals;
   std::uint8_t signal_count;
+  bool request = false;  // carries the freshness stamp (e2e.hpp); judged by it, not the counter
 };
 
 inline constexpr std::size_t kMessageCount = 11;
@@ -291,7 +317,18 @@ enum class DecodeError : std::uint8_t {
   WrongDlc = 2,
   BadVersion = 3,  // layout version nibble != kLayoutVersion
   BadCrc = 4,
-  BadPayload = 5,  // a field out of its range (unknown enum value)
+  BadPayload = 5,   // a field out of its range (unknown enum value)
+  NoFreshness = 6,  // a request frame, and no gate clock given to reconstruct its FV
+};
+
+// What a receiver knows of the gate clock, to reconstruct and check request frames: the gate
+// its own clock, the onboard side (logs, monitors) the last GateTime it saw.
+struct Freshness {
+  bool known = false;
+  std::uint16_t now_fv = 0;
+  static constexpr Freshness at(std::uint32_t gate_time_us) {
+    return Freshness{true, freshness_at(gate_time_us)};
+  }
 };
 const char* to_string(DecodeError e);
 
@@ -307,11 +344,13 @@ CanFrame encode(const GateInfo& m, std::uint8_t counter);
 CanFrame encode(const GateEvent& m, std::uint8_t counter);
 CanFrame encode(const BenchLoadCell& m, std::uint8_t counter);
 
+// `fresh` is needed (and used) only for request frames; their decoded freshness is the
+// reconstructed FV.
 template <typename M>
-Expected<M, DecodeError> decode(const CanFrame& f);
+Expected<M, DecodeError> decode(const CanFrame& f, Freshness fresh = {});
 
 // The checks decode() does before looking at the payload: ID known, DLC, version, CRC.
-Expected<const MessageInfo*, DecodeError> check_frame(const CanFrame& f);
+Expected<const MessageInfo*, DecodeError> check_frame(const CanFrame& f, Freshness fresh = {});
 
 // Compile-time ID of each message struct.
 template <typename M>
@@ -319,56 +358,68 @@ struct IdOf;
 template <>
 struct IdOf<GateCommand> {
   static constexpr MsgId value = MsgId::GateCommand;
+  static constexpr bool request = true;
 };
 template <>
 struct IdOf<OnboardHeartbeat> {
   static constexpr MsgId value = MsgId::OnboardHeartbeat;
+  static constexpr bool request = false;
 };
 template <>
 struct IdOf<ParamSet> {
   static constexpr MsgId value = MsgId::ParamSet;
+  static constexpr bool request = true;
 };
 template <>
 struct IdOf<ParamGet> {
   static constexpr MsgId value = MsgId::ParamGet;
+  static constexpr bool request = false;
 };
 template <>
 struct IdOf<ParamAck> {
   static constexpr MsgId value = MsgId::ParamAck;
+  static constexpr bool request = false;
 };
 template <>
 struct IdOf<GateStatus> {
   static constexpr MsgId value = MsgId::GateStatus;
+  static constexpr bool request = false;
 };
 template <>
 struct IdOf<GateTime> {
   static constexpr MsgId value = MsgId::GateTime;
+  static constexpr bool request = false;
 };
 template <>
 struct IdOf<GateCounters> {
   static constexpr MsgId value = MsgId::GateCounters;
+  static constexpr bool request = false;
 };
 template <>
 struct IdOf<GateInfo> {
   static constexpr MsgId value = MsgId::GateInfo;
+  static constexpr bool request = false;
 };
 template <>
 struct IdOf<GateEvent> {
   static constexpr MsgId value = MsgId::GateEvent;
+  static constexpr bool request = false;
 };
 template <>
 struct IdOf<BenchLoadCell> {
   static constexpr MsgId value = MsgId::BenchLoadCell;
+  static constexpr bool request = false;
 };
 
 // Raw value of signal `s` in a frame (sign-extended when signed).
 std::int64_t read_signal(const CanFrame& f, const Signal& s);
 
-// "GateCommand counter=3 command=1 sequence=7 arg=305419896": message name, counter, then every
-// signal's raw integer value in table order. Returns the length written (truncated to cap-1, NUL
-// terminated), or 0 for a frame that fails check_frame(). Used by logs, dock_gate and the
-// golden-vector tests (docs/protocol.md's decoder prints the same text).
-std::size_t to_text(const CanFrame& f, char* out, std::size_t cap);
+// "GateStatus counter=3 state=3 ...": message name, counter, (request frames: freshness=FV, the
+// reconstructed value), then every signal's raw integer value in table order. Returns the
+// length written (truncated to cap-1, NUL terminated), or 0 for a frame that fails
+// check_frame(f, fresh). Used by logs, dock_gate and the golden-vector tests
+// (docs/protocol.md's decoder prints the same text).
+std::size_t to_text(const CanFrame& f, char* out, std::size_t cap, Freshness fresh = {});
 
 // candump / cansend text "0C0#0102030405060708" <-> frame. parse returns false on malformed text.
 bool parse_candump(const char* text, CanFrame& out);

@@ -53,6 +53,11 @@ class Emu : public ::testing::Test {
     return false;
   }
 
+  // The gate clock now, from the last GateTime (what request frames are stamped with).
+  std::uint32_t gate_now() const {
+    return last_gate_time_ + static_cast<std::uint32_t>(now_ - last_gate_time_local_);
+  }
+
   std::unique_ptr<Emulator> emu_;
   gc::Sender onboard_;
   gc::Receiver rx_{gc::Direction::GateToOnboard};
@@ -84,8 +89,8 @@ TEST_F(Emu, ForceScriptClosesTheArmedGate) {
   make(0, &script.value());
   run(600'000);
   ASSERT_EQ(status_.state, gc::GateState::Open);
-  emu_->on_frame(
-      onboard_.make(gc::GateCommand{gc::Command::Arm, 0, gc::config_hash(gc::default_params())}));
+  emu_->on_frame(onboard_.make(
+      gc::GateCommand{gc::Command::Arm, 0, gc::config_hash(gc::default_params())}, gate_now()));
   run(300'000);
   ASSERT_EQ(status_.state, gc::GateState::Armed);
   run(500'000);
@@ -97,7 +102,7 @@ TEST_F(Emu, ForceScriptClosesTheArmedGate) {
 TEST_F(Emu, RejectedFramesCountedAndReported) {
   make(0);
   run(600'000);
-  gc::CanFrame f = onboard_.make(gc::GateCommand{gc::Command::Tare, 0, 0});
+  gc::CanFrame f = onboard_.make(gc::GateCommand{gc::Command::Tare, 0, 0}, gate_now());
   f.data[0] ^= 1;
   emu_->on_frame(f);
   f.id = 0x1F0;

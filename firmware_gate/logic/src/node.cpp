@@ -210,7 +210,7 @@ void GateNode::handle_param_get(const gc::ParamGet& m) {
 }
 
 void GateNode::handle_param_set(const gc::ParamSet& m) {
-  gc::ParamAck a{m.index, gc::ParamStatus::Ok, static_cast<std::uint8_t>(m.sequence & 0xFu), 0};
+  gc::ParamAck a{m.index, gc::ParamStatus::Ok, static_cast<std::uint8_t>(m.freshness & 0xFu), 0};
   const gc::ParamDef* def = gc::find_param(m.index);
   if (def == nullptr) {
     a.status = gc::ParamStatus::UnknownIndex;
@@ -239,10 +239,12 @@ void GateNode::handle_param_set(const gc::ParamSet& m) {
 void GateNode::receive_frames(Inputs& in) {
   gc::CanFrame f;
   for (int i = 0; i < kMaxRxPerIteration && hal_.can_receive(f); ++i) {
+    // Request frames are judged against this clock (freshness window, docs/protocol.md).
     if (rx_.accept(f, now_us_) != gc::Verdict::Accepted) continue;  // counted by the Receiver
+    const gc::Freshness fresh = gc::Freshness::at(now32_);
     switch (static_cast<gc::MsgId>(f.id)) {
       case gc::MsgId::GateCommand:
-        if (auto m = gc::decode<gc::GateCommand>(f)) handle_command(*m);
+        if (auto m = gc::decode<gc::GateCommand>(f, fresh)) handle_command(*m);
         break;
       case gc::MsgId::OnboardHeartbeat:
         if (auto m = gc::decode<gc::OnboardHeartbeat>(f)) {
@@ -252,7 +254,7 @@ void GateNode::receive_frames(Inputs& in) {
         }
         break;
       case gc::MsgId::ParamSet:
-        if (auto m = gc::decode<gc::ParamSet>(f)) handle_param_set(*m);
+        if (auto m = gc::decode<gc::ParamSet>(f, fresh)) handle_param_set(*m);
         break;
       case gc::MsgId::ParamGet:
         if (auto m = gc::decode<gc::ParamGet>(f)) handle_param_get(*m);

@@ -111,7 +111,11 @@ void GateLink::on_frame(const gc::CanFrame& f, micros_t rx_us) {
     }
     case gc::MsgId::GateTime: {
       auto m = gc::decode<gc::GateTime>(f);
-      if (m) clock_.add(m->gate_time_us, rx_us);
+      if (!m) return;
+      clock_.add(m->gate_time_us, rx_us);
+      gate_time_us_ = m->gate_time_us;
+      gate_time_rx_us_ = rx_us;
+      have_gate_time_ = true;
       return;
     }
     case gc::MsgId::GateCounters: {
@@ -138,7 +142,7 @@ void GateLink::on_frame(const gc::CanFrame& f, micros_t rx_us) {
     case gc::MsgId::ParamAck: {
       auto m = gc::decode<gc::ParamAck>(f);
       if (!m || param_.state != ParamResult::State::Pending) return;
-      if (m->index != param_.index || m->sequence != (param_seq_ & 0x0Fu)) return;  // late answer
+      if (m->index != param_.index || m->sequence != param_nibble_) return;  // late answer
       param_.value = m->value;
       param_.status = m->status;
       if (m->status == gc::ParamStatus::Ok) {
@@ -183,6 +187,9 @@ void GateLink::on_frame(const gc::CanFrame& f, micros_t rx_us) {
         // of counting its first frames as stale.
         rx_.reset_sequence();
         clock_.reset();
+        // Its new clock restarts the freshness of our requests: wait for its first GateTime.
+        have_gate_time_ = false;
+        tx_.reset_freshness();
         gc::saturating_increment(counters_.gate_reboots);
         push({LinkEvent::Kind::GateRebooted, rx_us, *m, false, 0, 0});
       }
@@ -218,7 +225,6 @@ Expected<bool, LinkError> GateLink::config_hash_ok() const {
 void GateLink::command(gc::Command c, std::uint32_t arg, micros_t /*now_us*/) {
   gc::GateCommand m;
   m.command = c;
-  m.sequence = cmd_seq_++;
   m.arg = arg;
   cmd_queue_.push_back(m);
   cmd_.state = CommandResult::State::Pending;
@@ -255,24 +261,36 @@ Expected<void, LinkError> GateLink::request_param_set(std::uint8_t index, std::i
   return {};
 }
 
-void GateLink::send_param_request(gc::CanFrame* out, std::size_t& n, std::size_t cap) {
+std::uint32_t GateLink::gate_time_now(micros_t now_us) const {
+  return gate_time_us_ + static_cast<std::uint32_t>(now_us - gate_time_rx_us_);
+}
+
+bool GateLink::request_ready(gc::MsgId id, micros_t now_us) const {
+  return have_gate_time_ && tx_.freshness_lead(id, gate_time_now(now_us)) <= gc::kFreshnessMaxLead;
+}
+
+void GateLink::send_param_request(gc::CanFrame* out, std::size_t& n, std::size_t cap,
+                                  micros_t now_us) {
   if (n >= cap) return;
   if (param_is_set_) {
     gc::ParamSet m;
     m.index = param_.index;
-    m.sequence = param_seq_;
     m.value = param_set_value_;
-    out[n++] = tx_.make(m);
+    out[n] = tx_.make(m, gate_time_now(now_us));
+    param_nibble_ = static_cast<std::uint8_t>(out[n].data[gc::kFreshnessByte] & 0x0Fu);
+    ++n;
   } else {
     gc::ParamGet m;
     m.index = param_.index;
     m.sequence = param_seq_;
+    param_nibble_ = static_cast<std::uint8_t>(param_seq_ & 0x0Fu);
     out[n++] = tx_.make(m);
   }
 }
 
 std::size_t GateLink::poll(micros_t now_us, gc::CanFrame* out, std::size_t cap) {
   std::size_t n = 0;
+  last_poll_us_ = now_us;
   if (!started_) {
     started_ = true;
     start_us_ = now_us;
@@ -298,11 +316,14 @@ std::size_t GateLink::poll(micros_t now_us, gc::CanFrame* out, std::size_t cap) 
     next_heartbeat_us_ += cfg_.heartbeat_period_us;
     if (next_heartbeat_us_ <= now_us) next_heartbeat_us_ = now_us + cfg_.heartbeat_period_us;
   }
-  while (!cmd_queue_.empty() && n < cap) {
-    out[n++] = tx_.make(cmd_queue_.front());
+  // Requests are stamped with the gate clock: none before the first GateTime, and no more in a
+  // burst than the gate's lead allowance.
+  while (!cmd_queue_.empty() && n < cap && request_ready(gc::MsgId::GateCommand, now_us)) {
+    out[n++] = tx_.make(cmd_queue_.front(), gate_time_now(now_us));
     cmd_queue_.pop_front();
   }
-  if (param_.state == ParamResult::State::Pending && n < cap &&
+  const bool param_ready = !param_is_set_ || request_ready(gc::MsgId::ParamSet, now_us);
+  if (param_.state == ParamResult::State::Pending && n < cap && param_ready &&
       (param_send_now_ || now_us >= param_next_us_)) {
     if (param_sends_ > cfg_.param_retries) {
       param_.state = ParamResult::State::Failed;
@@ -310,7 +331,7 @@ std::size_t GateLink::poll(micros_t now_us, gc::CanFrame* out, std::size_t cap) 
       gc::saturating_increment(counters_.param_timeouts);
     } else {
       if (param_sends_ > 0) gc::saturating_increment(counters_.param_resends);
-      send_param_request(out, n, cap);
+      send_param_request(out, n, cap, now_us);
       ++param_sends_;
       param_send_now_ = false;
       param_next_us_ = now_us + cfg_.param_retry_us;
@@ -322,7 +343,16 @@ std::size_t GateLink::poll(micros_t now_us, gc::CanFrame* out, std::size_t cap) 
 
 micros_t GateLink::next_deadline_us() const {
   micros_t d = cfg_.send_heartbeat ? next_heartbeat_us_ : INT64_MAX;
-  if (!cmd_queue_.empty() || param_send_now_ || (cfg_.send_heartbeat && heartbeat_now_)) return 0;
+  if (cfg_.send_heartbeat && heartbeat_now_) return 0;
+  // Queued requests go as soon as the gate clock is known (a GateTime frame wakes the node) and
+  // the lead allowance permits (one freshness tick later at most).
+  const bool requests_waiting = !cmd_queue_.empty() || param_send_now_;
+  if (requests_waiting && have_gate_time_) {
+    d = std::min(d, last_poll_us_ + (micros_t{1} << gc::kFreshnessShift));
+    if (!cmd_queue_.empty() && request_ready(gc::MsgId::GateCommand, last_poll_us_)) return 0;
+    if (param_send_now_ && (!param_is_set_ || request_ready(gc::MsgId::ParamSet, last_poll_us_)))
+      return 0;
+  }
   if (param_.state == ParamResult::State::Pending) d = std::min(d, param_next_us_);
   if (!silent_)
     d = std::min(d, (ever_heard_ ? last_heard_us_ : start_us_) + cfg_.silence_timeout_us);

@@ -62,11 +62,12 @@ const char* const kCanIf = "vcan0";
   return s;
 }
 
-// A frame of message `id` with a valid CRC for layout version `version`.
-gc::CanFrame with_version(gc::CanFrame f, std::uint8_t version) {
+// A frame of message `id` with a valid CRC for layout version `version` (the CRC of a request
+// frame over the FV it was stamped with, `fv`).
+gc::CanFrame with_version(gc::CanFrame f, std::uint8_t version, std::uint16_t fv = 0) {
   const gc::MessageInfo* m = gc::find_message(f.id);
   f.data[1] = static_cast<std::uint8_t>((version << 4) | (f.data[1] & 0x0Fu));
-  f.data[0] = gc::frame_crc(f, m->data_id);
+  f.data[0] = m->request ? gc::frame_crc(f, m->data_id, fv) : gc::frame_crc(f, m->data_id);
   return f;
 }
 
@@ -106,6 +107,7 @@ class GateProcess : public ::testing::Test {
       sent_.push_back(f);
       if (f.id == static_cast<std::uint32_t>(gc::MsgId::OnboardHeartbeat)) last_heartbeat_ = f;
       if (f.id == static_cast<std::uint32_t>(gc::MsgId::ParamGet)) last_param_get_ = f;
+      if (f.id == static_cast<std::uint32_t>(gc::MsgId::GateCommand)) last_command_ = f;
     };
     node_->on_rx = [this](const RxItem& item) {
       if (item.kind == RxItem::Kind::Frame &&
@@ -208,6 +210,7 @@ class GateProcess : public ::testing::Test {
   gc::CanFrame last_heartbeat_{};
   gc::CanFrame last_status_{};
   gc::CanFrame last_param_get_{};
+  gc::CanFrame last_command_{};
   gc::CanFrame last_param_ack_{};
   micros_t last_status_rx_us_ = 0;
 };
@@ -279,6 +282,47 @@ TEST_F(GateProcess, ReleaseRefusedThenAccepted) {
   EXPECT_TRUE(wait_state(gc::GateState::Open));
 }
 
+// A command replayed byte for byte, at once and after 1.2 s of silence on its ID (which used to
+// re-synchronise the alive counter and let it act again): the gate refuses both by the freshness
+// of requests (repeated, or stale: outside the window), counts them and acts once only.
+TEST_F(GateProcess, ReplayedCommandActsOnce) {
+  start();
+  ASSERT_TRUE(node_->run_until(
+      [&] {
+        std::uint32_t v;
+        return link_.remote_counter(gc::CounterIndex::LoopOverruns, v);
+      },
+      kWait));
+  ASSERT_EQ(command(gc::Command::Tare, 0).state, CommandResult::State::Acked);
+  const gc::CanFrame replay = last_command_;
+  ASSERT_NE(replay.dlc, 0);
+  // Counters of the gate, once they include the accepted Tare; its answer is behind us.
+  node_->spin_until(monotonic_now_us() + 900'000);
+  for (LinkEvent old; link_.pop_event(old);) {
+  }
+  events_.clear();
+  const std::uint32_t refused0 =
+      remote(gc::CounterIndex::RxRepeatedCounter) + remote(gc::CounterIndex::RxStaleCounter);
+  inject(replay, true);
+  node_->spin_until(monotonic_now_us() + 1'200'000);
+  inject(replay, true);
+  EXPECT_TRUE(node_->run_until(
+      [&] {
+        return remote(gc::CounterIndex::RxRepeatedCounter) +
+                   remote(gc::CounterIndex::RxStaleCounter) >=
+               refused0 + 2;
+      },
+      kWait));
+  LinkEvent e;
+  while (link_.pop_event(e)) events_.push_back(e);
+  int acks = 0;
+  for (const auto& x : events_) {
+    acks += x.kind == LinkEvent::Kind::Gate && x.gate_event.event == gc::Event::CommandAck &&
+            x.gate_event.detail == static_cast<std::uint8_t>(gc::Command::Tare);
+  }
+  EXPECT_EQ(acks, 0) << "a replayed Tare was acted on";
+}
+
 TEST_F(GateProcess, MalformedFramesRejectedAndCountedOnBothSides) {
   start();
   // Baselines once a full round of the gate's counters has arrived.
@@ -301,15 +345,18 @@ TEST_F(GateProcess, MalformedFramesRejectedAndCountedOnBothSides) {
   cmd.command = gc::Command::Tare;
   gc::GateStatus st;
   st.state = gc::GateState::Open;
+  // Request frames are stamped with the gate clock as the link knows it.
+  ASSERT_TRUE(link_.gate_clock_known());
+  const auto gate_now = [&] { return link_.gate_time_now(monotonic_now_us()); };
   // Bad CRC.
-  gc::CanFrame f = forger.make(cmd);
+  gc::CanFrame f = forger.make(cmd, gate_now());
   f.data[0] ^= 0xFF;
   inject(f, true);
   f = forger.make(st);
   f.data[0] ^= 0xFF;
   inject(f, false);
   // Wrong DLC (one byte short).
-  f = forger.make(cmd);
+  f = forger.make(cmd, gate_now());
   f.dlc = static_cast<std::uint8_t>(f.dlc - 1);
   inject(f, true);
   f = forger.make(st);
@@ -327,7 +374,11 @@ TEST_F(GateProcess, MalformedFramesRejectedAndCountedOnBothSides) {
   inject(f, true);
 #endif
   // Unknown layout version with a valid CRC.
-  inject(with_version(forger.make(cmd), 0x7), true);
+  f = forger.make(cmd, gate_now());
+  inject(with_version(
+             f, 0x7,
+             gc::reconstruct_freshness(f.data[gc::kFreshnessByte], gc::freshness_at(gate_now()))),
+         true);
   inject(with_version(forger.make(st), 0x7), false);
   // Replays: the last ParamGet we sent and the last ParamAck we received, again. On-demand
   // messages, so nothing newer of the same ID comes between (a replay of a 50 Hz frame delayed by

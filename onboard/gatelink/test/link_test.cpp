@@ -25,6 +25,19 @@ std::vector<gc::CanFrame> poll_all(GateLink& l, micros_t now) {
   return {out, out + n};
 }
 
+// The gate clock reported in a GateTime frame received at local time t.
+void hear_gate_time(GateLink& l, gc::Sender& gate, std::uint32_t gate_us, micros_t t) {
+  gc::GateTime m;
+  m.gate_time_us = gate_us;
+  l.on_rx(rx(gate.make(m), t));
+}
+
+// The onboard side's request frames, as the gate (clock gate_us) decodes them.
+template <typename M>
+Expected<M, gc::DecodeError> gate_decode(const gc::CanFrame& f, std::uint32_t gate_us) {
+  return gc::decode<M>(f, gc::Freshness::at(gate_us));
+}
+
 gc::GateStatus status(gc::GateState s) {
   gc::GateStatus m;
   m.state = s;
@@ -168,22 +181,25 @@ TEST(GateLink, ParamSetAckMatchesIndexAndSequence) {
   EXPECT_EQ(l.request_param_set(idx, 1, 0).error(), LinkError::OutOfRange);
   EXPECT_EQ(l.request_param_set(200, 1, 0).error(), LinkError::UnknownParam);
   ASSERT_TRUE(l.request_param_set(idx, 4500, 0).has_value());
+  EXPECT_TRUE(poll_all(l, 0).empty());  // a request waits for the gate clock
+  hear_gate_time(l, gate, 7'000'000, 0);
   auto frames = poll_all(l, 0);
   ASSERT_EQ(frames.size(), 1u);
-  auto req = gc::decode<gc::ParamSet>(frames[0]);
+  auto req = gate_decode<gc::ParamSet>(frames[0], 7'000'000);
   ASSERT_TRUE(req.has_value());
   EXPECT_EQ(req->value, 4500);
+  EXPECT_EQ(req->freshness, gc::freshness_at(7'000'000));
 
   gc::ParamAck stale;
   stale.index = idx;
-  stale.sequence = static_cast<std::uint8_t>((req->sequence + 1) & 0x0F);
+  stale.sequence = static_cast<std::uint8_t>((req->freshness + 1) & 0x0F);
   stale.value = 1;
   l.on_rx(rx(gate.make(stale), 1000));
   EXPECT_EQ(l.param_result().state, ParamResult::State::Pending);  // not our answer
 
   gc::ParamAck ack;
   ack.index = idx;
-  ack.sequence = static_cast<std::uint8_t>(req->sequence & 0x0F);
+  ack.sequence = static_cast<std::uint8_t>(req->freshness & 0x0F);
   ack.value = 4500;
   l.on_rx(rx(gate.make(ack), 2000));
   EXPECT_EQ(l.param_result().state, ParamResult::State::Done);
@@ -195,8 +211,9 @@ TEST(GateLink, ParamSetAckMatchesIndexAndSequence) {
 
   ASSERT_TRUE(l.request_param_set(idx, 5000, 3000).has_value());
   frames = poll_all(l, 3000);
-  req = gc::decode<gc::ParamSet>(frames.at(0));
-  ack.sequence = static_cast<std::uint8_t>(req->sequence & 0x0F);
+  req = gate_decode<gc::ParamSet>(frames.at(0), 7'003'000);
+  ASSERT_TRUE(req.has_value());
+  ack.sequence = static_cast<std::uint8_t>(req->freshness & 0x0F);
   ack.status = gc::ParamStatus::NotWhileArmed;
   l.on_rx(rx(gate.make(ack), 4000));
   EXPECT_EQ(l.param_result().state, ParamResult::State::Failed);
@@ -283,10 +300,11 @@ TEST(GateLink, CommandsCarryHashAndConfirmationAndGetAnswers) {
   cfg.send_heartbeat = false;
   GateLink l(cfg);
   gc::Sender gate;
+  hear_gate_time(l, gate, 1'000'000, 0);
   l.arm(0);
   auto frames = poll_all(l, 0);
   ASSERT_EQ(frames.size(), 1u);
-  auto cmd = gc::decode<gc::GateCommand>(frames[0]);
+  auto cmd = gate_decode<gc::GateCommand>(frames[0], 1'000'000);
   ASSERT_TRUE(cmd.has_value());
   EXPECT_EQ(cmd->command, gc::Command::Arm);
   EXPECT_EQ(cmd->arg, gc::config_hash(gc::default_params()));
@@ -299,7 +317,8 @@ TEST(GateLink, CommandsCarryHashAndConfirmationAndGetAnswers) {
 
   l.release(200);
   frames = poll_all(l, 200);
-  cmd = gc::decode<gc::GateCommand>(frames.at(0));
+  cmd = gate_decode<gc::GateCommand>(frames.at(0), 1'000'200);
+  ASSERT_TRUE(cmd.has_value());
   EXPECT_EQ(cmd->arg, gc::release_code(l.expected_hash()));
   gc::GateEvent rej;
   rej.event = gc::Event::CommandReject;
@@ -308,6 +327,53 @@ TEST(GateLink, CommandsCarryHashAndConfirmationAndGetAnswers) {
   l.on_rx(rx(gate.make(rej), 300));
   EXPECT_EQ(l.command_result().state, CommandResult::State::Rejected);
   EXPECT_EQ(l.command_result().reason, gc::RejectReason::PhaseForbids);
+}
+
+// Requests carry the gate clock as extrapolated from the last GateTime, strictly increasing;
+// a burst waits while it would lead the gate clock by more than the gate allows; after a gate
+// reboot nothing goes out until its new clock is known.
+TEST(GateLink, RequestsStampedWithTheGateClockAndPaced) {
+  LinkConfig cfg;
+  cfg.send_heartbeat = false;
+  GateLink l(cfg);
+  gc::Sender gate;
+  l.command(gc::Command::Tare, 0, 0);
+  EXPECT_TRUE(poll_all(l, 0).empty());
+  EXPECT_GT(l.next_deadline_us(), 0);  // waiting for GateTime: no busy loop
+  const micros_t tick = micros_t{1} << gc::kFreshnessShift;
+  const std::uint32_t g0 = 3052u << gc::kFreshnessShift;  // 50.004 s, the start of a tick
+  hear_gate_time(l, gate, g0 - 50'000, 1'000);
+  // 50 ms later the link's estimate of the gate clock is g0.
+  auto frames = poll_all(l, 51'000);
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].data[gc::kFreshnessByte], gc::freshness_at(g0) & 0xFF);
+  EXPECT_TRUE(gate_decode<gc::GateCommand>(frames[0], g0).has_value());
+  // Ten commands in the same instant: six go (FV +1 each, up to the lead allowance of six ticks
+  // over the one just used), the rest follow as the gate clock moves on.
+  for (int i = 0; i < 10; ++i) l.command(gc::Command::Tare, 0, 51'000);
+  frames = poll_all(l, 51'000);
+  ASSERT_EQ(frames.size(), static_cast<std::size_t>(gc::kFreshnessMaxLead));
+  std::uint16_t prev = gc::freshness_at(g0);
+  for (const auto& f : frames) {
+    auto c = gate_decode<gc::GateCommand>(f, g0);
+    ASSERT_TRUE(c.has_value());
+    EXPECT_EQ(gc::freshness_diff(c->freshness, prev), 1);
+    prev = c->freshness;
+  }
+  EXPECT_EQ(poll_all(l, 51'000 + tick / 2).size(), 0u);
+  EXPECT_EQ(poll_all(l, 51'000 + 3 * tick).size(), 3u);
+  // The gate reboots (one Tare still queued): its clock restarts, so do our FVs.
+  gc::Sender rebooted;
+  gc::GateEvent boot;
+  boot.event = gc::Event::Boot;
+  l.on_rx(rx(rebooted.make(boot), 200'000));
+  l.command(gc::Command::RequestInfo, 0, 200'000);
+  EXPECT_TRUE(poll_all(l, 200'000).empty());
+  hear_gate_time(l, rebooted, 30'000, 201'000);
+  frames = poll_all(l, 201'000);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].data[gc::kFreshnessByte], gc::freshness_at(30'000) & 0xFF);
+  for (const auto& f : frames) EXPECT_TRUE(gate_decode<gc::GateCommand>(f, 30'000).has_value());
 }
 
 TEST(GateLink, GateRebootRestartsCounterTracking) {

@@ -7,12 +7,14 @@
 //   arm | disarm | tare | close | self-test | clear-fault
 //   calibrate --mass-g G  calibrate with a known mass on the gauge (gate OPEN)
 //   release [--yes]   release a closed gate: asks to type RELEASE, sends MissionPhase::Ground
-//   monitor [--seconds S]   print every frame decoded (common's to_text)
+//   monitor [--seconds S]   print every frame decoded (common's to_text), enumerations as words
 //   inject ID#HEX     send one raw frame (cansend syntax; for the UDP transport)
+//   --version         dock_gate's git describe (at configure time) and the protocol version
 // It sends the onboard heartbeat while it runs (phase Preflight; Ground for release), so run it
 // with the mission application stopped, or use --listen-only (status/counters/monitor only).
 // Before arm and release it reads every parameter back, so the hash it quotes is the gate's
-// current configuration. Exit status: 0 ok, 1 the gate refused or did not answer, 2 usage.
+// current configuration. Exit status: 0 ok (and --help, --version), 1 the gate refused or did
+// not answer, 2 usage (unknown command or option, missing or malformed argument).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -22,6 +24,7 @@
 #include <iostream>
 #include <string>
 
+#include "dock_gate_version.hpp"
 #include "gatelink/link.hpp"
 #include "gatelink/node.hpp"
 #include "gatelink/transport.hpp"
@@ -32,11 +35,13 @@ using airdock::micros_t;
 
 namespace {
 
+// Enumeration words from common's tables (the DBC's VAL_ names); "?" for an undefined value.
+const char* word(const gc::ValueTable& t, std::uint32_t v) {
+  const char* n = gc::name_of(t, v);
+  return n != nullptr ? n : "?";
+}
 const char* state_name(gc::GateState s) {
-  static const char* const names[] = {"BOOT",    "SELF_TEST", "OPEN", "ARMED",
-                                      "CLOSING", "CLOSED",    "FAULT"};
-  const auto i = static_cast<unsigned>(s);
-  return i < sizeof names / sizeof names[0] ? names[i] : "?";
+  return word(gc::kGateStateNames, static_cast<std::uint32_t>(s));
 }
 
 const char* reject_name(gc::RejectReason r) {
@@ -46,11 +51,11 @@ const char* reject_name(gc::RejectReason r) {
     case gc::RejectReason::HashMismatch:
       return "configuration hash mismatch";
     case gc::RejectReason::SensorFault:
-      return "sensor fault";
+      return "sensor fault or too few load-cell samples";
     case gc::RejectReason::BadConfirmation:
       return "bad confirmation code";
     case gc::RejectReason::PhaseForbids:
-      return "mission phase forbids it";
+      return "no fresh Ground heartbeat";
     case gc::RejectReason::BadArgument:
       return "bad argument";
     case gc::RejectReason::NotBenchBuild:
@@ -61,13 +66,56 @@ const char* reject_name(gc::RejectReason r) {
 }
 
 const char* counter_name(gc::CounterIndex i) {
-  static const char* const names[] = {
-      "rx_accepted",    "rx_bad_crc",      "rx_wrong_dlc",     "rx_unknown_id",
-      "rx_repeated",    "rx_stale",        "rx_bad_version",   "rx_lost_frames",
-      "rx_bad_payload", "bus_errors",      "bus_off_events",   "tx_dropped",
-      "resets",         "watchdog_resets", "heartbeat_losses", "loop_overruns"};
-  const auto k = static_cast<unsigned>(i);
-  return k < sizeof names / sizeof names[0] ? names[k] : "?";
+  return word(gc::kCounterIndexNames, static_cast<std::uint32_t>(i));
+}
+
+// The words of a decoded frame's enumerations, e.g. " [ARMED]" or " [CommandReject Arm
+// HashMismatch]"; empty for frames without any.
+std::string words_of(const gc::CanFrame& f, gc::Freshness fresh) {
+  std::string w;
+  switch (static_cast<gc::MsgId>(f.id)) {
+    case gc::MsgId::GateStatus:
+      if (auto m = gc::decode<gc::GateStatus>(f)) w = state_name(m->state);
+      break;
+    case gc::MsgId::GateEvent:
+      if (auto m = gc::decode<gc::GateEvent>(f)) {
+        w = word(gc::kEventNames, static_cast<std::uint32_t>(m->event));
+        if (m->event == gc::Event::CommandAck || m->event == gc::Event::CommandReject) {
+          w += std::string(" ") +
+               (m->detail == 0 ? "BenchLoadCell" : word(gc::kCommandNames, m->detail));
+        }
+        if (m->event == gc::Event::CommandReject) {
+          w += std::string(" ") + word(gc::kRejectReasonNames, m->value);
+        }
+      }
+      break;
+    case gc::MsgId::GateCommand:
+      if (auto m = gc::decode<gc::GateCommand>(f, fresh)) {
+        w = word(gc::kCommandNames, static_cast<std::uint32_t>(m->command));
+      }
+      break;
+    case gc::MsgId::OnboardHeartbeat:
+      if (auto m = gc::decode<gc::OnboardHeartbeat>(f)) {
+        w = word(gc::kMissionPhaseNames, static_cast<std::uint32_t>(m->phase));
+      }
+      break;
+    case gc::MsgId::ParamAck:
+      if (auto m = gc::decode<gc::ParamAck>(f)) {
+        w = word(gc::kParamStatusNames, static_cast<std::uint32_t>(m->status));
+      }
+      break;
+    case gc::MsgId::GateCounters:
+      if (auto m = gc::decode<gc::GateCounters>(f)) w = counter_name(m->index);
+      break;
+    case gc::MsgId::GateInfo:
+      if (auto m = gc::decode<gc::GateInfo>(f)) {
+        w = word(gc::kInfoPageNames, static_cast<std::uint32_t>(m->page));
+      }
+      break;
+    default:
+      break;
+  }
+  return w.empty() ? w : " [" + w + "]";
 }
 
 bool parse_param(const std::string& s, std::uint8_t& index) {
@@ -171,6 +219,10 @@ int run_command(Tool& t, gc::Command c, std::uint32_t arg, const char* what) {
 int main(int argc, char** argv) {
   CLI::App app{"dock_gate: status, parameters and commands of the airdock gate"};
   app.require_subcommand(1);
+  char version[160];
+  std::snprintf(version, sizeof version, "dock_gate %s (gatecan protocol %u.%u, layout %u)",
+                DOCK_GATE_GIT_DESCRIBE, gc::kProtocolMajor, gc::kProtocolMinor, gc::kLayoutVersion);
+  app.set_version_flag("--version", std::string(version));
   std::string bus = "can:can0";
   double timeout_s = 1.0;
   bool listen_only = false;
@@ -209,7 +261,13 @@ int main(int argc, char** argv) {
   std::string inject_text;
   auto* inject = app.add_subcommand("inject", "send one raw frame, cansend syntax ID#HEX");
   inject->add_option("frame", inject_text)->required();
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version end here with 0; every usage error exits 2 (CLI11's own codes,
+    // 104-106 and others, are not what docs/gatelink.md promises).
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   Tool t;
   t.timeout_us = static_cast<micros_t>(timeout_s * 1e6);
@@ -241,20 +299,30 @@ int main(int argc, char** argv) {
     return t.node->send_raw(f) ? 0 : 1;
   }
   if (monitor->parsed()) {
-    t.node->on_rx = [](const RxItem& item) {
+    // Request frames (GateCommand, ParamSet) are checked against the gate clock of the last
+    // GateTime seen on the bus (docs/protocol.md, "Freshness").
+    t.node->on_rx = [fresh = gc::Freshness{}, gate_us = std::uint32_t{0},
+                     gate_rx = micros_t{0}](const RxItem& item) mutable {
       char text[160];
       char dump[40];
       gc::format_candump(item.frame, dump, sizeof dump);
+      if (item.kind == RxItem::Kind::Frame && gate_rx != 0) {
+        fresh = gc::Freshness::at(gate_us + static_cast<std::uint32_t>(item.rx_time_us - gate_rx));
+      }
       if (item.kind != RxItem::Kind::Frame) {
         std::printf("%.6f bus report class=0x%x\n", static_cast<double>(item.rx_time_us) * 1e-6,
                     item.error_class);
-      } else if (gc::to_text(item.frame, text, sizeof text) > 0) {
-        std::printf("%.6f %s %s\n", static_cast<double>(item.rx_time_us) * 1e-6, dump, text);
+      } else if (gc::to_text(item.frame, text, sizeof text, fresh) > 0) {
+        std::printf("%.6f %s %s%s\n", static_cast<double>(item.rx_time_us) * 1e-6, dump, text,
+                    words_of(item.frame, fresh).c_str());
+        if (auto m = gc::decode<gc::GateTime>(item.frame)) {
+          gate_us = m->gate_time_us;
+          gate_rx = item.rx_time_us;
+        }
       } else {
+        const auto c = gc::check_frame(item.frame, fresh);
         std::printf("%.6f %s (rejected: %s)\n", static_cast<double>(item.rx_time_us) * 1e-6, dump,
-                    gc::check_frame(item.frame)
-                        ? "payload"
-                        : gc::to_string(gc::check_frame(item.frame).error()));
+                    c ? "field out of range" : gc::to_string(c.error()));
       }
       std::fflush(stdout);
     };

@@ -15,6 +15,10 @@
 // Parameters: one request in flight; retried every param_retry_us up to param_retries times;
 //   the ParamAck must match the index and the low nibble of the sequence. A confirmed value (set
 //   or read back) updates the expected configuration, whose CRC-32 ARM quotes (params.hpp).
+// Requests (GateCommand, ParamSet) carry the freshness value of the gate clock (docs/protocol.md):
+//   the last GateTime's gate_time_us plus the onboard time since; none is sent before the first
+//   GateTime (or after the gate rebooted, until its next one), and a burst waits while it would
+//   lead the gate clock by more than gatecan::kFreshnessMaxLead ticks.
 // Silence: no accepted frame from the gate for silence_timeout_us (default: the heartbeat timeout
 //   parameter, 500 ms) makes gate_silent() true and queues a SilenceStarted event; the next
 //   accepted frame ends it.
@@ -143,11 +147,16 @@ class GateLink {
   // True / false once the gate reported its hash (GateInfo ConfigHash); NoAnswer before.
   Expected<bool, LinkError> config_hash_ok() const;
   bool pop_event(LinkEvent& out);
+  // The gate clock now, extrapolated from the last GateTime (what requests are stamped with);
+  // meaningful once gate_clock_known().
+  bool gate_clock_known() const { return have_gate_time_; }
+  std::uint32_t gate_time_now(micros_t now_us) const;
 
  private:
   void on_frame(const gatecan::CanFrame& f, micros_t rx_us);
   void push(const LinkEvent& e);
-  void send_param_request(gatecan::CanFrame* out, std::size_t& n, std::size_t cap);
+  void send_param_request(gatecan::CanFrame* out, std::size_t& n, std::size_t cap, micros_t now_us);
+  bool request_ready(gatecan::MsgId id, micros_t now_us) const;
 
   LinkConfig cfg_;
   gatecan::Receiver rx_{gatecan::Direction::GateToOnboard};
@@ -161,6 +170,12 @@ class GateLink {
   micros_t next_heartbeat_us_ = 0;
   bool started_ = false;
   micros_t start_us_ = 0;
+  micros_t last_poll_us_ = 0;
+
+  // The gate clock as last reported (GateTime), for the freshness of our requests.
+  bool have_gate_time_ = false;
+  std::uint32_t gate_time_us_ = 0;
+  micros_t gate_time_rx_us_ = 0;
 
   bool have_status_ = false;
   gatecan::GateStatus status_{};
@@ -179,14 +194,14 @@ class GateLink {
   ParamResult param_{};
   bool param_is_set_ = false;
   std::int32_t param_set_value_ = 0;
-  std::uint8_t param_seq_ = 0;
+  std::uint8_t param_seq_ = 0;     // ParamGet sequence
+  std::uint8_t param_nibble_ = 0;  // what the ParamAck must echo for the last request sent
   int param_sends_ = 0;
   micros_t param_next_us_ = 0;
   bool param_send_now_ = false;
 
   // Queued commands (sent in order at the next poll).
   std::deque<gatecan::GateCommand> cmd_queue_;
-  std::uint8_t cmd_seq_ = 0;
   CommandResult cmd_{};
 
   LinkCounters counters_{};
