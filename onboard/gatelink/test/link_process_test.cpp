@@ -282,9 +282,10 @@ TEST_F(GateProcess, ReleaseRefusedThenAccepted) {
   EXPECT_TRUE(wait_state(gc::GateState::Open));
 }
 
-// A command replayed byte for byte, at once and after 1.2 s of silence on its ID (which used to
+// A command replayed byte for byte, soon and after 1.2 s more of silence on its ID (which used to
 // re-synchronise the alive counter and let it act again): the gate refuses both by the freshness
-// of requests (repeated, or stale: outside the window), counts them and acts once only.
+// of requests (stale: outside the window; or, once more than 2.1 s old, as a slow cansend start
+// in the VM can make it, bad CRC: its FV high byte differs), counts them and acts once only.
 TEST_F(GateProcess, ReplayedCommandActsOnce) {
   start();
   ASSERT_TRUE(node_->run_until(
@@ -301,18 +302,15 @@ TEST_F(GateProcess, ReplayedCommandActsOnce) {
   for (LinkEvent old; link_.pop_event(old);) {
   }
   events_.clear();
-  const std::uint32_t refused0 =
-      remote(gc::CounterIndex::RxRepeatedCounter) + remote(gc::CounterIndex::RxStaleCounter);
+  const auto refused = [&] {
+    return remote(gc::CounterIndex::RxRepeatedCounter) + remote(gc::CounterIndex::RxStaleCounter) +
+           remote(gc::CounterIndex::RxBadCrc);
+  };
+  const std::uint32_t refused0 = refused();
   inject(replay, true);
   node_->spin_until(monotonic_now_us() + 1'200'000);
   inject(replay, true);
-  EXPECT_TRUE(node_->run_until(
-      [&] {
-        return remote(gc::CounterIndex::RxRepeatedCounter) +
-                   remote(gc::CounterIndex::RxStaleCounter) >=
-               refused0 + 2;
-      },
-      kWait));
+  EXPECT_TRUE(node_->run_until([&] { return refused() >= refused0 + 2; }, kWait));
   LinkEvent e;
   while (link_.pop_event(e)) events_.push_back(e);
   int acks = 0;
@@ -564,13 +562,15 @@ TEST_F(GateProcess, CandumpCaptureDecodesToWhatWasSent) {
   std::string line;
   std::vector<gc::CanFrame> captured;
   std::size_t undecodable = 0;
+  gc::Freshness fresh{};  // request frames: checked against the last GateTime in the capture
   while (std::getline(in, line)) {
     // "(1700000000.123456) vcan0 0D0#A1B2..."
     const auto sp = line.rfind(' ');
     gc::CanFrame f;
     ASSERT_TRUE(gc::parse_candump(line.substr(sp + 1).c_str(), f)) << line;
     char text[160];
-    if (gc::to_text(f, text, sizeof text) == 0) ++undecodable;
+    if (gc::to_text(f, text, sizeof text, fresh) == 0) ++undecodable;
+    if (auto t = gc::decode<gc::GateTime>(f)) fresh = gc::Freshness::at(t->gate_time_us);
     captured.push_back(f);
   }
   EXPECT_EQ(undecodable, 0u) << "every frame on the bus passes common's checks";

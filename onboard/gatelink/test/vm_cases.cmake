@@ -4,6 +4,7 @@
 set(GATELINK_VM_CASES
   GateProcess.ArmContactCloseLatch
   GateProcess.ReleaseRefusedThenAccepted
+  GateProcess.ReplayedCommandActsOnce
   GateProcess.MalformedFramesRejectedAndCountedOnBothSides
   GateProcess.SilenceDetectedWithinHeartbeatTimeoutOnBothSides
   GateProcess.ClockOffsetWithin1msAcrossGateClockWrap
