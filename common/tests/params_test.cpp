@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "gatecan/messages.hpp"
+
 using namespace airdock::gatecan;
 
 TEST(Params, TableIsCompleteAndDefaultsValid) {
@@ -100,4 +102,12 @@ TEST(Params, DefaultsAreTheTable) {
   }
   // The flown contact threshold (the logic's Config defaults read the same table).
   EXPECT_EQ(param_default(ParamIndex::ContactThreshold_mN), 3'000);
+}
+
+// The test value docs/protocol.md gives, over the values of its default column (written out
+// here, not taken from default_params(), so that the documented number stays checkable).
+TEST(ConfigHash, DocumentedTestValue) {
+  const ParamValues p = {{3000, 2, 16, 1000, 2000, 50, 6000, 80000, 500, 10000, 0, 0, 0, 0, 40}};
+  EXPECT_EQ(config_hash(p), 0x1338004Eu);
+  EXPECT_EQ(release_code(config_hash(p)), 0x417D4C1Du);
 }
