@@ -13,7 +13,11 @@ add_library(airdock_io
   src/gnss_time.cpp
   src/geodetic.cpp
   src/transport.cpp
-  src/frame_stream.cpp)
+  src/frame_stream.cpp
+  src/mcap_writer.cpp
+  src/foxglove_json.cpp
+  src/sha256.cpp
+  src/mavlink_signing.cpp)
 target_include_directories(airdock_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_io PUBLIC airdock_common)
 airdock_warnings(airdock_io)
@@ -63,6 +67,12 @@ if(AIRDOCK_TESTS AND NOT AIRDOCK_FUZZ)
   airdock_gtest(io_geodetic_test LABEL onboard SOURCES test/geodetic_test.cpp LIBS airdock_io)
   airdock_gtest(io_transport_test LABEL onboard SOURCES test/transport_test.cpp LIBS airdock_io)
   airdock_gtest(io_frame_stream_test LABEL onboard SOURCES test/frame_stream_test.cpp
+                LIBS airdock_io)
+  airdock_gtest(io_mcap_writer_test LABEL onboard SOURCES test/mcap_writer_test.cpp LIBS airdock_io)
+  airdock_gtest(io_foxglove_json_test LABEL onboard SOURCES test/foxglove_json_test.cpp
+                LIBS airdock_io)
+  airdock_gtest(io_sha256_test LABEL onboard SOURCES test/sha256_test.cpp LIBS airdock_io)
+  airdock_gtest(io_mavlink_signing_test LABEL onboard SOURCES test/mavlink_signing_test.cpp
                 LIBS airdock_io)
   if(TARGET airdock_io_camera AND _io_cv_codecs)
     airdock_gtest(io_camera_test LABEL onboard SOURCES test/camera_capture_test.cpp

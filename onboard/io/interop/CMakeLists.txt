@@ -10,7 +10,7 @@ target_link_libraries(mavlink_peer PRIVATE airdock_io)
 airdock_warnings(mavlink_peer)
 
 if(AIRDOCK_NODE)
-  foreach(mode crc ours node)
+  foreach(mode crc ours node signing)
     add_test(NAME io_interop_mavlink_${mode}
              COMMAND ${AIRDOCK_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/mavlink_interop.js ${mode}
                      $<TARGET_FILE:mavlink_peer>)

@@ -5,6 +5,11 @@
 //                                                (CRC), and decodes fields equal to ours
 //   node mavlink_interop.js node <mavlink_peer>  frames node-mavlink encodes (plain and signed):
 //                                                we decode each with equal fields
+//   node mavlink_interop.js signing <mavlink_peer>  a signed session: node-mavlink's signed
+//                                                commands (strictly increasing timestamps) verify
+//                                                with us, a replayed, unsigned, foreign-key and
+//                                                stale one are refused each with its verdict; our
+//                                                signed frames match node-mavlink's signature
 // Exit status 0 on success; every mismatch is printed.
 'use strict';
 const { execFileSync } = require('node:child_process');
@@ -169,6 +174,66 @@ async function main() {
       compareFields(`node->ours frame ${i}`, s.clazz, s.msg, g.fields);
     });
     console.log(`node->ours: ${sent.length} frames (${sent.filter(s => s.signed).length} signed)`);
+  } else if (mode === 'signing') {
+    // The key as Mission Planner / node-mavlink derive it from a passphrase: SHA-256(passphrase).
+    const key = MavLinkPacketSignature.key('airdock signing test');
+    const other = MavLinkPacketSignature.key('someone else');
+    const gcs = new MavLinkProtocolV2(255, 190, MavLinkProtocolV2.IFLAG_SIGNED);
+    const plain = new MavLinkProtocolV2(255, 190);
+    const epoch = MavLinkProtocolV2.SIGNATURE_START_TIME;  // ms, 2015-01-01
+    const t0 = 1766000000000;  // ms (Unix): node-mavlink's timestamp argument
+    const ts10us = (ms) => (ms - epoch) * 100;
+    function command(cmd, p1) {
+      const m = new common.CommandLong();
+      m.targetSystem = 1; m.targetComponent = 191; m.command = cmd; m.param1 = p1;
+      return m;
+    }
+    const frames = [], want = [];
+    let seq = 0;
+    // 20 signed commands, link 1, strictly increasing timestamps (1 ms apart).
+    for (let i = 0; i < 20; i++) {
+      frames.push(gcs.sign(gcs.serialize(command(i % 2 ? 191 : 300, i), seq++), 1, key, t0 + i));
+      want.push('accepted');
+    }
+    frames.push(frames[5]); want.push('replayed (timestamp not newer than the stream\'s last)');
+    frames.push(gcs.sign(gcs.serialize(command(300, 99), seq++), 1, key, t0 + 10));  // older, re-signed
+    want.push('replayed (timestamp not newer than the stream\'s last)');
+    frames.push(plain.serialize(command(300, 1), seq++)); want.push('unsigned');
+    frames.push(gcs.sign(gcs.serialize(command(300, 2), seq++), 1, other, t0 + 30)); want.push('bad signature');
+    // A new stream (link 2) 61 s older than the newest timestamp seen: stale; 59 s: accepted.
+    frames.push(gcs.sign(gcs.serialize(command(300, 3), seq++), 2, key, t0 + 19 - 61000));
+    want.push('stale (new stream more than 1 minute old)');
+    frames.push(gcs.sign(gcs.serialize(command(300, 4), seq++), 3, key, t0 + 19 - 59000));
+    want.push('accepted');
+    const got = run(['verify', key.toString('hex'), String(ts10us(t0 - 1000))],
+      frames.map(b => b.toString('hex')).join('\n') + '\n');
+    if (got.length !== want.length) fail(`verify printed ${got.length} lines for ${want.length}`);
+    want.forEach((w, i) => { if (!got[i] || got[i].verdict !== w) fail(`frame ${i}: ours ${JSON.stringify(got[i])}, want ${w}`); });
+    // Ours -> node-mavlink: 10 signed frames, link 7, our signer's clock at a fixed timestamp:
+    // each signature matches, timestamps from it, strictly increasing by 1.
+    const ts = ts10us(t0);
+    const ours = execFileSync(tool, ['sign', key.toString('hex'), '7', String(ts), '10'], { encoding: 'utf8' })
+      .trim().split('\n').map(h => Buffer.from(h, 'hex'));
+    let n = 0;
+    const splitter = new MavLinkPacketSplitter();
+    const parser = new MavLinkPacketParser();
+    const packets = [];
+    splitter.pipe(parser);
+    parser.on('data', p => packets.push(p));
+    for (const b of ours) splitter.write(b);
+    await new Promise(r => setImmediate(r));
+    if (packets.length !== 10) fail(`node-mavlink parsed ${packets.length} of our 10 signed frames`);
+    packets.forEach((p, i) => {
+      if (!p.signature) { fail(`our frame ${i}: no signature seen by node-mavlink`); return; }
+      if (!p.signature.matches(key)) fail(`our frame ${i}: signature does not match`);
+      if (p.signature.matches(other)) fail(`our frame ${i}: matches the wrong key`);
+      if (p.signature.linkId !== 7) fail(`our frame ${i}: link id ${p.signature.linkId}`);
+      if (p.signature.timestamp !== ts + i) fail(`our frame ${i}: timestamp ${p.signature.timestamp}`);
+      n++;
+    });
+    console.log(`signing: ${want.length} node-mavlink frames judged (${want.filter(w => w === 'accepted').length} accepted, ` +
+      `${want.length - want.filter(w => w === 'accepted').length} refused: replayed x2, unsigned, bad signature, stale); ` +
+      `${n} of our signed frames verified by node-mavlink`);
   } else {
     console.error('unknown mode ' + mode);
     process.exit(2);

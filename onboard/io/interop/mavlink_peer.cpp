@@ -8,6 +8,7 @@
 //                           fields} or {error}
 // Floats are printed with 9 significant digits (round-trips a float32 exactly); 64-bit integers
 // as strings (JavaScript numbers are doubles).
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <iostream>
@@ -17,6 +18,7 @@
 
 #include "airdock/io/mavlink_frame.hpp"
 #include "airdock/io/mavlink_messages.hpp"
+#include "airdock/io/mavlink_signing.hpp"
 
 using namespace airdock::io::mavlink;
 
@@ -196,6 +198,29 @@ std::string fields_of(const Statustext& m) {
       .u("chunk_seq", m.chunk_seq)
       .done();
 }
+std::string_view name_of(const std::array<char, 10>& n) {
+  const auto end = std::find(n.begin(), n.end(), '\0');
+  return {n.data(), static_cast<std::size_t>(end - n.begin())};
+}
+std::string fields_of(const SystemTime& m) {
+  return Json().ubig("time_unix_usec", m.time_unix_usec).u("time_boot_ms", m.time_boot_ms).done();
+}
+std::string fields_of(const NamedValueFloat& m) {
+  return Json()
+      .u("time_boot_ms", m.time_boot_ms)
+      .f("value", m.value)
+      .str("name", name_of(m.name))
+      .done();
+}
+std::string fields_of(const DebugVect& m) {
+  return Json()
+      .ubig("time_usec", m.time_usec)
+      .f("x", m.x)
+      .f("y", m.y)
+      .f("z", m.z)
+      .str("name", name_of(m.name))
+      .done();
+}
 std::string fields_of(const SetAttitudeTarget& m) {
   return Json()
       .u("time_boot_ms", m.time_boot_ms)
@@ -364,9 +389,70 @@ std::string decoded_fields(const Frame& f) {
       return fields_from<SetAttitudeTarget>(f);
     case AttitudeTarget::kId:
       return fields_from<AttitudeTarget>(f);
+    case SystemTime::kId:
+      return fields_from<SystemTime>(f);
+    case NamedValueFloat::kId:
+      return fields_from<NamedValueFloat>(f);
+    case DebugVect::kId:
+      return fields_from<DebugVect>(f);
     default:
       return "{}";
   }
+}
+
+std::vector<std::uint8_t> from_hex(const std::string& line) {
+  std::vector<std::uint8_t> b;
+  for (std::size_t j = 0; j + 1 < line.size(); j += 2)
+    b.push_back(static_cast<std::uint8_t>(std::stoul(line.substr(j, 2), nullptr, 16)));
+  return b;
+}
+
+// verify KEYHEX LOCAL_TS: one frame (hex) a line in, its signing verdict a line out; the same
+// Verifier for the whole input (streams and the replay rule span the lines).
+int cmd_verify(const std::string& key_hex, std::uint64_t local_ts) {
+  const auto kb = from_hex(key_hex);
+  auto key = parse_key(kb);
+  if (!key) return 2;
+  Verifier v(*key);
+  v.set_time(local_ts);
+  std::string line;
+  while (std::getline(std::cin, line)) {
+    auto r = decode_frame(from_hex(line));
+    if (!r) {
+      std::cout << Json().str("error", to_string(r.error())).done() << "\n";
+      continue;
+    }
+    std::cout << Json().str("verdict", to_string(v.check(*r))).u("sysid", r->sysid).done() << "\n";
+  }
+  return 0;
+}
+
+// sign KEYHEX LINK_ID TS N: N signed COMMAND_LONG frames from 255/190 (hex, one a line), the
+// Signer's clock at TS.
+int cmd_sign(const std::string& key_hex, std::uint8_t link_id, std::uint64_t ts, int n) {
+  auto key = parse_key(from_hex(key_hex));
+  if (!key) return 2;
+  Signer signer(*key, link_id);
+  signer.set_time(ts);
+  Sender tx(255, 190);
+  tx.set_signer(&signer);
+  for (int i = 0; i < n; ++i) {
+    CommandLong c;
+    c.target_system = 1;
+    c.target_component = 191;
+    c.command = static_cast<std::uint16_t>(i % 2 == 0 ? 300 : 191);
+    c.param[0] = static_cast<float>(i);
+    std::array<std::uint8_t, kMaxFrameLen> buf{};
+    const std::size_t len = tx.encode(c, buf);
+    std::string hex;
+    for (std::size_t k = 0; k < len; ++k) {
+      static const char* d = "0123456789abcdef";
+      hex += d[buf[k] >> 4];
+      hex += d[buf[k] & 15];
+    }
+    std::cout << hex << "\n";
+  }
+  return 0;
 }
 
 int cmd_decode() {
@@ -401,6 +487,11 @@ int main(int argc, char** argv) {
   if (cmd == "encode") return cmd_encode();
   if (cmd == "decode") return cmd_decode();
   if (cmd == "crcextra") return cmd_crcextra();
-  std::cerr << "usage: mavlink_peer encode|decode|crcextra\n";
+  if (cmd == "verify" && argc == 4) return cmd_verify(argv[2], std::stoull(argv[3]));
+  if (cmd == "sign" && argc == 6)
+    return cmd_sign(argv[2], static_cast<std::uint8_t>(std::stoul(argv[3])), std::stoull(argv[4]),
+                    std::stoi(argv[5]));
+  std::cerr << "usage: mavlink_peer encode|decode|crcextra | verify KEYHEX LOCAL_TS | sign KEYHEX "
+               "LINK_ID TS N\n";
   return 2;
 }

@@ -21,8 +21,9 @@ constexpr MessageInfo info(const char* name, const std::array<FieldDef, N>& fiel
                      static_cast<std::uint8_t>(base_len_of(fields)), T::kMaxLen};
 }
 // Sorted by msgid (find_message does a binary search).
-constexpr std::array<MessageInfo, 12> kMessages{{
+constexpr std::array<MessageInfo, 15> kMessages{{
     info<Heartbeat>("HEARTBEAT", kHeartbeatFields),
+    info<SystemTime>("SYSTEM_TIME", kSystemTimeFields),
     info<ScaledImu>("SCALED_IMU", kScaledImuFields),
     info<Attitude>("ATTITUDE", kAttitudeFields),
     info<AttitudeQuaternion>("ATTITUDE_QUATERNION", kAttitudeQuaternionFields),
@@ -33,6 +34,8 @@ constexpr std::array<MessageInfo, 12> kMessages{{
     info<AttitudeTarget>("ATTITUDE_TARGET", kAttitudeTargetFields),
     info<HighresImu>("HIGHRES_IMU", kHighresImuFields),
     info<Timesync>("TIMESYNC", kTimesyncFields),
+    info<DebugVect>("DEBUG_VECT", kDebugVectFields),
+    info<NamedValueFloat>("NAMED_VALUE_FLOAT", kNamedValueFloatFields),
     info<Statustext>("STATUSTEXT", kStatustextFields),
 }};
 constexpr bool sorted_by_id() {
@@ -45,20 +48,25 @@ static_assert(sorted_by_id());
 // The published CRC_EXTRA values (mavlink common.xml generated headers) must equal what the
 // definitions hash to: a typo in a field table cannot survive compilation.
 static_assert(kMessages[0].crc_extra == 50 && kMessages[0].min_len == 9);
-static_assert(kMessages[1].crc_extra == 170 && kMessages[1].min_len == 22);
-static_assert(kMessages[2].crc_extra == 39 && kMessages[2].min_len == 28);
-static_assert(kMessages[3].crc_extra == 246 && kMessages[3].min_len == 32);
-static_assert(kMessages[4].crc_extra == 185 && kMessages[4].min_len == 28);
-static_assert(kMessages[5].crc_extra == 152 && kMessages[5].min_len == 33);
-static_assert(kMessages[6].crc_extra == 143 && kMessages[6].min_len == 3);
-static_assert(kMessages[7].crc_extra == 49 && kMessages[7].min_len == 39);
-static_assert(kMessages[8].crc_extra == 22 && kMessages[8].min_len == 37);
-static_assert(kMessages[9].crc_extra == 93 && kMessages[9].min_len == 62);
-static_assert(kMessages[10].crc_extra == 34 && kMessages[10].min_len == 16);
-static_assert(kMessages[11].crc_extra == 83 && kMessages[11].min_len == 51);
+static_assert(kMessages[1].crc_extra == 137 && kMessages[1].min_len == 12);
+static_assert(kMessages[12].crc_extra == 49 && kMessages[12].min_len == 30);
+static_assert(kMessages[13].crc_extra == 170 && kMessages[13].min_len == 18);
+static_assert(kMessages[2].crc_extra == 170 && kMessages[2].min_len == 22);
+static_assert(kMessages[3].crc_extra == 39 && kMessages[3].min_len == 28);
+static_assert(kMessages[4].crc_extra == 246 && kMessages[4].min_len == 32);
+static_assert(kMessages[5].crc_extra == 185 && kMessages[5].min_len == 28);
+static_assert(kMessages[6].crc_extra == 152 && kMessages[6].min_len == 33);
+static_assert(kMessages[7].crc_extra == 143 && kMessages[7].min_len == 3);
+static_assert(kMessages[8].crc_extra == 49 && kMessages[8].min_len == 39);
+static_assert(kMessages[9].crc_extra == 22 && kMessages[9].min_len == 37);
+static_assert(kMessages[10].crc_extra == 93 && kMessages[10].min_len == 62);
+static_assert(kMessages[11].crc_extra == 34 && kMessages[11].min_len == 16);
+static_assert(kMessages[14].crc_extra == 83 && kMessages[14].min_len == 51);
 static_assert(wire_ordered(kHeartbeatFields) && wire_ordered(kScaledImuFields) &&
               wire_ordered(kCommandLongFields) && wire_ordered(kSetAttitudeTargetFields) &&
-              wire_ordered(kAttitudeTargetFields) && wire_ordered(kHighresImuFields));
+              wire_ordered(kAttitudeTargetFields) && wire_ordered(kHighresImuFields) &&
+              wire_ordered(kSystemTimeFields) && wire_ordered(kDebugVectFields) &&
+              wire_ordered(kNamedValueFloatFields));
 }  // namespace
 
 std::span<const MessageInfo> known_messages() {
@@ -137,6 +145,10 @@ Expected<Frame, FrameError> decode_frame(std::span<const std::uint8_t> b) {
   const std::size_t c = header + f.wire_len;
   const std::uint16_t wire_crc = static_cast<std::uint16_t>(b[c] | (b[c + 1] << 8));
   if (crc != wire_crc) return unexpected(FrameError::BadChecksum);
+  f.checksum = wire_crc;
+  if (f.signed_frame)
+    std::copy_n(b.begin() + static_cast<std::ptrdiff_t>(c + kChecksumLen), kSignatureLen,
+                f.signature.begin());
   // Length is checked after the CRC: a frame with a good CRC and a wrong length is a real peer
   // speaking another definition, worth its own error; noise mostly fails the CRC first.
   if (f.version == 2 ? f.wire_len > mi->max_len : f.wire_len != mi->min_len)
@@ -152,10 +164,10 @@ std::size_t encode_frame(const FrameHeader& h, std::uint32_t msgid,
   std::size_t len = payload.size();
   while (len > 1 && payload[len - 1] == 0) --len;  // MAVLink 2 zero truncation; keep byte 0
   const std::size_t total = kHeaderLenV2 + len + kChecksumLen;
-  if (out.size() < total) return 0;
+  if (out.size() < total + (h.signed_frame ? kSignatureLen : 0)) return 0;
   out[0] = kStxV2;
   out[1] = static_cast<std::uint8_t>(len);
-  out[2] = 0;  // unsigned
+  out[2] = h.signed_frame ? kIncompatSigned : 0;
   out[3] = 0;
   out[4] = h.seq;
   out[5] = h.sysid;

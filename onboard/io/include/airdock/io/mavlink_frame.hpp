@@ -87,6 +87,10 @@ struct Frame {
   bool signed_frame = false;
   std::size_t frame_len = 0;                           // total bytes consumed, signature included
   std::array<std::uint8_t, kMaxPayloadLen> payload{};  // zero-filled beyond wire_len
+  std::uint16_t checksum = 0;                          // the CRC as on the wire (checked)
+  // Signed frames: link id (1), timestamp (6, 10 us units since 2015-01-01), signature (6), as
+  // on the wire; verified by mavlink_signing.hpp's Verifier, not here.
+  std::array<std::uint8_t, kSignatureLen> signature{};
 };
 
 // Decodes the one frame that starts at bytes[0]. Extra bytes after it are ignored.
@@ -96,9 +100,12 @@ struct FrameHeader {
   std::uint8_t seq = 0;
   std::uint8_t sysid = 1;
   std::uint8_t compid = 1;
+  bool signed_frame = false;  // sets the "signed" incompat flag; the caller appends the signature
 };
 // Encodes a MAVLink 2 frame of `msgid` whose full (untruncated) payload is `payload`; trailing
-// zeros are truncated (first byte always kept). Returns the frame length, 0 when msgid is unknown,
+// zeros are truncated (first byte always kept). A signed_frame header sets the incompat flag
+// (covered by the CRC) and needs kSignatureLen more bytes in `out`, which the Signer fills
+// (the returned length excludes them). Returns the frame length, 0 when msgid is unknown,
 // the payload is longer than the definition, or `out` is too small.
 std::size_t encode_frame(const FrameHeader& h, std::uint32_t msgid,
                          std::span<const std::uint8_t> payload, std::span<std::uint8_t> out);

@@ -220,6 +220,50 @@ struct HighresImu {
   }
 };
 
+// ---- SYSTEM_TIME (#2): the autopilot's UTC (0 until it has one, e.g. from GPS) and its time
+// since boot; the link of its log (ULog / DataFlash: time since boot) to UTC.
+constexpr std::array<FieldDef, 2> kSystemTimeFields{
+    {{"uint64_t", "time_unix_usec", 0}, {"uint32_t", "time_boot_ms", 0}}};
+struct SystemTime {
+  static constexpr std::uint32_t kId = 2;
+  static constexpr std::uint8_t kMaxLen = 12;
+  std::uint64_t time_unix_usec = 0;  // us since 1970, 0 = unknown
+  std::uint32_t time_boot_ms = 0;
+  // Wire order: kSystemTimeFields.
+  static constexpr void wire(auto& m, auto& io) { io(m.time_unix_usec, m.time_boot_ms); }
+};
+
+// ---- NAMED_VALUE_FLOAT (#251): a named value for the autopilot's own log (docs/logs.md).
+constexpr std::array<FieldDef, 3> kNamedValueFloatFields{
+    {{"uint32_t", "time_boot_ms", 0}, {"float", "value", 0}, {"char", "name", 10}}};
+struct NamedValueFloat {
+  static constexpr std::uint32_t kId = 251;
+  static constexpr std::uint8_t kMaxLen = 18;
+  std::uint32_t time_boot_ms = 0;
+  float value = 0;
+  std::array<char, 10> name{};  // NUL-padded, not terminated at 10 chars
+  // Wire order: kNamedValueFloatFields.
+  static constexpr void wire(auto& m, auto& io) { io(m.time_boot_ms, m.value, m.name); }
+  static NamedValueFloat make(std::string_view n, float v, std::uint32_t time_boot_ms);
+};
+
+// ---- DEBUG_VECT (#250): a named 3-vector for the autopilot's own log (docs/logs.md).
+constexpr std::array<FieldDef, 5> kDebugVectFields{{{"uint64_t", "time_usec", 0},
+                                                    {"float", "x", 0},
+                                                    {"float", "y", 0},
+                                                    {"float", "z", 0},
+                                                    {"char", "name", 10}}};
+struct DebugVect {
+  static constexpr std::uint32_t kId = 250;
+  static constexpr std::uint8_t kMaxLen = 30;
+  std::uint64_t time_usec = 0;
+  float x = 0, y = 0, z = 0;
+  std::array<char, 10> name{};
+  // Wire order: kDebugVectFields.
+  static constexpr void wire(auto& m, auto& io) { io(m.time_usec, m.x, m.y, m.z, m.name); }
+  static DebugVect make(std::string_view n, float x, float y, float z, std::uint64_t time_usec);
+};
+
 // ---- TIMESYNC (#111): tc1 = 0 in a request; the responder fills tc1 with its time. ns.
 constexpr std::array<FieldDef, 2> kTimesyncFields{{{"int64_t", "tc1", 0}, {"int64_t", "ts1", 0}}};
 struct Timesync {
@@ -449,22 +493,31 @@ Expected<T, FrameError> decode(const Frame& f) {
   return unpack<T>(f.payload);
 }
 
-// Stateful sender of one component: keeps the sequence number (wraps at 256).
+class Signer;  // mavlink_signing.hpp
+// Appends the signature block to the signed frame out[0..len); returns the new length.
+std::size_t append_signature(Signer& s, std::span<std::uint8_t> out, std::size_t len);
+
+// Stateful sender of one component: keeps the sequence number (wraps at 256); signs every frame
+// when a Signer is set (the Signer outlives the Sender's use of it).
 class Sender {
  public:
   Sender(std::uint8_t sysid, std::uint8_t compid) : sysid_(sysid), compid_(compid) {}
   template <typename T>
   std::size_t encode(const T& m, std::span<std::uint8_t> out) {
-    const std::size_t n = mavlink::encode(m, FrameHeader{seq_, sysid_, compid_}, out);
+    std::size_t n =
+        mavlink::encode(m, FrameHeader{seq_, sysid_, compid_, signer_ != nullptr}, out);
+    if (n != 0 && signer_ != nullptr) n = append_signature(*signer_, out, n);
     if (n != 0) ++seq_;
     return n;
   }
+  void set_signer(Signer* s) { signer_ = s; }
   std::uint8_t sysid() const { return sysid_; }
   std::uint8_t compid() const { return compid_; }
 
  private:
   std::uint8_t sysid_, compid_;
   std::uint8_t seq_ = 0;
+  Signer* signer_ = nullptr;
 };
 
 }  // namespace airdock::io::mavlink
