@@ -2,9 +2,9 @@
 # hil_tests/bench: scenarios, campaigns, the dock_bench runner, the bench tests (docs/bench.md).
 # Needs the world, the onboard core, perception + camera, the gate firmware (host) and gatelink.
 foreach(t airdock_world airdock_core airdock_perception airdock_camera airdock_gate_host
-          airdock_gatelink airdock_gate_glue)
+          airdock_gatelink airdock_gate_glue airdock_io)
   if(NOT TARGET ${t})
-    message(FATAL_ERROR "bench needs ${t}: AIRDOCK_PARTS must list world core perception camera "
+    message(FATAL_ERROR "bench needs ${t}: AIRDOCK_PARTS must list world core perception camera io "
                         "gate gatelink (or be all)")
   endif()
 endforeach()
@@ -19,10 +19,11 @@ add_library(airdock_bench
   src/gate_loop.cpp
   src/trial.cpp
   src/setup.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/trial_mcap.cpp)
 target_include_directories(airdock_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_bench PUBLIC airdock_world airdock_core airdock_camera
-  airdock_perception airdock_gate_host airdock_gate_glue yaml-cpp Threads::Threads)
+  airdock_perception airdock_gate_host airdock_gate_glue airdock_io yaml-cpp Threads::Threads)
 airdock_warnings(airdock_bench)
 
 add_executable(dock_bench src/main.cpp)
@@ -42,6 +43,7 @@ endif()
 if(AIRDOCK_TESTS)
   airdock_gtest(bench_unit_test LABEL bench
     SOURCES test/scenario_test.cpp test/can_port_test.cpp test/report_test.cpp
+            test/trial_mcap_test.cpp
     LIBS airdock_bench)
   target_compile_definitions(bench_unit_test PRIVATE
     AIRDOCK_BENCH_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")

@@ -33,4 +33,18 @@ if(AIRDOCK_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/sil-realtime)
   set_tests_properties(sil_camera_realtime PROPERTIES LABELS "bench" TIMEOUT 60 RUN_SERIAL TRUE
                        SKIP_RETURN_CODE 77)
+  # The MCAP of a SIL flight and of a bench trial read by @mcap/core (onboard/app/interop).
+  find_program(AIRDOCK_NODE node)
+  if(AIRDOCK_NODE)
+    set(_mcap ${CMAKE_CURRENT_SOURCE_DIR}/../../onboard/app/interop/mcap_interop.sh)
+    set(_stationary ${CMAKE_CURRENT_SOURCE_DIR}/../bench/scenarios/tests/stationary.yaml)
+    add_test(NAME sil_interop_mcap
+             COMMAND bash ${_mcap} sil $<TARGET_FILE:dock_bench> $<TARGET_FILE:dock_onboard>
+                     ${_stationary} ${CMAKE_CURRENT_BINARY_DIR}/sil-mcap)
+    set_tests_properties(sil_interop_mcap PROPERTIES LABELS "interop;sil" TIMEOUT 300 RUN_SERIAL TRUE)
+    add_test(NAME bench_interop_mcap_trial
+             COMMAND bash ${_mcap} bench $<TARGET_FILE:dock_bench> ${_stationary}
+                     ${CMAKE_CURRENT_BINARY_DIR}/bench-mcap)
+    set_tests_properties(bench_interop_mcap_trial PROPERTIES LABELS "interop" TIMEOUT 120)
+  endif()
 endif()

@@ -22,6 +22,7 @@ foreach(t airdock_core airdock_io airdock_gatelink airdock_perception)
 endforeach()
 
 add_library(airdock_app src/config.cpp src/raw_log.cpp src/onboard_core.cpp src/gate_glue.cpp
+  src/flight_mcap.cpp
   src/tag_glue.cpp src/frame_tags.cpp src/bench_csv.cpp src/loop_clock.cpp)
 target_include_directories(airdock_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_app PUBLIC airdock_core airdock_io airdock_gate_glue airdock_perception
@@ -51,6 +52,7 @@ if(AIRDOCK_TESTS)
   airdock_gtest(app_frame_tags_test LABEL onboard SOURCES test/frame_tags_test.cpp
                 LIBS airdock_app airdock::opencv_imgproc)
   airdock_gtest(app_loop_clock_test LABEL onboard SOURCES test/loop_clock_test.cpp LIBS airdock_app)
+  airdock_gtest(app_flight_mcap_test LABEL onboard SOURCES test/flight_mcap_test.cpp LIBS airdock_app)
   if(TARGET airdock_gate_host)
     # Against the gate firmware's own logic (needs the gate part).
     airdock_gtest(app_gate_glue_test LABEL onboard SOURCES test/gate_glue_test.cpp
@@ -64,5 +66,6 @@ if(AIRDOCK_TESTS)
                      $<TARGET_FILE:dock_onboard> $<TARGET_FILE:dock_replay>
                      $<TARGET_FILE:fake_autopilot> ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
     set_tests_properties(app_dock_onboard_cli PROPERTIES LABELS "onboard" TIMEOUT 60)
+    add_subdirectory(interop)
   endif()
 endif()

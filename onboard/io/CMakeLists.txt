@@ -16,6 +16,7 @@ add_library(airdock_io
   src/frame_stream.cpp
   src/mcap_writer.cpp
   src/foxglove_json.cpp
+  src/plot_csv.cpp
   src/sha256.cpp
   src/mavlink_signing.cpp)
 target_include_directories(airdock_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -71,6 +72,7 @@ if(AIRDOCK_TESTS AND NOT AIRDOCK_FUZZ)
   airdock_gtest(io_mcap_writer_test LABEL onboard SOURCES test/mcap_writer_test.cpp LIBS airdock_io)
   airdock_gtest(io_foxglove_json_test LABEL onboard SOURCES test/foxglove_json_test.cpp
                 LIBS airdock_io)
+  airdock_gtest(io_plot_csv_test LABEL onboard SOURCES test/plot_csv_test.cpp LIBS airdock_io)
   airdock_gtest(io_sha256_test LABEL onboard SOURCES test/sha256_test.cpp LIBS airdock_io)
   airdock_gtest(io_mavlink_signing_test LABEL onboard SOURCES test/mavlink_signing_test.cpp
                 LIBS airdock_io)

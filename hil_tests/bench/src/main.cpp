@@ -2,7 +2,7 @@
 // dock_bench: the bench's runner (docs/bench.md).
 //   dock_bench run SCENARIO.yaml [--camera rendered|geometric] [--estimator ours|paper] --out DIR
 //   dock_bench campaign SET [--trials N] [--seed S] [--jobs J] [--camera ...] [--estimator ...]
-//              [--no-logs] [--no-plots] --out DIR
+//              [--no-logs] [--no-plots] [--mcap] --out DIR   (--mcap: trials/<name>.mcap too)
 //   dock_bench serve SCENARIO.yaml [--duration-s S] [--base-port P] [--realtime] [--start-at-s T]
 //              [--camera rendered|geometric] [--start-via-mavlink] [--gate can:IFACE]
 //              [--origin LAT LON H] [--write-config FILE [--config-only]]   (also: --serve)
@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
   std::string out = "out/bench";
   std::string camera = "geometric", estimator = "ours";
   std::string scenarios = AIRDOCK_BENCH_SCENARIOS;
-  bool no_logs = false, no_plots = false;
+  bool no_logs = false, no_plots = false, mcap = false;
   auto add_common = [&](CLI::App* sc) {
     sc->add_option("--out", out, "output directory")->capture_default_str();
     sc->add_option("--camera", camera, "rendered (real images + AprilTag detector) | geometric")
@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     sc->add_flag("--no-logs", no_logs, "do not write the per-trial signal CSVs");
     sc->add_flag("--no-plots", no_plots, "do not run the plot script");
+    sc->add_flag("--mcap", mcap, "also write each trial's signals as MCAP (trials/<name>.mcap)");
     sc->add_option("--scenarios", scenarios, "scenario directory")->capture_default_str();
   };
   std::string scenario_file;
@@ -152,6 +153,7 @@ int main(int argc, char** argv) {
   ro.trial.camera = camera == "rendered" ? CameraMode::kRendered : CameraMode::kGeometric;
   ro.trial.estimator = estimator == "paper" ? Estimator::kPaper : Estimator::kOurs;
   ro.write_logs = !no_logs;
+  ro.write_mcap = mcap;
   ro.jobs = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   CampaignOptions co;
   if (trials > 0) co.trials = trials;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "airdock/bench/report.hpp"
 
+#include "airdock/bench/trial_mcap.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -50,7 +52,7 @@ std::vector<TrialResult> run_campaign(const Campaign& c, const RunOptions& o) {
   TrialOptions to = o.trial;
   // A progress bar on a terminal; on a pipe or a log file one line per tenth of the campaign.
   const bool tty = isatty(STDERR_FILENO) != 0;
-  to.log = o.write_logs;
+  to.log = o.write_logs || o.write_mcap;
   auto worker = [&]() {
     for (;;) {
       const int i = next.fetch_add(1);
@@ -204,6 +206,15 @@ std::string write_outputs(const Campaign& c, const RunOptions& o,
     for (const auto& r : rs) {
       std::ofstream f(fs::path(out_dir) / "trials" / (r.name + ".csv"));
       f << r.log_csv;
+      const std::string e = write_trial_plot_csv(r, (fs::path(out_dir) / "trials" / r.name).string());
+      if (!e.empty()) return e;
+    }
+  }
+  if (o.write_mcap) {
+    fs::create_directories(fs::path(out_dir) / "trials", ec);
+    for (const auto& r : rs) {
+      const std::string e = write_trial_mcap(r, (fs::path(out_dir) / "trials" / (r.name + ".mcap")).string());
+      if (!e.empty()) return e;
     }
   }
   {

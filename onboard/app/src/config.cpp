@@ -157,7 +157,8 @@ OnboardConfig parse(const YAML::Node& root) {
   OnboardConfig c;
   if (!root.IsMap()) fail(ConfigErrc::BadType, "the file must be a YAML mapping of sections");
   const std::set<std::string> sections{"vehicle", "limits",  "mission", "geofence", "origin",
-                                       "camera",  "devices", "loop",    "log",      "geometry"};
+                                       "camera",  "devices", "loop",    "log",      "geometry",
+                                       "ground_station"};
   for (const auto& kv : root) {
     const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
     if (!sections.count(k)) fail(ConfigErrc::UnknownKey, k + ": unknown section");
@@ -331,6 +332,16 @@ OnboardConfig parse(const YAML::Node& root) {
     fail(ConfigErrc::BadType,
          "loop.clock: sim needs devices.clock: udp:<host>:<port>[:<host>:<port>] (the simulator)");
 
+  Section gs(root, "ground_station", false);
+  c.gcs_sysid = static_cast<std::uint8_t>(gs.integer("sysid", 255, 0, 255));
+  c.gcs_compid = static_cast<std::uint8_t>(gs.integer("compid", 190, 0, 255));
+  c.signing_key_file = gs.str("key_file", "");
+  c.signing_link_id = static_cast<std::uint8_t>(gs.integer("link_id", 0, 0, 255));
+  c.signing_autopilot = gs.flag("autopilot_signed", false);
+  gs.finish();
+  if (c.signing_autopilot && c.signing_key_file.empty())
+    fail(ConfigErrc::Missing, "ground_station.autopilot_signed: needs ground_station.key_file");
+
   Section lg(root, "log", false);
   c.log_dir = lg.str("dir", "logs");
   c.log_camera_frames_every = static_cast<int>(lg.integer("camera_frames_every", 0, 0, 1000));
@@ -372,11 +383,23 @@ Expected<OnboardConfig, ConfigError> load_config(const std::string& path) {
   };
   c->camera_calibration = resolve(c->camera_calibration);
   c->log_dir = resolve(c->log_dir);
+  c->signing_key_file = resolve(c->signing_key_file);
+  if (std::string err = load_signing_key(*c); !err.empty())
+    return unexpected(ConfigError{ConfigErrc::FileMissing, path + ": ground_station.key_file: " +
+                                                               c->signing_key_file + ": " + err});
   if (c->camera_enabled && !std::filesystem::exists(c->camera_calibration))
     return unexpected(
         ConfigError{ConfigErrc::FileMissing,
                     path + ": camera.calibration: " + c->camera_calibration + " does not exist"});
   return c;
+}
+
+std::string load_signing_key(OnboardConfig& c) {
+  if (c.signing_key_file.empty() || c.signing_key) return "";
+  auto k = io::mavlink::load_key_file(c.signing_key_file);
+  if (!k) return io::mavlink::to_string(k.error());
+  c.signing_key = *k;
+  return "";
 }
 
 std::string summary(const OnboardConfig& c) {
@@ -396,7 +419,13 @@ std::string summary(const OnboardConfig& c) {
     << c.stack.attitude.hover_thrust << "; camera "
     << (!c.camera_enabled           ? std::string("off")
         : c.camera_source == "v4l2" ? c.camera_device
-                                    : c.camera_source);
+                                    : c.camera_source)
+    << "\nground station sys " << int(c.gcs_sysid) << " comp " << int(c.gcs_compid)
+    << (c.gcs_sysid == 0 || c.gcs_compid == 0 ? " (0 = any)" : "") << "; signing "
+    << (c.signing_key_file.empty()
+            ? std::string("off (unsigned commands accepted)")
+            : "on, link id " + std::to_string(c.signing_link_id) +
+                  (c.signing_autopilot ? ", autopilot frames must be signed too" : ""));
   return s.str();
 }
 

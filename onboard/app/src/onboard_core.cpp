@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "airdock/io/mavlink_messages.hpp"
+#include "airdock/le_bytes.hpp"
 
 namespace airdock::app {
 
@@ -18,6 +19,7 @@ using core::Vec3;
 namespace {
 constexpr double kMilliG = core::kGravity_mps2 * 1e-3;
 constexpr std::uint8_t kMavTypeGcs = 6;
+constexpr std::uint8_t kMavResultDenied = 2;  // MAV_RESULT_DENIED
 
 ap::Sequencer::Config seq_config(const OnboardConfig& c) {
   ap::Sequencer::Config s;
@@ -37,11 +39,55 @@ OnboardCore::OnboardCore(const OnboardConfig& cfg)
   auto ned = io::geo::LocalNed::make(cfg.origin);
   ok_ = stack_.ok() && ned.has_value();
   if (ned) ned_ = *ned;
+  if (cfg.signing_key) {
+    signer_.emplace(*cfg.signing_key, cfg.signing_link_id);
+    verifier_.emplace(*cfg.signing_key);
+  }
+}
+
+SecurityCounters OnboardCore::security() const {
+  SecurityCounters c;
+  c.foreign_id = foreign_id_;
+  if (!verifier_) return c;
+  c.signing = true;
+  c.accepted = verifier_->count(mav::Verdict::Accepted);
+  c.unsigned_frames = verifier_->count(mav::Verdict::Unsigned);
+  c.bad_signature = verifier_->count(mav::Verdict::BadSignature);
+  c.replayed = verifier_->count(mav::Verdict::Replayed);
+  c.stale = verifier_->count(mav::Verdict::Stale);
+  return c;
+}
+
+void OnboardCore::on_wall_clock(const Record& r) {
+  if (r.data.size() != 8) return;
+  const auto unix_us = static_cast<std::int64_t>(le::get(r.data, 0, 8));
+  unix_minus_monotonic_us_ = unix_us - r.t_us;
+}
+
+void OnboardCore::note_boot_time(std::uint32_t time_boot_ms, micros_t rx_us) {
+  const micros_t boot = rx_us - static_cast<micros_t>(time_boot_ms) * 1000;
+  // time_boot_ms going back by more than a second: the autopilot rebooted; start again.
+  if (time_boot_ms + 1000U < apc_.last_time_boot_ms) apc_.boot_local_us = INT64_MAX;
+  apc_.boot_local_us = std::min(apc_.boot_local_us, boot);
+  apc_.last_time_boot_ms = time_boot_ms;
+}
+
+bool OnboardCore::signature_ok(const mav::Frame& f, bool command) {
+  if (!verifier_) return true;
+  const mav::Verdict v = verifier_->check(f);
+  if (v == mav::Verdict::Accepted) return true;
+  if (command)
+    messages_.push_back({kSeverityError, std::string("ground station: command refused, ") +
+                                             mav::to_string(v) + " (from " +
+                                             std::to_string(f.sysid) + "/" +
+                                             std::to_string(f.compid) + ")"});
+  return false;
 }
 
 template <typename T>
 void OnboardCore::send(const T& m, std::vector<std::uint8_t>& out) {
   std::array<std::uint8_t, mav::kMaxFrameLen> buf{};
+  tx_.set_signer(signer_ ? &*signer_ : nullptr);  // (the core may have moved since)
   const std::size_t n = tx_.encode(m, buf);
   out.insert(out.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n));
 }
@@ -109,6 +155,9 @@ void OnboardCore::on_record(const Record& r) {
         tag_->on_malformed();
       break;
     }
+    case RecordKind::WallClock:    // the signing clock (UTC at a monotonic instant)
+      on_wall_clock(r);
+      break;
     case RecordKind::CameraFrame:  // the image behind the next CameraTag (dock_replay --redetect)
     case RecordKind::Tick:         // ticks are driven by the caller through tick()
     case RecordKind::Config:       // consumed by the program before the core exists
@@ -123,7 +172,18 @@ void OnboardCore::on_mavlink(const mav::Frame& f, micros_t t) {
     return;
   }
   if (f.sysid != cfg_.autopilot.sysid) return;  // another vehicle or a GCS on a shared link
+  if (cfg_.signing_autopilot && !signature_ok(f, false)) return;
   switch (f.msgid) {
+    case mav::SystemTime::kId: {
+      const auto st = mav::decode<mav::SystemTime>(f).value();
+      ++apc_.system_time_msgs;
+      note_boot_time(st.time_boot_ms, t);
+      apc_.unix_at_boot_us = st.time_unix_usec != 0
+                                 ? static_cast<std::int64_t>(st.time_unix_usec) -
+                                       static_cast<std::int64_t>(st.time_boot_ms) * 1000
+                                 : 0;
+      break;
+    }
     case mav::Heartbeat::kId: {
       const auto hb = mav::decode<mav::Heartbeat>(f).value();
       if (hb.type == kMavTypeGcs || hb.autopilot == ap::kMavAutopilotInvalid) return;
@@ -155,6 +215,7 @@ void OnboardCore::on_mavlink(const mav::Frame& f, micros_t t) {
     }
     case mav::AttitudeQuaternion::kId: {
       const auto a = mav::decode<mav::AttitudeQuaternion>(f).value();
+      note_boot_time(a.time_boot_ms, t);
       const core::Quat q(a.q1, a.q2, a.q3, a.q4);
       if (std::isfinite(q.norm()) && q.norm() > 0.5) q_W_B_ = q.normalized();
       have_quaternion_ = true;
@@ -165,6 +226,7 @@ void OnboardCore::on_mavlink(const mav::Frame& f, micros_t t) {
       // ArduPilot streams ATTITUDE (Euler, ZYX) rather than ATTITUDE_QUATERNION by default.
       if (have_quaternion_) break;
       const auto a = mav::decode<mav::Attitude>(f).value();
+      note_boot_time(a.time_boot_ms, t);
       if (!std::isfinite(a.roll) || !std::isfinite(a.pitch) || !std::isfinite(a.yaw)) break;
       q_W_B_ = core::Quat(Eigen::AngleAxisd(a.yaw, Vec3::UnitZ()) *
                           Eigen::AngleAxisd(a.pitch, Vec3::UnitY()) *
@@ -185,8 +247,9 @@ void OnboardCore::on_mavlink(const mav::Frame& f, micros_t t) {
       break;
     }
     case mav::ScaledImu::kId: {
-      if (have_highres_) break;
       const auto m = mav::decode<mav::ScaledImu>(f).value();
+      note_boot_time(m.time_boot_ms, t);
+      if (have_highres_) break;
       core::ImuSample s;
       s.t_us = to_local(static_cast<std::uint64_t>(m.time_boot_ms) * 1000, t);
       s.f_B_mps2 = Vec3(m.xacc, m.yacc, m.zacc) * kMilliG;
@@ -271,6 +334,19 @@ void OnboardCore::on_command_long(const mav::Frame& f, micros_t t) {
       (c->target_component != cfg_.own_compid && c->target_component != 0))
     return;
   ++n_.mavlink_commands;
+  if (!signature_ok(f, true)) return;  // dropped unanswered, as the signing spec says
+  // Start and abort only from the configured ground station (0 = any id).
+  if ((cfg_.gcs_sysid != 0 && f.sysid != cfg_.gcs_sysid) ||
+      (cfg_.gcs_compid != 0 && f.compid != cfg_.gcs_compid)) {
+    ++foreign_id_;
+    messages_.push_back({kSeverityError, "ground station: command " + std::to_string(c->command) +
+                                             " refused from " + std::to_string(f.sysid) + "/" +
+                                             std::to_string(f.compid) + " (not the configured " +
+                                             std::to_string(cfg_.gcs_sysid) + "/" +
+                                             std::to_string(cfg_.gcs_compid) + ")"});
+    send(mav::CommandAck{c->command, kMavResultDenied, 0, 0, f.sysid, f.compid}, pending_);
+    return;
+  }
   std::uint8_t result = ap::kMavResultUnsupported;
   if (c->command == ap::kCmdMissionStart) {
     on_command("start", t);
@@ -309,6 +385,11 @@ TickResult OnboardCore::tick(micros_t now_us) {
     start_us_ = now_us;
     next_heartbeat_us_ = now_us;
     next_timesync_us_ = now_us;
+  }
+  if (signer_ && unix_minus_monotonic_us_) {
+    const std::uint64_t ts = mav::signing_timestamp(now_us + *unix_minus_monotonic_us_);
+    signer_->set_time(ts);
+    verifier_->set_time(ts);
   }
   r.to_autopilot.swap(pending_);
   if (now_us >= next_heartbeat_us_) {
@@ -351,6 +432,10 @@ TickResult OnboardCore::tick(micros_t now_us) {
       for (std::size_t i = 0; i < 4; ++i) r.q[i] = sp->q[i];
       r.thrust = sp->thrust;
     }
+  }
+  if (now_us >= next_log_values_us_) {
+    next_log_values_us_ = now_us + 200'000;
+    send_log_values(now_us, r.out, r.to_autopilot);
   }
   if (r.out.request_disarm && !disarm_requested_) {
     seq_.request_disarm(true, now_us);  // docked: PX4/ArduPilot need the force code in flight
@@ -402,6 +487,29 @@ TickResult OnboardCore::tick(micros_t now_us) {
   }
   messages_.clear();
   return r;
+}
+
+void OnboardCore::send_log_values(micros_t now_us, const core::StackOutput& out,
+                                  std::vector<std::uint8_t>& bytes) {
+  // The autopilot's time when known (its log's clock), else ours since the first tick.
+  const micros_t t_us = ts_.valid() ? now_us + ts_.offset_us() : now_us - start_us_;
+  const auto t_ms = static_cast<std::uint32_t>(std::max<micros_t>(t_us, 0) / 1000);
+  const auto& d = out.diag;
+  send(mav::NamedValueFloat::make("ad_phase", static_cast<float>(out.phase), t_ms), bytes);
+  send(mav::NamedValueFloat::make("ad_attempt", static_cast<float>(d.attempt), t_ms), bytes);
+  send(mav::NamedValueFloat::make(
+           "ad_tf_s", d.have_plan ? static_cast<float>(to_seconds(d.plan.tf_us - now_us)) : NAN,
+           t_ms),
+       bytes);
+  const auto t_usec = static_cast<std::uint64_t>(std::max<micros_t>(t_us, 0));
+  auto vect = [&](std::string_view name, const Vec3& v) {
+    send(mav::DebugVect::make(name, static_cast<float>(v.x()), static_cast<float>(v.y()),
+                              static_cast<float>(v.z()), t_usec),
+         bytes);
+  };
+  vect("ad_bar", d.bar_now.p_m);
+  vect("ad_aim", d.bar_tf.p_m);
+  vect("ad_gate", d.gate_point_m);
 }
 
 std::string csv_header() {

@@ -29,6 +29,8 @@ const char* to_string(RecordKind k) {
       return "calibration";
     case RecordKind::CameraFrame:
       return "camera_frame";
+    case RecordKind::WallClock:
+      return "wall_clock";
   }
   return "?";
 }

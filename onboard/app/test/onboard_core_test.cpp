@@ -5,10 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <set>
 
 #include "airdock/app/onboard_core.hpp"
 #include "airdock/io/mavlink_messages.hpp"
 #include "airdock/io/ubx.hpp"
+#include "airdock/le_bytes.hpp"
 
 using namespace airdock;
 using namespace airdock::app;
@@ -255,4 +258,135 @@ TEST(OnboardCore, OperatorMessagesReachTheGroundStationAsStatustext) {
   EXPECT_TRUE(texts_of(r).empty());
   ASSERT_EQ(r.operator_messages.size(), 1U);
   EXPECT_EQ(r.operator_messages[0], "autopilot: Takeoff detected");
+}
+
+namespace {
+OnboardConfig signed_config() {
+  OnboardConfig c = config();
+  c.signing_key_file = "(in memory)";
+  io::mavlink::SigningKey k{};
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = static_cast<std::uint8_t>(0x40 + i);
+  c.signing_key = k;
+  c.signing_link_id = 9;
+  return c;
+}
+Record wall_clock_record(micros_t t, std::int64_t unix_us) {
+  std::vector<std::uint8_t> b;
+  airdock::le::put(b, static_cast<std::uint64_t>(unix_us), 8);
+  return Record{RecordKind::WallClock, t, b};
+}
+}  // namespace
+
+TEST(OnboardCore, SigningRefusesUnsignedReplayedStaleForeignKeyAndForeignIdCommands) {
+  const OnboardConfig cfg = signed_config();
+  OnboardCore core(cfg);
+  const std::int64_t unix0 = 1'766'000'000'000'000;  // 2025-12-17, Unix us
+  core.on_record(wall_clock_record(0, unix0));
+  mav::Sender px4(1, 1);
+  core.on_record(frame(mav::Heartbeat{2, 12, 129, 3U << 16, 4, 3}, 0, px4));
+  const std::uint64_t ts0 = mav::signing_timestamp(unix0);
+  mav::Signer gcs_key(*cfg.signing_key, 1);
+  mav::Sender gcs(255, 190);
+  gcs.set_signer(&gcs_key);
+  (void)core.tick(1);  // our clock: ts0
+
+  // Unsigned start: dropped, no ACK, counted; the operator is told.
+  mav::Sender plain(255, 190);
+  core.on_record(frame(gcs_command(300, 191), 5, plain));
+  TickResult r = core.tick(10);
+  EXPECT_FALSE(r.sent_setpoint);
+  EXPECT_TRUE(acks_of(r).empty());
+  ASSERT_FALSE(r.operator_messages.empty());
+  EXPECT_NE(r.operator_messages.back().find("command refused, unsigned"), std::string::npos);
+  // Signed with the key, timestamp now: accepted and acknowledged (signed).
+  gcs_key.set_time(ts0 + 1);
+  const Record start = frame(gcs_command(300, 191), 15, gcs);
+  core.on_record(start);
+  r = core.tick(20);
+  EXPECT_TRUE(r.sent_setpoint);
+  ASSERT_EQ(acks_of(r).size(), 1U);
+  for (const auto& f : frames_of(r.to_autopilot)) EXPECT_TRUE(f.signed_frame) << f.msgid;
+  // The same frame again (a replay by someone who recorded it): refused.
+  core.on_record(start);
+  EXPECT_TRUE(acks_of(core.tick(30)).empty());
+  // Another key.
+  io::mavlink::SigningKey other{};
+  mav::Signer wrong(other, 1);
+  wrong.set_time(ts0 + 5);
+  mav::Sender spoof(255, 190);
+  spoof.set_signer(&wrong);
+  core.on_record(frame(gcs_command(191, 191), 35, spoof));
+  EXPECT_TRUE(acks_of(core.tick(40)).empty());
+  // A new stream (link 2) more than a minute older than our clock: stale.
+  mav::Signer old(*cfg.signing_key, 2);
+  old.set_time(ts0 - mav::kOneMinuteTs - 100);
+  mav::Sender late(255, 190);
+  late.set_signer(&old);
+  core.on_record(frame(gcs_command(191, 191), 45, late));
+  EXPECT_TRUE(acks_of(core.tick(50)).empty());
+  // Properly signed, but from another system: DENIED (2) and counted.
+  mav::Signer third(*cfg.signing_key, 3);
+  third.set_time(ts0 + 10);
+  mav::Sender intruder(42, 190);
+  intruder.set_signer(&third);
+  core.on_record(frame(gcs_command(191, 191), 55, intruder));
+  const auto denied = acks_of(core.tick(60));
+  ASSERT_EQ(denied.size(), 1U);
+  EXPECT_EQ(denied[0].result, 2);
+  const SecurityCounters s = core.security();
+  EXPECT_TRUE(s.signing);
+  EXPECT_EQ(s.unsigned_frames, 1U);
+  EXPECT_EQ(s.replayed, 1U);
+  EXPECT_EQ(s.bad_signature, 1U);
+  EXPECT_EQ(s.stale, 1U);
+  EXPECT_EQ(s.foreign_id, 1U);
+  EXPECT_EQ(s.accepted, 2U);  // the start and the intruder's (signature fine, id not)
+  EXPECT_EQ(core.counters().mavlink_commands, 6U);
+}
+
+TEST(OnboardCore, UnsignedSetupRefusesForeignIdsToo) {
+  OnboardCore core(config());  // no key: signing off, ids still checked (255/190 by default)
+  mav::Sender px4(1, 1), other(7, 1);
+  core.on_record(frame(mav::Heartbeat{2, 12, 129, 3U << 16, 4, 3}, 0, px4));
+  core.on_record(frame(gcs_command(300, 191), 5, other));
+  TickResult r = core.tick(10);
+  EXPECT_FALSE(r.sent_setpoint);
+  ASSERT_EQ(acks_of(r).size(), 1U);
+  EXPECT_EQ(acks_of(r)[0].result, 2);
+  EXPECT_EQ(core.security().foreign_id, 1U);
+  EXPECT_FALSE(core.security().signing);
+}
+
+TEST(OnboardCore, AutopilotClockAndValuesForItsLog) {
+  OnboardCore core(config());
+  mav::Sender px4(1, 1);
+  core.on_record(frame(mav::Heartbeat{2, 12, 129, 3U << 16, 4, 3}, 0, px4));
+  // The autopilot booted at our 5.000 s: messages arrive 2..4 ms after their time_boot_ms.
+  core.on_record(frame(mav::SystemTime{1'766'000'010'000'000ULL, 10'000}, 15'003'000, px4));
+  mav::AttitudeQuaternion a;
+  a.time_boot_ms = 10'100;
+  a.q1 = 1;
+  core.on_record(frame(a, 15'102'000, px4));
+  const auto& c = core.autopilot_clock();
+  EXPECT_EQ(c.boot_local_us, 5'002'000);  // the least delayed message
+  EXPECT_EQ(c.unix_at_boot_us, 1'766'000'000'000'000LL);
+  // A reboot (time_boot_ms back to 50): the boot instant starts again.
+  a.time_boot_ms = 50;
+  core.on_record(frame(a, 20'051'000, px4));
+  EXPECT_EQ(core.autopilot_clock().boot_local_us, 20'001'000);
+  // Every 0.2 s the mission phase and key estimates go to the autopilot's log.
+  int nvf = 0, vect = 0;
+  std::set<std::string> names;
+  for (micros_t t = 20'100'000; t < 21'100'000; t += 20'000)
+    for (const auto& f : frames_of(core.tick(t).to_autopilot)) {
+      if (f.msgid == mav::NamedValueFloat::kId) {
+        ++nvf;
+        const auto m = mav::decode<mav::NamedValueFloat>(f).value();
+        names.insert(std::string(m.name.data(), strnlen(m.name.data(), 10)));
+      }
+      if (f.msgid == mav::DebugVect::kId) ++vect;
+    }
+  EXPECT_EQ(nvf, 5 * 3);  // 1 s at 5 Hz: ad_phase, ad_attempt, ad_tf_s
+  EXPECT_EQ(vect, 5 * 3);  // ad_bar, ad_aim, ad_gate
+  EXPECT_EQ(names, (std::set<std::string>{"ad_phase", "ad_attempt", "ad_tf_s"}));
 }

@@ -35,6 +35,7 @@
 #include <thread>
 
 #include "airdock/app/bench_csv.hpp"
+#include "airdock/app/flight_mcap.hpp"
 #include "airdock/app/config.hpp"
 #include "airdock/app/frame_tags.hpp"
 #include "airdock/app/loop_clock.hpp"
@@ -504,12 +505,29 @@ int main(int argc, char** argv) {
                  std::strerror(errno));
     return 5;
   }
-  log_frame = [&log](micros_t t_us, std::vector<std::uint8_t> rec) {
-    (void)log->write(app::RecordKind::CameraFrame, t_us, rec);
-  };
   const std::string text = config_text.str();
+  // Beside the raw log: the flight as MCAP and the CSV's plotting variant (docs/logs.md).
+  auto mcap = app::FlightMcap::open(base + ".mcap", text);
+  auto plot = app::FlightPlotCsv::open(base);
+  if (!mcap || !plot) {
+    std::fprintf(stderr, "dock_onboard: cannot write %s.{mcap,plot.csv,events.csv}: %s\n",
+                 base.c_str(), std::strerror(errno));
+    return 5;
+  }
+  log_frame = [&log, &mcap](micros_t t_us, std::vector<std::uint8_t> rec) {
+    (void)log->write(app::RecordKind::CameraFrame, t_us, rec);
+    mcap->on_record({app::RecordKind::CameraFrame, t_us, std::move(rec)});
+  };
   (void)log->write(app::RecordKind::Config, t0,
                    {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+  // UTC at t0: the signing clock and the flight's link to UTC (WallClock record).
+  timespec wall{};
+  clock_gettime(CLOCK_REALTIME, &wall);
+  const app::Record wall_clock{
+      app::RecordKind::WallClock, t0,
+      app::encode_wall_clock(static_cast<std::int64_t>(wall.tv_sec) * 1'000'000 +
+                             wall.tv_nsec / 1000)};
+  (void)log->write(wall_clock.kind, wall_clock.t_us, wall_clock.data);
   std::fputs(app::csv_header().c_str(), csv);
   // The bench's layout and columns, so hil_tests/bench/plot.py <base>.bench reads this flight.
   const std::string bench_dir = base + ".bench";
@@ -521,8 +539,8 @@ int main(int argc, char** argv) {
     return 5;
   }
   std::fputs(app::bench_csv_header().c_str(), bcsv);
-  std::printf("  log          %s.adlog (+ .csv, bench columns in %s)\n", base.c_str(),
-              bench_dir.c_str());
+  std::printf("  log          %s.adlog (+ .csv, .mcap, .plot.csv, .events.csv, bench columns in %s)\n",
+              base.c_str(), bench_dir.c_str());
 
   sched_param sp{};
   sp.sched_priority = 50;
@@ -538,6 +556,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dock_onboard: the flight core rejected the configuration\n");
     return 2;
   }
+  core.on_record(wall_clock);
+  mcap->on_record(wall_clock);
   if (!calib_text.empty()) {
     app::Record kr{app::RecordKind::Calibration, t0,
                    std::vector<std::uint8_t>(calib_text.begin(), calib_text.end())};
@@ -659,8 +679,10 @@ int main(int argc, char** argv) {
       }
       grab_failures_seen = gf;
     }
-    for (auto& [t_rx, rec] : camera.drain_frames())
+    for (auto& [t_rx, rec] : camera.drain_frames()) {
       (void)log->write(app::RecordKind::CameraFrame, t_rx, rec);
+      mcap->on_record({app::RecordKind::CameraFrame, t_rx, std::move(rec)});
+    }
     for (const auto& o : camera.drain()) feed_tag(app::encode_tag(o));
     const micros_t t = now_us();
     (void)log->write(app::RecordKind::Tick, t, {});
@@ -671,7 +693,10 @@ int main(int argc, char** argv) {
     if (gate)
       for (const auto& f : res.to_gate)
         if (gate->send(f) && sim) sim->note_gate_send();
-    std::fputs(app::csv_line(t, res).c_str(), csv);
+    const std::string line = app::csv_line(t, res);
+    std::fputs(line.c_str(), csv);
+    mcap->on_tick(t, res, core);
+    plot->on_tick(line, t, res);
     if (t >= next_bench_us) {
       next_bench_us += 20'000;  // the bench's 50 Hz log rate
       std::fputs(app::bench_csv_row(to_seconds(t - t0), res).c_str(), bcsv);
@@ -718,6 +743,8 @@ int main(int argc, char** argv) {
   }
   if (sim) sim->bye();
   log->flush();
+  if (auto mc = mcap->close(core); !mc)
+    std::fprintf(stderr, "dock_onboard: %s.mcap: %s\n", base.c_str(), io::mcap::to_string(mc.error()));
   std::fclose(csv);
   std::fclose(bcsv);
   if (std::FILE* sf = std::fopen((bench_dir + "/summary.csv").c_str(), "w")) {
@@ -766,5 +793,15 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(s.error_count(io::mavlink::FrameError::BadChecksum)),
       static_cast<unsigned long long>(s.error_count(io::mavlink::FrameError::UnknownMessage)),
       base.c_str());
+  const app::SecurityCounters sec = core.security();
+  std::printf(
+      "ground station: %llu commands to us; refused: %llu foreign id, signing %s (%llu accepted, "
+      "%llu unsigned, %llu bad signature, %llu replayed, %llu stale)\n",
+      static_cast<unsigned long long>(core.counters().mavlink_commands),
+      static_cast<unsigned long long>(sec.foreign_id), sec.signing ? "on" : "off",
+      static_cast<unsigned long long>(sec.accepted),
+      static_cast<unsigned long long>(sec.unsigned_frames),
+      static_cast<unsigned long long>(sec.bad_signature),
+      static_cast<unsigned long long>(sec.replayed), static_cast<unsigned long long>(sec.stale));
   return rc;
 }

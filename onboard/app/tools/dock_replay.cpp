@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: MIT
 // dock_replay: runs a dock_onboard log back through the same OnboardCore.
-//   dock_replay <run.adlog> [--out replay.csv] [--expect run.csv] [--redetect]
+//   dock_replay <run.adlog> [--out replay.csv] [--expect run.csv] [--redetect] [--mcap out.mcap]
+//               [--plot PREFIX]
+// --mcap: the flight as MCAP (app/flight_mcap.hpp; the same file dock_onboard writes live).
+// --plot: PREFIX.plot.csv (seconds, numeric columns) and PREFIX.events.csv.
+// Signing (ground_station.key_file in the logged config): the key file is read again from its
+// logged path; without it, signed commands are refused in the replay (a warning says so).
 // The configuration comes from the log's first record. With --expect, the replayed per-tick
 // outputs must equal the recorded ones byte for byte (exit 1 and the first differing line if not).
 // --redetect (a log with CameraFrame records, log.camera_frames_every): runs the AprilTag detector
@@ -18,6 +23,7 @@
 #include <string>
 
 #include "airdock/app/config.hpp"
+#include "airdock/app/flight_mcap.hpp"
 #include "airdock/app/frame_tags.hpp"
 #include "airdock/app/onboard_core.hpp"
 #include "airdock/app/raw_log.hpp"
@@ -28,10 +34,10 @@ int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr,
                  "usage: dock_replay <run.adlog> [--out replay.csv] [--expect run.csv] "
-                 "[--redetect]\n");
+                 "[--redetect] [--mcap out.mcap] [--plot PREFIX]\n");
     return 2;
   }
-  std::string out_path, expect_path;
+  std::string out_path, expect_path, mcap_path, plot_prefix;
   bool redetect = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -39,6 +45,10 @@ int main(int argc, char** argv) {
       redetect = true;
     } else if (a == "--out" && i + 1 < argc) {
       out_path = argv[++i];
+    } else if (a == "--mcap" && i + 1 < argc) {
+      mcap_path = argv[++i];
+    } else if (a == "--plot" && i + 1 < argc) {
+      plot_prefix = argv[++i];
     } else if (a == "--expect" && i + 1 < argc) {
       expect_path = argv[++i];
     } else {
@@ -62,8 +72,33 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dock_replay: logged config: %s\n", cfg.error().message.c_str());
     return 5;
   }
+  if (std::string err = app::load_signing_key(*cfg); !err.empty())
+    std::fprintf(stderr,
+                 "dock_replay: ground_station.key_file %s: %s (signed commands will be refused in "
+                 "the replay)\n",
+                 cfg->signing_key_file.c_str(), err.c_str());
   app::OnboardCore core(*cfg);
   std::string out = app::csv_header();
+  std::optional<app::FlightMcap> mcap;
+  if (!mcap_path.empty()) {
+    auto m = app::FlightMcap::open(mcap_path, std::string(ct.begin(), ct.end()));
+    if (!m) {
+      std::fprintf(stderr, "dock_replay: %s: %s\n", mcap_path.c_str(),
+                   io::mcap::to_string(m.error()));
+      return 5;
+    }
+    mcap.emplace(std::move(*m));
+  }
+  std::optional<app::FlightPlotCsv> plot;
+  if (!plot_prefix.empty()) {
+    auto p = app::FlightPlotCsv::open(plot_prefix);
+    if (!p) {
+      std::fprintf(stderr, "dock_replay: cannot write %s.plot.csv / .events.csv\n",
+                   plot_prefix.c_str());
+      return 5;
+    }
+    plot.emplace(std::move(*p));
+  }
   std::size_t records = 0, ticks = 0;
   // --redetect: the detector's answer for each logged frame, by capture time, until the run's
   // CameraTag record of that frame comes (it follows the frame's record).
@@ -117,14 +152,28 @@ int main(int argc, char** argv) {
       redetected.erase(redetected.begin());
     }
     if (rec.kind == app::RecordKind::Tick) {
-      out += app::csv_line(rec.t_us, core.tick(rec.t_us));
+      const app::TickResult res = core.tick(rec.t_us);
+      const std::string line = app::csv_line(rec.t_us, res);
+      out += line;
+      if (mcap) mcap->on_tick(rec.t_us, res, core);
+      if (plot) plot->on_tick(line, rec.t_us, res);
       ++ticks;
     } else {
       core.on_record(rec);
+      if (mcap) mcap->on_record(rec);
     }
   }
   if (!out_path.empty()) {
     std::ofstream(out_path) << out;
+  }
+  if (mcap) {
+    if (auto c = mcap->close(core); !c) {
+      std::fprintf(stderr, "dock_replay: %s: %s\n", mcap_path.c_str(), io::mcap::to_string(c.error()));
+      return 5;
+    }
+    std::printf("mcap %s: %llu messages in %u chunks\n", mcap_path.c_str(),
+                static_cast<unsigned long long>(mcap->writer().message_count()),
+                mcap->writer().chunk_count());
   }
   std::printf("replayed %zu records, %zu ticks\n", records, ticks);
   if (redetect) {

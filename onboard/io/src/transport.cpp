@@ -86,11 +86,13 @@ int wait_readable(int fd, int timeout_ms) {
 
 bool parse_ipv4(const std::string& host, std::uint32_t& be) {
   in_addr a{};
-  if (host.empty() || host == "*") {
+  // Every interface only when asked for ("*" or 0.0.0.0): an empty host is loopback, so a
+  // forgotten host never opens the vehicle's command link to the network.
+  if (host == "*") {
     be = htonl(INADDR_ANY);
     return true;
   }
-  if (host == "localhost") {
+  if (host.empty() || host == "localhost") {
     be = htonl(INADDR_LOOPBACK);
     return true;
   }
@@ -259,6 +261,9 @@ Expected<std::size_t, IoError> UdpSocket::read(std::span<std::uint8_t> out, int 
     have_peer_ = true;
     peer_addr_be_ = from.sin_addr.s_addr;
     peer_port_be_ = from.sin_port;
+  } else if (from.sin_addr.s_addr != peer_addr_be_ || from.sin_port != peer_port_be_) {
+    ++foreign_datagrams_;  // a configured remote: nobody else may talk to us on this socket
+    return std::size_t{0};
   }
   return static_cast<std::size_t>(n);
 }

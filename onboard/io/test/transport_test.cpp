@@ -2,6 +2,8 @@
 // Transports on real kernel objects: a pseudo-terminal stands in for the autopilot's UART, UDP
 // sockets on 127.0.0.1 for PX4 SITL. MAVLink frames cross both ways.
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 
 #include <fcntl.h>
 #include <stdlib.h>
@@ -77,6 +79,42 @@ TEST(Transport, UdpLearnsThePeerLikePx4Sitl) {
   ASSERT_TRUE(m);
   EXPECT_EQ(*m, 3U);
   EXPECT_EQ(*(*vehicle)->read(buf, 0), 0U);
+}
+
+TEST(Transport, UdpBindsLoopbackUnlessToldAndAFixedRemoteRefusesOthers) {
+  // udp::PORT binds 127.0.0.1, udp:*:PORT every interface.
+  auto bound_to = [](const ByteTransport& t) {
+    sockaddr_in a{};
+    socklen_t len = sizeof a;
+    EXPECT_EQ(::getsockname(t.fd(), reinterpret_cast<sockaddr*>(&a), &len), 0);
+    return ntohl(a.sin_addr.s_addr);
+  };
+  auto lo = open_transport("udp::0");
+  ASSERT_TRUE(lo);
+  EXPECT_EQ(bound_to(**lo), INADDR_LOOPBACK);
+  auto any = open_transport("udp:*:0");
+  ASSERT_TRUE(any);
+  EXPECT_EQ(bound_to(**any), INADDR_ANY);
+  // A socket whose remote is the "vehicle" drops a third party's datagrams, and counts them.
+  auto vehicle = UdpSocket::open("127.0.0.1", 0);
+  auto intruder = UdpSocket::open("127.0.0.1", 0);
+  ASSERT_TRUE(vehicle && intruder);
+  auto companion = UdpSocket::open("127.0.0.1", 0, "127.0.0.1", (*vehicle)->local_port());
+  ASSERT_TRUE(companion);
+  const std::uint16_t cport = (*companion)->local_port();
+  auto to_companion = UdpSocket::open("127.0.0.1", 0, "127.0.0.1", cport);  // another port
+  ASSERT_TRUE(to_companion);
+  std::array<std::uint8_t, 4> evil{6, 6, 6, 6};
+  ASSERT_TRUE((*to_companion)->write(evil));
+  std::array<std::uint8_t, 64> buf{};
+  EXPECT_EQ(*(*companion)->read(buf, 1000), 0U);  // dropped
+  EXPECT_EQ((*companion)->foreign_datagrams(), 1U);
+  // The configured remote's datagram gets through.
+  ASSERT_TRUE((*companion)->write(evil));  // teaches nothing: the remote is fixed
+  ASSERT_EQ(*(*vehicle)->read(buf, 1000), 4U);
+  ASSERT_TRUE((*vehicle)->write(std::span<const std::uint8_t>(evil).first(2)));
+  EXPECT_EQ(*(*companion)->read(buf, 1000), 2U);
+  EXPECT_EQ((*companion)->foreign_datagrams(), 1U);
 }
 
 TEST(Transport, SpecStrings) {

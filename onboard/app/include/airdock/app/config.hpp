@@ -17,6 +17,7 @@
 #include "airdock/core/docking_stack.hpp"
 #include "airdock/expected.hpp"
 #include "airdock/io/autopilot.hpp"
+#include "airdock/io/mavlink_signing.hpp"
 #include "airdock/io/geodetic.hpp"
 
 namespace airdock::app {
@@ -66,7 +67,7 @@ struct OnboardConfig {
   // Corner noise the tag pose covariance assumes (px); the detector's, measured on the camera.
   double camera_corner_sigma_px = 0.5;
   // devices: transport specs (see airdock/io/transport.hpp); empty = not used
-  std::string dev_autopilot = "udp:0.0.0.0:14540";
+  std::string dev_autopilot = "udp:127.0.0.1:14540";
   std::string dev_gnss;
   std::string dev_leader_gnss;
   std::string dev_command = "udp:127.0.0.1:14701";
@@ -84,6 +85,16 @@ struct OnboardConfig {
   bool sim_clock = false;
   micros_t heartbeat_timeout_us = 1'500'000;
   micros_t autopilot_wait_us = 10'000'000;  // preflight: wait this long for a heartbeat
+  // ground_station: who may start / abort (QGroundControl's ids by default; 0 = any), MAVLink 2
+  // signing (docs/io.md#signing): key file (32 bytes or 64 hex digits, mode 0600), our link id;
+  // autopilot_signed: the autopilot signs too, so its unsigned frames are refused as well.
+  std::uint8_t gcs_sysid = 255;
+  std::uint8_t gcs_compid = 190;
+  std::string signing_key_file;  // "" = signing off (path resolved)
+  std::uint8_t signing_link_id = 0;
+  bool signing_autopilot = false;
+  // The key itself: load_config() reads signing_key_file (parse_config() leaves it empty).
+  std::optional<io::mavlink::SigningKey> signing_key;
   // logs
   std::string log_dir = "logs";
   // Every Nth camera frame into the raw log as a CameraFrame record (0 = none). 1 keeps every
@@ -93,6 +104,9 @@ struct OnboardConfig {
 
 Expected<OnboardConfig, ConfigError> parse_config(std::string_view yaml_text);
 Expected<OnboardConfig, ConfigError> load_config(const std::string& path);
+// Reads cfg.signing_key_file into cfg.signing_key (load_config() does; dock_replay too, from the
+// logged config): "" when there is nothing to read or it was read, else the reason.
+std::string load_signing_key(OnboardConfig& cfg);
 // A short human-readable summary for the preflight report.
 std::string summary(const OnboardConfig& c);
 

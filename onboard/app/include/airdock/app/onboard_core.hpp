@@ -17,7 +17,15 @@
 //   "start" -> engage offboard/guided; "abort" -> autopilot hold mode, setpoints stop; the same
 //     from a ground station: COMMAND_LONG to our sysid/compid (or compid 0) from any system,
 //     MAV_CMD_MISSION_START (300) = start, MAV_CMD_DO_GO_AROUND (191) = abort, acknowledged
-//     (COMMAND_ACK ACCEPTED; any other command addressed to us: UNSUPPORTED)
+//     (COMMAND_ACK ACCEPTED; any other command addressed to us: UNSUPPORTED), only from the
+//     configured ground station's sysid/compid (else DENIED, counted: foreign_id); with signing
+//     on (ground_station.key_file) a command must be signed with the key, in order, not stale
+//     (mavlink_signing.hpp), else it is dropped and counted by class; everything we send is
+//     signed (link id ground_station.link_id, timestamps from the WallClock record)
+//   SYSTEM_TIME and time_boot_ms of ATTITUDE(_QUATERNION) / SCALED_IMU -> AutopilotClock
+// To the autopilot's own log, at 5 Hz: NAMED_VALUE_FLOAT ad_phase, ad_attempt, ad_tf_s and
+//   DEBUG_VECT ad_bar, ad_aim, ad_gate (NED m), stamped with the autopilot's time when TIMESYNC
+//   has converged (docs/logs.md says which autopilot logs what)
 // To the operator: every message (start/abort, mission phase changes, takeover, rejected
 //   commands) in TickResult::operator_messages and as STATUSTEXT to the autopilot (which routes
 //   it to the ground station), prefixed "airdock: ", severity NOTICE..CRITICAL, long texts in
@@ -35,6 +43,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +55,7 @@
 #include "airdock/io/autopilot.hpp"
 #include "airdock/io/gnss_time.hpp"
 #include "airdock/io/mavlink_frame.hpp"
+#include "airdock/io/mavlink_signing.hpp"
 #include "airdock/io/ubx.hpp"
 
 namespace airdock::app {
@@ -62,6 +72,28 @@ struct TickResult {
   core::GateState gate_state = core::GateState::kUnknown;
   core::Quat attitude = core::Quat::Identity();  // the autopilot's last reported attitude
   std::vector<std::string> operator_messages;    // STATUSTEXT from the autopilot, command replies
+};
+
+// The autopilot's clock as seen from ours (docs/logs.md: aligning with ULog / DataFlash, whose
+// timestamps count from the autopilot's boot).
+struct AutopilotClock {
+  // Our monotonic time at the autopilot's boot: the lower envelope of receive time minus the
+  // message's time_boot_ms (ATTITUDE, ATTITUDE_QUATERNION, SCALED_IMU, SYSTEM_TIME), reset when
+  // time_boot_ms goes backwards (autopilot reboot). INT64_MAX until a message had one.
+  micros_t boot_local_us = INT64_MAX;
+  std::uint32_t last_time_boot_ms = 0;
+  // SYSTEM_TIME: the autopilot's Unix time at its boot (time_unix_usec - time_boot_ms), 0 while it
+  // has no UTC (no GPS time yet).
+  std::int64_t unix_at_boot_us = 0;
+  std::uint64_t system_time_msgs = 0;
+  bool have_boot() const { return boot_local_us != INT64_MAX; }
+};
+
+// Refused commands and signing verdicts (ground_station section; docs/io.md#signing).
+struct SecurityCounters {
+  bool signing = false;
+  std::uint64_t accepted = 0, unsigned_frames = 0, bad_signature = 0, replayed = 0, stale = 0;
+  std::uint64_t foreign_id = 0;  // start/abort from a system/component other than the GCS's
 };
 
 struct CoreCounters {
@@ -81,6 +113,8 @@ class OnboardCore {
   const io::autopilot::TimeSync& timesync() const { return ts_; }
   const core::DockingStack& stack() const { return stack_; }
   const GateGlue& gate() const { return gate_; }
+  const AutopilotClock& autopilot_clock() const { return apc_; }
+  SecurityCounters security() const;
   // Preflight facts for the report (the stack's own preflight decides).
   bool own_fix_rtk_fixed() const { return own_fixed_; }
   bool leader_fix_seen() const { return n_.leader_fixes + n_.relpos > 0; }
@@ -104,6 +138,12 @@ class OnboardCore {
   template <typename T>
   void send(const T& m, std::vector<std::uint8_t>& out);
   micros_t to_local(std::uint64_t remote_us, micros_t rx_us) const;
+  void on_wall_clock(const Record& r);
+  void note_boot_time(std::uint32_t time_boot_ms, micros_t rx_us);
+  // A signed-stream check when signing is on; false (counted) when the frame must be dropped.
+  bool signature_ok(const io::mavlink::Frame& f, bool command);
+  void send_log_values(micros_t now_us, const core::StackOutput& out,
+                       std::vector<std::uint8_t>& bytes);
 
   OnboardConfig cfg_;
   bool ok_ = false;
@@ -113,6 +153,12 @@ class OnboardCore {
   io::autopilot::Sequencer seq_;
   io::autopilot::TimeSync ts_;
   io::mavlink::Sender tx_;
+  std::optional<io::mavlink::Signer> signer_;
+  std::optional<io::mavlink::Verifier> verifier_;
+  std::optional<micros_t> unix_minus_monotonic_us_;  // from the WallClock record
+  std::uint64_t foreign_id_ = 0;
+  AutopilotClock apc_;
+  micros_t next_log_values_us_ = 0;
   GateGlue gate_;
   std::optional<TagGlue> tag_;
   std::string calib_error_;

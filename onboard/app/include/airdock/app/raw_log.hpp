@@ -33,7 +33,9 @@ enum class RecordKind : std::uint8_t {
   Calibration = 9,   // the camera calibration file's text (after the config)
   CameraFrame = 10,  // a camera image (log.camera_frames_every; frame_tags.hpp), before the
                      // CameraTag record of the same frame; replay of the stack ignores it
-  kMax = 10
+  WallClock = 11,    // i64 LE: CLOCK_REALTIME (Unix us) at t_us, the link of the log's monotonic
+                     // clock to UTC (after the config; flight_mcap.hpp, docs/logs.md)
+  kMax = 11
 };
 const char* to_string(RecordKind k);
 

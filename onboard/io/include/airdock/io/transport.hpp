@@ -4,7 +4,10 @@
 // vehicle at the address its datagrams come from, unless a remote is configured).
 // Spec strings (from the YAML config):
 //   serial:/dev/ttyACM0:921600
-//   udp:<bind_host>:<bind_port>[:<remote_host>:<remote_port>]   e.g. udp:0.0.0.0:14540
+//   udp:<bind_host>:<bind_port>[:<remote_host>:<remote_port>]   e.g. udp:127.0.0.1:14540
+//   bind_host "" (udp::14540) or localhost is 127.0.0.1; every interface only when written
+//   (0.0.0.0 or *). With a remote configured, datagrams from any other address or port are
+//   dropped and counted (foreign_datagrams()); without one, the last sender is answered.
 // Contract: read() waits at most timeout_ms (0 = poll) and returns 0 bytes on timeout; one read
 // returns at most one datagram on UDP. write() sends everything or fails. Errors are IoError;
 // errno is left as set by the failing system call so the caller can print strerror(errno).
@@ -73,6 +76,7 @@ class UdpSocket final : public ByteTransport {
   UdpSocket& operator=(const UdpSocket&) = delete;
   Expected<std::size_t, IoError> read(std::span<std::uint8_t> out, int timeout_ms) override;
   Expected<void, IoError> write(std::span<const std::uint8_t> bytes) override;
+  std::uint64_t foreign_datagrams() const { return foreign_datagrams_; }
   int fd() const override { return fd_; }
   std::string describe() const override;
   std::uint16_t local_port() const;
@@ -88,6 +92,7 @@ class UdpSocket final : public ByteTransport {
   int fd_;
   bool have_peer_ = false;
   bool fixed_peer_ = false;
+  std::uint64_t foreign_datagrams_ = 0;
   std::uint32_t peer_addr_be_ = 0;
   std::uint16_t peer_port_be_ = 0;
 };
