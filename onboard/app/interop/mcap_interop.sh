@@ -24,15 +24,15 @@ case $MODE in
     cat > onboard.yaml <<EOC
 vehicle: {autopilot: px4, sysid: 1, compid: 1}
 origin: {lat_deg: 40.82, lon_deg: -96.70, height_m: 350}
-devices: {autopilot: "udp:127.0.0.1:24640", command: "udp:127.0.0.1:24741"}
+devices: {autopilot: "udp:127.0.0.1:25640", command: "udp:127.0.0.1:25741"}
 loop: {rate_hz: 50, autopilot_wait_s: 2.0, heartbeat_timeout_s: 1.0}
 ground_station: {key_file: key.hex, link_id: 4}
 log: {dir: logs}
 EOC
-    "$FAKE" 24640 24680 5 > fake.txt 2>&1 &
+    "$FAKE" 25640 25680 5 > fake.txt 2>&1 &
     fake=$!
     ( for _ in $(seq 100); do grep -q "realtime" onboard.txt 2>/dev/null && break; sleep 0.05; done
-      sleep 0.5; echo start > /dev/udp/127.0.0.1/24741 ) &
+      sleep 0.5; echo start > /dev/udp/127.0.0.1/25741 ) &
     "$ONBOARD" onboard.yaml --duration-s 8 > onboard.txt 2>&1
     wait $fake
     grep -q "signing on, link id 4" onboard.txt || { cat onboard.txt; fail "signing not reported on"; }
@@ -57,9 +57,9 @@ EOC
   sil)
     BENCH=$2 ONBOARD=$3 SCENARIO=$4 WORK=$5
     rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
-    "$BENCH" serve "$SCENARIO" --base-port 24830 --camera geometric --write-config onboard.yaml \
+    "$BENCH" serve "$SCENARIO" --base-port 25370 --camera geometric --write-config onboard.yaml \
       --config-only || fail "no config"
-    "$BENCH" serve "$SCENARIO" --base-port 24830 --camera geometric --duration-s 16 > sil.txt 2>&1 &
+    "$BENCH" serve "$SCENARIO" --base-port 25370 --camera geometric --duration-s 16 > sil.txt 2>&1 &
     sil=$!
     "$ONBOARD" onboard.yaml --duration-s 15.5 > onboard.txt 2>&1 || { cat onboard.txt; fail "dock_onboard"; }
     wait $sil
