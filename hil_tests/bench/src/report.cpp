@@ -206,7 +206,8 @@ std::string write_outputs(const Campaign& c, const RunOptions& o,
     for (const auto& r : rs) {
       std::ofstream f(fs::path(out_dir) / "trials" / (r.name + ".csv"));
       f << r.log_csv;
-      const std::string e = write_trial_plot_csv(r, (fs::path(out_dir) / "trials" / r.name).string());
+      fs::create_directories(fs::path(out_dir) / "plot", ec);
+      const std::string e = write_trial_plot_csv(r, (fs::path(out_dir) / "plot" / r.name).string());
       if (!e.empty()) return e;
     }
   }

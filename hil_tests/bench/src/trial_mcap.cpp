@@ -194,7 +194,7 @@ std::string write_trial_plot_csv(const TrialResult& r, const std::string& prefix
   if (!p.ok()) return r.name + ": the trial log has no t_s column";
   std::string num = p.numeric_header(), ev = io::plot::PlotCsv::events_header();
   while (std::getline(in, line)) p.row(line, num, ev);
-  std::ofstream(prefix + ".plot.csv") << num;
+  std::ofstream(prefix + ".signals.csv") << num;
   std::ofstream f(prefix + ".events.csv");
   f << ev;
   return f ? "" : "cannot write " + prefix + ".events.csv";

@@ -37,21 +37,30 @@ EOC
     wait $fake
     grep -q "signing on, link id 4" onboard.txt || { cat onboard.txt; fail "signing not reported on"; }
     CSV=$(ls logs/onboard-*.csv | head -1)
+    [ "$(ls logs/onboard-*.csv | wc -l)" -eq 1 ] || fail "logs/onboard-*.csv is no longer one file"
     B=${CSV%.csv}
     [ -s "$B.mcap" ] || { cat onboard.txt; fail "no $B.mcap"; }
     check onboard "$B.mcap" "$CSV"
-    "$REPLAY" "$B.adlog" --expect "$CSV" --mcap replay.mcap --plot replay > replay.txt 2>&1 ||
+    "$REPLAY" "$B.adlog" --expect "$CSV" --mcap replay.mcap --plot replay.plot > replay.txt 2>&1 ||
       { cat replay.txt; fail "dock_replay"; }
     cat replay.txt
     cmp "$B.mcap" replay.mcap || fail "dock_replay --mcap differs from the live MCAP"
-    cmp "$B.plot.csv" replay.plot.csv || fail "the replayed plot CSV differs"
-    cmp "$B.events.csv" replay.events.csv || fail "the replayed events CSV differs"
-    head -1 "$B.plot.csv" | grep -q "^t_s,phase_code,control_code,link_code,sent," || fail "plot header"
+    cmp "$B.plot/signals.csv" replay.plot/signals.csv || fail "the replayed plot CSV differs"
+    cmp "$B.plot/events.csv" replay.plot/events.csv || fail "the replayed events CSV differs"
+    head -1 "$B.plot/signals.csv" | grep -q "^t_s,phase_code,control_code,link_code,sent," || fail "plot header"
     # Every cell of the plotting CSV is a number (or NaN); events hold the phase changes.
     awk -F, 'NR>1 { for (i = 1; i <= NF; i++) if ($i !~ /^-?([0-9.]+([eE][-+]?[0-9]+)?|NaN|Inf)$/) { print "cell " $i; bad=1 } }
-             END { exit bad }' "$B.plot.csv" || fail "a non-numeric cell in the plot CSV"
-    grep -q '^[0-9.]*,link,"engaged"$' "$B.events.csv" || fail "no link change to engaged in the events"
-    grep -q ',operator,"operator: start' "$B.events.csv" || fail "no operator message in the events"
+             END { exit bad }' "$B.plot/signals.csv" || fail "a non-numeric cell in the plot CSV"
+    grep -q '^[0-9.]*,link,"engaged"$' "$B.plot/events.csv" || fail "no link change to engaged in the events"
+    grep -q ',operator,"operator: start' "$B.plot/events.csv" || fail "no operator message in the events"
+    # The Foxglove / Lichtblick layout parses, and its topics are ones the flight or bench write.
+    node -e 'const l = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
+      const known = new Set(["/scene","/follower/pose","/follower/estimate","/leader/estimate","/leader/bar",
+        "/plan/aim","/plan/reference","/estimator","/planner","/mission","/gate","/world","/timesync",
+        "/camera/image","/operator"]);
+      const s = JSON.stringify(l.configById); let bad = 0;
+      for (const m of s.matchAll(/"(\/[a-z_\/]+)/g)) if (!known.has(m[1].split(".")[0])) { console.error("layout topic " + m[1]); bad++; }
+      if (!l.layout || bad) process.exit(1);' "$HERE/../../../docs/foxglove_layout.json" || fail "docs/foxglove_layout.json"
     echo "flight: live MCAP = replayed MCAP ($(wc -c < "$B.mcap") bytes), plot CSV numeric"
     ;;
   sil)
@@ -74,7 +83,9 @@ EOC
     "$BENCH" run "$SCENARIO" --mcap --no-plots --out out > bench.txt 2>&1 || { cat bench.txt; fail "dock_bench"; }
     M=$(ls out/trials/*.mcap | head -1)
     check bench "$M" "${M%.mcap}.csv"
-    head -1 "${M%.mcap}.plot.csv" | grep -q "^t_s,phase_code,px," || fail "bench plot header"
+    N=$(basename "${M%.mcap}")
+    head -1 "out/plot/$N.signals.csv" | grep -q "^t_s,phase_code,px," || fail "bench plot header"
+    [ "$(ls out/trials/*.csv | wc -l)" -eq 1 ] || fail "trials/*.csv is no longer one file a trial"
     ;;
   *) echo "usage: mcap_interop.sh flight|sil|bench ..."; exit 2 ;;
 esac

@@ -2,6 +2,7 @@
 #include "airdock/app/flight_mcap.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <utility>
 
 #include "airdock/app/frame_tags.hpp"
@@ -350,10 +351,12 @@ io::plot::PlotCsvSpec onboard_plot_spec() {
   return s;
 }
 
-Expected<FlightPlotCsv, McapError> FlightPlotCsv::open(const std::string& prefix) {
+Expected<FlightPlotCsv, McapError> FlightPlotCsv::open(const std::string& dir) {
   FlightPlotCsv p;
-  p.numeric_ = std::fopen((prefix + ".plot.csv").c_str(), "w");
-  p.events_ = std::fopen((prefix + ".events.csv").c_str(), "w");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  p.numeric_ = std::fopen((dir + "/signals.csv").c_str(), "w");
+  p.events_ = std::fopen((dir + "/events.csv").c_str(), "w");
   if (p.numeric_ == nullptr || p.events_ == nullptr) return unexpected(McapError::OpenFailed);
   p.plot_.emplace(onboard_plot_spec(), csv_header());
   std::fputs(p.plot_->numeric_header().c_str(), p.numeric_);

@@ -508,9 +508,9 @@ int main(int argc, char** argv) {
   const std::string text = config_text.str();
   // Beside the raw log: the flight as MCAP and the CSV's plotting variant (docs/logs.md).
   auto mcap = app::FlightMcap::open(base + ".mcap", text);
-  auto plot = app::FlightPlotCsv::open(base);
+  auto plot = app::FlightPlotCsv::open(base + ".plot");
   if (!mcap || !plot) {
-    std::fprintf(stderr, "dock_onboard: cannot write %s.{mcap,plot.csv,events.csv}: %s\n",
+    std::fprintf(stderr, "dock_onboard: cannot write %s.mcap or %s.plot/: %s\n", base.c_str(),
                  base.c_str(), std::strerror(errno));
     return 5;
   }
@@ -539,7 +539,7 @@ int main(int argc, char** argv) {
     return 5;
   }
   std::fputs(app::bench_csv_header().c_str(), bcsv);
-  std::printf("  log          %s.adlog (+ .csv, .mcap, .plot.csv, .events.csv, bench columns in %s)\n",
+  std::printf("  log          %s.adlog (+ .csv, .mcap, .plot/, bench columns in %s)\n",
               base.c_str(), bench_dir.c_str());
 
   sched_param sp{};

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // dock_replay: runs a dock_onboard log back through the same OnboardCore.
 //   dock_replay <run.adlog> [--out replay.csv] [--expect run.csv] [--redetect] [--mcap out.mcap]
-//               [--plot PREFIX]
+//               [--plot DIR]
 // --mcap: the flight as MCAP (app/flight_mcap.hpp; the same file dock_onboard writes live).
-// --plot: PREFIX.plot.csv (seconds, numeric columns) and PREFIX.events.csv.
+// --plot: DIR/signals.csv (seconds, numeric columns) and DIR/events.csv.
 // Signing (ground_station.key_file in the logged config): the key file is read again from its
 // logged path; without it, signed commands are refused in the replay (a warning says so).
 // The configuration comes from the log's first record. With --expect, the replayed per-tick
@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr,
                  "usage: dock_replay <run.adlog> [--out replay.csv] [--expect run.csv] "
-                 "[--redetect] [--mcap out.mcap] [--plot PREFIX]\n");
+                 "[--redetect] [--mcap out.mcap] [--plot DIR]\n");
     return 2;
   }
   std::string out_path, expect_path, mcap_path, plot_prefix;
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
   if (!plot_prefix.empty()) {
     auto p = app::FlightPlotCsv::open(plot_prefix);
     if (!p) {
-      std::fprintf(stderr, "dock_replay: cannot write %s.plot.csv / .events.csv\n",
+      std::fprintf(stderr, "dock_replay: cannot write %s/signals.csv, events.csv\n",
                    plot_prefix.c_str());
       return 5;
     }

@@ -3,8 +3,8 @@
 // (each trial is independent and deterministic, results are kept in trial order, so the outputs
 // do not depend on J), shows a progress bar, and writes:
 //   <out>/summary.csv        one row per trial (Table 1 columns + per-axis errors + latencies)
-//   <out>/trials/<name>.csv  every signal of every trial at 50 Hz (when logging), with
-//                            <name>.plot.csv / .events.csv beside it (trial_mcap.hpp)
+//   <out>/trials/<name>.csv  every signal of every trial at 50 Hz (when logging)
+//   <out>/plot/<name>.signals.csv, .events.csv  the same for plotting tools (trial_mcap.hpp)
 //   <out>/trials/<name>.mcap the same signals as MCAP (--mcap)
 //   <out>/samples.csv        tracking-error samples and prediction error over time (for plots)
 //   <out>/report.md          the table, the campaign statistics, the paper's figures beside ours

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // A bench trial's signal log as MCAP for Foxglove / Lichtblick (`dock_bench run|campaign --mcap`:
-// <out>/trials/<name>.mcap) and as the plotting CSV pair (<name>.plot.csv: t_s and numeric
-// columns, phase as phase_code; <name>.events.csv: the phase changes). Built from the trial's
+// <out>/trials/<name>.mcap) and as the plotting CSV pair (<out>/plot/<name>.signals.csv: t_s and
+// numeric columns, phase as phase_code; <out>/plot/<name>.events.csv: the phase changes; a folder
+// of their own so that trials/*.csv still lists one file a trial). Built from the trial's
 // per-trial CSV (TrialResult::log_csv, 50 Hz, the columns of trial.cpp), every column into
 // exactly one channel, so every CSV value is in the MCAP:
 //   /world      airdock.BenchWorld  truth: follower p/v, bar p/v, wind, gauge, contact
@@ -27,7 +28,7 @@ namespace airdock::bench {
 
 // Writes <path>; "" or an error message.
 std::string write_trial_mcap(const TrialResult& r, const std::string& path);
-// Writes <prefix>.plot.csv and <prefix>.events.csv; "" or an error message.
+// Writes <prefix>.signals.csv and <prefix>.events.csv; "" or an error message.
 std::string write_trial_plot_csv(const TrialResult& r, const std::string& prefix);
 // The MCAP bytes (for tests).
 std::string trial_mcap_bytes(const std::string& log_csv, std::string& error);

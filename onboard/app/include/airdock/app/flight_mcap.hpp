@@ -70,13 +70,14 @@ class FlightMcap {
   double bar_yaw_rad_ = 0.0;
 };
 
-// The per-tick CSV's plotting variant (io/plot_csv.hpp): <prefix>.plot.csv (t_s, numeric; phase,
-// control, link and gate_cmd as codes, the FNV hashes left out) and <prefix>.events.csv (their
-// changes and every operator message). Written by dock_onboard and dock_replay --plot.
+// The per-tick CSV's plotting variant (io/plot_csv.hpp), in a directory of its own (so globs of
+// the run's *.csv keep finding one file): <dir>/signals.csv (t_s, numeric; phase, control, link
+// and gate_cmd as codes, the FNV hashes left out) and <dir>/events.csv (their changes and every
+// operator message). dock_onboard writes <base>.plot/; dock_replay --plot DIR.
 io::plot::PlotCsvSpec onboard_plot_spec();
 class FlightPlotCsv {
  public:
-  static Expected<FlightPlotCsv, io::mcap::McapError> open(const std::string& prefix);
+  static Expected<FlightPlotCsv, io::mcap::McapError> open(const std::string& dir);
   FlightPlotCsv() = default;
   FlightPlotCsv(FlightPlotCsv&& o) noexcept;
   FlightPlotCsv& operator=(FlightPlotCsv&& o) noexcept;
