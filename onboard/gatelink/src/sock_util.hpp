@@ -2,6 +2,7 @@
 // Private helpers shared by the socket transports: bounded waits and kernel receive times.
 #pragma once
 
+#include <netinet/in.h>
 #include <sys/socket.h>
 #include <sys/types.h>
 
@@ -16,7 +17,9 @@ bool wait_readable(int fd, micros_t timeout_us);
 
 // recvmsg() of one datagram/frame into buf with its SO_TIMESTAMP, mapped onto CLOCK_MONOTONIC.
 // Returns the byte count, or -1 (errno set). Without a timestamp cmsg, the monotonic time now.
-ssize_t recv_stamped(int fd, void* buf, std::size_t len, micros_t& rx_time_us);
+// from (UDP): the sender's address, when not null.
+ssize_t recv_stamped(int fd, void* buf, std::size_t len, micros_t& rx_time_us,
+                     sockaddr_in* from = nullptr);
 
 // Turns SO_TIMESTAMP on (realtime clock, microseconds).
 bool enable_timestamps(int fd);

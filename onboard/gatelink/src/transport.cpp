@@ -91,6 +91,9 @@ std::unique_ptr<Transport> open_transport(const std::string& spec, Side side, Tr
       e = t.error();
       return nullptr;
     }
+    // The companion's link takes frames from its gate only; the gate side and the monitor stay
+    // open to injectors, like a CAN bus (udp.hpp).
+    if (side == Side::Onboard) (*t)->set_only_from_peer(true);
     return std::move(t).value();
   }
   e = TransportError::BadAddress;
@@ -118,10 +121,14 @@ bool enable_timestamps(int fd) {
   return ::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) == 0;
 }
 
-ssize_t recv_stamped(int fd, void* buf, std::size_t len, micros_t& rx_time_us) {
+ssize_t recv_stamped(int fd, void* buf, std::size_t len, micros_t& rx_time_us, sockaddr_in* from) {
   iovec iov{buf, len};
   alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval))];
   msghdr msg{};
+  if (from != nullptr) {
+    msg.msg_name = from;
+    msg.msg_namelen = sizeof *from;
+  }
   msg.msg_iov = &iov;
   msg.msg_iovlen = 1;
   msg.msg_control = control;

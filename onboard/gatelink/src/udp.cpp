@@ -93,7 +93,8 @@ Expected<RxItem, TransportError> UdpTransport::receive(micros_t timeout_us) {
   for (;;) {
     std::uint8_t buf[64];
     RxItem item;
-    const ssize_t n = detail::recv_stamped(fd_, buf, sizeof buf, item.rx_time_us);
+    sockaddr_in from{};
+    const ssize_t n = detail::recv_stamped(fd_, buf, sizeof buf, item.rx_time_us, &from);
     if (n < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK) {
         const micros_t left = deadline - monotonic_now_us();
@@ -104,6 +105,11 @@ Expected<RxItem, TransportError> UdpTransport::receive(micros_t timeout_us) {
       // ICMP port-unreachable from an earlier send surfaces here on Linux; it is not data.
       if (errno == EINTR || errno == ECONNREFUSED) continue;
       return unexpected(TransportError::ReceiveFailed);
+    }
+    if (only_from_peer_ && (from.sin_addr.s_addr != htonl(INADDR_LOOPBACK) ||
+                            from.sin_port != htons(peer_port_))) {
+      ++foreign_;  // not the configured gate: dropped before anything reads it
+      continue;
     }
     if (!udp_unpack(buf, static_cast<std::size_t>(n), item.frame)) {
       ++malformed_;

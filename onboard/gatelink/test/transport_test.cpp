@@ -101,6 +101,40 @@ TEST(UdpTransport, MalformedDatagramsAreCountedAndSkipped) {
   EXPECT_EQ((*rx)->malformed(), 1u);
 }
 
+TEST(UdpTransport, TheCompanionSideTakesFramesOnlyFromItsGate) {
+  // The gate (its own port) and the companion's side as dock_onboard opens it.
+  auto gate = UdpTransport::open(0, 9);
+  ASSERT_TRUE(gate.has_value());
+  TransportError e{};
+  auto onboard = open_transport("udp:0:" + std::to_string((*gate)->local_port()), Side::Onboard, &e);
+  ASSERT_TRUE(onboard) << to_string(e);
+  auto* rx = dynamic_cast<UdpTransport*>(onboard.get());
+  ASSERT_NE(rx, nullptr);
+  (*gate)->set_peer_port(rx->local_port());
+  // A third party on loopback sends a well-formed frame: dropped and counted.
+  auto intruder = UdpTransport::open(0, rx->local_port());
+  ASSERT_TRUE(intruder.has_value());
+  ASSERT_TRUE((*intruder)->send(frame(0x0C0, 8, 1)).has_value());
+  ASSERT_TRUE((*gate)->send(frame(0x0A1, 8, 2)).has_value());
+  auto item = rx->receive(1'000'000);
+  ASSERT_TRUE(item.has_value()) << to_string(item.error());
+  EXPECT_EQ(item->frame.id, 0x0A1u);  // the gate's, the intruder's skipped
+  EXPECT_EQ(rx->foreign(), 1u);
+  EXPECT_EQ(rx->receive(1000).error(), TransportError::Timeout);
+  // The gate's side (opened as the emulator and tests do) stays open to injectors, as a CAN bus
+  // has no sender addresses.
+  auto gate_side = open_transport("udp:0:9", Side::Gate, &e);
+  ASSERT_TRUE(gate_side);
+  auto* g = dynamic_cast<UdpTransport*>(gate_side.get());
+  auto injector = UdpTransport::open(0, g->local_port());
+  ASSERT_TRUE(injector.has_value());
+  ASSERT_TRUE((*injector)->send(frame(0x0C0, 8, 3)).has_value());
+  auto got = g->receive(1'000'000);
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->frame.id, 0x0C0u);
+  EXPECT_EQ(g->foreign(), 0u);
+}
+
 TEST(TransportSpec, ParsesUdpSpecsAndRejectsBadOnes) {
   TransportError e{};
   auto t = open_transport("udp:0:47999", Side::Onboard, &e);

@@ -4,8 +4,10 @@
 // can_frame: u32 id (little-endian, 11-bit), u8 dlc, 3 reserved zero bytes, 8 data bytes.
 // A datagram of any other size, or with dlc > 8, is counted (malformed()) and dropped here,
 // since it is not a CAN frame at all; everything else goes to the Receiver like a CAN frame.
-// The socket binds LOCAL_PORT and sends to PEER_PORT; it is not connected, so tools (dock_gate
-// inject, tests) can inject frames from other ports the way cansend does on a CAN bus.
+// The socket binds LOCAL_PORT on 127.0.0.1 and sends to PEER_PORT; it is not connected, so tools
+// (dock_gate inject, tests) can inject frames from other ports the way cansend does on a CAN
+// bus - except on the companion's side (open_transport(..., Side::Onboard)), which takes frames
+// only from its peer port and counts the rest (set_only_from_peer, foreign()).
 #pragma once
 
 #include <cstdint>
@@ -39,6 +41,10 @@ class UdpTransport final : public Transport {
   std::uint16_t local_port() const { return local_port_; }
   // Re-targets the sends (a peer that bound an ephemeral port and told us which).
   void set_peer_port(std::uint16_t peer);
+  // Only datagrams from 127.0.0.1:<peer port> are frames; any other sender's are dropped and
+  // counted (foreign()). open_transport() turns it on for the onboard side.
+  void set_only_from_peer(bool on) { only_from_peer_ = on; }
+  std::uint64_t foreign() const { return foreign_; }
 
  private:
   UdpTransport(int fd, std::uint16_t local, std::uint16_t peer);
@@ -46,6 +52,8 @@ class UdpTransport final : public Transport {
   std::uint16_t local_port_ = 0;
   std::uint16_t peer_port_ = 0;
   std::uint64_t malformed_ = 0;
+  std::uint64_t foreign_ = 0;
+  bool only_from_peer_ = false;
   std::string name_;
 };
 
