@@ -72,15 +72,26 @@ void OnboardCore::note_boot_time(std::uint32_t time_boot_ms, micros_t rx_us) {
   apc_.last_time_boot_ms = time_boot_ms;
 }
 
-bool OnboardCore::signature_ok(const mav::Frame& f, bool command) {
+void OnboardCore::tell_refusal(std::string text, micros_t t_us) {
+  if (t_us < next_refusal_message_us_) {
+    ++refusals_untold_;
+    return;
+  }
+  if (refusals_untold_ > 0)
+    text += " (+" + std::to_string(refusals_untold_) + " more refused in the last second)";
+  refusals_untold_ = 0;
+  next_refusal_message_us_ = t_us + 1'000'000;
+  messages_.push_back({kSeverityError, std::move(text)});
+}
+
+bool OnboardCore::signature_ok(const mav::Frame& f, bool command, micros_t t_us) {
   if (!verifier_) return true;
   const mav::Verdict v = verifier_->check(f);
   if (v == mav::Verdict::Accepted) return true;
   if (command)
-    messages_.push_back({kSeverityError, std::string("ground station: command refused, ") +
-                                             mav::to_string(v) + " (from " +
-                                             std::to_string(f.sysid) + "/" +
-                                             std::to_string(f.compid) + ")"});
+    tell_refusal(std::string("ground station: command refused, ") + mav::to_string(v) +
+                     " (from " + std::to_string(f.sysid) + "/" + std::to_string(f.compid) + ")",
+                 t_us);
   return false;
 }
 
@@ -172,7 +183,7 @@ void OnboardCore::on_mavlink(const mav::Frame& f, micros_t t) {
     return;
   }
   if (f.sysid != cfg_.autopilot.sysid) return;  // another vehicle or a GCS on a shared link
-  if (cfg_.signing_autopilot && !signature_ok(f, false)) return;
+  if (cfg_.signing_autopilot && !signature_ok(f, false, t)) return;
   switch (f.msgid) {
     case mav::SystemTime::kId: {
       const auto st = mav::decode<mav::SystemTime>(f).value();
@@ -334,16 +345,16 @@ void OnboardCore::on_command_long(const mav::Frame& f, micros_t t) {
       (c->target_component != cfg_.own_compid && c->target_component != 0))
     return;
   ++n_.mavlink_commands;
-  if (!signature_ok(f, true)) return;  // dropped unanswered, as the signing spec says
+  if (!signature_ok(f, true, t)) return;  // dropped unanswered, as the signing spec says
   // Start and abort only from the configured ground station (0 = any id).
   if ((cfg_.gcs_sysid != 0 && f.sysid != cfg_.gcs_sysid) ||
       (cfg_.gcs_compid != 0 && f.compid != cfg_.gcs_compid)) {
     ++foreign_id_;
-    messages_.push_back({kSeverityError, "ground station: command " + std::to_string(c->command) +
-                                             " refused from " + std::to_string(f.sysid) + "/" +
-                                             std::to_string(f.compid) + " (not the configured " +
-                                             std::to_string(cfg_.gcs_sysid) + "/" +
-                                             std::to_string(cfg_.gcs_compid) + ")"});
+    tell_refusal("ground station: command " + std::to_string(c->command) + " refused from " +
+                     std::to_string(f.sysid) + "/" + std::to_string(f.compid) +
+                     " (not the configured " + std::to_string(cfg_.gcs_sysid) + "/" +
+                     std::to_string(cfg_.gcs_compid) + ")",
+                 t);
     send(mav::CommandAck{c->command, kMavResultDenied, 0, 0, f.sysid, f.compid}, pending_);
     return;
   }

@@ -342,6 +342,15 @@ TEST(OnboardCore, SigningRefusesUnsignedReplayedStaleForeignKeyAndForeignIdComma
   EXPECT_EQ(s.foreign_id, 1U);
   EXPECT_EQ(s.accepted, 2U);  // the start and the intruder's (signature fine, id not)
   EXPECT_EQ(core.counters().mavlink_commands, 6U);
+  // A flood of forged commands: every one counted, the operator told once a second.
+  std::size_t told = 0;
+  for (int i = 0; i < 50; ++i) {
+    core.on_record(frame(gcs_command(300, 191), 2'000'000 + 20'000 * i, plain));
+    for (const auto& m : core.tick(2'000'010 + 20'000 * i).operator_messages)
+      told += m.find("refused") != std::string::npos;
+  }
+  EXPECT_EQ(core.security().unsigned_frames, 51U);
+  EXPECT_EQ(told, 1U);  // 50 in one second
 }
 
 TEST(OnboardCore, UnsignedSetupRefusesForeignIdsToo) {

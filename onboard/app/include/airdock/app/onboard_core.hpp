@@ -141,7 +141,10 @@ class OnboardCore {
   void on_wall_clock(const Record& r);
   void note_boot_time(std::uint32_t time_boot_ms, micros_t rx_us);
   // A signed-stream check when signing is on; false (counted) when the frame must be dropped.
-  bool signature_ok(const io::mavlink::Frame& f, bool command);
+  bool signature_ok(const io::mavlink::Frame& f, bool command, micros_t t_us);
+  // A refused command told to the operator at most once a second (a flood of forged commands
+  // must not become a flood of STATUSTEXT); the counters count every one.
+  void tell_refusal(std::string text, micros_t t_us);
   void send_log_values(micros_t now_us, const core::StackOutput& out,
                        std::vector<std::uint8_t>& bytes);
 
@@ -157,6 +160,8 @@ class OnboardCore {
   std::optional<io::mavlink::Verifier> verifier_;
   std::optional<micros_t> unix_minus_monotonic_us_;  // from the WallClock record
   std::uint64_t foreign_id_ = 0;
+  micros_t next_refusal_message_us_ = INT64_MIN;
+  std::uint64_t refusals_untold_ = 0;
   AutopilotClock apc_;
   micros_t next_log_values_us_ = 0;
   GateGlue gate_;
