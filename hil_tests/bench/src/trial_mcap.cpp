@@ -2,6 +2,7 @@
 #include "airdock/bench/trial_mcap.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -153,7 +154,7 @@ io::mcap::McapWriter build(const std::string& log_csv, std::string& error) {
       es[0].id = "bar";
       // The bar's axis: horizontal, across the follower's heading is unknown here: along east.
       es[0].cylinders.push_back(fx::cylinder(v("bar_x", "bar_y", "bar_z"),
-                                             {std::cos(M_PI / 4), std::sin(M_PI / 4), 0, 0},
+                                             {std::cos(std::numbers::pi / 4), std::sin(std::numbers::pi / 4), 0, 0},
                                              {0.03, 0.03, 1.0}, {0.9, 0.6, 0.1, 1.0}));
       es[1].id = "gate";
       es[1].cubes.push_back(fx::cube(v("gate_x", "gate_y", "gate_z"), level, {0.25, 0.1, 0.05},

@@ -2,6 +2,7 @@
 #include "airdock/app/flight_mcap.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <utility>
 
@@ -29,7 +30,7 @@ fx::Quat yaw_quat(double yaw) {
 // so tilt z onto the bar heading (yaw about down, then 90 deg about y).
 fx::Quat bar_axis_quat(double bar_yaw) {
   const double cy = std::cos(bar_yaw / 2), sy = std::sin(bar_yaw / 2);
-  const double c = std::cos(M_PI / 4), s = std::sin(M_PI / 4);
+  const double c = std::cos(std::numbers::pi / 4), s = std::sin(std::numbers::pi / 4);
   // q = q_yaw * q_pitch(90 deg)
   return {cy * c, -sy * s, cy * s, sy * c};
 }

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace airdock::io::plot {
 
@@ -38,7 +39,8 @@ bool parse_number(std::string_view s, double& v) {
     return true;
   }
   if (s == "inf" || s == "-inf") {
-    v = s[0] == '-' ? -INFINITY : INFINITY;
+    v = s[0] == '-' ? -std::numeric_limits<double>::infinity()
+                     : std::numeric_limits<double>::infinity();
     return true;
   }
   const char* end = s.data() + s.size();

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace {
@@ -29,7 +30,7 @@ TEST(FoxgloveJson, Base64Rfc4648Vectors) {
 
 TEST(FoxgloveJson, NumbersStringsAndObjects) {
   EXPECT_EQ(json_number(std::nan("")), "null");
-  EXPECT_EQ(json_number(INFINITY), "null");
+  EXPECT_EQ(json_number(std::numeric_limits<double>::infinity()), "null");
   EXPECT_EQ(std::stod(json_number(0.1)), 0.1);  // 17 digits round-trip
   EXPECT_EQ(json_string("a\"b\\c\n"), R"("a\"b\\c\u000a")");
   EXPECT_EQ(JsonObject().num("x", 1.5).str("s", "t").boolean("b", true).integer("i", -3).done(),
