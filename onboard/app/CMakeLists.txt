@@ -22,6 +22,7 @@ foreach(t airdock_core airdock_io airdock_gatelink airdock_perception)
 endforeach()
 
 add_library(airdock_app src/config.cpp src/config_load.cpp src/raw_log.cpp src/onboard_core.cpp src/gate_glue.cpp
+  src/flight_mcap.cpp
   src/tag_glue.cpp src/frame_tags.cpp src/bench_csv.cpp src/loop_clock.cpp)
 target_include_directories(airdock_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_app PUBLIC airdock_core airdock_io airdock_gate_glue airdock_perception
@@ -51,6 +52,7 @@ if(AIRDOCK_TESTS)
   airdock_gtest(app_frame_tags_test LABEL onboard SOURCES test/frame_tags_test.cpp
                 LIBS airdock_app airdock::opencv_imgproc)
   airdock_gtest(app_loop_clock_test LABEL onboard SOURCES test/loop_clock_test.cpp LIBS airdock_app)
+  airdock_gtest(app_flight_mcap_test LABEL onboard SOURCES test/flight_mcap_test.cpp LIBS airdock_app)
   if(TARGET airdock_gate_host)
     # Against the gate firmware's own logic (needs the gate part).
     airdock_gtest(app_gate_glue_test LABEL onboard SOURCES test/gate_glue_test.cpp
@@ -71,5 +73,6 @@ if(AIRDOCK_TESTS)
                      "-DREGENERATE=build/host/onboard/app/dock_onboard --config-reference > docs/config.md"
                      -P ${PROJECT_SOURCE_DIR}/cmake/CompareOutput.cmake)
     set_tests_properties(app_config_reference_matches PROPERTIES LABELS "onboard")
+    add_subdirectory(interop)
   endif()
 endif()

@@ -3,7 +3,8 @@
 //   dock_bench run SCENARIO.yaml [--camera rendered|geometric] [--estimator ours|paper]
 //              [--sensors nominal|realistic] [--config-error none|realistic] --out DIR
 //   dock_bench campaign SET [--trials N] [--seed S] [--jobs J] [--camera ...] [--estimator ...]
-//              [--sensors ...] [--config-error ...] [--no-logs] [--no-plots] --out DIR
+//              [--sensors ...] [--config-error ...] [--no-logs] [--no-plots] [--mcap] --out DIR
+//              (--mcap: trials/<name>.mcap too)
 //   dock_bench merge SHARD_DIR... [--no-plots] --out DIR      (docs/scale.md)
 //   dock_bench progress SHARD_DIR...
 //   dock_bench serve SCENARIO.yaml [--duration-s S] [--base-port P] [--realtime] [--start-at-s T]
@@ -200,7 +201,7 @@ int main(int argc, char** argv) {
   std::string out = "out/bench";
   std::string camera = "geometric", estimator = "ours";
   std::string scenarios = AIRDOCK_BENCH_SCENARIOS;
-  bool no_logs = false, no_plots = false;
+  bool no_logs = false, no_plots = false, mcap = false;
   // --sensors / --config-error: forced on every trial; "" keeps each scenario's own key.
   std::string sensors, config_error;
   auto add_common = [&](CLI::App* sc) {
@@ -213,6 +214,7 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     sc->add_flag("--no-logs", no_logs, "do not write the per-trial signal CSVs");
     sc->add_flag("--no-plots", no_plots, "do not run the plot script");
+    sc->add_flag("--mcap", mcap, "also write each trial's signals as MCAP (trials/<name>.mcap)");
     sc->add_option("--scenarios", scenarios, "scenario directory")->capture_default_str();
     sc->add_option("--sensors", sensors,
                    "nominal | realistic sensor errors on every trial (default: each scenario's)")
@@ -336,6 +338,7 @@ int main(int argc, char** argv) {
   ro.trial.camera = camera == "rendered" ? CameraMode::kRendered : CameraMode::kGeometric;
   ro.trial.estimator = estimator == "paper" ? Estimator::kPaper : Estimator::kOurs;
   ro.write_logs = !no_logs;
+  ro.write_mcap = mcap;
   ro.jobs = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   CampaignOptions co;
   if (trials > 0) co.trials = trials;

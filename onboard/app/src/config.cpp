@@ -77,6 +77,8 @@ constexpr ConfigSection kSections[] = {
      "transport specs: serial:<dev>:<baud> or udp:<bind_host>:<bind_port>[:<remote_host>:"
      "<remote_port>]; empty = not used"},
     {"loop", false, "the control loop"},
+    {"ground_station", false,
+     "who may start and abort a docking over MAVLink, and MAVLink 2 signing (docs/io.md)"},
     {"log", false, "the raw log and per-tick CSV"},
 };
 
@@ -186,6 +188,17 @@ constexpr ConfigKey kKeys[] = {
            "preflight: wait this long for the first heartbeat"),
     choice("loop", "clock", "realtime", "realtime|sim",
            "realtime: CLOCK_MONOTONIC; sim: the simulator's clock (SIL lock-step)"),
+    integer("ground_station", "sysid", "", 255, 0, 255,
+            "the ground station's MAVLink system id; start/abort from any other are refused "
+            "(0 = any)"),
+    integer("ground_station", "compid", "", 190, 0, 255,
+            "the ground station's component id (190 = MAV_COMP_ID_MISSIONPLANNER; 0 = any)"),
+    text("ground_station", "key_file", "",
+         "MAVLink 2 signing key: 32 bytes or 64 hex digits, mode 0600, relative to this file; "
+         "empty = signing off"),
+    integer("ground_station", "link_id", "", 0, 0, 255, "our signing link id"),
+    flag("ground_station", "autopilot_signed", false,
+         "sign the autopilot link too (the autopilot must hold the same key)"),
     text("log", "dir", "logs", "log directory, relative to this file"),
     integer("log", "camera_frames_every", "", 0, 0, 1000,
             "every Nth camera image into the raw log (0 = none; 1 = all, 9 MB/s at 640x480 30 Hz)"),
@@ -535,6 +548,16 @@ OnboardConfig parse(const YAML::Node& root) {
     fail(ConfigErrc::BadType,
          "loop.clock: sim needs devices.clock: udp:<host>:<port>[:<host>:<port>] (the simulator)");
 
+  Section gs(root, "ground_station");
+  c.gcs_sysid = static_cast<std::uint8_t>(gs.integer("sysid"));
+  c.gcs_compid = static_cast<std::uint8_t>(gs.integer("compid"));
+  c.signing_key_file = gs.str("key_file");
+  c.signing_link_id = static_cast<std::uint8_t>(gs.integer("link_id"));
+  c.signing_autopilot = gs.flag("autopilot_signed");
+  gs.finish();
+  if (c.signing_autopilot && c.signing_key_file.empty())
+    fail(ConfigErrc::Missing, "ground_station.autopilot_signed: needs ground_station.key_file");
+
   Section lg(root, "log");
   c.log_dir = lg.str("dir");
   c.log_camera_frames_every = static_cast<int>(lg.integer("camera_frames_every"));
@@ -654,7 +677,13 @@ std::string summary(const OnboardConfig& c) {
     << c.stack.attitude.hover_thrust << "; camera "
     << (!c.camera_enabled           ? std::string("off")
         : c.camera_source == "v4l2" ? c.camera_device
-                                    : c.camera_source);
+                                    : c.camera_source)
+    << "\nground station sys " << int(c.gcs_sysid) << " comp " << int(c.gcs_compid)
+    << (c.gcs_sysid == 0 || c.gcs_compid == 0 ? " (0 = any)" : "") << "; signing "
+    << (c.signing_key_file.empty()
+            ? std::string("off (unsigned commands accepted)")
+            : "on, link id " + std::to_string(c.signing_link_id) +
+                  (c.signing_autopilot ? ", autopilot frames must be signed too" : ""));
   return s.str();
 }
 

@@ -131,6 +131,10 @@ Expected<OnboardConfig, ConfigError> load_config(const std::string& path) {
   };
   c->camera_calibration = resolve(c->camera_calibration);
   c->log_dir = resolve(c->log_dir);
+  c->signing_key_file = resolve(c->signing_key_file);
+  if (std::string err = load_signing_key(*c); !err.empty())
+    return unexpected(ConfigError{ConfigErrc::FileMissing, path + ": ground_station.key_file: " +
+                                                               c->signing_key_file + ": " + err});
   if (c->camera_enabled && !std::filesystem::exists(c->camera_calibration))
     return unexpected(
         ConfigError{ConfigErrc::FileMissing,
@@ -142,6 +146,14 @@ Expected<OnboardConfig, ConfigError> load_config(const std::string& path) {
   if (auto e = check_device_clash(*c))
     return unexpected(ConfigError{ConfigErrc::DeviceClash, path + ": " + *e});
   return c;
+}
+
+std::string load_signing_key(OnboardConfig& c) {
+  if (c.signing_key_file.empty() || c.signing_key) return "";
+  auto k = io::mavlink::load_key_file(c.signing_key_file);
+  if (!k) return io::mavlink::to_string(k.error());
+  c.signing_key = *k;
+  return "";
 }
 
 }  // namespace airdock::app

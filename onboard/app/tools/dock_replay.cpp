@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: MIT
 // dock_replay: runs a dock_onboard log back through the same OnboardCore.
-//   dock_replay <run.adlog> [--out replay.csv] [--expect run.csv] [--redetect]
+//   dock_replay <run.adlog> [--out replay.csv] [--expect run.csv] [--redetect] [--mcap out.mcap]
+//               [--plot DIR]
+// --mcap: the flight as MCAP (app/flight_mcap.hpp; the same file dock_onboard writes live).
+// --plot: DIR/signals.csv (seconds, numeric columns) and DIR/events.csv.
+// Signing (ground_station.key_file in the logged config): the key file is read again from its
+// logged path; without it, signed commands are refused in the replay (a warning says so).
 // The configuration comes from the log's first record. With --expect, the replayed per-tick
 // outputs must equal the recorded ones byte for byte (exit 1 and the first differing line if not).
 // --redetect (a log with CameraFrame records, log.camera_frames_every): runs the AprilTag detector
@@ -18,6 +23,7 @@
 #include <string>
 
 #include "airdock/app/config.hpp"
+#include "airdock/app/flight_mcap.hpp"
 #include "airdock/app/frame_tags.hpp"
 #include "airdock/app/onboard_core.hpp"
 #include "airdock/app/raw_log.hpp"
@@ -28,25 +34,32 @@ using namespace airdock;
 namespace {
 constexpr const char* kUsage =
     "usage: dock_replay <run.adlog> [--out replay.csv] [--expect run.csv] [--redetect]\n"
+    "                   [--mcap out.mcap] [--plot DIR]\n"
     "       dock_replay --help | --version\n"
     "  --out F      write the replayed per-tick outputs to F\n"
     "  --expect F   the replayed outputs must equal F (the run's .csv) byte for byte\n"
     "  --redetect   re-run the tag detector on the logged camera frames and compare\n"
+    "  --mcap F     write the flight as MCAP (docs/logs.md), identical to dock_onboard's\n"
+    "  --plot DIR   write the plotting CSVs (time in s, numeric columns; events apart)\n"
     "exit status: 0 ok, 1 outputs or re-detections differ, 2 usage, 5 unreadable log\n";
 }  // namespace
 
 int main(int argc, char** argv) {
   if (auto rc = program::help_or_version(argc, argv, "dock_replay", kUsage)) return *rc;
-  std::string log_path, out_path, expect_path;
+  std::string log_path, out_path, expect_path, mcap_path, plot_prefix;
   bool redetect = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--redetect") {
       redetect = true;
-    } else if (a == "--out" || a == "--expect") {
+    } else if (a == "--out" || a == "--expect" || a == "--mcap" || a == "--plot") {
       if (i + 1 >= argc)
         return program::usage_error("dock_replay", (a + " needs a file").c_str(), kUsage);
-      (a == "--out" ? out_path : expect_path) = argv[++i];
+      std::string& dst = a == "--out"      ? out_path
+                         : a == "--expect" ? expect_path
+                         : a == "--mcap"   ? mcap_path
+                                           : plot_prefix;
+      dst = argv[++i];
     } else if (a.rfind("-", 0) == 0 || !log_path.empty()) {
       return program::usage_error("dock_replay", ("unexpected argument '" + a + "'").c_str(),
                                   kUsage);
@@ -72,8 +85,33 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dock_replay: logged config: %s\n", cfg.error().message.c_str());
     return 5;
   }
+  if (std::string err = app::load_signing_key(*cfg); !err.empty())
+    std::fprintf(stderr,
+                 "dock_replay: ground_station.key_file %s: %s (signed commands will be refused in "
+                 "the replay)\n",
+                 cfg->signing_key_file.c_str(), err.c_str());
   app::OnboardCore core(*cfg);
   std::string out = app::csv_header();
+  std::optional<app::FlightMcap> mcap;
+  if (!mcap_path.empty()) {
+    auto m = app::FlightMcap::open(mcap_path, std::string(ct.begin(), ct.end()));
+    if (!m) {
+      std::fprintf(stderr, "dock_replay: %s: %s\n", mcap_path.c_str(),
+                   io::mcap::to_string(m.error()));
+      return 5;
+    }
+    mcap.emplace(std::move(*m));
+  }
+  std::optional<app::FlightPlotCsv> plot;
+  if (!plot_prefix.empty()) {
+    auto p = app::FlightPlotCsv::open(plot_prefix);
+    if (!p) {
+      std::fprintf(stderr, "dock_replay: cannot write %s/signals.csv, events.csv\n",
+                   plot_prefix.c_str());
+      return 5;
+    }
+    plot.emplace(std::move(*p));
+  }
   std::size_t records = 0, ticks = 0;
   // --redetect: the detector's answer for each logged frame, by capture time, until the run's
   // CameraTag record of that frame comes (it follows the frame's record).
@@ -127,14 +165,28 @@ int main(int argc, char** argv) {
       redetected.erase(redetected.begin());
     }
     if (rec.kind == app::RecordKind::Tick) {
-      out += app::csv_line(rec.t_us, core.tick(rec.t_us));
+      const app::TickResult res = core.tick(rec.t_us);
+      const std::string line = app::csv_line(rec.t_us, res);
+      out += line;
+      if (mcap) mcap->on_tick(rec.t_us, res, core);
+      if (plot) plot->on_tick(line, rec.t_us, res);
       ++ticks;
     } else {
       core.on_record(rec);
+      if (mcap) mcap->on_record(rec);
     }
   }
   if (!out_path.empty()) {
     std::ofstream(out_path) << out;
+  }
+  if (mcap) {
+    if (auto c = mcap->close(core); !c) {
+      std::fprintf(stderr, "dock_replay: %s: %s\n", mcap_path.c_str(), io::mcap::to_string(c.error()));
+      return 5;
+    }
+    std::printf("mcap %s: %llu messages in %u chunks\n", mcap_path.c_str(),
+                static_cast<unsigned long long>(mcap->writer().message_count()),
+                mcap->writer().chunk_count());
   }
   std::printf("replayed %zu records, %zu ticks\n", records, ticks);
   if (redetect) {

@@ -4,6 +4,8 @@
 // do not depend on J), shows a progress bar, and writes:
 //   <out>/summary.csv        one row per trial (Table 1 columns + per-axis errors + latencies)
 //   <out>/trials/<name>.csv  every signal of every trial at 50 Hz (when logging)
+//   <out>/plot/<name>.signals.csv, .events.csv  the same for plotting tools (trial_mcap.hpp)
+//   <out>/trials/<name>.mcap the same signals as MCAP (--mcap)
 //   <out>/samples.csv        tracking-error samples and prediction error over time (for plots)
 //   <out>/report.md          the table, the campaign statistics, the paper's figures beside ours
 //   <out>/timing.txt         simulated time, wall time, speed per CPU core (not in report.md: the
@@ -29,6 +31,7 @@ struct RunOptions {
   // Called from the worker thread as each trial ends, with its index in the campaign's list
   // (shards record it at once: docs/scale.md). May run on several threads at a time.
   std::function<void(int, const TrialResult&)> on_trial;
+  bool write_mcap = false;  // --mcap: <out>/trials/<name>.mcap (trial_mcap.hpp)
 };
 
 struct CampaignStats {
