@@ -51,9 +51,8 @@ constexpr ValueName kCounterN[] = {
     {9, "bus_errors"},     {10, "bus_off_events"},  {11, "tx_dropped"},
     {12, "resets"},        {13, "watchdog_resets"}, {14, "heartbeat_losses"},
     {15, "loop_overruns"}};
-constexpr ValueName kInfoPageN[] = {
-    {0, "Version"}, {1, "BuildId"}, {2, "BootCount"}, {3, "ResetCause"}, {4, "ConfigHash"},
-    {5, "Clock"}};
+constexpr ValueName kInfoPageN[] = {{0, "Version"},    {1, "BuildId"},    {2, "BootCount"},
+                                    {3, "ResetCause"}, {4, "ConfigHash"}, {5, "Clock"}};
 #define AIRDOCK_VALUES(arr) \
   { arr, static_cast<std::uint8_t>(sizeof(arr) / sizeof(arr[0])) }
 }  // namespace

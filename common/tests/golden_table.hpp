@@ -107,7 +107,7 @@ inline std::vector<Rejected> rejected() {
       {with_byte(encode(ParamAck{1, ParamStatus::Ok, 0, 2}, 0), 3, 0x05), "ParamAck status 5"});
   v.push_back({with_byte(encode(GateCounters{CounterIndex::RxAccepted, 1}, 0), 2, 16),
                "GateCounters index 16"});
-  v.push_back({with_byte(encode(GateInfo{InfoPage::Version, 1, 0}, 0), 2, 5), "GateInfo page 5"});
+  v.push_back({with_byte(encode(GateInfo{InfoPage::Version, 1, 0}, 0), 2, 6), "GateInfo page 6"});
   v.push_back({with_byte(encode(GateEvent{Event::Contact, 0, 1}, 0), 2, 0), "GateEvent event 0"});
   v.push_back({with_byte(encode(GateEvent{Event::Contact, 0, 1}, 0), 2, 11), "GateEvent event 11"});
   v.push_back({encode(GateCommand{Command::ManualClose, fv(-16), 0}, 3),

@@ -31,8 +31,8 @@
 
 #include "airdock/bench/campaign.hpp"
 #include "airdock/bench/report.hpp"
-#include "airdock/program_cli11.hpp"
 #include "airdock/bench/shard.hpp"
+#include "airdock/program_cli11.hpp"
 #ifdef AIRDOCK_BENCH_SERVE
 #include "airdock/bench/serve.hpp"
 #endif
@@ -81,8 +81,7 @@ int check_floors(const CampaignStats& st, const Floors& floors) {
 // The outputs of a whole campaign from its trials' results, in trial order: one code path for an
 // unsharded run and for a merge of shards, so both write the same bytes (timing.txt aside).
 int emit(const Campaign& c, const RunOptions& ro, const std::vector<TrialResult>& rs,
-         const std::string& out, bool plots, const std::string& timing,
-         const Floors& floors = {}) {
+         const std::string& out, bool plots, const std::string& timing, const Floors& floors = {}) {
   const CampaignStats st = campaign_stats(rs);
   std::string err = write_outputs(c, ro, rs, st, out);
   if (err.empty()) err = write_timing(out, timing);
@@ -240,8 +239,7 @@ int main(int argc, char** argv) {
           const bool all_digits =
               !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
           if (!all_digits || (!zero_ok && v.find_first_not_of('0') == std::string::npos)) {
-            return "'" + v + "' is not " + (zero_ok ? "a non-negative" : "a positive") +
-                   " integer";
+            return "'" + v + "' is not " + (zero_ok ? "a non-negative" : "a positive") + " integer";
           }
           return {};
         },

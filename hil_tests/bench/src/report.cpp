@@ -254,7 +254,8 @@ std::string write_outputs(const Campaign& c, const RunOptions& o,
   if (o.write_mcap) {
     fs::create_directories(fs::path(out_dir) / "trials", ec);
     for (const auto& r : rs) {
-      const std::string e = write_trial_mcap(r, (fs::path(out_dir) / "trials" / (r.name + ".mcap")).string());
+      const std::string e =
+          write_trial_mcap(r, (fs::path(out_dir) / "trials" / (r.name + ".mcap")).string());
       if (!e.empty()) return e;
     }
   }

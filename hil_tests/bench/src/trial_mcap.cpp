@@ -2,10 +2,10 @@
 #include "airdock/bench/trial_mcap.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "airdock/core/mission.hpp"
@@ -29,8 +29,8 @@ int channel_of(const std::string& c) {
   auto starts = [&](const char* p) { return c.rfind(p, 0) == 0; };
   if (starts("est_") || starts("bar_est_")) return kEstimator;
   if (starts("ref_") || starts("aim_")) return kPlanner;
-  if (c == "phase" || c == "thrust_norm" || c == "roll_rad" || c == "pitch_rad" ||
-      c == "yaw_rad" || c == "dist_m")
+  if (c == "phase" || c == "thrust_norm" || c == "roll_rad" || c == "pitch_rad" || c == "yaw_rad" ||
+      c == "dist_m")
     return kMission;
   if (starts("gate_") || c == "across_m" || c == "along_m" || c == "vertical_m") return kGate;
   return kWorld;
@@ -74,9 +74,9 @@ io::mcap::McapWriter build(const std::string& log_csv, std::string& error) {
   }
   std::uint16_t ch[kChannels];
   for (int c = 0; c < kChannels; ++c)
-    ch[c] = w.add_channel(w.add_schema(kTitle[c], "jsonschema",
-                                       fx::object_schema(kTitle[c], nums[c], strs[c])),
-                          kTopic[c], "json");
+    ch[c] = w.add_channel(
+        w.add_schema(kTitle[c], "jsonschema", fx::object_schema(kTitle[c], nums[c], strs[c])),
+        kTopic[c], "json");
   auto schema = [&](const fx::SchemaText& s) {
     return w.add_schema(s.name, "jsonschema", s.json_schema);
   };
@@ -123,23 +123,25 @@ io::mcap::McapWriter build(const std::string& log_csv, std::string& error) {
     const fx::Quat q = from_euler(e[0], e[1], e[2]);
     const fx::Quat level{std::cos(e[2] / 2), 0, 0, std::sin(e[2] / 2)};
     if (first) {
-      (void)w.write_message(tf, t_ns,
-                            fx::frame_transform(t_ns, "world_enu", "world_ned", {0, 0, 0},
-                                                fx::kEnuToNed));
+      (void)w.write_message(
+          tf, t_ns, fx::frame_transform(t_ns, "world_enu", "world_ned", {0, 0, 0}, fx::kEnuToNed));
       first = false;
     }
     const fx::Vec3 p = v("px", "py", "pz");
     (void)w.write_message(tf, t_ns, fx::frame_transform(t_ns, "world_ned", "follower", p, q));
     (void)w.write_message(pose, t_ns, fx::pose_in_frame(t_ns, "world_ned", p, q));
-    (void)w.write_message(est, t_ns,
-                          fx::pose_in_frame(t_ns, "world_ned", v("est_px", "est_py", "est_pz"), level));
-    (void)w.write_message(bar, t_ns,
-                          fx::pose_in_frame(t_ns, "world_ned", v("bar_x", "bar_y", "bar_z"), fx::kIdentity));
+    (void)w.write_message(
+        est, t_ns, fx::pose_in_frame(t_ns, "world_ned", v("est_px", "est_py", "est_pz"), level));
+    (void)w.write_message(
+        bar, t_ns,
+        fx::pose_in_frame(t_ns, "world_ned", v("bar_x", "bar_y", "bar_z"), fx::kIdentity));
     (void)w.write_message(
         bar_est, t_ns,
-        fx::pose_in_frame(t_ns, "world_ned", v("bar_est_x", "bar_est_y", "bar_est_z"), fx::kIdentity));
-    (void)w.write_message(aim, t_ns,
-                          fx::pose_in_frame(t_ns, "world_ned", v("aim_x", "aim_y", "aim_z"), fx::kIdentity));
+        fx::pose_in_frame(t_ns, "world_ned", v("bar_est_x", "bar_est_y", "bar_est_z"),
+                          fx::kIdentity));
+    (void)w.write_message(
+        aim, t_ns,
+        fx::pose_in_frame(t_ns, "world_ned", v("aim_x", "aim_y", "aim_z"), fx::kIdentity));
     const fx::Vec3 r = v("ref_px", "ref_py", "ref_pz");
     (void)w.write_message(ref, t_ns, fx::pose_in_frame(t_ns, "world_ned", r, level));
     // The last 5 s of the reference at 10 Hz (a whole trial's trail in every scene would make the
@@ -153,14 +155,16 @@ io::mcap::McapWriter build(const std::string& log_csv, std::string& error) {
       std::vector<fx::Entity> es(3);
       es[0].id = "bar";
       // The bar's axis: horizontal, across the follower's heading is unknown here: along east.
-      es[0].cylinders.push_back(fx::cylinder(v("bar_x", "bar_y", "bar_z"),
-                                             {std::cos(std::numbers::pi / 4), std::sin(std::numbers::pi / 4), 0, 0},
-                                             {0.03, 0.03, 1.0}, {0.9, 0.6, 0.1, 1.0}));
+      es[0].cylinders.push_back(
+          fx::cylinder(v("bar_x", "bar_y", "bar_z"),
+                       {std::cos(std::numbers::pi / 4), std::sin(std::numbers::pi / 4), 0, 0},
+                       {0.03, 0.03, 1.0}, {0.9, 0.6, 0.1, 1.0}));
       es[1].id = "gate";
       es[1].cubes.push_back(fx::cube(v("gate_x", "gate_y", "gate_z"), level, {0.25, 0.1, 0.05},
                                      {0.2, 0.4, 0.9, 0.9}));
       es[2].id = "reference_flown";
-      if (trail.size() >= 2) es[2].lines.push_back(fx::line_strip(trail, 0.02, {0.1, 0.9, 0.3, 1.0}));
+      if (trail.size() >= 2)
+        es[2].lines.push_back(fx::line_strip(trail, 0.02, {0.1, 0.9, 0.3, 1.0}));
       (void)w.write_message(scene, t_ns, fx::scene_update(t_ns, es));
     }
   }

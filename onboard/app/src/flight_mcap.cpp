@@ -2,8 +2,8 @@
 #include "airdock/app/flight_mcap.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <filesystem>
+#include <numbers>
 #include <utility>
 
 #include "airdock/app/frame_tags.hpp"
@@ -34,31 +34,37 @@ fx::Quat bar_axis_quat(double bar_yaw) {
   // q = q_yaw * q_pitch(90 deg)
   return {cy * c, -sy * s, cy * s, sy * c};
 }
-constexpr std::string_view kEstimatorNums[] = {"p_n", "p_e", "p_d", "v_n", "v_e", "v_d", "yaw",
-                                               "drag_n", "drag_e", "drag_d", "wind_n", "wind_e",
-                                               "wind_d", "bar_n", "bar_e", "bar_d", "bar_vn",
-                                               "bar_ve", "bar_vd", "deflection_n", "deflection_e",
-                                               "deflection_d", "hover_thrust", "att_qw", "att_qx",
-                                               "att_qy", "att_qz"};
+constexpr std::string_view kEstimatorNums[] = {
+    "p_n",          "p_e",          "p_d",    "v_n",    "v_e",    "v_d",          "yaw",
+    "drag_n",       "drag_e",       "drag_d", "wind_n", "wind_e", "wind_d",       "bar_n",
+    "bar_e",        "bar_d",        "bar_vn", "bar_ve", "bar_vd", "deflection_n", "deflection_e",
+    "deflection_d", "hover_thrust", "att_qw", "att_qx", "att_qy", "att_qz"};
 constexpr std::string_view kEstimatorBools[] = {"leader_ok", "have_prediction"};
-constexpr std::string_view kPlannerNums[] = {"ref_n", "ref_e", "ref_d", "ref_vn", "ref_ve",
-                                             "ref_vd", "aim_n", "aim_e", "aim_d", "tf_s",
-                                             "search_T_s", "keepout_m", "plan_id"};
+constexpr std::string_view kPlannerNums[] = {
+    "ref_n", "ref_e", "ref_d", "ref_vn",     "ref_ve",    "ref_vd", "aim_n",
+    "aim_e", "aim_d", "tf_s",  "search_T_s", "keepout_m", "plan_id"};
 constexpr std::string_view kPlannerStrings[] = {"replan", "plan_error"};
 constexpr std::string_view kPlannerBools[] = {"have_plan", "plan_valid", "escape"};
-constexpr std::string_view kMissionNums[] = {"phase_code", "control_code", "attempt", "qw", "qx",
-                                             "qy", "qz", "thrust", "bytes_out"};
+constexpr std::string_view kMissionNums[] = {
+    "phase_code", "control_code", "attempt", "qw", "qx", "qy", "qz", "thrust", "bytes_out"};
 constexpr std::string_view kMissionStrings[] = {"phase", "control", "cause", "link"};
 constexpr std::string_view kMissionBools[] = {"sent", "disarm", "takeover", "link_lost",
                                               "terminal_rise"};
-constexpr std::string_view kGateNums[] = {"state_code", "command_code", "frames_out", "gate_n",
-                                          "gate_e", "gate_d"};
+constexpr std::string_view kGateNums[] = {"state_code", "command_code", "frames_out",
+                                          "gate_n",     "gate_e",       "gate_d"};
 constexpr std::string_view kGateStrings[] = {"state", "command"};
-constexpr std::string_view kTimesyncNums[] = {
-    "offset_us", "rtt_us", "rejected", "autopilot_boot_monotonic_us", "autopilot_time_boot_ms",
-    "autopilot_unix_at_boot_us", "signing_accepted", "signing_refused_unsigned",
-    "signing_refused_bad_signature", "signing_refused_replayed", "signing_refused_stale",
-    "commands_refused_foreign_id"};
+constexpr std::string_view kTimesyncNums[] = {"offset_us",
+                                              "rtt_us",
+                                              "rejected",
+                                              "autopilot_boot_monotonic_us",
+                                              "autopilot_time_boot_ms",
+                                              "autopilot_unix_at_boot_us",
+                                              "signing_accepted",
+                                              "signing_refused_unsigned",
+                                              "signing_refused_bad_signature",
+                                              "signing_refused_replayed",
+                                              "signing_refused_stale",
+                                              "commands_refused_foreign_id"};
 constexpr std::string_view kTimesyncBools[] = {"valid"};
 }  // namespace
 
@@ -129,10 +135,10 @@ void FlightMcap::on_record(const Record& r) {
       const auto& m = f->image;
       if (m.stride_bytes == m.width && m.width > 0 && m.height > 0)
         put(image_, f->t_capture_us,
-            fx::raw_image_mono8(ns(f->t_capture_us), "camera", static_cast<std::uint32_t>(m.width),
-                                static_cast<std::uint32_t>(m.height),
-                                {m.data, static_cast<std::size_t>(m.width) *
-                                             static_cast<std::size_t>(m.height)}));
+            fx::raw_image_mono8(
+                ns(f->t_capture_us), "camera", static_cast<std::uint32_t>(m.width),
+                static_cast<std::uint32_t>(m.height),
+                {m.data, static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height)}));
     }
   }
 }
@@ -244,8 +250,7 @@ void FlightMcap::on_tick(micros_t t, const TickResult& r, const OnboardCore& cor
     next_pose_us_ = t + 20'000;
     put(tf_, t, fx::frame_transform(tn, "world_ned", "follower", v3(d.p_hat_m), att));
     put(pose_, t, fx::pose_in_frame(tn, "world_ned", v3(d.p_hat_m), att));
-    put(leader_, t,
-        fx::pose_in_frame(tn, "world_ned", v3(d.bar_now.p_m), yaw_quat(bar_yaw_rad_)));
+    put(leader_, t, fx::pose_in_frame(tn, "world_ned", v3(d.bar_now.p_m), yaw_quat(bar_yaw_rad_)));
     if (d.have_plan)
       put(aim_, t, fx::pose_in_frame(tn, "world_ned", v3(d.bar_tf.p_m), yaw_quat(bar_yaw_rad_)));
     put(ref_, t, fx::pose_in_frame(tn, "world_ned", v3(d.ref.p_m), yaw_quat(d.ref.yaw_rad)));
@@ -260,9 +265,8 @@ void FlightMcap::on_tick(micros_t t, const TickResult& r, const OnboardCore& cor
             .num("autopilot_boot_monotonic_us",
                  ac.have_boot() ? static_cast<double>(ac.boot_local_us) : std::nan(""))
             .num("autopilot_time_boot_ms", ac.last_time_boot_ms)
-            .num("autopilot_unix_at_boot_us", ac.unix_at_boot_us != 0
-                                                  ? static_cast<double>(ac.unix_at_boot_us)
-                                                  : std::nan(""))
+            .num("autopilot_unix_at_boot_us",
+                 ac.unix_at_boot_us != 0 ? static_cast<double>(ac.unix_at_boot_us) : std::nan(""))
             .num("signing_accepted", static_cast<double>(sc.accepted))
             .num("signing_refused_unsigned", static_cast<double>(sc.unsigned_frames))
             .num("signing_refused_bad_signature", static_cast<double>(sc.bad_signature))
@@ -345,9 +349,10 @@ io::plot::PlotCsvSpec onboard_plot_spec() {
   s.codes["gate_cmd"] = names(core::GateCommand::kCount, [](int i) {
     return core::to_string(static_cast<core::GateCommand>(i));
   });
-  s.codes["link"] = names(static_cast<int>(io::autopilot::Sequencer::State::LinkLost) + 1, [](int i) {
-    return io::autopilot::to_string(static_cast<io::autopilot::Sequencer::State>(i));
-  });
+  s.codes["link"] =
+      names(static_cast<int>(io::autopilot::Sequencer::State::LinkLost) + 1, [](int i) {
+        return io::autopilot::to_string(static_cast<io::autopilot::Sequencer::State>(i));
+      });
   s.drop = {"fnv_out", "fnv_gate"};
   return s;
 }

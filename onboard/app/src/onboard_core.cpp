@@ -89,8 +89,8 @@ bool OnboardCore::signature_ok(const mav::Frame& f, bool command, micros_t t_us)
   const mav::Verdict v = verifier_->check(f);
   if (v == mav::Verdict::Accepted) return true;
   if (command)
-    tell_refusal(std::string("ground station: command refused, ") + mav::to_string(v) +
-                     " (from " + std::to_string(f.sysid) + "/" + std::to_string(f.compid) + ")",
+    tell_refusal(std::string("ground station: command refused, ") + mav::to_string(v) + " (from " +
+                     std::to_string(f.sysid) + "/" + std::to_string(f.compid) + ")",
                  t_us);
   return false;
 }
@@ -167,7 +167,7 @@ void OnboardCore::on_record(const Record& r) {
         tag_->on_malformed();
       break;
     }
-    case RecordKind::WallClock:    // the signing clock (UTC at a monotonic instant)
+    case RecordKind::WallClock:  // the signing clock (UTC at a monotonic instant)
       on_wall_clock(r);
       break;
     case RecordKind::CameraFrame:  // the image behind the next CameraTag (dock_replay --redetect)

@@ -34,7 +34,8 @@ std::string run_flight() {
   mav::Sender px4(1, 1);
   std::array<std::uint8_t, mav::kMaxFrameLen> b{};
   const std::size_t n = px4.encode(mav::Heartbeat{2, 12, 129, 3U << 16, 4, 3}, b);
-  core.on_record({RecordKind::AutopilotRx, 1'000'100, {b.begin(), b.begin() + static_cast<long>(n)}});
+  core.on_record(
+      {RecordKind::AutopilotRx, 1'000'100, {b.begin(), b.begin() + static_cast<long>(n)}});
   core.on_record({RecordKind::CommandRx, 1'000'200, {'s', 't', 'a', 'r', 't'}});
   std::vector<std::uint8_t> px(16 * 8, 7);
   perception::ImageView img{px.data(), 16, 8, 16};

@@ -395,7 +395,7 @@ TEST(OnboardCore, AutopilotClockAndValuesForItsLog) {
       }
       if (f.msgid == mav::DebugVect::kId) ++vect;
     }
-  EXPECT_EQ(nvf, 5 * 3);  // 1 s at 5 Hz: ad_phase, ad_attempt, ad_tf_s
+  EXPECT_EQ(nvf, 5 * 3);   // 1 s at 5 Hz: ad_phase, ad_attempt, ad_tf_s
   EXPECT_EQ(vect, 5 * 3);  // ad_bar, ad_aim, ad_gate
   EXPECT_EQ(names, (std::set<std::string>{"ad_phase", "ad_attempt", "ad_tf_s"}));
 }

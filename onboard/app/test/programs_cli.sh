@@ -17,7 +17,7 @@ for prog in "$@"; do
   v=${out#"$name "}
   if [[ $rc -ne 0 || "$out" != "$name "* || -z "$v" ]]; then
     echo "FAIL $name --version: exit $rc, '$out'"; fails=$((fails + 1))
-  elif [[ -n "$version" && "$v" != "$version" ]]; then
+  elif [[ -n "$version" && "$v" != "$version"* ]]; then  # a program may add details after it
     echo "FAIL $name --version: '$v', the others '$version'"; fails=$((fails + 1))
   fi
   version=${version:-$v}

@@ -40,8 +40,8 @@
 #include <thread>
 
 #include "airdock/app/bench_csv.hpp"
-#include "airdock/app/flight_mcap.hpp"
 #include "airdock/app/config.hpp"
+#include "airdock/app/flight_mcap.hpp"
 #include "airdock/app/frame_tags.hpp"
 #include "airdock/app/loop_clock.hpp"
 #include "airdock/app/onboard_core.hpp"
@@ -907,7 +907,8 @@ int main(int argc, char** argv) {
   }
   log->flush();
   if (auto mc = mcap->close(core); !mc)
-    std::fprintf(stderr, "dock_onboard: %s.mcap: %s\n", base.c_str(), io::mcap::to_string(mc.error()));
+    std::fprintf(stderr, "dock_onboard: %s.mcap: %s\n", base.c_str(),
+                 io::mcap::to_string(mc.error()));
   std::fclose(csv);
   std::fclose(bcsv);
   if (std::FILE* sf = std::fopen((bench_dir + "/summary.csv").c_str(), "w")) {

@@ -181,7 +181,8 @@ int main(int argc, char** argv) {
   }
   if (mcap) {
     if (auto c = mcap->close(core); !c) {
-      std::fprintf(stderr, "dock_replay: %s: %s\n", mcap_path.c_str(), io::mcap::to_string(c.error()));
+      std::fprintf(stderr, "dock_replay: %s: %s\n", mcap_path.c_str(),
+                   io::mcap::to_string(c.error()));
       return 5;
     }
     std::printf("mcap %s: %llu messages in %u chunks\n", mcap_path.c_str(),

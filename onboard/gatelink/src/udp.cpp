@@ -106,8 +106,8 @@ Expected<RxItem, TransportError> UdpTransport::receive(micros_t timeout_us) {
       if (errno == EINTR || errno == ECONNREFUSED) continue;
       return unexpected(TransportError::ReceiveFailed);
     }
-    if (only_from_peer_ && (from.sin_addr.s_addr != htonl(INADDR_LOOPBACK) ||
-                            from.sin_port != htons(peer_port_))) {
+    if (only_from_peer_ &&
+        (from.sin_addr.s_addr != htonl(INADDR_LOOPBACK) || from.sin_port != htons(peer_port_))) {
       ++foreign_;  // not the configured gate: dropped before anything reads it
       continue;
     }

@@ -106,7 +106,8 @@ TEST(UdpTransport, TheCompanionSideTakesFramesOnlyFromItsGate) {
   auto gate = UdpTransport::open(0, 9);
   ASSERT_TRUE(gate.has_value());
   TransportError e{};
-  auto onboard = open_transport("udp:0:" + std::to_string((*gate)->local_port()), Side::Onboard, &e);
+  auto onboard =
+      open_transport("udp:0:" + std::to_string((*gate)->local_port()), Side::Onboard, &e);
   ASSERT_TRUE(onboard) << to_string(e);
   auto* rx = dynamic_cast<UdpTransport*>(onboard.get());
   ASSERT_NE(rx, nullptr);

@@ -8,11 +8,16 @@ namespace airdock::io::foxglove {
 
 namespace {
 // JSON Schema fragments shared by the well-known schemas.
-#define AD_TIME R"({"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}}})"
-#define AD_VEC3 R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}})"
-#define AD_QUAT R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}})"
-#define AD_POSE R"({"type":"object","properties":{"position":)" AD_VEC3 R"(,"orientation":)" AD_QUAT "}}"
-#define AD_COLOR R"({"type":"object","properties":{"r":{"type":"number"},"g":{"type":"number"},"b":{"type":"number"},"a":{"type":"number"}}})"
+#define AD_TIME \
+  R"({"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}}})"
+#define AD_VEC3 \
+  R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}})"
+#define AD_QUAT \
+  R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}})"
+#define AD_POSE \
+  R"({"type":"object","properties":{"position":)" AD_VEC3 R"(,"orientation":)" AD_QUAT "}}"
+#define AD_COLOR \
+  R"({"type":"object","properties":{"r":{"type":"number"},"g":{"type":"number"},"b":{"type":"number"},"a":{"type":"number"}}})"
 }  // namespace
 
 const SchemaText kFrameTransform{
@@ -33,7 +38,8 @@ const SchemaText kSceneUpdate{
     R"("cubes":{"type":"array","items":{"type":"object","properties":{"pose":)" AD_POSE
     R"(,"size":)" AD_VEC3 R"(,"color":)" AD_COLOR R"(}}},)"
     R"("spheres":{"type":"array"},"cylinders":{"type":"array","items":{"type":"object","properties":{"pose":)" AD_POSE
-    R"(,"size":)" AD_VEC3 R"(,"bottom_scale":{"type":"number"},"top_scale":{"type":"number"},"color":)" AD_COLOR R"(}}},)"
+    R"(,"size":)" AD_VEC3
+    R"(,"bottom_scale":{"type":"number"},"top_scale":{"type":"number"},"color":)" AD_COLOR R"(}}},)"
     R"("lines":{"type":"array","items":{"type":"object","properties":{"type":{"type":"integer","description":"0 LINE_STRIP, 1 LINE_LOOP, 2 LINE_LIST"},"pose":)" AD_POSE
     R"(,"thickness":{"type":"number"},"scale_invariant":{"type":"boolean"},"points":{"type":"array","items":)" AD_VEC3
     R"(},"color":)" AD_COLOR R"(,"colors":{"type":"array"},"indices":{"type":"array"}}}},)"

@@ -78,8 +78,7 @@ const char* to_string(McapError e) {
   return "?";
 }
 
-Expected<McapWriter, McapError> McapWriter::open(const std::string& path,
-                                                 const WriterOptions& o) {
+Expected<McapWriter, McapError> McapWriter::open(const std::string& path, const WriterOptions& o) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) return unexpected(McapError::OpenFailed);
   McapWriter w;
@@ -219,8 +218,8 @@ Expected<void, McapError> McapWriter::write_message(std::uint16_t channel_id,
       record(chunk_, Opcode::Schema, schema_body(s.id, s.name, s.encoding, s.data));
       schemas_in_chunk_.push_back(ch.schema_id);
     }
-    record(chunk_, Opcode::Channel, channel_body(ch.id, ch.schema_id, ch.topic, ch.encoding,
-                                                 ch.metadata));
+    record(chunk_, Opcode::Channel,
+           channel_body(ch.id, ch.schema_id, ch.topic, ch.encoding, ch.metadata));
     ch.in_chunk = true;
   }
   if (!chunk_has_messages_) {
@@ -250,10 +249,9 @@ Expected<void, McapError> McapWriter::write_message(std::uint16_t channel_id,
 Expected<void, McapError> McapWriter::write_message(std::uint16_t channel_id,
                                                     std::uint64_t log_time_ns,
                                                     std::string_view data) {
-  return write_message(
-      channel_id, log_time_ns, log_time_ns,
-      std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(data.data()),
-                                    data.size()));
+  return write_message(channel_id, log_time_ns, log_time_ns,
+                       std::span<const std::uint8_t>(
+                           reinterpret_cast<const std::uint8_t*>(data.data()), data.size()));
 }
 
 Expected<void, McapError> McapWriter::flush_chunk() {

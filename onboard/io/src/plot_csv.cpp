@@ -40,7 +40,7 @@ bool parse_number(std::string_view s, double& v) {
   }
   if (s == "inf" || s == "-inf") {
     v = s[0] == '-' ? -std::numeric_limits<double>::infinity()
-                     : std::numeric_limits<double>::infinity();
+                    : std::numeric_limits<double>::infinity();
     return true;
   }
   const char* end = s.data() + s.size();

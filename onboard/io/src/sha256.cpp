@@ -30,7 +30,8 @@ void Sha256::reset() {
 void Sha256::block(const std::uint8_t* p) {
   std::array<std::uint32_t, 64> w{};
   for (std::size_t t = 0; t < 16; ++t)
-    w[t] = static_cast<std::uint32_t>(p[4 * t]) << 24 | static_cast<std::uint32_t>(p[4 * t + 1]) << 16 |
+    w[t] = static_cast<std::uint32_t>(p[4 * t]) << 24 |
+           static_cast<std::uint32_t>(p[4 * t + 1]) << 16 |
            static_cast<std::uint32_t>(p[4 * t + 2]) << 8 | p[4 * t + 3];
   for (std::size_t t = 16; t < 64; ++t) {  // §6.2.2 step 1, σ0 and σ1 of §4.1.2
     const std::uint32_t s0 = std::rotr(w[t - 15], 7) ^ std::rotr(w[t - 15], 18) ^ (w[t - 15] >> 3);

@@ -37,8 +37,9 @@ TEST(FoxgloveJson, NumbersStringsAndObjects) {
             R"({"x":1.5,"s":"t","b":true,"i":-3})");
   const std::string_view nums[] = {"p_n"};
   const std::string_view strs[] = {"phase"};
-  EXPECT_EQ(object_schema("airdock.T", nums, strs),
-            R"({"title":"airdock.T","type":"object","properties":{"p_n":{"type":["number","null"]},"phase":{"type":"string"}}})");
+  EXPECT_EQ(
+      object_schema("airdock.T", nums, strs),
+      R"({"title":"airdock.T","type":"object","properties":{"p_n":{"type":["number","null"]},"phase":{"type":"string"}}})");
 }
 
 TEST(FoxgloveJson, EnuToNedRotatesNorthOntoEnuY) {
@@ -60,10 +61,12 @@ TEST(FoxgloveJson, EnuToNedRotatesNorthOntoEnuY) {
 
 TEST(FoxgloveJson, MessageShapes) {
   EXPECT_EQ(time_json(3'000'000'007ULL), R"({"sec":3,"nsec":7})");
-  EXPECT_EQ(pose_in_frame(0, "world_ned", {1, 2, 3}, kIdentity),
-            R"({"timestamp":{"sec":0,"nsec":0},"frame_id":"world_ned","pose":{"position":{"x":1,"y":2,"z":3},"orientation":{"x":0,"y":0,"z":0,"w":1}}})");
+  EXPECT_EQ(
+      pose_in_frame(0, "world_ned", {1, 2, 3}, kIdentity),
+      R"({"timestamp":{"sec":0,"nsec":0},"frame_id":"world_ned","pose":{"position":{"x":1,"y":2,"z":3},"orientation":{"x":0,"y":0,"z":0,"w":1}}})");
   const std::uint8_t px[4] = {0, 1, 2, 3};
-  EXPECT_NE(raw_image_mono8(0, "camera", 2, 2, px).find(R"("encoding":"mono8","step":2,"data":"AAECAw==")"),
+  EXPECT_NE(raw_image_mono8(0, "camera", 2, 2, px)
+                .find(R"("encoding":"mono8","step":2,"data":"AAECAw==")"),
             std::string::npos);
   const Vec3 pts[2] = {{0, 0, 0}, {1, 0, 0}};
   Entity e{"plan", "world_ned", {}, {}, {line_strip(pts, 0.02, {0, 1, 0, 1})}};

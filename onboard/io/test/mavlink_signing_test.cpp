@@ -43,7 +43,8 @@ TEST(MavlinkSigning, TimestampIsTenMicrosecondsSince2015) {
   EXPECT_EQ(signing_timestamp(kSigningEpochUnixUs + 1'000'000), 100'000U);
   EXPECT_EQ(signing_timestamp(0), 0U);  // no clock: 0, the Signer then counts up from 1
   // 2026-01-01 00:00:00 UTC = 1767225600 s.
-  EXPECT_EQ(signing_timestamp(1'767'225'600LL * 1'000'000), (1'767'225'600ULL - 1'420'070'400ULL) * 100'000);
+  EXPECT_EQ(signing_timestamp(1'767'225'600LL * 1'000'000),
+            (1'767'225'600ULL - 1'420'070'400ULL) * 100'000);
 }
 
 TEST(MavlinkSigning, SignedFramesVerifyAndEachRefusalIsCounted) {

@@ -60,9 +60,9 @@ TEST(MavlinkCrc, TableMatchesPublishedExtrasAndLengths) {
   };
   // Values from the MAVLink generated C headers (MAVLINK_MSG_ID_*_CRC / _MIN_LEN / _LEN).
   const Row rows[] = {{0, 50, 9, 9},     {2, 137, 12, 12},  {250, 49, 30, 30}, {251, 170, 18, 18},
-                      {26, 170, 22, 24}, {30, 39, 28, 28},  {31, 246, 32, 48},
-                      {32, 185, 28, 28}, {76, 152, 33, 33}, {77, 143, 3, 10},  {82, 49, 39, 51},
-                      {83, 22, 37, 37},  {105, 93, 62, 63}, {111, 34, 16, 18}, {253, 83, 51, 54}};
+                      {26, 170, 22, 24}, {30, 39, 28, 28},  {31, 246, 32, 48}, {32, 185, 28, 28},
+                      {76, 152, 33, 33}, {77, 143, 3, 10},  {82, 49, 39, 51},  {83, 22, 37, 37},
+                      {105, 93, 62, 63}, {111, 34, 16, 18}, {253, 83, 51, 54}};
   ASSERT_EQ(known_messages().size(), std::size(rows));
   for (const Row& r : rows) {
     const MessageInfo* mi = find_message(r.id);

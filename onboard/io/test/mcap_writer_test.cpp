@@ -128,10 +128,10 @@ TEST(McapWriter, IndexesPointAtTheirRecords) {
       }
     } else if (op == Opcode::Statistics) {
       ++stats;
-      EXPECT_EQ(get(b, body, 8), 100U);   // messages
-      EXPECT_EQ(get(b, body + 8, 2), 1U);  // schemas
-      EXPECT_EQ(get(b, body + 10, 4), 2U);  // channels
-      EXPECT_EQ(get(b, body + 18, 4), 1U);  // metadata
+      EXPECT_EQ(get(b, body, 8), 100U);         // messages
+      EXPECT_EQ(get(b, body + 8, 2), 1U);       // schemas
+      EXPECT_EQ(get(b, body + 10, 4), 2U);      // channels
+      EXPECT_EQ(get(b, body + 18, 4), 1U);      // metadata
       EXPECT_EQ(get(b, body + 26, 8), 0U);      // first message time
       EXPECT_EQ(get(b, body + 34, 8), 99000U);  // last message time
     } else if (op == Opcode::MetadataIndex) {

@@ -18,8 +18,7 @@ TEST(PlotCsv, TimeInSecondsCodesEventsAndDrops) {
   p.row("2000000,approach,-1.25,0011\n", num, ev);
   p.row("2500000,landed,abc,0011\n", num, ev);
   EXPECT_EQ(num, "1,0,0.5\n1.5,0,NaN\n2,2,-1.25\n2.5,-1,NaN\n");  // numbers as written
-  EXPECT_EQ(ev,
-            "1,phase,\"preflight\"\n2,phase,\"approach\"\n2.5,phase,\"landed\"\n");
+  EXPECT_EQ(ev, "1,phase,\"preflight\"\n2,phase,\"approach\"\n2.5,phase,\"landed\"\n");
   EXPECT_EQ(p.bad_cells(), 1U);  // "abc"
   std::string ev2;
   p.event(3'000'000, "operator", "say \"hi\"", ev2);

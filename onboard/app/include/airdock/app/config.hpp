@@ -26,8 +26,8 @@
 #include "airdock/core/docking_stack.hpp"
 #include "airdock/expected.hpp"
 #include "airdock/io/autopilot.hpp"
-#include "airdock/io/mavlink_signing.hpp"
 #include "airdock/io/geodetic.hpp"
+#include "airdock/io/mavlink_signing.hpp"
 
 namespace airdock::app {
 

@@ -3,7 +3,8 @@
 // written by dock_onboard beside its raw log and by `dock_replay --mcap` from a raw log (the same
 // inputs give the same file). JSON message encoding; Foxglove's well-known schemas where they fit:
 //   /tf                foxglove.FrameTransform  world_enu -> world_ned (static, first tick),
-//                                               world_ned -> follower (estimate + autopilot attitude)
+//                                               world_ned -> follower (estimate + autopilot
+//                                               attitude)
 //   /follower/pose     foxglove.PoseInFrame     the follower estimate (world_ned)
 //   /leader/estimate   foxglove.PoseInFrame     the bar's estimate now (orientation: bar yaw)
 //   /plan/aim          foxglove.PoseInFrame     the bar's predicted position at T_f (have_plan)

@@ -32,7 +32,7 @@ std::string object_schema(std::string_view title, std::span<const std::string_vi
                           std::span<const std::string_view> boolean_keys = {});
 
 std::string base64(std::span<const std::uint8_t> bytes);
-std::string json_number(double v);       // %.17g, null when not finite
+std::string json_number(double v);  // %.17g, null when not finite
 std::string json_string(std::string_view s);
 
 // {"k":v,...} built in order.
@@ -63,8 +63,7 @@ std::string quat_json(const Quat& q);
 std::string pose_json(const Vec3& p, const Quat& q);
 std::string frame_transform(std::uint64_t t_ns, std::string_view parent, std::string_view child,
                             const Vec3& p, const Quat& q);
-std::string pose_in_frame(std::uint64_t t_ns, std::string_view frame, const Vec3& p,
-                          const Quat& q);
+std::string pose_in_frame(std::uint64_t t_ns, std::string_view frame, const Vec3& p, const Quat& q);
 // foxglove.Log levels: 1 DEBUG, 2 INFO, 3 WARNING, 4 ERROR, 5 FATAL.
 std::string log_message(std::uint64_t t_ns, int level, std::string_view name,
                         std::string_view text);

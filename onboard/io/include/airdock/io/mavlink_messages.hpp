@@ -504,8 +504,7 @@ class Sender {
   Sender(std::uint8_t sysid, std::uint8_t compid) : sysid_(sysid), compid_(compid) {}
   template <typename T>
   std::size_t encode(const T& m, std::span<std::uint8_t> out) {
-    std::size_t n =
-        mavlink::encode(m, FrameHeader{seq_, sysid_, compid_, signer_ != nullptr}, out);
+    std::size_t n = mavlink::encode(m, FrameHeader{seq_, sysid_, compid_, signer_ != nullptr}, out);
     if (n != 0 && signer_ != nullptr) n = append_signature(*signer_, out, n);
     if (n != 0) ++seq_;
     return n;

@@ -21,8 +21,8 @@
 namespace airdock::io::plot {
 
 struct PlotCsvSpec {
-  std::string time_column;   // e.g. "t_us" or "t_s"
-  double time_scale = 1.0;   // source units -> seconds
+  std::string time_column;                                // e.g. "t_us" or "t_s"
+  double time_scale = 1.0;                                // source units -> seconds
   std::map<std::string, std::vector<std::string>> codes;  // text column -> its values in order
   std::set<std::string> drop;
 };
