@@ -1,12 +1,13 @@
 # SPDX-License-Identifier: MIT
 # airdock: one CMake tree for the gate firmware, the onboard stack, the bench and the protocol.
 # The preset picks the target (AIRDOCK_TARGET): host (everything, with tests), gate-mcu (common +
-# firmware for the Cortex-M4), onboard-armhf (common + the onboard libraries for 32-bit ARM Linux).
+# firmware for the Cortex-M4), onboard-arm64 / onboard-armhf (common + the whole onboard tree and
+# its tools for 64- / 32-bit ARM Linux, against a Debian 12 sysroot: toolchains/sysroot.sh).
 cmake_minimum_required(VERSION 3.25)
 project(airdock VERSION 0.1.0 LANGUAGES C CXX)
 
-set(AIRDOCK_TARGET "host" CACHE STRING "host | gate-mcu | onboard-armhf")
-set_property(CACHE AIRDOCK_TARGET PROPERTY STRINGS host gate-mcu onboard-armhf)
+set(AIRDOCK_TARGET "host" CACHE STRING "host | gate-mcu | onboard-arm64 | onboard-armhf")
+set_property(CACHE AIRDOCK_TARGET PROPERTY STRINGS host gate-mcu onboard-arm64 onboard-armhf)
 # AIRDOCK_PARTS limits the build to some parts (a developer working on one part); "all" by default.
 set(AIRDOCK_PARTS "all" CACHE STRING "parts to build: all, or a list of common;gate;core;perception;io;gatelink;app;world;camera;bench;vm;fuzz")
 option(AIRDOCK_TESTS "build the tests" ON)

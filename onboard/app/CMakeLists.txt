@@ -2,16 +2,7 @@
 # onboard/app: dock_onboard (the program on the companion) and dock_replay, on top of
 # airdock_core (the flight core) and airdock_io (the adapters). Library airdock_app holds the
 # config loader, the raw log and the deterministic OnboardCore, so tests and both programs share it.
-# yaml-cpp: Debian's libyaml-cpp-dev is for the host only. In a cross build the app is skipped
-# unless a target-architecture libyaml-cpp is installed (multiarch libyaml-cpp-dev:armhf); the
-# host's CMake package would otherwise be found and link x86-64 code into an ARM program.
-if(CMAKE_CROSSCOMPILING)
-  find_library(AIRDOCK_APP_YAMLCPP_TARGET yaml-cpp)
-  if(NOT AIRDOCK_APP_YAMLCPP_TARGET)
-    message(STATUS "onboard/app skipped: no yaml-cpp for the target (libyaml-cpp-dev:armhf)")
-    return()
-  endif()
-endif()
+# yaml-cpp: in a cross build from the target's sysroot (toolchains/sysroot.sh), never the host's.
 find_package(yaml-cpp REQUIRED)
 # The gate link and the tag pose come from their parts.
 foreach(t airdock_core airdock_io airdock_gatelink airdock_perception)
@@ -30,9 +21,10 @@ airdock_warnings(airdock_app)
 
 add_executable(dock_onboard tools/dock_onboard.cpp)
 target_link_libraries(dock_onboard PRIVATE airdock_app)
-if(TARGET airdock_io_camera AND TARGET airdock::opencv_imgproc)
-  # V4L2 frames through the AprilTag detector (camera.source v4l2).
-  target_link_libraries(dock_onboard PRIVATE airdock_io_camera airdock::opencv_imgproc)
+if(TARGET airdock_io_camera)
+  # V4L2 frames (grey, no OpenCV videoio / imgcodecs) through the AprilTag detector
+  # (camera.source v4l2).
+  target_link_libraries(dock_onboard PRIVATE airdock_io_camera)
   target_compile_definitions(dock_onboard PRIVATE AIRDOCK_APP_V4L2=1)
 endif()
 airdock_warnings(dock_onboard)

@@ -3,8 +3,10 @@
 #   airdock_io         MAVLink 2 framing + messages + autopilot logic, UBX, geodetic, GNSS time,
 #                      camera frames over UDP (frame_stream), serial/UDP byte transports
 #                      (no third-party dependency; also armhf + fuzz)
-#   airdock_io_camera  V4L2 capture through OpenCV videoio (only when OpenCV is found and the
-#                      fuzz build is off)
+#   airdock_io_image   8-bit grey images from YUYV, GREY, JPEG / MJPG (libjpeg-turbo's TurboJPEG)
+#                      and .pgm / .jpg files
+#   airdock_io_camera  V4L2 capture (linux/videodev2.h, mmap streaming) to grey frames
+#   Both only when libturbojpeg is found and the fuzz build is off; no OpenCV.
 add_library(airdock_io
   src/mavlink_frame.cpp
   src/mavlink_messages.cpp
@@ -24,34 +26,23 @@ if(AIRDOCK_FUZZ)
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 endif()
 
-# OpenCV: Debian ships OpenCVConfig.cmake only in the libopencv-dev meta package, so fall back to
-# the per-module -dev packages' headers and libraries (as onboard/perception does). Optional: the
-# armhf cross build has no OpenCV and builds airdock_io without the camera.
+# libjpeg-turbo's TurboJPEG (Debian libturbojpeg0-dev; in a cross build from the sysroot).
 if(NOT AIRDOCK_FUZZ)
-  find_package(OpenCV QUIET COMPONENTS core videoio imgcodecs)
-  if(OpenCV_FOUND)
-    set(_io_cv_inc ${OpenCV_INCLUDE_DIRS})
-    set(_io_cv_libs opencv_core opencv_videoio)
-    set(_io_cv_codecs opencv_imgcodecs)
-  else()
-    find_path(AIRDOCK_IO_OPENCV_INCLUDE opencv2/videoio.hpp PATH_SUFFIXES opencv4)
-    find_library(AIRDOCK_IO_OPENCV_core opencv_core)
-    find_library(AIRDOCK_IO_OPENCV_videoio opencv_videoio)
-    find_library(AIRDOCK_IO_OPENCV_imgcodecs opencv_imgcodecs)
-    if(AIRDOCK_IO_OPENCV_INCLUDE AND AIRDOCK_IO_OPENCV_core AND AIRDOCK_IO_OPENCV_videoio)
-      set(_io_cv_inc ${AIRDOCK_IO_OPENCV_INCLUDE})
-      set(_io_cv_libs ${AIRDOCK_IO_OPENCV_core} ${AIRDOCK_IO_OPENCV_videoio})
-      set(_io_cv_codecs ${AIRDOCK_IO_OPENCV_imgcodecs})
-    endif()
-  endif()
-  if(_io_cv_libs)
+  find_path(AIRDOCK_TURBOJPEG_INCLUDE turbojpeg.h)
+  find_library(AIRDOCK_TURBOJPEG_LIB turbojpeg)
+  if(AIRDOCK_TURBOJPEG_INCLUDE AND AIRDOCK_TURBOJPEG_LIB)
+    add_library(airdock_io_image src/gray_image.cpp)
+    target_include_directories(airdock_io_image PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(airdock_io_image SYSTEM PRIVATE ${AIRDOCK_TURBOJPEG_INCLUDE})
+    target_link_libraries(airdock_io_image PUBLIC airdock_common PRIVATE ${AIRDOCK_TURBOJPEG_LIB})
+    airdock_warnings(airdock_io_image)
     add_library(airdock_io_camera src/camera_capture.cpp)
     target_include_directories(airdock_io_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-    target_include_directories(airdock_io_camera SYSTEM PUBLIC ${_io_cv_inc})
-    target_link_libraries(airdock_io_camera PUBLIC airdock_common ${_io_cv_libs})
+    target_link_libraries(airdock_io_camera PUBLIC airdock_common airdock_io_image)
     airdock_warnings(airdock_io_camera)
   else()
-    message(STATUS "airdock_io_camera: OpenCV videoio not found, camera capture not built")
+    message(STATUS "airdock_io_camera: libturbojpeg not found (libturbojpeg0-dev), camera capture "
+                   "not built")
   endif()
 endif()
 
@@ -64,9 +55,12 @@ if(AIRDOCK_TESTS AND NOT AIRDOCK_FUZZ)
   airdock_gtest(io_transport_test LABEL onboard SOURCES test/transport_test.cpp LIBS airdock_io)
   airdock_gtest(io_frame_stream_test LABEL onboard SOURCES test/frame_stream_test.cpp
                 LIBS airdock_io)
-  if(TARGET airdock_io_camera AND _io_cv_codecs)
+  if(TARGET airdock_io_camera)
+    airdock_gtest(io_gray_image_test LABEL onboard SOURCES test/gray_image_test.cpp
+                  LIBS airdock_io_image ${AIRDOCK_TURBOJPEG_LIB})
+    target_include_directories(io_gray_image_test SYSTEM PRIVATE ${AIRDOCK_TURBOJPEG_INCLUDE})
     airdock_gtest(io_camera_test LABEL onboard SOURCES test/camera_capture_test.cpp
-                  LIBS airdock_io_camera ${_io_cv_codecs})
+                  LIBS airdock_io_camera)
   endif()
   if(NOT CMAKE_CROSSCOMPILING)
     add_subdirectory(interop)

@@ -1,24 +1,20 @@
 # SPDX-License-Identifier: MIT
 # onboard/perception: AprilTag detection, IPPE-square pose, calibration (library
 # airdock_perception), the dock_calibrate tool, tests (label perception) and benchmarks.
-# OpenCV through cmake/AirdockOpenCV.cmake (Debian's component -dev packages have no CMake config).
-# When cross compiling (onboard-armhf) and the target's OpenCV/apriltag are not installed, the
-# part is skipped with a message instead of failing the whole configure.
+# OpenCV through cmake/AirdockOpenCV.cmake (Debian's component -dev packages have no CMake config):
+# core, imgproc, calib3d only; calibration images are read by onboard/io's airdock_io_image (no
+# imgcodecs, which brings GDAL onto the vehicle). Cross builds find them in the Debian sysroot.
 include(AirdockOpenCV)
-airdock_opencv(_cv_found COMPONENTS core imgproc calib3d imgcodecs)
+airdock_opencv(_cv_found COMPONENTS core imgproc calib3d)
 find_package(apriltag QUIET)
 find_package(Eigen3 REQUIRED NO_MODULE)
 if(NOT apriltag_FOUND OR NOT _cv_found)
-  if(CMAKE_CROSSCOMPILING)
-    message(STATUS "perception: skipped, no OpenCV/apriltag for the target architecture")
-    return()
-  endif()
-  message(FATAL_ERROR "perception needs Debian's libapriltag-dev and libopencv-{core,imgproc,calib3d,imgcodecs}-dev")
+  message(FATAL_ERROR "perception needs Debian's libapriltag-dev and libopencv-{core,imgproc,calib3d}-dev")
 endif()
 if(NOT TARGET airdock_perception_opencv)
   add_library(airdock_perception_opencv INTERFACE)
   target_link_libraries(airdock_perception_opencv INTERFACE airdock::opencv_core
-    airdock::opencv_imgproc airdock::opencv_calib3d airdock::opencv_imgcodecs)
+    airdock::opencv_imgproc airdock::opencv_calib3d)
 endif()
 
 add_library(airdock_perception
@@ -33,14 +29,14 @@ target_include_directories(airdock_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 # image_u8_destroy (for apriltag_to_image's bitmap) lives in libapriltag-utils.
 target_link_libraries(airdock_perception
   PUBLIC airdock_common Eigen3::Eigen airdock_perception_opencv
-  PRIVATE apriltag::apriltag apriltag::apriltag-utils)
+  PRIVATE apriltag::apriltag apriltag::apriltag-utils airdock_io_image)
 airdock_warnings(airdock_perception)
 
 add_executable(dock_calibrate tools/dock_calibrate.cpp)
 target_link_libraries(dock_calibrate PRIVATE airdock_perception)
 airdock_warnings(dock_calibrate)
 
-if(AIRDOCK_TESTS AND NOT CMAKE_CROSSCOMPILING)
+if(AIRDOCK_TESTS)
   airdock_gtest(perception_calibration_test LABEL perception
     SOURCES tests/calibration_test.cpp LIBS airdock_perception)
   airdock_gtest(perception_tag_pose_test LABEL perception

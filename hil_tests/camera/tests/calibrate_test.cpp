@@ -71,7 +71,8 @@ TEST(Calibrate, IntrinsicsFromRenderedChessboards) {
     const cv::Mat img = ac::render_chessboard(truth, board, p, 0.7, 2.0, 100 + k);
     ASSERT_FALSE(img.empty());
     char name[64];
-    std::snprintf(name, sizeof name, "board_%02d.png", k);
+    // Half the boards as binary PGM, half as JPEG: the two formats the folder reader takes.
+    std::snprintf(name, sizeof name, "board_%02d.%s", k, k % 2 ? "jpg" : "pgm");
     ASSERT_TRUE(cv::imwrite((dir / name).string(), img));
   }
   ap::ChessboardSetup setup;
@@ -105,7 +106,7 @@ TEST(Calibrate, IntrinsicsFromRenderedChessboards) {
   EXPECT_NEAR(loaded->fx_px, c.fx_px, 1e-6);
   // Too few boards is an error, not a guess.
   const fs::path few = fresh_dir("airdock_chessboards_few");
-  fs::copy_file(dir / "board_00.png", few / "a.png");
+  fs::copy_file(dir / "board_00.pgm", few / "a.pgm");
   EXPECT_EQ(ap::calibrate_intrinsics_from_folder(few.string(), setup).error(),
             ap::CalibrateError::kTooFewViews);
   EXPECT_EQ(ap::calibrate_intrinsics_from_folder("/nonexistent", setup).error(),

@@ -43,7 +43,6 @@
 #include "airdock/io/transport.hpp"
 #include "gatelink/transport.hpp"
 #ifdef AIRDOCK_APP_V4L2
-#include <opencv2/imgproc.hpp>
 
 #include "airdock/io/camera_capture.hpp"
 #endif
@@ -124,19 +123,19 @@ class CameraThread {
         auto f = cap->grab();
         if (!f) {
           // An unplugged camera fails every grab at once (vm.CameraV4l2.UnpluggedWhile...):
-          // back off rather than spin a core the control loop needs.
+          // back off rather than spin a core the control loop needs. One damaged frame (a
+          // JPEG that does not decode) is only counted: the next one comes a period later.
+          if (f.error() == io::camera::CameraError::RetrieveFailed) {
+            ++bad_frames_;
+            continue;
+          }
           ++grab_failures_;
           std::this_thread::sleep_for(std::chrono::milliseconds(100));
           continue;
         }
-        cv::Mat gray;
-        if (f->image.channels() == 3)
-          cv::cvtColor(f->image, gray, cv::COLOR_BGR2GRAY);
-        else
-          gray = f->image;
+        const io::image::GrayImage& g = f->image;
         push(g_detect_timing.run(tags, [&] {
-          return tags.on_frame({gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)},
-                               f->capture_us);
+          return tags.on_frame({g.pixels.data(), g.width, g.height, g.width}, f->capture_us);
         }));
       }
     });
@@ -144,7 +143,9 @@ class CameraThread {
 #else
     (void)c;
     (void)tags;
-    err = "this build has no OpenCV videoio (use camera.source frames:udp:... or corners:udp:...)";
+    err =
+        "this build has no V4L2 camera capture (libturbojpeg was not found when it was built; "
+        "use camera.source frames:udp:... or corners:udp:...)";
     return false;
 #endif
   }
@@ -160,6 +161,9 @@ class CameraThread {
   }
   std::uint64_t grab_failures() const {
     return grab_failures_;
+  }
+  std::uint64_t bad_frames() const {
+    return bad_frames_;
   }
   std::vector<app::TagObservation> drain() {
     std::lock_guard<std::mutex> l(m_);
@@ -188,6 +192,7 @@ class CameraThread {
   }
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> grab_failures_{0};
+  std::atomic<std::uint64_t> bad_frames_{0};
   std::thread th_;
   std::mutex m_;
   std::vector<app::TagObservation> q_;
@@ -751,6 +756,9 @@ int main(int argc, char** argv) {
   if (camera.grab_failures() > 0)
     std::printf("camera grab failures: %llu (the device stopped delivering frames)\n",
                 static_cast<unsigned long long>(camera.grab_failures()));
+  if (camera.bad_frames() > 0)
+    std::printf("camera frames not decoded: %llu (damaged MJPG data)\n",
+                static_cast<unsigned long long>(camera.bad_frames()));
   if (const auto* tc = core.tag_counters())
     std::printf("camera: %llu tag observations, %llu fused, %llu rejected\n",
                 static_cast<unsigned long long>(tc->observations),

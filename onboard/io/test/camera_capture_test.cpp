@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Camera adapter: the stamping rule, configuration errors, a missing device, and frames from an
-// image sequence (OpenCV's image backend standing in for a V4L2 device) stamped by the clock.
+// Camera adapter: the stamping rule, configuration errors, a missing device and files that are
+// no V4L2 device (here), and the real V4L2 driver in the camera VM (CameraV4l2.*, vivid).
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -16,7 +16,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <string>
 #include <thread>
@@ -29,18 +28,17 @@ using airdock::micros_t;
 
 TEST(CameraStamp, DriverStampUsedOnlyWhenPlausible) {
   // Driver stamp 12 ms before grab() returned: used as is.
-  auto s = choose_capture_time(1'000'988.0, 1'001'000'000, 30'000, 500'000);
+  auto s = choose_capture_time(1'000'988'000, 1'001'000'000, 30'000, 500'000);
   EXPECT_TRUE(s.driver);
   EXPECT_EQ(s.capture_us, 1'000'988'000);
   // Stamp in the future (another clock) or too old: grab time minus latency.
-  s = choose_capture_time(2'000'000.0, 1'001'000'000, 30'000, 500'000);
+  s = choose_capture_time(2'000'000'000, 1'001'000'000, 30'000, 500'000);
   EXPECT_FALSE(s.driver);
   EXPECT_EQ(s.capture_us, 1'000'970'000);
-  s = choose_capture_time(1'000'000.0, 1'001'000'000, 30'000, 500'000);  // 1 s old
+  s = choose_capture_time(1'000'000'000, 1'001'000'000, 30'000, 500'000);  // 1 s old
   EXPECT_FALSE(s.driver);
-  EXPECT_FALSE(choose_capture_time(0.0, 5000, 100, 500'000).driver);  // "first capture" 0
-  EXPECT_FALSE(choose_capture_time(std::nullopt, 5000, 100, 500'000).driver);
-  EXPECT_EQ(choose_capture_time(NAN, 5000, 100, 500'000).capture_us, 4900);
+  EXPECT_FALSE(choose_capture_time(0, 5000, 100, 500'000).driver);  // "first capture" 0
+  EXPECT_EQ(choose_capture_time(std::nullopt, 5000, 100, 500'000).capture_us, 4900);
 }
 
 TEST(CameraCapture, ConfigurationAndDeviceErrors) {
@@ -61,37 +59,34 @@ TEST(CameraCapture, ConfigurationAndDeviceErrors) {
   EXPECT_EQ(CameraCapture::open(c, clock).error(), CameraError::OpenFailed);
 }
 
-TEST(CameraCapture, ImageSequenceFramesAreStampedAndCounted) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("airdock_io_camera_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  for (int i = 0; i < 3; ++i) {
-    cv::Mat img(48, 64, CV_8UC3, cv::Scalar(10.0 * i, 20, 30));
-    ASSERT_TRUE(cv::imwrite((dir / ("f_" + std::to_string(i) + ".png")).string(), img));
-  }
-  micros_t now = 5'000'000;
+// Files that exist but are no V4L2 capture device: OpenFailed, with errno saying why (the message
+// dock_onboard prints).
+TEST(CameraCapture, NoV4l2DeviceIsOpenFailedWithItsErrno) {
   CameraConfig c;
-  c.device = (dir / "f_%01d.png").string();
-  c.use_v4l2 = false;
-  c.width = 64;
-  c.height = 48;
-  c.latency_us = 25'000;
-  auto cam = CameraCapture::open(c, [&now] { return now += 33'333; });
-  ASSERT_TRUE(cam) << to_string(cam.error());
-  for (int i = 0; i < 3; ++i) {
-    auto f = (*cam)->grab();
-    ASSERT_TRUE(f) << i;
-    EXPECT_EQ(f->seq, static_cast<std::uint64_t>(i));
-    EXPECT_FALSE(f->driver_stamp);
-    EXPECT_EQ(f->capture_us, 5'000'000 + 33'333 * (i + 1) - 25'000);
-    EXPECT_EQ(f->image.at<cv::Vec3b>(0, 0)[0], 10 * i);
+  c.device = "/dev/null";
+  errno = 0;
+  auto r = CameraCapture::open(c, [] { return micros_t{0}; });
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error(), CameraError::OpenFailed);
+  EXPECT_EQ(errno, ENOTTY);
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("airdock_io_camera_test_" + std::to_string(::getpid()));
+  {
+    std::FILE* f = std::fopen(file.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fclose(f);
   }
-  EXPECT_EQ((*cam)->grab().error(), CameraError::GrabFailed);  // end of the sequence
-
-  c.width = 640;  // the source is 64x48: not what the calibration is for
-  EXPECT_EQ(CameraCapture::open(c, [] { return micros_t{0}; }).error(),
-            CameraError::FormatRejected);
-  std::filesystem::remove_all(dir);
+  c.device = file.string();
+  r = CameraCapture::open(c, [] { return micros_t{0}; });
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error(), CameraError::OpenFailed);
+  std::filesystem::remove(file);
+  c.device = "/dev/airdock-no-such-video";
+  r = CameraCapture::open(c, [] { return micros_t{0}; });
+  EXPECT_EQ(errno, ENOENT);
+  c = CameraConfig{};
+  c.grab_timeout_ms = 0;
+  EXPECT_EQ(CameraCapture::open(c, [] { return micros_t{0}; }).error(), CameraError::BadConfig);
 }
 
 // ---- Against a real V4L2 driver -------------------------------------------------------------
@@ -230,7 +225,7 @@ struct Grabbed {
   int driver = 0;
 };
 
-// Grabs n frames; checks each frame's size, type and sequence number; records its stamp and the
+// Grabs n frames; checks each frame's size and sequence number; records its stamp and the
 // time grab() returned (the capture's clock, read once per frame right after the driver's DQBUF).
 Grabbed grab_frames(CameraCapture& cam, int n, const micros_t& last_clock) {
   Grabbed g;
@@ -239,9 +234,9 @@ Grabbed grab_frames(CameraCapture& cam, int n, const micros_t& last_clock) {
     EXPECT_TRUE(f) << "frame " << i << ": " << to_string(f.error());
     if (!f) break;
     EXPECT_EQ(f->seq, static_cast<std::uint64_t>(i));
-    EXPECT_EQ(f->image.cols, 640);
-    EXPECT_EQ(f->image.rows, 480);
-    EXPECT_EQ(f->image.type(), CV_8UC3);
+    EXPECT_EQ(f->image.width, 640);
+    EXPECT_EQ(f->image.height, 480);
+    EXPECT_EQ(f->image.pixels.size(), 640u * 480u);
     g.driver += f->driver_stamp ? 1 : 0;
     g.stamp_us.push_back(f->capture_us);
     g.return_us.push_back(last_clock);
@@ -341,7 +336,7 @@ TEST(CameraStamp, ScheduleFitOfFrameStamps) {
 
 // The driver's buffer stamps (vivid in "Start of Exposure" mode, as uvcvideo stamps a frame's
 // first packet: vivid then stamps ktime_get_ns() when its kthread fills the frame, on a jiffy-
-// timed schedule): every frame 640x480 BGR, every stamp from the driver, on CLOCK_MONOTONIC at or
+// timed schedule): every frame 640x480 grey, every stamp from the driver, on CLOCK_MONOTONIC at or
 // before the moment grab() returned, strictly increasing, and on a schedule at the requested rate
 // (fit_schedule: bounds and ratios on the stamps, nothing on how long the test took).
 TEST(CameraV4l2, DriverStampsOnTheMonotonicClockAtTheOfferedRate) {
@@ -358,6 +353,7 @@ TEST(CameraV4l2, DriverStampsOnTheMonotonicClockAtTheOfferedRate) {
   EXPECT_EQ((*cam)->width(), 640);
   EXPECT_EQ((*cam)->height(), 480);
   EXPECT_NEAR((*cam)->fps(), fps, fps * 1e-3);
+  EXPECT_EQ((*cam)->fourcc(), "YUYV");
 
   // Two frames of warm-up: the stream's first frame is not on the schedule (vivid starts it at
   // STREAMON; 60 ms before the next at 25 Hz here).
@@ -482,15 +478,17 @@ TEST(CameraV4l2, BadDeviceUnsupportedSizeAndRateGiveTheirErrors) {
   const auto rates = offered_rates(dev, V4L2_PIX_FMT_YUYV, 640, 480);
   c.fps = *std::max_element(rates.begin(), rates.end()) * 1.5;  // faster than any offered
   EXPECT_EQ(open(c), CameraError::RateRejected);
-  // A fourcc the device lacks (vivid has no MJPG): OpenCV keeps the driver's format and converts
-  // to BGR; the size still holds, so it opens (the configured fourcc is a preference).
+  // A fourcc the device lacks (vivid has no MJPG): S_FMT answers with the driver's own format
+  // (YUYV here), which converts to grey; the size still holds, so it opens (the configured fourcc
+  // is a preference).
   c = vga(dev, fps);
   c.fourcc = "MJPG";
   auto cam = CameraCapture::open(c, monotonic_us);
   ASSERT_TRUE(cam) << to_string(cam.error());
+  std::printf("[ INFO     ] MJPG asked, the device delivers %s\n", (*cam)->fourcc().c_str());
   auto f = (*cam)->grab();
   ASSERT_TRUE(f) << to_string(f.error());
-  EXPECT_EQ(f->image.cols, 640);
+  EXPECT_EQ(f->image.width, 640);
 }
 
 // A camera unplugged while streaming (vivid's "Disconnect" button: the driver unregisters its

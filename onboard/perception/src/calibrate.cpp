@@ -10,8 +10,9 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "airdock/io/gray_image.hpp"
 
 namespace airdock::perception {
 
@@ -107,29 +108,17 @@ Expected<IntrinsicsResult, CalibrateError> calibrate_intrinsics_from_folder(
     std::string ext = entry.path().extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".pgm" || ext == ".bmp" ||
-        ext == ".tif" || ext == ".tiff") {
-      names.push_back(entry.path().string());
-    }
+    if (ext == ".jpg" || ext == ".jpeg" || ext == ".pgm") names.push_back(entry.path().string());
   }
   std::sort(names.begin(), names.end());
   std::vector<GrayImage> images;
   for (const std::string& n : names) {
-    cv::Mat m;
-    try {
-      m = cv::imread(n, cv::IMREAD_GRAYSCALE);
-    } catch (const cv::Exception&) {
-      continue;
-    }
-    if (m.empty()) continue;
+    auto m = io::image::read_gray_file(n);
+    if (!m) continue;  // unreadable or not an 8-bit image: skipped
     GrayImage g;
-    g.width = m.cols;
-    g.height = m.rows;
-    g.pixels.resize(m.total());
-    for (int r = 0; r < m.rows; ++r) {
-      std::copy(m.ptr<unsigned char>(r), m.ptr<unsigned char>(r) + m.cols,
-                g.pixels.begin() + static_cast<std::ptrdiff_t>(r) * m.cols);
-    }
+    g.width = m->width;
+    g.height = m->height;
+    g.pixels = std::move(m->pixels);
     images.push_back(std::move(g));
   }
   if (images.empty()) return unexpected(CalibrateError::kNoImages);

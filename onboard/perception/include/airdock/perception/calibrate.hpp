@@ -60,7 +60,8 @@ struct GrayImage {
 };
 Expected<IntrinsicsResult, CalibrateError> calibrate_intrinsics(
     const std::vector<GrayImage>& images, const ChessboardSetup& setup);
-// Every readable image (png, jpg, pgm, bmp, tif) in a folder, sorted by name.
+// Every readable image (.jpg / .jpeg, binary 8-bit .pgm: io/gray_image.hpp) in a folder, sorted
+// by name. Other files are not images to it (PNG etc.: convert them, e.g. with ImageMagick).
 Expected<IntrinsicsResult, CalibrateError> calibrate_intrinsics_from_folder(
     const std::string& folder, const ChessboardSetup& setup);
 
