@@ -19,8 +19,9 @@ function(airdock_vm_boot name fixture out_dir test_timeout)
   endforeach()
 endfunction()
 
-# The camera VM: its own boot, so the CAN boot neither loads the video modules nor carries
-# OpenCV's ~270 MB of libraries. io_camera_test's CameraV4l2.* cases against vivid's /dev/video0,
+# The camera VM: its own boot, so the CAN boot neither loads the video modules nor carries the
+# camera programs' libraries (40 MB of initramfs since the capture is V4L2 + libjpeg-turbo; 292 MB
+# with OpenCV videoio before). io_camera_test's CameraV4l2.* cases against vivid's /dev/video0,
 # and dock_onboard with camera.source v4l2 (when it is built with V4L2) against fake_autopilot.
 if(TARGET io_camera_test)
   set(cam_dir ${CMAKE_CURRENT_BINARY_DIR}/run-camera)

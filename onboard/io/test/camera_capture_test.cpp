@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -68,7 +69,9 @@ TEST(CameraCapture, NoV4l2DeviceIsOpenFailedWithItsErrno) {
   auto r = CameraCapture::open(c, [] { return micros_t{0}; });
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error(), CameraError::OpenFailed);
-  EXPECT_EQ(errno, ENOTTY);
+  // The kernel answers ENOTTY; qemu-user (the arm64 / armhf test runs) does not forward V4L2
+  // ioctls and answers ENOSYS itself.
+  EXPECT_TRUE(errno == ENOTTY || errno == ENOSYS) << std::strerror(errno);
   const auto file = std::filesystem::temp_directory_path() /
                     ("airdock_io_camera_test_" + std::to_string(::getpid()));
   {
