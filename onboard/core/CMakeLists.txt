@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # onboard/core: leader / follower estimation, min-jerk planning, LQR + g_kin, mission logic.
-# Pure C++20 on Eigen 3 only (also cross-built for armhf; tests run there under qemu-user).
+# Pure C++20 on Eigen 3 only (also cross-built for arm64 and armhf; tests run under qemu-user).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_library(airdock_core STATIC
@@ -32,8 +32,8 @@ if(AIRDOCK_TESTS)
     target_compile_definitions(core_feasibility_test PRIVATE
                                AIRDOCK_CORE_FEAS_CASES=${AIRDOCK_CORE_FEAS_CASES})
   elseif(CMAKE_CROSSCOMPILING)
-    # Under qemu-user the 1e5 cases take ~4 min; the armhf run checks portability of the same
-    # property on 2e4 cases (the host Release build keeps 1e5).
+    # Under qemu-user the 1e5 cases take ~4 min; the arm64 / armhf runs check portability of the
+    # same property on 2e4 cases (the host Release build keeps 1e5).
     target_compile_definitions(core_feasibility_test PRIVATE AIRDOCK_CORE_FEAS_CASES=20000)
   endif()
 endif()
