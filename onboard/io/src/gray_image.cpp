@@ -155,7 +155,9 @@ Expected<GrayImage, ImageError> parse_pgm(const std::vector<std::uint8_t>& b) {
   if (b.size() < 2 || b[0] != 'P' || b[1] != '5') return unexpected(ImageError::BadPgm);
   i = 2;
   const long w = number(), h = number(), maxval = number();
-  if (w <= 0 || h <= 0 || maxval < 1 || maxval > 255 || i >= b.size() || !std::isspace(b[i]))
+  // 65535 a side keeps width * height exact in a 32-bit size_t (armhf) and the sizes in an int.
+  if (w <= 0 || h <= 0 || w > 65535 || h > 65535 || maxval < 1 || maxval > 255 || i >= b.size() ||
+      !std::isspace(b[i]))
     return unexpected(ImageError::BadPgm);
   ++i;  // the single whitespace byte before the raster
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);

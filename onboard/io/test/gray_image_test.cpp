@@ -166,6 +166,8 @@ TEST(GrayImage, ReadsPgmAndJpegFilesAndRefusesOthers) {
   EXPECT_EQ(g->pixels, (std::vector<std::uint8_t>{255, 0}));
   EXPECT_EQ(read_gray_file(write("c.pgm", "P5 3 2 255 \x01\x02")).error(), ImageError::BadPgm);
   EXPECT_EQ(read_gray_file(write("d.pgm", "P2 1 1 255 7")).error(), ImageError::BadPgm);  // ASCII
+  EXPECT_EQ(read_gray_file(write("big.pgm", "P5 999999999 999999999 255 \x01")).error(),
+            ImageError::BadPgm);
   EXPECT_EQ(read_gray_file(write("e.pgm", "P5 1 1 65535 \x01\x02")).error(), ImageError::BadPgm);
   const auto px = pattern(16, 8);
   const auto jpg = encode_jpeg(px, 16, 8);
