@@ -11,6 +11,13 @@ endforeach()
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# The realistic camera's MJPG round trip (realism.hpp) encodes and decodes with OpenCV imgcodecs:
+# the bench's, never the vehicle's (dock_onboard decodes MJPG with libjpeg-turbo).
+include(AirdockOpenCV)
+airdock_opencv(_bench_cv COMPONENTS imgcodecs)
+if(NOT _bench_cv)
+  message(FATAL_ERROR "bench needs OpenCV imgcodecs (Debian: libopencv-imgcodecs-dev)")
+endif()
 
 add_library(airdock_bench
   src/scenario.cpp
