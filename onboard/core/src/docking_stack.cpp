@@ -59,10 +59,14 @@ FusionStatus DockingStack::on_leader_gnss(airdock::micros_t t_capture_us, const 
   if (cfg_.use_paper_leader) {
     if (!paper_.add_gps(t_capture_us, p_antenna_m)) return FusionStatus::kRejectBadInput;
     leader_last_us_ = std::max(leader_last_us_, now_us);
+    leader_gnss_last_us_ = std::max(leader_gnss_last_us_, now_us);
     return FusionStatus::kFusedCurrent;
   }
   const FusionStatus s = leader_.fuse_gnss(t_capture_us, p_antenna_m, sigma_m, now_us);
-  if (is_fused(s)) leader_last_us_ = std::max(leader_last_us_, now_us);
+  if (is_fused(s)) {
+    leader_last_us_ = std::max(leader_last_us_, now_us);
+    leader_gnss_last_us_ = std::max(leader_gnss_last_us_, now_us);
+  }
   return s;
 }
 
@@ -87,6 +91,11 @@ FusionStatus DockingStack::on_leader_tag(airdock::micros_t t_capture_us, const V
 }
 
 void DockingStack::on_imu(const ImuSample& imu) {
+  // Freshness of the IMU / attitude stream (failsafe kImuStale): its capture time on the
+  // onboard clock; a non-finite sample does not count as heard.
+  if (imu.f_B_mps2.allFinite() && imu.omega_B_rps.allFinite() && imu.q_W_B.coeffs().allFinite()) {
+    imu_last_us_ = std::max(imu_last_us_, imu.t_us);
+  }
   ekf_.predict(imu);
   if (!ekf_.initialised()) return;
   ++imu_count_;
@@ -143,6 +152,11 @@ void DockingStack::on_gate(const GateInput& g) {
 
 void DockingStack::on_vehicle(const VehicleStatus& v) {
   vehicle_ = v;
+  vehicle_last_us_ = std::max(vehicle_last_us_, v.t_us);
+}
+
+void DockingStack::on_camera_frame(airdock::micros_t now_us) {
+  camera_last_us_ = std::max(camera_last_us_, now_us);
 }
 
 bool DockingStack::geofence_breach() const {
@@ -212,8 +226,15 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   in.now_us = now_us;
   in.offboard_active = vehicle_.offboard_active;
   in.armed = vehicle_.armed;
+  in.autopilot_last_us = vehicle_last_us_;
+  in.battery = vehicle_.battery;
   in.rtk_fixed = rtk_fixed_ && ekf_.initialised();
   in.own_fix_last_us = own_fix_last_us_;
+  in.imu_last_us = imu_last_us_;
+  in.own_estimate_diverged = ekf_.resets() != ekf_resets_seen_;
+  ekf_resets_seen_ = ekf_.resets();
+  in.leader_gnss_last_us = leader_gnss_last_us_;
+  in.camera_last_frame_us = camera_last_us_;
   in.geofence_breach = geofence_breach();
   in.tag_last_seen_us = tag_last_us_;
   in.leader_initialised =
@@ -369,14 +390,17 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   if (mode == ControlMode::kHold || mode == ControlMode::kTrack || mode == ControlMode::kEscape) {
     diag_.lqr = lqr_.compute(ekf_.p_m(), ekf_.v_mps(), ref, ekf_.disturbance_mps2());
     sp = g_kin(diag_.lqr.u_mps2, ref.yaw_rad, th, cfg_.attitude);
-  } else if (mode == ControlMode::kRampDown || mode == ControlMode::kDisarm) {
-    // Level attitude at the current heading, thrust ramped from hover towards the minimum.
+  } else if (mode == ControlMode::kRampDown || mode == ControlMode::kDisarm ||
+             mode == ControlMode::kAttachedHover) {
+    // Level attitude at the current heading, thrust ramped from hover towards the minimum (or,
+    // attached hover, back up to the hover share): no position loop against the bar.
     sp = g_kin(Vec3::Zero(), ekf_.yaw_rad(), th, cfg_.attitude);
     sp.thrust_norm =
         std::clamp(th * mo.thrust_scale, cfg_.attitude.thrust_min, cfg_.attitude.thrust_max);
     if (mode == ControlMode::kDisarm) sp.thrust_norm = cfg_.attitude.thrust_min;
   }
-  out.send_setpoint = ok_ && mode != ControlMode::kIdle && ekf_.initialised();
+  out.send_setpoint =
+      ok_ && mode != ControlMode::kIdle && ekf_.initialised() && !mission_.needs_operator_start;
   controlling_ = out.send_setpoint && (mode == ControlMode::kHold || mode == ControlMode::kTrack ||
                                        mode == ControlMode::kEscape);
   if (out.send_setpoint) last_sp_ = sp;
@@ -384,6 +408,8 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   out.control = mode;
   out.gate_command = mo.gate == GateCommand::kRelease ? GateCommand::kNone : mo.gate;
   out.request_disarm = mode == ControlMode::kDisarm;
+  out.autopilot_request = mo.autopilot;
+  out.needs_operator_start = mission_.needs_operator_start;
   out.phase = mission_.phase;
   if (mission_.phase == MissionPhase::kApproach && mode == ControlMode::kTrack && plan_ok &&
       !plan.escape) {
@@ -402,6 +428,9 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   diag_.phase = mission_.phase;
   diag_.cause = mission_.cause;
   diag_.attempt = mission_.attempt;
+  diag_.failsafe = mission_.failsafe;
+  diag_.failsafe_trigger = mission_.failsafe_trigger;
+  diag_.refused_by = mission_.refused_by;
   diag_.leader_ok = in.leader_initialised;
   auto now_pred = lead.predict(now_us);
   diag_.have_prediction = static_cast<bool>(now_pred);

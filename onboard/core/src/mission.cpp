@@ -68,6 +68,22 @@ const char* to_string(AbortCause c) {
       return "latch_timeout";
     case AbortCause::kLoadNotOnBar:
       return "load_not_on_bar";
+    case AbortCause::kAutopilotLinkLost:
+      return "autopilot_link_lost";
+    case AbortCause::kOwnFixFloat:
+      return "own_fix_float";
+    case AbortCause::kImuStale:
+      return "imu_stale";
+    case AbortCause::kOwnEstimateDiverged:
+      return "own_estimate_diverged";
+    case AbortCause::kLeaderGnssLost:
+      return "leader_gnss_lost";
+    case AbortCause::kCameraLost:
+      return "camera_lost";
+    case AbortCause::kBatteryLow:
+      return "battery_low";
+    case AbortCause::kBatteryCritical:
+      return "battery_critical";
     case AbortCause::kCount:
       break;
   }
@@ -128,8 +144,22 @@ const char* to_string(ControlMode m) {
       return "ramp_down";
     case ControlMode::kDisarm:
       return "disarm";
+    case ControlMode::kAttachedHover:
+      return "attached_hover";
     case ControlMode::kCount:
       break;
+  }
+  return "?";
+}
+
+const char* to_string(AutopilotRequest r) {
+  switch (r) {
+    case AutopilotRequest::kNone:
+      return "none";
+    case AutopilotRequest::kHold:
+      return "hold";
+    case AutopilotRequest::kLand:
+      return "land";
   }
   return "?";
 }
@@ -141,6 +171,14 @@ bool stale(airdock::micros_t last, airdock::micros_t now, airdock::micros_t time
 
 airdock::micros_t observe_min(const MissionState& s, const MissionConfig& cfg) {
   return s.attempt > 0 ? std::min(cfg.reobserve_min_us, cfg.observe_min_us) : cfg.observe_min_us;
+}
+
+double ramp_scale(airdock::micros_t t_in, const MissionConfig& cfg) {
+  const double frac =
+      cfg.ramp_us > 0
+          ? std::clamp(static_cast<double>(t_in) / static_cast<double>(cfg.ramp_us), 0.0, 1.0)
+          : 1.0;
+  return 1.0 - (1.0 - cfg.ramp_end_scale) * frac;
 }
 
 }  // namespace
@@ -180,40 +218,82 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
   auto abort_with = [&](AbortCause c) {
     if (s.phase == MissionPhase::kAbort || s.phase == MissionPhase::kDocked) return;
     s.cause = c;
+    s.failsafe = FailsafeAction::kHoldOwnEstimate;
     go(MissionPhase::kAbort);
   };
 
   const bool gate_fault =
       in.gate_state == GateState::kFault || (in.gate_events & kGateEvFault) != 0;
-  const bool gate_silent = stale(in.gate_last_heard_us, now, cfg.gate_timeout_us);
-  const bool own_fix_lost = !in.rtk_fixed || stale(in.own_fix_last_us, now, cfg.own_fix_timeout_us);
+  const bool gate_silent = stale(in.gate_last_heard_us, now, cfg.failsafe.gate_timeout_us);
+  const bool own_fix_lost =
+      !in.rtk_fixed || stale(in.own_fix_last_us, now, cfg.failsafe.own_fix_timeout_us);
   const bool leader_lost =
       !in.leader_initialised || stale(in.leader_last_update_us, now, cfg.leader_timeout_us);
 
-  // Aborts that apply to every flying phase, in order of priority.
+  // The failsafe table, judged in the phase this step starts in; with the bar in the closed gate
+  // an approach, miss or go-around counts as captured (nothing may pull against it).
   const MissionPhase ph = s.phase;
-  const bool flying = ph == MissionPhase::kArmGate || ph == MissionPhase::kObserve ||
-                      ph == MissionPhase::kApproach || ph == MissionPhase::kMissed ||
-                      ph == MissionPhase::kGoAround || ph == MissionPhase::kCaptured ||
-                      ph == MissionPhase::kRampDown;
-  if (flying) {
-    const bool attached = ph == MissionPhase::kCaptured || ph == MissionPhase::kRampDown;
-    if (!in.offboard_active) {
-      abort_with(AbortCause::kPilotTakeover);
-    } else if (!attached && own_fix_lost) {
-      abort_with(AbortCause::kOwnFixLost);
-    } else if (!attached && in.geofence_breach) {
-      abort_with(AbortCause::kGeofence);
-    } else if (!attached && gate_fault) {
-      abort_with(AbortCause::kGateFault);
-    } else if (!attached && gate_silent) {
-      abort_with(AbortCause::kGateSilent);
-    } else if (ph == MissionPhase::kObserve || ph == MissionPhase::kApproach) {
-      if (in.leader_diverged) {
-        abort_with(AbortCause::kLeaderDiverged);
-      } else if (leader_lost) {
-        abort_with(AbortCause::kLeaderLost);
-      }
+  {
+    FailsafeSignals sig;
+    sig.now_us = now;
+    sig.phase = ph;
+    sig.offboard_active = in.offboard_active;
+    sig.autopilot_last_us = in.autopilot_last_us;
+    sig.rtk_fixed = in.rtk_fixed;
+    sig.own_fix_last_us = in.own_fix_last_us;
+    sig.own_estimate_diverged = in.own_estimate_diverged;
+    sig.imu_last_us = in.imu_last_us;
+    sig.leader_lost = leader_lost;
+    sig.leader_diverged = in.leader_diverged;
+    sig.leader_gnss_last_us = in.leader_gnss_last_us;
+    sig.camera_last_us = in.camera_last_frame_us;
+    sig.gate_last_us = in.gate_last_heard_us;
+    sig.gate_fault = gate_fault;
+    sig.latch_timed_out = ph == MissionPhase::kCaptured && !s.latch_confirmed &&
+                          now - s.phase_since_us > cfg.latch_timeout_us;
+    sig.load_slipping = ph == MissionPhase::kRampDown && in.load_slipping;
+    sig.geofence_breach = in.geofence_breach;
+    sig.battery = in.battery;
+    MissionPhase judged = ph;
+    if (s.gate_closed && (ph == MissionPhase::kApproach || ph == MissionPhase::kMissed ||
+                          ph == MissionPhase::kGoAround)) {
+      judged = MissionPhase::kCaptured;
+    }
+    const FailsafeDecision d = failsafe_decide(failsafe_triggers(sig, cfg.failsafe), judged);
+    s.refused_by = FailsafeTrigger::kCount;
+    switch (d.action) {
+      case FailsafeAction::kContinue:
+        break;
+      case FailsafeAction::kRefuseStart:
+        s.refused_by = d.trigger;
+        break;
+      case FailsafeAction::kGoAround:
+        if (ph == MissionPhase::kApproach) {
+          s.failsafe_trigger = d.trigger;
+          go(MissionPhase::kMissed);
+        }
+        break;
+      case FailsafeAction::kHoldOwnEstimate:
+      case FailsafeAction::kAttachedHover:
+      case FailsafeAction::kHandOver:
+      case FailsafeAction::kLand:
+        if (ph == MissionPhase::kDocked) break;
+        if (ph != MissionPhase::kAbort) {
+          s.cause = abort_cause_of(d.trigger);
+          s.attached_scale0 =
+              ph == MissionPhase::kRampDown ? ramp_scale(now - s.phase_since_us, cfg) : 1.0;
+          go(MissionPhase::kAbort);
+        }
+        if (d.action > s.failsafe) {  // escalate, never de-escalate
+          s.failsafe = d.action;
+          s.failsafe_trigger = d.trigger;
+        }
+        if (d.action == FailsafeAction::kHandOver || d.action == FailsafeAction::kLand) {
+          s.needs_operator_start = true;
+        }
+        break;
+      case FailsafeAction::kCount:
+        break;
     }
   }
 
@@ -223,9 +303,9 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       const bool tag_seen = !stale(in.tag_last_seen_us, now, cfg.tag_recent_us) ||
                             (!leader_lost && in.leader_last_update_us != INT64_MIN &&
                              !stale(in.tag_last_seen_us, now, cfg.tag_seen_max_age_us));
-      const bool ready = in.rtk_fixed && !own_fix_lost && tag_seen && in.gate_self_test_ok &&
-                         in.gate_config_hash_ok && in.offboard_active && in.armed && !gate_silent &&
-                         !gate_fault &&
+      const bool ready = s.refused_by == FailsafeTrigger::kCount && in.rtk_fixed && !own_fix_lost &&
+                         tag_seen && in.gate_self_test_ok && in.gate_config_hash_ok &&
+                         in.offboard_active && in.armed && !gate_silent && !gate_fault &&
                          (in.gate_state == GateState::kOpen || in.gate_state == GateState::kArmed);
       if (ready) {
         go(MissionPhase::kArmGate);
@@ -276,16 +356,12 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       }
       break;
     case MissionPhase::kCaptured:
-      if (s.latch_confirmed) {
-        go(MissionPhase::kRampDown);
-      } else if (in_phase > cfg.latch_timeout_us) {
-        abort_with(AbortCause::kLatchTimeout);
-      }
+      // Latch timeout: the failsafe table (attached hover).
+      if (s.latch_confirmed) go(MissionPhase::kRampDown);
       break;
     case MissionPhase::kRampDown:
-      if (in.load_slipping) {
-        abort_with(AbortCause::kLoadNotOnBar);
-      } else if (in_phase >= cfg.ramp_us && in.load_on_bar) {
+      // A slip: the failsafe table (attached hover).
+      if (in_phase >= cfg.ramp_us && in.load_on_bar && !in.load_slipping) {
         go(MissionPhase::kDocked);
       }
       break;
@@ -351,15 +427,10 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       o.control = in.plan_valid ? ControlMode::kTrack : ControlMode::kHold;
       o.run_leader_estimation = true;
       break;
-    case MissionPhase::kRampDown: {
+    case MissionPhase::kRampDown:
       o.control = ControlMode::kRampDown;
-      const double frac =
-          cfg.ramp_us > 0
-              ? std::min(1.0, static_cast<double>(t_in) / static_cast<double>(cfg.ramp_us))
-              : 1.0;
-      o.thrust_scale = 1.0 - (1.0 - cfg.ramp_end_scale) * frac;
+      o.thrust_scale = ramp_scale(t_in, cfg);
       break;
-    }
     case MissionPhase::kDocked:
       o.control = ControlMode::kDisarm;
       o.thrust_scale = cfg.ramp_end_scale;
@@ -372,7 +443,38 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       o.control = in.escape_plan_ok ? ControlMode::kEscape : ControlMode::kHold;
       break;
     case MissionPhase::kAbort:
-      o.control = in.offboard_active ? ControlMode::kHold : ControlMode::kIdle;
+      switch (s.failsafe) {
+        case FailsafeAction::kHandOver:
+        case FailsafeAction::kLand: {
+          // Stop streaming for good; while offboard is still active ask for the autopilot's
+          // own mode (after a takeover or a link loss there is nothing to ask: the pilot or the
+          // autopilot's offboard-loss action has the vehicle).
+          o.control = ControlMode::kIdle;
+          const bool link_up = in.autopilot_last_us == INT64_MIN ||
+                               now - in.autopilot_last_us <= cfg.failsafe.autopilot_timeout_us;
+          if (in.offboard_active && link_up) {
+            o.autopilot = s.failsafe == FailsafeAction::kLand ? AutopilotRequest::kLand
+                                                              : AutopilotRequest::kHold;
+          }
+          break;
+        }
+        case FailsafeAction::kAttachedHover: {
+          // Back up from the ramp's thrust to the hover share over ramp_us, level: the follower
+          // carries itself and goes where the bar takes it.
+          o.control = ControlMode::kAttachedHover;
+          const double frac =
+              cfg.ramp_us > 0
+                  ? std::clamp(static_cast<double>(t_in) / static_cast<double>(cfg.ramp_us), 0.0,
+                               1.0)
+                  : 1.0;
+          o.thrust_scale =
+              s.attached_scale0 + (cfg.attached_hover_scale - s.attached_scale0) * frac;
+          break;
+        }
+        default:
+          o.control = in.offboard_active ? ControlMode::kHold : ControlMode::kIdle;
+          break;
+      }
       // An armed gate with no docking to do is disarmed (never closes on something else);
       // a closed gate is never released here.
       if (in.gate_state == GateState::kArmed && !s.gate_closed) gate_cmd(GateCommand::kDisarmGate);

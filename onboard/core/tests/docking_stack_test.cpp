@@ -257,6 +257,51 @@ TEST(DockingStack, LostLeaderAbortsToHold) {
   FAIL() << "no abort on a lost leader";
 }
 
+// IMU / attitude stream freshness: the IMU stops while observing -> the stack hands over to the
+// autopilot's hold within imu_timeout_us (no setpoint from then on, hold mode requested), and
+// nothing re-engages when the stream returns: the operator must start again.
+TEST(DockingStack, StaleImuHandsOverAndNeverReengages) {
+  World w;
+  w.cfg.mission.observe_min_us = 10'000'000;  // still observing when the IMU stops
+  auto st = DockingStack::create(w.cfg);
+  ASSERT_TRUE(st);
+  w.run(*st, 4'000'000);
+  ASSERT_EQ(st->mission().phase, MissionPhase::kObserve);
+  auto tick = [&](bool imu) {
+    w.t += 10'000;
+    if (imu) st->on_imu(w.plant.imu(w.t, w.rng));
+    if (w.t % 100'000 == 0) st->on_follower_gnss(w.plant.fix(w.t, w.rng), w.t);
+    GateInput g;
+    g.t_us = w.t;
+    g.state = GateState::kArmed;
+    g.self_test_ok = g.config_hash_ok = true;
+    st->on_gate(g);
+    st->on_vehicle(VehicleStatus{w.t, true, true, BatteryState::kOk});
+    return st->step(w.t);
+  };
+  const airdock::micros_t stopped = w.t;
+  StackOutput out;
+  for (int k = 0; k < 100; ++k) {
+    out = tick(false);
+    if (out.phase == MissionPhase::kAbort) break;
+    EXPECT_TRUE(out.send_setpoint);  // within the detection time: still in control
+  }
+  ASSERT_EQ(out.phase, MissionPhase::kAbort);
+  EXPECT_EQ(out.diag.cause, AbortCause::kImuStale);
+  EXPECT_GT(w.t - stopped, w.cfg.mission.failsafe.imu_timeout_us - 20'000);
+  EXPECT_LE(w.t - stopped, w.cfg.mission.failsafe.imu_timeout_us + 20'000);
+  EXPECT_EQ(out.diag.failsafe, FailsafeAction::kHandOver);
+  EXPECT_FALSE(out.send_setpoint);
+  EXPECT_EQ(out.autopilot_request, AutopilotRequest::kHold);
+  EXPECT_TRUE(out.needs_operator_start);
+  // The stream comes back, offboard still active: nothing is streamed again.
+  for (int k = 0; k < 200; ++k) {
+    out = tick(true);
+    ASSERT_FALSE(out.send_setpoint) << k;
+    ASSERT_TRUE(out.needs_operator_start);
+  }
+}
+
 // The gate's terminal-rise flag: on only while an approach is tracked, from the nominal start
 // of the straight rise (tf - terminal_rise_s), off terminal_flag_lead_us before the mission
 // declares the miss (core::miss_deadline: without a contact the rise's end = tf + post-rise, +

@@ -296,25 +296,42 @@ struct AbortCase {
   const char* name;
   void (*mutate)(MissionInputs&);
   AbortCause cause;
+  FailsafeAction action;  // the failsafe table's action in kApproach
 };
 
-TEST(Mission, EveryAbortCauseDuringTheApproach) {
+// Every fault during the approach, with the failsafe table's action (failsafe.hpp): the own
+// estimate's faults and a takeover hand over (no setpoints, needs operator start), the leader's
+// divergence holds, the others go around (drop clear of the bar first; the next phase judges
+// the fault again).
+TEST(Mission, EveryFaultDuringTheApproach) {
+  using A = FailsafeAction;
   const AbortCase cases[] = {
       {"leader lost", [](MissionInputs& in) { in.leader_last_update_us -= 2'000'000; },
-       AbortCause::kLeaderLost},
+       AbortCause::kLeaderLost, A::kGoAround},
       {"leader diverged", [](MissionInputs& in) { in.leader_diverged = true; },
-       AbortCause::kLeaderDiverged},
+       AbortCause::kLeaderDiverged, A::kHoldOwnEstimate},
       {"gate fault", [](MissionInputs& in) { in.gate_events = kGateEvFault; },
-       AbortCause::kGateFault},
+       AbortCause::kGateFault, A::kGoAround},
       {"gate fault state", [](MissionInputs& in) { in.gate_state = GateState::kFault; },
-       AbortCause::kGateFault},
+       AbortCause::kGateFault, A::kGoAround},
       {"gate silent", [](MissionInputs& in) { in.gate_last_heard_us -= 1'000'000; },
-       AbortCause::kGateSilent},
-      {"own fix lost", [](MissionInputs& in) { in.rtk_fixed = false; }, AbortCause::kOwnFixLost},
+       AbortCause::kGateSilent, A::kGoAround},
+      {"own fix float", [](MissionInputs& in) { in.rtk_fixed = false; }, AbortCause::kOwnFixFloat,
+       A::kGoAround},
       {"own fix stale", [](MissionInputs& in) { in.own_fix_last_us -= 2'000'000; },
-       AbortCause::kOwnFixLost},
-      {"geofence", [](MissionInputs& in) { in.geofence_breach = true; }, AbortCause::kGeofence},
-      {"pilot", [](MissionInputs& in) { in.offboard_active = false; }, AbortCause::kPilotTakeover},
+       AbortCause::kOwnFixLost, A::kHandOver},
+      {"imu stale", [](MissionInputs& in) { in.imu_last_us = in.now_us - 300'000; },
+       AbortCause::kImuStale, A::kHandOver},
+      {"own estimate diverged", [](MissionInputs& in) { in.own_estimate_diverged = true; },
+       AbortCause::kOwnEstimateDiverged, A::kHandOver},
+      {"geofence", [](MissionInputs& in) { in.geofence_breach = true; }, AbortCause::kGeofence,
+       A::kGoAround},
+      {"pilot", [](MissionInputs& in) { in.offboard_active = false; }, AbortCause::kPilotTakeover,
+       A::kHandOver},
+      {"link lost", [](MissionInputs& in) { in.autopilot_last_us = in.now_us - 4'000'000; },
+       AbortCause::kAutopilotLinkLost, A::kHandOver},
+      {"battery critical", [](MissionInputs& in) { in.battery = BatteryState::kCritical; },
+       AbortCause::kBatteryCritical, A::kGoAround},
   };
   for (const AbortCase& c : cases) {
     Sim sim;
@@ -322,14 +339,34 @@ TEST(Mission, EveryAbortCauseDuringTheApproach) {
     sim.t += 100'000;
     MissionInputs in = approach_inputs(sim.t, sim.t + 5'000'000);
     c.mutate(in);
-    EXPECT_EQ(sim.step(in), MissionPhase::kAbort) << c.name;
-    EXPECT_EQ(sim.s.cause, c.cause) << c.name;
+    const MissionPhase ph = sim.step(in);
     EXPECT_NE(sim.last.control, ControlMode::kTrack) << c.name;
-    EXPECT_EQ(sim.last.control, in.offboard_active ? ControlMode::kHold : ControlMode::kIdle)
-        << c.name;
-    // Abort is terminal.
+    if (c.action == A::kGoAround) {
+      EXPECT_EQ(ph, MissionPhase::kMissed) << c.name;
+      EXPECT_TRUE(sim.last.plan_escape) << c.name;
+      EXPECT_EQ(abort_cause_of(sim.s.failsafe_trigger), c.cause) << c.name;
+      continue;
+    }
+    EXPECT_EQ(ph, MissionPhase::kAbort) << c.name;
+    EXPECT_EQ(sim.s.cause, c.cause) << c.name;
+    EXPECT_EQ(sim.s.failsafe, c.action) << c.name;
+    if (c.action == A::kHandOver) {
+      EXPECT_EQ(sim.last.control, ControlMode::kIdle) << c.name;
+      EXPECT_TRUE(sim.s.needs_operator_start) << c.name;
+      // Hold mode is requested only while offboard is ours and the link is up.
+      const bool can_ask = in.offboard_active && c.cause != AbortCause::kAutopilotLinkLost;
+      EXPECT_EQ(sim.last.autopilot, can_ask ? AutopilotRequest::kHold : AutopilotRequest::kNone)
+          << c.name;
+    } else {
+      EXPECT_EQ(sim.last.control, ControlMode::kHold) << c.name;
+      EXPECT_FALSE(sim.s.needs_operator_start) << c.name;
+    }
+    // Abort is terminal; a hand-over never streams again, even with everything healthy.
     sim.t += 100'000;
     EXPECT_EQ(sim.step(approach_inputs(sim.t, sim.t + 5'000'000)), MissionPhase::kAbort);
+    if (c.action == A::kHandOver) {
+      EXPECT_EQ(sim.last.control, ControlMode::kIdle) << c.name;
+    }
   }
 }
 
@@ -400,6 +437,11 @@ TEST(Mission, PreflightArmAndObserveAborts) {
     EXPECT_EQ(sim.step(in), MissionPhase::kAbort);
     EXPECT_EQ(sim.s.cause, AbortCause::kLatchTimeout);
     EXPECT_EQ(sim.last.gate, GateCommand::kNone);  // never release, never disarm a closed gate
+    // The bar is in the closed gate: no position hold against it, level on own thrust.
+    EXPECT_EQ(sim.s.failsafe, FailsafeAction::kAttachedHover);
+    EXPECT_EQ(sim.last.control, ControlMode::kAttachedHover);
+    EXPECT_DOUBLE_EQ(sim.last.thrust_scale, sim.cfg.attached_hover_scale);
+    EXPECT_FALSE(sim.s.needs_operator_start);
   }
   {  // the load slips during the ramp
     Sim sim;
@@ -411,9 +453,29 @@ TEST(Mission, PreflightArmAndObserveAborts) {
     sim.step(in);
     EXPECT_EQ(sim.s.phase, MissionPhase::kRampDown);
     in.gate_events = 0;
+    const airdock::micros_t t_ramp = in.now_us;
+    // Half way down the ramp the follower sinks: thrust back up from where the ramp was.
+    in.now_us = in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us =
+        t_ramp + sim.cfg.ramp_us / 2;
+    sim.step(in);
+    EXPECT_EQ(sim.s.phase, MissionPhase::kRampDown);
+    const double ramp_scale = sim.last.thrust_scale;
+    EXPECT_LT(ramp_scale, 1.0);
     in.load_slipping = true;
     EXPECT_EQ(sim.step(in), MissionPhase::kAbort);
     EXPECT_EQ(sim.s.cause, AbortCause::kLoadNotOnBar);
+    EXPECT_EQ(sim.last.control, ControlMode::kAttachedHover);
+    EXPECT_NEAR(sim.last.thrust_scale, ramp_scale, 1e-9);  // no step in thrust
+    in.now_us += sim.cfg.ramp_us / 2;
+    in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us = in.now_us;
+    sim.step(in);
+    EXPECT_GT(sim.last.thrust_scale, ramp_scale);
+    EXPECT_LT(sim.last.thrust_scale, sim.cfg.attached_hover_scale);
+    in.now_us += sim.cfg.ramp_us;
+    in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us = in.now_us;
+    sim.step(in);
+    EXPECT_DOUBLE_EQ(sim.last.thrust_scale, sim.cfg.attached_hover_scale);
+    EXPECT_EQ(sim.last.control, ControlMode::kAttachedHover);
   }
 }
 
@@ -459,7 +521,19 @@ TEST(Mission, InvariantsOverRandomInputSequences) {
       }
       if (r.state.phase == MissionPhase::kAbort) {
         ASSERT_NE(r.state.cause, AbortCause::kNone);
-        ASSERT_TRUE(r.out.control == ControlMode::kHold || r.out.control == ControlMode::kIdle);
+        ASSERT_TRUE(r.out.control == ControlMode::kHold || r.out.control == ControlMode::kIdle ||
+                    (r.out.control == ControlMode::kAttachedHover && r.state.gate_closed));
+      }
+      // A hand-over is latched: nothing streams after it, whatever comes back.
+      if (sim.s.needs_operator_start) {
+        ASSERT_TRUE(r.state.needs_operator_start);
+        ASSERT_EQ(r.out.control, ControlMode::kIdle);
+      }
+      // Attached, no abort holds position (it would pull against the bar).
+      if (r.state.phase == MissionPhase::kAbort && (r.state.cause == AbortCause::kLatchTimeout ||
+                                                    r.state.cause == AbortCause::kLoadNotOnBar)) {
+        ASSERT_TRUE(r.out.control == ControlMode::kAttachedHover ||
+                    r.out.control == ControlMode::kIdle);
       }
       if (!in.offboard_active && r.state.phase != MissionPhase::kDocked) {
         ASSERT_TRUE(r.out.control == ControlMode::kIdle || r.out.control == ControlMode::kHold);

@@ -111,15 +111,20 @@ struct GateInput {
 };
 
 struct VehicleStatus {
-  airdock::micros_t t_us = 0;
+  airdock::micros_t t_us = 0;  // receive time: the autopilot link's freshness (failsafe)
   bool offboard_active = false;
   bool armed = false;
+  BatteryState battery = BatteryState::kUnknown;  // the autopilot's battery warning, if known
 };
 
 struct StackDiagnostics {
   MissionPhase phase = MissionPhase::kPreflight;
   AbortCause cause = AbortCause::kNone;
   int attempt = 0;
+  // Failsafe: the action the mission ended with and its trigger; the trigger refusing the start.
+  FailsafeAction failsafe = FailsafeAction::kContinue;
+  FailsafeTrigger failsafe_trigger = FailsafeTrigger::kCount;
+  FailsafeTrigger refused_by = FailsafeTrigger::kCount;
   // Leader.
   bool leader_ok = false;
   bool have_prediction = false;
@@ -152,6 +157,12 @@ struct StackOutput {
   ControlMode control = ControlMode::kIdle;
   GateCommand gate_command = GateCommand::kNone;
   bool request_disarm = false;  // kDocked: forced disarm (PX4 needs the force code)
+  // Failsafe hand-over: while not kNone, switch the autopilot to its own hold (PX4 AUTO.LOITER,
+  // ArduPilot LOITER) or land; send_setpoint is false from the hand-over on.
+  AutopilotRequest autopilot_request = AutopilotRequest::kNone;
+  // Latched by a hand-over: nothing is streamed again (no re-engagement by itself when offboard
+  // or the link returns); the operator starts a new mission (a new DockingStack).
+  bool needs_operator_start = false;
   MissionPhase phase = MissionPhase::kPreflight;
   // The follower is in its straight constant-velocity terminal rise (see
   // DockingStackConfig::terminal_flag_lead_us): goes into the gate heartbeat's flags.
@@ -179,6 +190,9 @@ class DockingStack {
                                 airdock::micros_t now_us);
   void on_gate(const GateInput& g);
   void on_vehicle(const VehicleStatus& v);
+  // Any camera frame (detection or not), receive time: the camera's freshness (failsafe
+  // kCameraLost, monitored from the first frame on). A tag out of view is not a lost camera.
+  void on_camera_frame(airdock::micros_t now_us);
 
   StackOutput step(airdock::micros_t now_us);
 
@@ -216,6 +230,11 @@ class DockingStack {
   airdock::micros_t ekf_ready_us_ = INT64_MAX;  // receive time of the fix that initialised the EKF
   bool rtk_fixed_ = false;
   airdock::micros_t leader_last_us_ = INT64_MIN;
+  airdock::micros_t leader_gnss_last_us_ = INT64_MIN;  // last fused leader GNSS (receive time)
+  airdock::micros_t camera_last_us_ = INT64_MIN;
+  airdock::micros_t imu_last_us_ = INT64_MIN;
+  airdock::micros_t vehicle_last_us_ = INT64_MIN;
+  std::uint32_t ekf_resets_seen_ = 0;
   // Control state.
   bool have_hold_ = false;
   RefState hold_{};

@@ -20,11 +20,15 @@
 // Preflight's "tag seen": within tag_recent_us, or within tag_seen_max_age_us while the leader
 // estimate is live (a moving leader may leave the camera's view before the hand-over; GNSS
 // tracks it meanwhile and the camera chain was proven on its tag).
-// Aborts (kAbort, terminal, safe hover, or idle if the pilot took over), with a cause: leader
-// estimate lost or diverging, no feasible plan (none found within observe_max_us, or the
-// escape could not be planned), plan expired while it was to be followed, gate fault, gate
-// silence, own fix lost, geofence breach, pilot takeover, ARM rejected or not acknowledged,
-// retries exhausted, preflight timeout, latch not confirmed after closing.
+// Faults are judged by the failsafe table (failsafe.hpp, docs/failsafe.md) every step, in the
+// phase the step starts in (an approach, miss or go-around with the gate closed counts as
+// captured): refuse the start, go around, or abort (kAbort, terminal) holding on the own
+// estimate, in the attached hover, or handing over to the autopilot's hold / land (no setpoints
+// any more, needs_operator_start latched; MissionOutput::autopilot says which mode to request
+// while offboard is still active). The mission's own aborts hold on the own estimate: no
+// feasible plan (none found within observe_max_us, or the escape could not be planned), plan
+// expired while it was to be followed, ARM rejected or not acknowledged, retries exhausted,
+// preflight timeout, the gate closed on nothing before an approach.
 // Invariants (tested): the gate command is never kRelease (a closed gate is never released in
 // flight; release is a ground operation outside this machine), kDisarmGate is only sent while
 // the gate is not closed; kTrack / kEscape are only output while the plan is valid at now;
@@ -33,45 +37,11 @@
 
 #include <cstdint>
 
+#include "airdock/core/failsafe.hpp"
+#include "airdock/core/mission_types.hpp"
 #include "airdock/time.hpp"
 
 namespace airdock::core {
-
-enum class MissionPhase : std::uint8_t {
-  kPreflight = 0,
-  kArmGate,
-  kObserve,
-  kApproach,
-  kCaptured,
-  kRampDown,
-  kDocked,
-  kMissed,
-  kGoAround,
-  kAbort,
-  kCount
-};
-const char* to_string(MissionPhase p);
-
-enum class AbortCause : std::uint8_t {
-  kNone = 0,
-  kLeaderLost,
-  kLeaderDiverged,
-  kNoFeasiblePlan,
-  kPlanExpired,
-  kGateFault,
-  kGateSilent,
-  kOwnFixLost,
-  kGeofence,
-  kPilotTakeover,
-  kArmRejected,
-  kArmTimeout,
-  kRetriesExhausted,
-  kPreflightTimeout,
-  kLatchTimeout,
-  kLoadNotOnBar,
-  kCount
-};
-const char* to_string(AbortCause c);
 
 // The gate as the onboard side sees it (the gate link adapts CAN status frames to this).
 enum class GateState : std::uint8_t {
@@ -107,9 +77,18 @@ enum class ControlMode : std::uint8_t {
   kEscape,    // follow the go-around plan
   kRampDown,  // attitude held, thrust ramped by thrust_scale
   kDisarm,    // request (forced) disarm
+  // Bar in the closed gate, not docked (failsafe kAttachedHover): level attitude at the current
+  // heading, thrust = hover x thrust_scale (back up to attached_hover_scale over ramp_us), no
+  // position loop (nothing pulls against the bar); the gate stays closed.
+  kAttachedHover,
   kCount
 };
 const char* to_string(ControlMode m);
+
+// What the autopilot should be switched to (MissionOutput::autopilot): its own hold (PX4
+// AUTO.LOITER, ArduPilot LOITER) or land, after the stack handed over and stopped streaming.
+enum class AutopilotRequest : std::uint8_t { kNone = 0, kHold, kLand };
+const char* to_string(AutopilotRequest r);
 
 struct MissionConfig {
   int max_attempts = 3;  // approaches (first + retries)
@@ -122,10 +101,12 @@ struct MissionConfig {
   airdock::micros_t observe_max_us = 30'000'000;
   airdock::micros_t capture_grace_us = 500'000;  // after tf, before declaring a miss
   airdock::micros_t latch_timeout_us = 1'500'000;
-  airdock::micros_t ramp_us = 1'000'000;        // thrust ramp duration
-  airdock::micros_t gate_timeout_us = 500'000;  // gate status silence (status at 50 Hz)
+  airdock::micros_t ramp_us = 1'000'000;  // thrust ramp duration
   airdock::micros_t leader_timeout_us = 1'500'000;
-  airdock::micros_t own_fix_timeout_us = 1'000'000;
+  FailsafeConfig failsafe{};  // detection times (gate silence, own fix, IMU, link, ...)
+  // Attached hover: the thrust share of the hover thrust the follower returns to (1: it carries
+  // its whole weight itself; the gate may not be holding the bar, so it must not rely on it).
+  double attached_hover_scale = 1.0;
   airdock::micros_t tag_recent_us = 1'000'000;     // preflight: tag seen this recently
   double ramp_end_scale = 0.2;                     // thrust scale at the end of the ramp
   bool latch_switch_fitted = true;                 // false: CLOSED counts as latch confirmed
@@ -137,14 +118,20 @@ struct MissionInputs {
   // Vehicle.
   bool offboard_active = false;  // false: the pilot took over (or not yet handed over)
   bool armed = false;
+  airdock::micros_t autopilot_last_us = INT64_MIN;  // last message (INT64_MIN: not monitored)
+  BatteryState battery = BatteryState::kUnknown;    // the autopilot's battery warning
   bool rtk_fixed = false;
   airdock::micros_t own_fix_last_us = INT64_MIN;
+  airdock::micros_t imu_last_us = INT64_MIN;  // IMU / attitude stream (INT64_MIN: not monitored)
+  bool own_estimate_diverged = false;         // event: the own EKF re-initialised this step
   bool geofence_breach = false;
   // Camera / leader.
   airdock::micros_t tag_last_seen_us = INT64_MIN;
   bool leader_initialised = false;
   bool leader_diverged = false;
   airdock::micros_t leader_last_update_us = INT64_MIN;
+  airdock::micros_t leader_gnss_last_us = INT64_MIN;   // last fused (INT64_MIN: not monitored)
+  airdock::micros_t camera_last_frame_us = INT64_MIN;  // any frame (INT64_MIN: not monitored)
   // Planner.
   bool horizon_found = false;              // search_horizon succeeded at this step
   bool plan_valid = false;                 // the current plan is valid at now_us
@@ -174,6 +161,16 @@ struct MissionState {
   bool contact = false;          // sticky: a contact event seen (any attempt)
   bool attempt_contact = false;  // a contact event (or the gate closing) in this attempt
   airdock::micros_t last_gate_cmd_us = INT64_MIN;
+  // Failsafe (failsafe.hpp): the action the mission ended with (kAbort: kHoldOwnEstimate,
+  // kAttachedHover, kHandOver or kLand; escalates, never de-escalates) and the trigger that
+  // chose it; in kPreflight the trigger refusing the start (kCount: none).
+  FailsafeAction failsafe = FailsafeAction::kContinue;
+  FailsafeTrigger failsafe_trigger = FailsafeTrigger::kCount;
+  FailsafeTrigger refused_by = FailsafeTrigger::kCount;
+  // Latched by a hand-over (link loss, takeover, own estimate untrustworthy): nothing is
+  // streamed again, whatever the autopilot's mode does next; the operator starts a new mission.
+  bool needs_operator_start = false;
+  double attached_scale0 = 1.0;  // thrust scale when the attached hover began
 };
 
 struct MissionOutput {
@@ -184,7 +181,8 @@ struct MissionOutput {
   bool start_approach = false;         // adopt the found horizon's plan now
   bool replan = false;                 // replan at fixed T_f
   bool plan_escape = false;            // build the go-around plan now
-  double thrust_scale = 1.0;           // kRampDown: multiply the hover thrust by this
+  double thrust_scale = 1.0;  // kRampDown / kAttachedHover: multiply the hover thrust by this
+  AutopilotRequest autopilot = AutopilotRequest::kNone;  // while set: switch the autopilot
   bool phase_changed = false;
 };
 

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+// The mission's phase and abort-cause enumerations (mission.hpp's state machine, failsafe.hpp's
+// table), in a header of their own so that both can use them. to_string in mission.cpp.
+#pragma once
+
+#include <cstdint>
+
+namespace airdock::core {
+
+enum class MissionPhase : std::uint8_t {
+  kPreflight = 0,
+  kArmGate,
+  kObserve,
+  kApproach,
+  kCaptured,
+  kRampDown,
+  kDocked,
+  kMissed,
+  kGoAround,
+  kAbort,
+  kCount
+};
+const char* to_string(MissionPhase p);
+
+enum class AbortCause : std::uint8_t {
+  kNone = 0,
+  kLeaderLost,
+  kLeaderDiverged,
+  kNoFeasiblePlan,
+  kPlanExpired,
+  kGateFault,
+  kGateSilent,
+  kOwnFixLost,
+  kGeofence,
+  kPilotTakeover,
+  kArmRejected,
+  kArmTimeout,
+  kRetriesExhausted,
+  kPreflightTimeout,
+  kLatchTimeout,
+  kLoadNotOnBar,
+  // Failsafe triggers (failsafe.hpp) without a cause of their own above.
+  kAutopilotLinkLost,
+  kOwnFixFloat,
+  kImuStale,
+  kOwnEstimateDiverged,
+  kLeaderGnssLost,
+  kCameraLost,
+  kBatteryLow,
+  kBatteryCritical,
+  kCount
+};
+const char* to_string(AbortCause c);
+
+}  // namespace airdock::core
