@@ -322,6 +322,16 @@ TickResult OnboardCore::tick(micros_t now_us) {
   gate_.step(now_us, stack_);
   r.out = stack_.step(now_us);
   gate_.command(now_us, r.out.gate_command, r.out.phase, r.out.terminal_rise);
+  if (r.out.autopilot_request != core::AutopilotRequest::kNone && !abort_requested_) {
+    // Core failsafe hand-over (docs/failsafe.md) while offboard is ours: switch the autopilot to
+    // its own hold (a land request has no command here yet: hold). After a takeover or a link
+    // loss the core asks for nothing (the pilot / the autopilot's own failsafe has the vehicle)
+    // and needs_operator_start alone stops the stream below.
+    abort_requested_ = true;
+    messages_.push_back({kSeverityWarning, std::string("failsafe: ") +
+                                               core::to_string(r.out.diag.failsafe_trigger) +
+                                               ": autopilot hold, streaming stopped"});
+  }
   if (tag_) tag_->push_pose(now_us, r.out.diag.p_hat_m, q_W_B_);
   gate_.poll(now_us, r.to_gate);
   r.gate_state = gate_.state();
@@ -331,7 +341,7 @@ TickResult OnboardCore::tick(micros_t now_us) {
   const bool engaging = state == ap::Sequencer::State::Streaming ||
                         state == ap::Sequencer::State::Requested ||
                         state == ap::Sequencer::State::Engaged;
-  if (!abort_requested_ && engaging) {
+  if (!abort_requested_ && !r.out.needs_operator_start && engaging) {
     std::array<double, 4> q{1, 0, 0, 0};
     double thrust = cfg_.stack.attitude.hover_thrust;
     if (r.out.send_setpoint) {

@@ -145,6 +145,7 @@ void DockingStack::on_gate(const GateInput& g) {
   gate_.state = g.state;
   gate_.self_test_ok = g.self_test_ok;
   gate_.config_hash_ok = g.config_hash_ok;
+  gate_.hanging_load = g.hanging_load;
   gate_.t_us = g.t_us;
   gate_events_ |= g.events;
   gate_last_us_ = std::max(gate_last_us_, g.t_us);
@@ -291,6 +292,7 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   in.gate_last_heard_us = gate_last_us_;
   in.gate_self_test_ok = gate_.self_test_ok;
   in.gate_config_hash_ok = gate_.config_hash_ok;
+  in.hanging_load = gate_.hanging_load;
   if (mission_.phase == MissionPhase::kRampDown) {
     // The bar carries the weight if the follower does not sink while its thrust goes down.
     const auto bar = lead.predict(now_us);

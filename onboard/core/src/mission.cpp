@@ -251,7 +251,10 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
     sig.gate_fault = gate_fault;
     sig.latch_timed_out = ph == MissionPhase::kCaptured && !s.latch_confirmed &&
                           now - s.phase_since_us > cfg.latch_timeout_us;
-    sig.load_slipping = ph == MissionPhase::kRampDown && in.load_slipping;
+    // A slip: the sink test, or the gauge reporting no hanging load once the ramp is down.
+    sig.load_slipping = ph == MissionPhase::kRampDown &&
+                        (in.load_slipping || (in.hanging_load == HangingLoad::kNo &&
+                                              now - s.phase_since_us >= cfg.ramp_us));
     sig.geofence_breach = in.geofence_breach;
     sig.battery = in.battery;
     MissionPhase judged = ph;
@@ -359,12 +362,18 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       // Latch timeout: the failsafe table (attached hover).
       if (s.latch_confirmed) go(MissionPhase::kRampDown);
       break;
-    case MissionPhase::kRampDown:
+    case MissionPhase::kRampDown: {
       // A slip: the failsafe table (attached hover).
-      if (in_phase >= cfg.ramp_us && in.load_on_bar && !in.load_slipping) {
+      // Docked (disarm) needs the latch (this phase is entered on it), the sink test and the
+      // gauge's hanging load when the gate reports it (or always, require_hanging_load).
+      const bool hanging = in.hanging_load == HangingLoad::kYes ||
+                           (in.hanging_load == HangingLoad::kUnknown && !cfg.require_hanging_load);
+      if (in_phase >= cfg.ramp_us && in.load_on_bar && !in.load_slipping && hanging &&
+          s.latch_confirmed) {
         go(MissionPhase::kDocked);
       }
       break;
+    }
     case MissionPhase::kMissed:
       if (s.gate_closed) {
         go(MissionPhase::kCaptured);

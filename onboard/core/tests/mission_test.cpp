@@ -111,6 +111,70 @@ TEST(Mission, NominalDocking) {
   EXPECT_EQ(sim.s.cause, AbortCause::kNone);
 }
 
+// Disarm needs the latch, the sink test and (when the gate reports it) the gauge's hanging
+// load; a reported "no load" once the ramp is down is a slip: attached hover, never disarm.
+TEST(Mission, DisarmNeedsTheHangingLoadAndTheLatch) {
+  struct Case {
+    HangingLoad load;
+    bool required;
+    MissionPhase end;
+  };
+  const Case cases[] = {
+      {HangingLoad::kYes, true, MissionPhase::kDocked},
+      {HangingLoad::kYes, false, MissionPhase::kDocked},
+      {HangingLoad::kUnknown, false, MissionPhase::kDocked},   // the gate does not report it
+      {HangingLoad::kUnknown, true, MissionPhase::kRampDown},  // never disarms on a guess
+      {HangingLoad::kNo, false, MissionPhase::kAbort},
+      {HangingLoad::kNo, true, MissionPhase::kAbort},
+  };
+  for (const Case& c : cases) {
+    Sim sim;
+    sim.cfg.require_hanging_load = c.required;
+    to_approach(sim);
+    const airdock::micros_t tf = sim.t + 1'000'000;
+    MissionInputs in = approach_inputs(sim.t, tf);
+    in.gate_state = GateState::kClosed;
+    EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);
+    sim.t += 10'000;
+    in = approach_inputs(sim.t, tf);
+    in.gate_state = GateState::kClosed;
+    in.gate_events = kGateEvLatchConfirmed;
+    EXPECT_EQ(sim.step(in), MissionPhase::kRampDown);
+    for (int k = 0; k < 30; ++k) {
+      sim.t += 100'000;
+      in = approach_inputs(sim.t, tf);
+      in.gate_state = GateState::kClosed;
+      in.load_on_bar = true;
+      in.hanging_load = c.load;
+      sim.step(in);
+      ASSERT_NE(sim.last.control, ControlMode::kHold);
+      if (sim.s.phase != MissionPhase::kRampDown) break;
+    }
+    EXPECT_EQ(sim.s.phase, c.end) << static_cast<int>(c.load) << " " << c.required;
+    if (c.end == MissionPhase::kAbort) {
+      EXPECT_EQ(sim.s.cause, AbortCause::kLoadNotOnBar);
+      EXPECT_EQ(sim.last.control, ControlMode::kAttachedHover);
+    }
+    if (c.end != MissionPhase::kDocked) {
+      EXPECT_NE(sim.last.control, ControlMode::kDisarm);
+    }
+  }
+  // Without the latch there is no ramp-down at all (captured -> attached hover on the timeout).
+  Sim sim;
+  to_approach(sim);
+  MissionInputs in = approach_inputs(sim.t, sim.t + 1'000'000);
+  in.gate_state = GateState::kClosed;
+  in.hanging_load = HangingLoad::kYes;
+  in.load_on_bar = true;
+  for (int k = 0; k < 30 && sim.s.phase != MissionPhase::kAbort; ++k) {
+    sim.t += 100'000;
+    in.now_us = in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us = sim.t;
+    sim.step(in);
+    ASSERT_NE(sim.s.phase, MissionPhase::kDocked);
+  }
+  EXPECT_EQ(sim.s.cause, AbortCause::kLatchTimeout);
+}
+
 TEST(Mission, MissGoAroundAndBoundedRetries) {
   Sim sim;
   sim.cfg.max_attempts = 2;

@@ -108,6 +108,8 @@ struct GateInput {
   std::uint8_t events = 0;  // GateEventBits carried by this frame (accumulated)
   bool self_test_ok = false;
   bool config_hash_ok = false;
+  // The gauge's hanging load if the gate reports it (the status does not carry it yet: kUnknown).
+  HangingLoad hanging_load = HangingLoad::kUnknown;
 };
 
 struct VehicleStatus {

@@ -90,6 +90,9 @@ const char* to_string(ControlMode m);
 enum class AutopilotRequest : std::uint8_t { kNone = 0, kHold, kLand };
 const char* to_string(AutopilotRequest r);
 
+// The gauge's verdict on the bar hanging in the gate (MissionInputs::hanging_load).
+enum class HangingLoad : std::uint8_t { kUnknown = 0, kNo, kYes };
+
 struct MissionConfig {
   int max_attempts = 3;  // approaches (first + retries)
   airdock::micros_t preflight_timeout_us = 120'000'000;
@@ -107,9 +110,14 @@ struct MissionConfig {
   // Attached hover: the thrust share of the hover thrust the follower returns to (1: it carries
   // its whole weight itself; the gate may not be holding the bar, so it must not rely on it).
   double attached_hover_scale = 1.0;
-  airdock::micros_t tag_recent_us = 1'000'000;     // preflight: tag seen this recently
-  double ramp_end_scale = 0.2;                     // thrust scale at the end of the ramp
-  bool latch_switch_fitted = true;                 // false: CLOSED counts as latch confirmed
+  airdock::micros_t tag_recent_us = 1'000'000;  // preflight: tag seen this recently
+  double ramp_end_scale = 0.2;                  // thrust scale at the end of the ramp
+  bool latch_switch_fitted = true;              // false: CLOSED counts as latch confirmed
+  // Docked (disarm) needs the gauge's hanging load as well as the latch and the sink test:
+  // with true an unknown hanging load never disarms (false until the gate reports it: then the
+  // latch and the sink test decide, as before). A reported "no load" at the ramp's end is a
+  // slip (failsafe load_not_on_bar: attached hover) whatever this says.
+  bool require_hanging_load = false;
   airdock::micros_t gate_cmd_repeat_us = 500'000;  // ARM / DISARM repeated until acknowledged
 };
 
@@ -148,6 +156,9 @@ struct MissionInputs {
   // Docking: the bar carries the follower's weight (no descent while thrust ramps down).
   bool load_on_bar = false;
   bool load_slipping = false;
+  // The gate gauge's hanging load (the bar pulls the gate down with the follower's weight), as
+  // the gate reports it; kUnknown while the gate does not report it.
+  HangingLoad hanging_load = HangingLoad::kUnknown;
 };
 
 struct MissionState {
