@@ -11,6 +11,28 @@ Vec3 tag_sigma_from_cov(const Eigen::Matrix3d& cov_W_m2) {
   return cov_W_m2.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseMax(0.005);
 }
 
+void ReferenceShift::absorb(const Vec3& dp_m, const Vec3& dv_mps, double threshold_m,
+                            double threshold_mps) {
+  if (dp_m.allFinite() && dp_m.norm() > threshold_m) offset_ += dp_m;
+  if (dv_mps.allFinite() && dv_mps.norm() > threshold_mps) v_ += dv_mps;
+}
+
+void ReferenceShift::step(double dt_s, double rate_mps, double acc_mps2) {
+  if (!(dt_s > 0.0)) return;
+  if (!(rate_mps > 0.0) || !(acc_mps2 > 0.0)) {  // off: no shift at all
+    reset();
+    return;
+  }
+  const double n = offset_.norm();
+  const Vec3 v_des = n > 0.0 ? Vec3(-std::min(n * acc_mps2 / rate_mps, rate_mps) / n * offset_)
+                             : Vec3(Vec3::Zero());
+  const Vec3 dv = v_des - v_;
+  const double dv_max = acc_mps2 * dt_s;
+  v_ += dv.norm() > dv_max ? Vec3(dv * (dv_max / dv.norm())) : dv;
+  offset_ += v_ * dt_s;
+  if (offset_.norm() < 1e-4 && v_.norm() < dv_max) reset();  // arrived
+}
+
 const char* to_string(StackError e) {
   switch (e) {
     case StackError::kLqrDesign:
@@ -321,7 +343,11 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
          prev_phase_ == MissionPhase::kCaptured || prev_phase_ == MissionPhase::kMissed)) {
       return planner_.current().sample(now_us);
     }
-    if (have_hold_) return hold_plan_.sample(now_us);
+    if (have_hold_) {
+      RefState h = hold_plan_.sample(now_us);
+      h.p_m += shift_.offset();  // the reference actually followed (re-acquisition shift)
+      return h;
+    }
     return hold_ref();
   };
 
@@ -368,16 +394,34 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
       (mode == ControlMode::kEscape && !(plan_ok && plan.escape))) {
     mode = ControlMode::kHold;  // never follow an expired plan
   }
+  // How far the own estimate moved this step beyond its own velocity (a re-acquisition jump).
+  Vec3 est_jump = Vec3::Zero(), est_jump_v = Vec3::Zero();
+  const double step_dt =
+      last_step_us_ == INT64_MIN ? 0.0 : std::max(0.0, airdock::to_seconds(now_us - last_step_us_));
+  if (ekf_.initialised() && have_last_est_) {
+    est_jump = ekf_.p_m() - (last_p_hat_ + last_v_hat_ * step_dt);
+    // The velocity's change beyond what the commanded acceleration explains (the LQR's last
+    // output: what the vehicle was asked to do).
+    est_jump_v = ekf_.v_mps() - (last_v_hat_ + diag_.lqr.u_mps2 * step_dt);
+  }
   if (!ekf_.initialised()) {
     have_hold_ = false;  // no estimate yet: nothing to hold, nothing is sent
+    shift_.reset();
   } else if (mode == ControlMode::kHold) {
     if (!have_hold_) {
       hold_plan_ = planner_.hold_plan(now_us, current_ref());
       have_hold_ = true;
+      shift_.reset();  // the new hold starts from the reference actually followed
+    } else {
+      shift_.absorb(est_jump, est_jump_v, cfg_.reacquire_jump_m, cfg_.reacquire_jump_mps);
+      shift_.step(step_dt, cfg_.reacquire_rate_mps, cfg_.reacquire_acc_mps2);
     }
     ref = hold_plan_.sample(now_us);
+    ref.p_m += shift_.offset();
+    ref.v_mps += shift_.velocity();
   } else {
     have_hold_ = false;
+    shift_.reset();
     if (mode == ControlMode::kTrack || mode == ControlMode::kEscape) {
       ref = plan.sample(now_us);
       if (cfg_.ff_lead_us > 0) {
@@ -388,14 +432,32 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   }
 
   const double th = hover_.hover_thrust();
+  if (mode != ControlMode::kAttachedHover) have_attached_z_ = false;
   AttitudeSetpoint sp;
   if (mode == ControlMode::kHold || mode == ControlMode::kTrack || mode == ControlMode::kEscape) {
     diag_.lqr = lqr_.compute(ekf_.p_m(), ekf_.v_mps(), ref, ekf_.disturbance_mps2());
     sp = g_kin(diag_.lqr.u_mps2, ref.yaw_rad, th, cfg_.attitude);
-  } else if (mode == ControlMode::kRampDown || mode == ControlMode::kDisarm ||
-             mode == ControlMode::kAttachedHover) {
-    // Level attitude at the current heading, thrust ramped from hover towards the minimum (or,
-    // attached hover, back up to the hover share): no position loop against the bar.
+  } else if (mode == ControlMode::kAttachedHover) {
+    // No horizontal position loop (nothing pulls sideways against the bar): horizontally only
+    // the velocity is matched to the bar's predicted velocity (attached, that is already true
+    // and asks for nothing; a gate closed beside the bar does not leave the follower drifting
+    // free); thrust feed-forward = the hover share (mission thrust_scale) plus a vertical loop on
+    // the height the attached hover began at (if the bar is not carrying the follower after all
+    // it must not sink open-loop to the ground).
+    if (!have_attached_z_) {
+      attached_z_m_ = ekf_.p_m().z();
+      have_attached_z_ = true;
+    }
+    const auto bar_now = lead.predict(now_us);
+    RefState r = hold_ref();
+    r.p_m.z() = attached_z_m_;
+    r.v_mps = bar_now ? Vec3(bar_now->v_mps.x(), bar_now->v_mps.y(), 0.0) : Vec3(Vec3::Zero());
+    diag_.lqr = lqr_.compute(ekf_.p_m(), ekf_.v_mps(), r, Vec3::Zero());
+    ref = r;
+    sp = g_kin(diag_.lqr.u_mps2, ekf_.yaw_rad(), std::clamp(th * mo.thrust_scale, 0.05, 0.95),
+               cfg_.attitude);
+  } else if (mode == ControlMode::kRampDown || mode == ControlMode::kDisarm) {
+    // Level attitude at the current heading, thrust ramped from hover towards the minimum.
     sp = g_kin(Vec3::Zero(), ekf_.yaw_rad(), th, cfg_.attitude);
     sp.thrust_norm =
         std::clamp(th * mo.thrust_scale, cfg_.attitude.thrust_min, cfg_.attitude.thrust_max);
@@ -454,6 +516,9 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   diag_.hover_thrust = th;
   diag_.gate_point_m = ekf_.p_m() + ekf_.R_W_B() * cfg_.planner.gate.r_gate_B_m;
   out.diag = diag_;
+  have_last_est_ = ekf_.initialised();
+  last_p_hat_ = ekf_.p_m();
+  last_v_hat_ = ekf_.v_mps();
   last_step_us_ = now_us;
   return out;
 }

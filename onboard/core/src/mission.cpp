@@ -173,12 +173,15 @@ airdock::micros_t observe_min(const MissionState& s, const MissionConfig& cfg) {
   return s.attempt > 0 ? std::min(cfg.reobserve_min_us, cfg.observe_min_us) : cfg.observe_min_us;
 }
 
+// Fraction of ramp_us elapsed after t_in (1 with no ramp).
+double ramp_fraction(airdock::micros_t t_in, const MissionConfig& cfg) {
+  return cfg.ramp_us > 0
+             ? std::clamp(static_cast<double>(t_in) / static_cast<double>(cfg.ramp_us), 0.0, 1.0)
+             : 1.0;
+}
+
 double ramp_scale(airdock::micros_t t_in, const MissionConfig& cfg) {
-  const double frac =
-      cfg.ramp_us > 0
-          ? std::clamp(static_cast<double>(t_in) / static_cast<double>(cfg.ramp_us), 0.0, 1.0)
-          : 1.0;
-  return 1.0 - (1.0 - cfg.ramp_end_scale) * frac;
+  return 1.0 - (1.0 - cfg.ramp_end_scale) * ramp_fraction(t_in, cfg);
 }
 
 }  // namespace
@@ -471,11 +474,7 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
           // Back up from the ramp's thrust to the hover share over ramp_us, level: the follower
           // carries itself and goes where the bar takes it.
           o.control = ControlMode::kAttachedHover;
-          const double frac =
-              cfg.ramp_us > 0
-                  ? std::clamp(static_cast<double>(t_in) / static_cast<double>(cfg.ramp_us), 0.0,
-                               1.0)
-                  : 1.0;
+          const double frac = ramp_fraction(t_in, cfg);
           o.thrust_scale =
               s.attached_scale0 + (cfg.attached_hover_scale - s.attached_scale0) * frac;
           break;

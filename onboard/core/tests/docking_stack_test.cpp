@@ -47,7 +47,15 @@ struct World {
   bool disarm = false;
   bool limits_ok = true;
   bool shifted = false;
-  bool gate_never_closes = false;  // the gate stays armed (a contact it does not feel)
+  bool gate_never_closes = false;      // the gate stays armed (a contact it does not feel)
+  bool closes_beside_bar = false;      // the gate reports CLOSED + latch but the bar is not in it
+  double min_alt_after_abort_m = 1e9;  // -z of the plant after an abort
+  // An own-fix outage (capture times in (from, to]) with an IMU bias meanwhile (dead reckoning
+  // drifts), and what the hold does after it: |p_hat - ref| and |ref velocity| after `to`.
+  airdock::micros_t outage_from = -1, outage_to = -1;
+  Vec3 outage_imu_bias = Vec3::Zero();
+  double outage_drift_m = 0.0, after_outage_max_err_m = 0.0, after_outage_max_ref_v = 0.0;
+  double after_outage_max_u = 0.0;  // horizontal LQR acceleration command, m/s^2
   struct StepRecord {
     airdock::micros_t t;
     MissionPhase phase;
@@ -88,13 +96,15 @@ struct World {
       }
       t += 5000;
       ImuSample imu = plant.imu(t, rng);
+      const bool outage = t > outage_from && t <= outage_to;
+      if (outage) imu.f_B_mps2 += plant.R().transpose() * outage_imu_bias;
       if (attached) {  // hanging on the bar: the accelerometer feels the bar's motion only
         imu.f_B_mps2 = plant.R().transpose() * (-gravity_ned()) + rng.gauss3(0.05);
       }
       st.on_imu(imu);
       const Vec3 b = bar(t);
       if (t % 100'000 == 0) {
-        queue.push_back({t + 50'000, 0, plant.fix(t, rng), Vec3::Zero(), t});
+        if (!outage) queue.push_back({t + 50'000, 0, plant.fix(t, rng), Vec3::Zero(), t});
         queue.push_back({t + 100'000, 1, GnssFix{},
                          b + Vec3(0, 0, -0.3) + Vec3(0.03, -0.02, 0.01) + rng.gauss3(0.015), t});
       }
@@ -126,7 +136,7 @@ struct World {
           gate = GateState::kClosed;
           g.state = gate;
           g.events = kGateEvContact | kGateEvClosed | kGateEvLatchConfirmed;
-          attached = true;
+          attached = !closes_beside_bar;
           attach_rel = plant.p - (b + swing_defl);
           capture_err = rel;
           t_capture_s = airdock::to_seconds(t);
@@ -152,6 +162,13 @@ struct World {
               out.diag.p_hat_m.x(), out.diag.p_hat_m.y(), out.diag.p_hat_m.z(), plant.p.x(),
               plant.p.y(), plant.p.z());
         }
+        if (t == outage_to) outage_drift_m = (out.diag.p_hat_m - plant.p).norm();
+        if (outage_to >= 0 && t > outage_to) {
+          after_outage_max_err_m =
+              std::max(after_outage_max_err_m, (out.diag.p_hat_m - out.diag.ref.p_m).norm());
+          after_outage_max_ref_v = std::max(after_outage_max_ref_v, out.diag.ref.v_mps.norm());
+          after_outage_max_u = std::max(after_outage_max_u, out.diag.lqr.u_mps2.head<2>().norm());
+        }
         const bool approach_plan = out.diag.have_plan && !out.diag.plan.escape;
         steps.push_back({t, out.phase, out.terminal_rise, approach_plan ? out.diag.plan.tf_us : 0,
                          approach_plan ? out.diag.plan.post_rise_s : 0.0});
@@ -172,6 +189,7 @@ struct World {
           std::printf("abort at %.2f s: %s (phase before %s)\n", airdock::to_seconds(t),
                       to_string(cause), to_string(max_phase_seen));
         }
+        if (aborted) min_alt_after_abort_m = std::min(min_alt_after_abort_m, -plant.p.z());
         disarm = disarm || out.request_disarm;
         if (static_cast<int>(out.phase) > static_cast<int>(max_phase_seen)) {
           max_phase_seen = out.phase;
@@ -300,6 +318,91 @@ TEST(DockingStack, StaleImuHandsOverAndNeverReengages) {
     ASSERT_FALSE(out.send_setpoint) << k;
     ASSERT_TRUE(out.needs_operator_start);
   }
+}
+
+TEST(ReferenceShift, AbsorbsJumpsAboveTheThresholdAndReturnsAtTheRate) {
+  const Vec3 z = Vec3::Zero();
+  ReferenceShift sh;
+  sh.absorb(Vec3(0.005, 0, 0), Vec3(0.02, 0, 0), 0.01, 0.05);  // normal corrections: ignored
+  EXPECT_EQ(sh.offset(), z);
+  EXPECT_EQ(sh.velocity(), z);
+  sh.absorb(Vec3(-0.3, 0.4, 0), Vec3(0.0, 0.3, 0.0), 0.01, 0.05);  // 0.5 m and 0.3 m/s
+  EXPECT_NEAR(sh.offset().norm(), 0.5, 1e-12);
+  EXPECT_NEAR(sh.velocity().norm(), 0.3, 1e-12);
+  Vec3 v_prev = sh.velocity();
+  double max_speed_after_1s = 0.0;
+  int k = 0;
+  for (; k < 1000 && (sh.offset().norm() > 0.0 || sh.velocity().norm() > 0.0); ++k) {
+    sh.step(0.01, 0.25, 1.0);
+    EXPECT_LE((sh.velocity() - v_prev).norm(), 1.0 * 0.01 + 1e-12);  // bounded acceleration
+    v_prev = sh.velocity();
+    if (k >= 100) max_speed_after_1s = std::max(max_speed_after_1s, sh.velocity().norm());
+  }
+  EXPECT_EQ(sh.offset(), z);  // back at the hold point
+  EXPECT_LT(k, 1000);
+  EXPECT_LE(max_speed_after_1s, 0.25 + 1e-9);  // the jump's velocity braked, then at the rate
+  sh.absorb(Vec3(1, 0, 0), z, 0.01, 0.05);
+  sh.step(0.01, 0.0, 1.0);  // rate 0: off
+  EXPECT_EQ(sh.offset(), z);
+  sh.absorb(Vec3(NAN, 0, 0), Vec3(0, NAN, 0), 0.01, 0.05);  // never a NaN into the reference
+  EXPECT_TRUE(sh.offset().allFinite());
+  EXPECT_TRUE(sh.velocity().allFinite());
+}
+
+// Re-acquisition without a jump: the own fix is lost for 0.7 s (under the 1 s own-fix timeout)
+// while the IMU carries a 0.6 m/s^2 bias, so the estimate drifts; when the fix returns, the hold
+// reference follows the corrected estimate and comes back at reacquire_rate_mps. Without the
+// shift the position error the LQR sees steps by the whole drift.
+TEST(DockingStack, OwnFixReturnMovesTheHoldBackAtABoundedRate) {
+  auto run = [](double rate_mps) {
+    World w;
+    w.cfg.mission.observe_min_us = 20'000'000;  // holding while observing
+    w.cfg.reacquire_rate_mps = rate_mps;
+    w.outage_from = 4'000'000;
+    w.outage_to = 4'700'000;
+    w.outage_imu_bias = Vec3(0.6, 0.0, 0.0);
+    auto st = DockingStack::create(w.cfg);
+    EXPECT_TRUE(st);
+    w.run(*st, 8'000'000);
+    EXPECT_EQ(st->mission().phase, MissionPhase::kObserve) << to_string(w.cause);
+    return w;
+  };
+  const World off = run(0.0);
+  const World on = run(0.25);
+  std::printf(
+      "drift %.3f m; after: |p_hat - ref| off %.3f on %.3f m, |u| off %.2f on %.2f m/s^2, ref "
+      "speed on %.3f m/s\n",
+      on.outage_drift_m, off.after_outage_max_err_m, on.after_outage_max_err_m,
+      off.after_outage_max_u, on.after_outage_max_u, on.after_outage_max_ref_v);
+  ASSERT_GT(on.outage_drift_m, 0.1);           // the outage did build an error worth re-acquiring
+  EXPECT_GT(off.after_outage_max_err_m, 0.2);  // without the shift: the jump
+  // With it the jump itself is absorbed (the remaining error is the lag behind a reference that
+  // brakes the dead-reckoned velocity at reacquire_acc_mps2) and the command is under half.
+  EXPECT_LT(on.after_outage_max_err_m, 0.1);
+  EXPECT_LT(on.after_outage_max_u, 0.5 * off.after_outage_max_u);
+  EXPECT_LE(on.after_outage_max_ref_v, 0.6 * 0.7 + 0.05);
+}
+
+// A gate that reports CLOSED and the latch with the bar not in it: the ramp-down sinks, the
+// slip test fires, and the attached hover (level, hover share + a vertical loop) holds the
+// height instead of sinking open-loop; never a disarm.
+TEST(DockingStack, AttachedHoverHoldsHeightWhenTheBarIsNotCarrying) {
+  World w;
+  w.closes_beside_bar = true;
+  auto st = DockingStack::create(w.cfg);
+  ASSERT_TRUE(st);
+  w.run(*st, 25'000'000);
+  ASSERT_TRUE(w.aborted);
+  EXPECT_EQ(w.cause, AbortCause::kLoadNotOnBar);
+  EXPECT_FALSE(w.disarm);
+  const StackOutput out = st->step(w.t);
+  EXPECT_EQ(out.control, ControlMode::kAttachedHover);
+  EXPECT_TRUE(out.send_setpoint);
+  std::printf("lowest altitude after the abort %.2f m (start 4.5 m)\n", w.min_alt_after_abort_m);
+  EXPECT_GT(w.min_alt_after_abort_m, 4.5 - 0.6);  // no open-loop sink
+  // Horizontally it moves with the bar (its predicted velocity), not drifting free.
+  const Vec3 dv = w.plant.v - w.bar_v(w.t);
+  EXPECT_LT(dv.head<2>().norm(), 0.2) << dv.transpose();
 }
 
 // The gate's terminal-rise flag: on only while an approach is tracked, from the nominal start

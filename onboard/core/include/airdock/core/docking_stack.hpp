@@ -89,6 +89,37 @@ struct DockingStackConfig {
   // x 1.6 kg = 2.4 N. Declaring the miss at once drops the vehicle clear.
   double blocked_push_mps2 = 1.5;
   airdock::micros_t blocked_time_us = 100'000;
+  // Re-acquisition without a jump (hold only): when the own estimate moves by more than
+  // reacquire_jump_m (or its velocity by more than reacquire_jump_mps) in one step beyond its own
+  // velocity (the fix returning after an outage: dead reckoning left both wrong), the hold
+  // reference takes the jump (no step in the error the LQR sees: k_p 13.7 /s^2 x 0.2 m =
+  // 2.7 m/s^2, k_v 6.8 /s x 0.4 m/s = 2.7 m/s^2, the 1-2 m/s lurch of finding 11) and then
+  // returns to the hold point at no more than reacquire_rate_mps, changing its velocity by no
+  // more than reacquire_acc_mps2. 0 rate: off.
+  // Thresholds above the RTK fixes' ordinary corrections (1-2 cm, a few cm/s: the bench's
+  // campaigns do not change with these), below an outage's dead-reckoning error.
+  double reacquire_jump_m = 0.05;
+  double reacquire_jump_mps = 0.15;
+  double reacquire_rate_mps = 0.25;
+  double reacquire_acc_mps2 = 1.0;
+};
+
+// The hold reference's shift during a re-acquisition (DockingStackConfig::reacquire_*), pure:
+// absorb() takes a jump of the estimate (position and velocity, each above its threshold) into
+// the offset; step() brings the offset back to zero: its velocity heads for -min(k |o|, rate)
+// along the offset (k = acc / rate, so the approach is smooth) changing by no more than acc x dt.
+// offset() is added to the reference's position, velocity() to its velocity.
+class ReferenceShift {
+ public:
+  void reset() { offset_ = Vec3::Zero(), v_ = Vec3::Zero(); }
+  void absorb(const Vec3& dp_m, const Vec3& dv_mps, double threshold_m, double threshold_mps);
+  void step(double dt_s, double rate_mps, double acc_mps2);
+  const Vec3& offset() const { return offset_; }
+  const Vec3& velocity() const { return v_; }
+
+ private:
+  Vec3 offset_ = Vec3::Zero();
+  Vec3 v_ = Vec3::Zero();
 };
 
 // Per-axis sigma (m, world axes) to pass to DockingStack::on_leader_tag for a detected tag, from
@@ -253,6 +284,12 @@ class DockingStack {
   airdock::micros_t blocked_since_us_ = INT64_MIN;  // rise-blocked condition holding since
   bool have_rise_d0_ = false;
   double rise_d0_mps2_ = 0.0;  // vertical disturbance estimate at the start of the rise
+  ReferenceShift shift_;       // re-acquisition of the hold (reacquire_*)
+  bool have_attached_z_ = false;
+  double attached_z_m_ = 0.0;  // kAttachedHover: the height it began at (the vertical loop)
+  bool have_last_est_ = false;
+  Vec3 last_p_hat_ = Vec3::Zero();
+  Vec3 last_v_hat_ = Vec3::Zero();
   std::uint32_t leader_reinits_seen_ = 0;
   bool leader_diverged_event_ = false;
   bool controlling_ = false;  // the last step sent a setpoint
