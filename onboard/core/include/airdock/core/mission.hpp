@@ -77,9 +77,10 @@ enum class ControlMode : std::uint8_t {
   kEscape,    // follow the go-around plan
   kRampDown,  // attitude held, thrust ramped by thrust_scale
   kDisarm,    // request (forced) disarm
-  // Bar in the closed gate, not docked (failsafe kAttachedHover): level attitude at the current
-  // heading, thrust = hover x thrust_scale (back up to attached_hover_scale over ramp_us), no
-  // position loop (nothing pulls against the bar); the gate stays closed.
+  // Bar in the closed gate, not docked (failsafe kAttachedHover): no horizontal position loop
+  // (nothing pulls against the bar; the stack matches the bar's velocity), thrust = hover x
+  // thrust_scale (back up to attached_hover_scale over ramp_us) + a vertical loop on the height
+  // it began at; the gate stays closed.
   kAttachedHover,
   kCount
 };
