@@ -11,6 +11,28 @@ Vec3 tag_sigma_from_cov(const Eigen::Matrix3d& cov_W_m2) {
   return cov_W_m2.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseMax(0.005);
 }
 
+void ReferenceShift::absorb(const Vec3& dp_m, const Vec3& dv_mps, double threshold_m,
+                            double threshold_mps) {
+  if (dp_m.allFinite() && dp_m.norm() > threshold_m) offset_ += dp_m;
+  if (dv_mps.allFinite() && dv_mps.norm() > threshold_mps) v_ += dv_mps;
+}
+
+void ReferenceShift::step(double dt_s, double rate_mps, double acc_mps2) {
+  if (!(dt_s > 0.0)) return;
+  if (!(rate_mps > 0.0) || !(acc_mps2 > 0.0)) {  // off: no shift at all
+    reset();
+    return;
+  }
+  const double n = offset_.norm();
+  const Vec3 v_des = n > 0.0 ? Vec3(-std::min(n * acc_mps2 / rate_mps, rate_mps) / n * offset_)
+                             : Vec3(Vec3::Zero());
+  const Vec3 dv = v_des - v_;
+  const double dv_max = acc_mps2 * dt_s;
+  v_ += dv.norm() > dv_max ? Vec3(dv * (dv_max / dv.norm())) : dv;
+  offset_ += v_ * dt_s;
+  if (offset_.norm() < 1e-4 && v_.norm() < dv_max) reset();  // arrived
+}
+
 const char* to_string(StackError e) {
   switch (e) {
     case StackError::kLqrDesign:
@@ -65,10 +87,14 @@ FusionStatus DockingStack::on_leader_gnss(airdock::micros_t t_capture_us, const 
                            : p_antenna_m;
     if (!paper_.add_gps(t_capture_us, p_bar)) return FusionStatus::kRejectBadInput;
     leader_last_us_ = std::max(leader_last_us_, now_us);
+    leader_gnss_last_us_ = std::max(leader_gnss_last_us_, now_us);
     return FusionStatus::kFusedCurrent;
   }
   const FusionStatus s = leader_.fuse_gnss(t_capture_us, p_antenna_m, sigma_m, now_us);
-  if (is_fused(s)) leader_last_us_ = std::max(leader_last_us_, now_us);
+  if (is_fused(s)) {
+    leader_last_us_ = std::max(leader_last_us_, now_us);
+    leader_gnss_last_us_ = std::max(leader_gnss_last_us_, now_us);
+  }
   return s;
 }
 
@@ -96,6 +122,11 @@ FusionStatus DockingStack::on_leader_tag(airdock::micros_t t_capture_us, const V
 }
 
 void DockingStack::on_imu(const ImuSample& imu) {
+  // Freshness of the IMU / attitude stream (failsafe kImuStale): its capture time on the
+  // onboard clock; a non-finite sample does not count as heard.
+  if (imu.f_B_mps2.allFinite() && imu.omega_B_rps.allFinite() && imu.q_W_B.coeffs().allFinite()) {
+    imu_last_us_ = std::max(imu_last_us_, imu.t_us);
+  }
   ekf_.predict(imu);
   if (!ekf_.initialised()) return;
   ++imu_count_;
@@ -145,6 +176,7 @@ void DockingStack::on_gate(const GateInput& g) {
   gate_.state = g.state;
   gate_.self_test_ok = g.self_test_ok;
   gate_.config_hash_ok = g.config_hash_ok;
+  gate_.hanging_load = g.hanging_load;
   gate_.t_us = g.t_us;
   gate_events_ |= g.events;
   gate_last_us_ = std::max(gate_last_us_, g.t_us);
@@ -152,6 +184,11 @@ void DockingStack::on_gate(const GateInput& g) {
 
 void DockingStack::on_vehicle(const VehicleStatus& v) {
   vehicle_ = v;
+  vehicle_last_us_ = std::max(vehicle_last_us_, v.t_us);
+}
+
+void DockingStack::on_camera_frame(airdock::micros_t now_us) {
+  camera_last_us_ = std::max(camera_last_us_, now_us);
 }
 
 bool DockingStack::geofence_breach() const {
@@ -221,8 +258,15 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   in.now_us = now_us;
   in.offboard_active = vehicle_.offboard_active;
   in.armed = vehicle_.armed;
+  in.autopilot_last_us = vehicle_last_us_;
+  in.battery = vehicle_.battery;
   in.rtk_fixed = rtk_fixed_ && ekf_.initialised();
   in.own_fix_last_us = own_fix_last_us_;
+  in.imu_last_us = imu_last_us_;
+  in.own_estimate_diverged = ekf_.resets() != ekf_resets_seen_;
+  ekf_resets_seen_ = ekf_.resets();
+  in.leader_gnss_last_us = leader_gnss_last_us_;
+  in.camera_last_frame_us = camera_last_us_;
   in.geofence_breach = geofence_breach();
   in.tag_last_seen_us = tag_last_us_;
   in.leader_initialised =
@@ -279,6 +323,7 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   in.gate_last_heard_us = gate_last_us_;
   in.gate_self_test_ok = gate_.self_test_ok;
   in.gate_config_hash_ok = gate_.config_hash_ok;
+  in.hanging_load = gate_.hanging_load;
   if (mission_.phase == MissionPhase::kRampDown) {
     // The bar carries the weight if the follower does not sink while its thrust goes down.
     const auto bar = lead.predict(now_us);
@@ -307,7 +352,11 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
          prev_phase_ == MissionPhase::kCaptured || prev_phase_ == MissionPhase::kMissed)) {
       return planner_.current().sample(now_us);
     }
-    if (have_hold_) return hold_plan_.sample(now_us);
+    if (have_hold_) {
+      RefState h = hold_plan_.sample(now_us);
+      h.p_m += shift_.offset();  // the reference actually followed (re-acquisition shift)
+      return h;
+    }
     return hold_ref();
   };
 
@@ -354,16 +403,34 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
       (mode == ControlMode::kEscape && !(plan_ok && plan.escape))) {
     mode = ControlMode::kHold;  // never follow an expired plan
   }
+  // How far the own estimate moved this step beyond its own velocity (a re-acquisition jump).
+  Vec3 est_jump = Vec3::Zero(), est_jump_v = Vec3::Zero();
+  const double step_dt =
+      last_step_us_ == INT64_MIN ? 0.0 : std::max(0.0, airdock::to_seconds(now_us - last_step_us_));
+  if (ekf_.initialised() && have_last_est_) {
+    est_jump = ekf_.p_m() - (last_p_hat_ + last_v_hat_ * step_dt);
+    // The velocity's change beyond what the commanded acceleration explains (the LQR's last
+    // output: what the vehicle was asked to do).
+    est_jump_v = ekf_.v_mps() - (last_v_hat_ + diag_.lqr.u_mps2 * step_dt);
+  }
   if (!ekf_.initialised()) {
     have_hold_ = false;  // no estimate yet: nothing to hold, nothing is sent
+    shift_.reset();
   } else if (mode == ControlMode::kHold) {
     if (!have_hold_) {
       hold_plan_ = planner_.hold_plan(now_us, current_ref());
       have_hold_ = true;
+      shift_.reset();  // the new hold starts from the reference actually followed
+    } else {
+      shift_.absorb(est_jump, est_jump_v, cfg_.reacquire_jump_m, cfg_.reacquire_jump_mps);
+      shift_.step(step_dt, cfg_.reacquire_rate_mps, cfg_.reacquire_acc_mps2);
     }
     ref = hold_plan_.sample(now_us);
+    ref.p_m += shift_.offset();
+    ref.v_mps += shift_.velocity();
   } else {
     have_hold_ = false;
+    shift_.reset();
     if (mode == ControlMode::kTrack || mode == ControlMode::kEscape) {
       ref = plan.sample(now_us);
       if (cfg_.ff_lead_us > 0) {
@@ -374,10 +441,30 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   }
 
   const double th = hover_.hover_thrust();
+  if (mode != ControlMode::kAttachedHover) have_attached_z_ = false;
   AttitudeSetpoint sp;
   if (mode == ControlMode::kHold || mode == ControlMode::kTrack || mode == ControlMode::kEscape) {
     diag_.lqr = lqr_.compute(ekf_.p_m(), ekf_.v_mps(), ref, ekf_.disturbance_mps2());
     sp = g_kin(diag_.lqr.u_mps2, ref.yaw_rad, th, cfg_.attitude);
+  } else if (mode == ControlMode::kAttachedHover) {
+    // No horizontal position loop (nothing pulls sideways against the bar): horizontally only
+    // the velocity is matched to the bar's predicted velocity (attached, that is already true
+    // and asks for nothing; a gate closed beside the bar does not leave the follower drifting
+    // free); thrust feed-forward = the hover share (mission thrust_scale) plus a vertical loop on
+    // the height the attached hover began at (if the bar is not carrying the follower after all
+    // it must not sink open-loop to the ground).
+    if (!have_attached_z_) {
+      attached_z_m_ = ekf_.p_m().z();
+      have_attached_z_ = true;
+    }
+    const auto bar_now = lead.predict(now_us);
+    RefState r = hold_ref();
+    r.p_m.z() = attached_z_m_;
+    r.v_mps = bar_now ? Vec3(bar_now->v_mps.x(), bar_now->v_mps.y(), 0.0) : Vec3(Vec3::Zero());
+    diag_.lqr = lqr_.compute(ekf_.p_m(), ekf_.v_mps(), r, Vec3::Zero());
+    ref = r;
+    sp = g_kin(diag_.lqr.u_mps2, ekf_.yaw_rad(), std::clamp(th * mo.thrust_scale, 0.05, 0.95),
+               cfg_.attitude);
   } else if (mode == ControlMode::kRampDown || mode == ControlMode::kDisarm) {
     // Level attitude at the current heading, thrust ramped from hover towards the minimum.
     sp = g_kin(Vec3::Zero(), ekf_.yaw_rad(), th, cfg_.attitude);
@@ -385,7 +472,8 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
         std::clamp(th * mo.thrust_scale, cfg_.attitude.thrust_min, cfg_.attitude.thrust_max);
     if (mode == ControlMode::kDisarm) sp.thrust_norm = cfg_.attitude.thrust_min;
   }
-  out.send_setpoint = ok_ && mode != ControlMode::kIdle && ekf_.initialised();
+  out.send_setpoint =
+      ok_ && mode != ControlMode::kIdle && ekf_.initialised() && !mission_.needs_operator_start;
   controlling_ = out.send_setpoint && (mode == ControlMode::kHold || mode == ControlMode::kTrack ||
                                        mode == ControlMode::kEscape);
   if (out.send_setpoint) last_sp_ = sp;
@@ -393,6 +481,8 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   out.control = mode;
   out.gate_command = mo.gate == GateCommand::kRelease ? GateCommand::kNone : mo.gate;
   out.request_disarm = mode == ControlMode::kDisarm;
+  out.autopilot_request = mo.autopilot;
+  out.needs_operator_start = mission_.needs_operator_start;
   out.phase = mission_.phase;
   if (mission_.phase == MissionPhase::kApproach && mode == ControlMode::kTrack && plan_ok &&
       !plan.escape) {
@@ -411,6 +501,9 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   diag_.phase = mission_.phase;
   diag_.cause = mission_.cause;
   diag_.attempt = mission_.attempt;
+  diag_.failsafe = mission_.failsafe;
+  diag_.failsafe_trigger = mission_.failsafe_trigger;
+  diag_.refused_by = mission_.refused_by;
   diag_.leader_ok = in.leader_initialised;
   auto now_pred = lead.predict(now_us);
   diag_.have_prediction = static_cast<bool>(now_pred);
@@ -432,6 +525,9 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   diag_.hover_thrust = th;
   diag_.gate_point_m = ekf_.p_m() + ekf_.R_W_B() * cfg_.planner.gate.r_gate_B_m;
   out.diag = diag_;
+  have_last_est_ = ekf_.initialised();
+  last_p_hat_ = ekf_.p_m();
+  last_v_hat_ = ekf_.v_mps();
   last_step_us_ = now_us;
   return out;
 }

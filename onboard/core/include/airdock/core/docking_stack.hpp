@@ -92,6 +92,37 @@ struct DockingStackConfig {
   // x 1.6 kg = 2.4 N. Declaring the miss at once drops the vehicle clear.
   double blocked_push_mps2 = 1.5;
   airdock::micros_t blocked_time_us = 100'000;
+  // Re-acquisition without a jump (hold only): when the own estimate moves by more than
+  // reacquire_jump_m (or its velocity by more than reacquire_jump_mps) in one step beyond its own
+  // velocity (the fix returning after an outage: dead reckoning left both wrong), the hold
+  // reference takes the jump (no step in the error the LQR sees: k_p 13.7 /s^2 x 0.2 m =
+  // 2.7 m/s^2, k_v 6.8 /s x 0.4 m/s = 2.7 m/s^2, the 1-2 m/s lurch of finding 11) and then
+  // returns to the hold point at no more than reacquire_rate_mps, changing its velocity by no
+  // more than reacquire_acc_mps2. 0 rate: off.
+  // Thresholds above the RTK fixes' ordinary corrections (1-2 cm, a few cm/s: the bench's
+  // campaigns do not change with these), below an outage's dead-reckoning error.
+  double reacquire_jump_m = 0.05;
+  double reacquire_jump_mps = 0.15;
+  double reacquire_rate_mps = 0.25;
+  double reacquire_acc_mps2 = 1.0;
+};
+
+// The hold reference's shift during a re-acquisition (DockingStackConfig::reacquire_*), pure:
+// absorb() takes a jump of the estimate (position and velocity, each above its threshold) into
+// the offset; step() brings the offset back to zero: its velocity heads for -min(k |o|, rate)
+// along the offset (k = acc / rate, so the approach is smooth) changing by no more than acc x dt.
+// offset() is added to the reference's position, velocity() to its velocity.
+class ReferenceShift {
+ public:
+  void reset() { offset_ = Vec3::Zero(), v_ = Vec3::Zero(); }
+  void absorb(const Vec3& dp_m, const Vec3& dv_mps, double threshold_m, double threshold_mps);
+  void step(double dt_s, double rate_mps, double acc_mps2);
+  const Vec3& offset() const { return offset_; }
+  const Vec3& velocity() const { return v_; }
+
+ private:
+  Vec3 offset_ = Vec3::Zero();
+  Vec3 v_ = Vec3::Zero();
 };
 
 // Per-axis sigma (m, world axes) to pass to DockingStack::on_leader_tag for a detected tag, from
@@ -111,18 +142,25 @@ struct GateInput {
   std::uint8_t events = 0;  // GateEventBits carried by this frame (accumulated)
   bool self_test_ok = false;
   bool config_hash_ok = false;
+  // The gauge's hanging load if the gate reports it (the status does not carry it yet: kUnknown).
+  HangingLoad hanging_load = HangingLoad::kUnknown;
 };
 
 struct VehicleStatus {
-  airdock::micros_t t_us = 0;
+  airdock::micros_t t_us = 0;  // receive time: the autopilot link's freshness (failsafe)
   bool offboard_active = false;
   bool armed = false;
+  BatteryState battery = BatteryState::kUnknown;  // the autopilot's battery warning, if known
 };
 
 struct StackDiagnostics {
   MissionPhase phase = MissionPhase::kPreflight;
   AbortCause cause = AbortCause::kNone;
   int attempt = 0;
+  // Failsafe: the action the mission ended with and its trigger; the trigger refusing the start.
+  FailsafeAction failsafe = FailsafeAction::kContinue;
+  FailsafeTrigger failsafe_trigger = FailsafeTrigger::kCount;
+  FailsafeTrigger refused_by = FailsafeTrigger::kCount;
   // Leader.
   bool leader_ok = false;
   bool have_prediction = false;
@@ -155,6 +193,12 @@ struct StackOutput {
   ControlMode control = ControlMode::kIdle;
   GateCommand gate_command = GateCommand::kNone;
   bool request_disarm = false;  // kDocked: forced disarm (PX4 needs the force code)
+  // Failsafe hand-over: while not kNone, switch the autopilot to its own hold (PX4 AUTO.LOITER,
+  // ArduPilot LOITER) or land; send_setpoint is false from the hand-over on.
+  AutopilotRequest autopilot_request = AutopilotRequest::kNone;
+  // Latched by a hand-over: nothing is streamed again (no re-engagement by itself when offboard
+  // or the link returns); the operator starts a new mission (a new DockingStack).
+  bool needs_operator_start = false;
   MissionPhase phase = MissionPhase::kPreflight;
   // The follower is in its straight constant-velocity terminal rise (see
   // DockingStackConfig::terminal_flag_lead_us): goes into the gate heartbeat's flags.
@@ -182,6 +226,9 @@ class DockingStack {
                                 airdock::micros_t now_us);
   void on_gate(const GateInput& g);
   void on_vehicle(const VehicleStatus& v);
+  // Any camera frame (detection or not), receive time: the camera's freshness (failsafe
+  // kCameraLost, monitored from the first frame on). A tag out of view is not a lost camera.
+  void on_camera_frame(airdock::micros_t now_us);
 
   StackOutput step(airdock::micros_t now_us);
 
@@ -219,6 +266,11 @@ class DockingStack {
   airdock::micros_t ekf_ready_us_ = INT64_MAX;  // receive time of the fix that initialised the EKF
   bool rtk_fixed_ = false;
   airdock::micros_t leader_last_us_ = INT64_MIN;
+  airdock::micros_t leader_gnss_last_us_ = INT64_MIN;  // last fused leader GNSS (receive time)
+  airdock::micros_t camera_last_us_ = INT64_MIN;
+  airdock::micros_t imu_last_us_ = INT64_MIN;
+  airdock::micros_t vehicle_last_us_ = INT64_MIN;
+  std::uint32_t ekf_resets_seen_ = 0;
   // Control state.
   bool have_hold_ = false;
   RefState hold_{};
@@ -235,6 +287,12 @@ class DockingStack {
   airdock::micros_t blocked_since_us_ = INT64_MIN;  // rise-blocked condition holding since
   bool have_rise_d0_ = false;
   double rise_d0_mps2_ = 0.0;  // vertical disturbance estimate at the start of the rise
+  ReferenceShift shift_;       // re-acquisition of the hold (reacquire_*)
+  bool have_attached_z_ = false;
+  double attached_z_m_ = 0.0;  // kAttachedHover: the height it began at (the vertical loop)
+  bool have_last_est_ = false;
+  Vec3 last_p_hat_ = Vec3::Zero();
+  Vec3 last_v_hat_ = Vec3::Zero();
   std::uint32_t leader_reinits_seen_ = 0;
   bool leader_diverged_event_ = false;
   bool controlling_ = false;  // the last step sent a setpoint
