@@ -226,25 +226,26 @@ class CameraThread {
   std::uint64_t bad_frames() const {
     return bad_frames_;
   }
-  // The observations found since the last drain, each with the monotonic time its frame was
-  // complete here (the detector's start).
-  std::vector<std::pair<app::TagObservation, micros_t>> drain() {
-    std::lock_guard<std::mutex> l(m_);
-    std::vector<std::pair<app::TagObservation, micros_t>> out;
-    out.swap(q_);
-    return out;
-  }
-  // Frames to log (log.camera_frames_every), with their receive times; drained before the
-  // observations so a frame's record precedes its tag's.
+  // Frames to log (log.camera_frames_every), with their receive times.
   void push_frame(micros_t t_us, std::vector<std::uint8_t> record) {
     std::lock_guard<std::mutex> l(m_);
     frames_.emplace_back(t_us, std::move(record));
   }
-  std::vector<std::pair<micros_t, std::vector<std::uint8_t>>> drain_frames() {
+  // What the camera thread produced since the last drain: the frames to log and the observations,
+  // each with the monotonic time its frame was complete here (the detector's start). Both under
+  // one lock, so an observation drained here always has its frame in this batch or an earlier one
+  // (two separate drains let a frame and its tag straddle them: the tag's record then preceded
+  // its frame's in the log and dock_replay --redetect counted a difference).
+  struct Drained {
+    std::vector<std::pair<micros_t, std::vector<std::uint8_t>>> frames;
+    std::vector<std::pair<app::TagObservation, micros_t>> tags;
+  };
+  Drained drain() {
     std::lock_guard<std::mutex> l(m_);
-    std::vector<std::pair<micros_t, std::vector<std::uint8_t>>> out;
-    out.swap(frames_);
-    return out;
+    Drained d;
+    d.frames.swap(frames_);
+    d.tags.swap(q_);
+    return d;
   }
 
  private:
@@ -829,11 +830,12 @@ int main(int argc, char** argv) {
       }
       grab_failures_seen = gf;
     }
-    for (auto& [t_rx, rec] : camera.drain_frames()) {
+    auto drained = camera.drain();
+    for (auto& [t_rx, rec] : drained.frames) {
       (void)log->write(app::RecordKind::CameraFrame, t_rx, rec);
       mcap->on_record({app::RecordKind::CameraFrame, t_rx, std::move(rec)});
     }
-    for (const auto& [o, t_rx] : camera.drain()) {
+    for (const auto& [o, t_rx] : drained.tags) {
       feed_tag(app::encode_tag(o));
       latency.frame_fed(o.t_capture_us, t_rx);
     }
@@ -902,11 +904,12 @@ int main(int argc, char** argv) {
   // What the camera thread finished after the last tick's drain: logged and fed (no tick follows
   // them), so every frame through the detector is in the log and in the counts below.
   camera.stop();
-  for (auto& [t_rx, rec] : camera.drain_frames()) {
+  auto last = camera.drain();
+  for (auto& [t_rx, rec] : last.frames) {
     (void)log->write(app::RecordKind::CameraFrame, t_rx, rec);
     mcap->on_record({app::RecordKind::CameraFrame, t_rx, std::move(rec)});
   }
-  for (const auto& [o, t_rx] : camera.drain()) {
+  for (const auto& [o, t_rx] : last.tags) {
     app::Record r{app::RecordKind::CameraTag, now_us(), app::encode_tag(o)};
     (void)log->write(r.kind, r.t_us, r.data);
     core.on_record(r);
