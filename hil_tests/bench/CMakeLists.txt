@@ -82,13 +82,16 @@ if(AIRDOCK_TESTS)
       COMMAND sh -c "$<TARGET_FILE:dock_bench> ${_args} --out ${_bad} >/dev/null 2>${_bad}_${_name}.err; rc=$?; cat ${_bad}_${_name}.err; test $rc -eq 2 && grep -q -- '${_expect}' ${_bad}_${_name}.err")
     set_tests_properties(bench_cli_exit2_${_name} PROPERTIES LABELS bench TIMEOUT 60)
   endforeach()
-  # A small held-out field campaign (realistic sensors + configuration errors, fresh seed);
-  # its floor is set by the integrator from what it measures (docs/results.md).
+  # A small field campaign (realistic sensors + configuration errors, seed 1766390400). Floors
+  # from what the merged tree measures (docs/results.md): 11/30 docked, 7 unsafe (gate closed on
+  # nothing x4, prop strike x3); the floor sits 3 below / 3 above, so a change that loses docks or
+  # adds unsafe endings fails it. Low on purpose: these are the figures, not a target.
   add_test(NAME bench_campaign_field_small
     COMMAND dock_bench campaign field --trials 30 --seed 1766390400 --jobs 2 --no-logs --no-plots
+            --min-docked 8 --max-unsafe 10
             --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_field_small)
   set_tests_properties(bench_campaign_field_small PROPERTIES LABELS "bench;bench-long" TIMEOUT 1800
-    PASS_REGULAR_EXPRESSION "docked [0-9]+/30")
+    PASS_REGULAR_EXPRESSION "docked [0-9]+/30" FAIL_REGULAR_EXPRESSION "FLOOR:")
   # The paper's campaign, geometric camera, our estimator: long (ASan skips bench-long). Floors
   # (docs/results/bench.md, "Floors"): measured under the judge 23/27 docked and 4 unsafe
   # (nominal configuration, in-sample); the floor sits 3 below the docked count and 2 above the
