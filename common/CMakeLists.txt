@@ -35,7 +35,8 @@ if(AIRDOCK_TESTS)
     add_test(NAME common_dbc_matches_header
              COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:gatecan_dbc>
                      -DEXPECTED=${CMAKE_CURRENT_SOURCE_DIR}/gatecan.dbc
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/compare_dbc.cmake)
+                     "-DREGENERATE=build/host/common/gatecan_dbc > common/gatecan.dbc"
+                     -P ${PROJECT_SOURCE_DIR}/cmake/CompareOutput.cmake)
     set_tests_properties(common_dbc_matches_header PROPERTIES LABELS common)
     # A decoder written from docs/protocol.md alone decodes the golden vectors identically.
     find_program(AIRDOCK_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
