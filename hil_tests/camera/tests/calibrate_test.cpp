@@ -18,6 +18,7 @@
 #include "airdock/camera/synthetic_camera.hpp"
 #include "airdock/perception/calibrate.hpp"
 #include "airdock/perception/tag_detector.hpp"
+#include "extrinsics_views.hpp"
 
 namespace ac = airdock::camera;
 namespace ap = airdock::perception;
@@ -25,7 +26,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using airdock::camera::test::kDeg;
 
 ap::CameraCalibration lens() {
   ap::CameraCalibration c = ap::pinhole(640, 480, 75.0 * kDeg);
@@ -134,38 +135,20 @@ TEST(Calibrate, IntrinsicsFromRenderedChessboards) {
 
 TEST(Calibrate, ExtrinsicsFromDetectionLog) {
   // True mount: the documented default, perturbed by 2 deg and a few cm (what calibration finds).
-  ap::CameraCalibration truth = ac::default_calibration();
-  truth.R_F_C = Eigen::AngleAxisd(2.0 * kDeg, Eigen::Vector3d(0.3, 1.0, -0.4).normalized())
-                    .toRotationMatrix() *
-                truth.R_F_C;
-  truth.t_F_C += Eigen::Vector3d(0.015, -0.02, 0.03);
+  const ap::CameraCalibration truth = ac::test::mount_with_known_error(ac::default_calibration());
   const ac::PlatformGeometry geom = ac::default_geometry();
-  ac::ImageEffects fx;
-  fx.blur_sigma_px = 0.8;
-  fx.noise_sigma = 3.0;
-  auto cam = ac::SyntheticCamera::create(truth, geom, fx);
+  auto cam = ac::SyntheticCamera::create(truth, geom, ac::test::extrinsics_image_effects());
   ASSERT_TRUE(cam.has_value());
   // The detector uses the nominal extrinsics: D^C does not depend on them.
   auto det = ap::TagDetector::create(ac::detector_config_for(geom), ac::default_calibration());
   ASSERT_TRUE(det.has_value());
-  const ap::RigidPose tag =
-      ac::upright_tag_pose(Eigen::Vector3d(5.0, 2.0, -2.5), -Eigen::Vector3d::UnitX());
+  const ap::RigidPose tag = ac::test::extrinsics_tag();
   std::mt19937 rng(9);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::ostringstream log;
   log << "# t_us,tag_id,pn,pe,pd,qw,qx,qy,qz,tx,ty,tz,rx,ry,rz\n";
   int lines = 0;
   for (int k = 0; k < 24; ++k) {
-    // The vehicle moves in a 1.5 m box 1.5-3 m in front of the tag, yawing +-25 deg, rolling and
-    // pitching +-10 deg, while the tag stays in view.
-    ap::RigidPose veh;
-    veh.p = tag.p + Eigen::Vector3d(-2.25 + 0.75 * u(rng), 0.75 * u(rng), 0.9 + 0.4 * u(rng));
-    const Eigen::Vector3d to_tag = tag.p - veh.p;
-    const double yaw = std::atan2(to_tag.y(), to_tag.x()) + 25.0 * kDeg * u(rng);
-    veh.R = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-             Eigen::AngleAxisd(10.0 * kDeg * u(rng), Eigen::Vector3d::UnitY()) *
-             Eigen::AngleAxisd(10.0 * kDeg * u(rng), Eigen::Vector3d::UnitX()))
-                .toRotationMatrix();
+    const ap::RigidPose veh = ac::test::vehicle_pose_viewing(tag, rng);
     const airdock::micros_t t = k * 100'000;
     const cv::Mat img = cam->render(ap::camera_pose_in_world(veh, truth), tag, t);
     const auto res = (*det)->detect(ac::view_of(img), t, veh);
@@ -193,16 +176,10 @@ TEST(Calibrate, ExtrinsicsFromDetectionLog) {
   const fs::path dir = fresh_dir("airdock_extrinsics");
   { std::ofstream(dir / "det.csv") << log.str(); }
   ASSERT_TRUE(ap::save_calibration((dir / "in.yml").string(), ac::default_calibration()));
-  const Eigen::AngleAxisd aa(tag.R);
-  const Eigen::Vector3d rv = aa.angle() * aa.axis();
-  char args[512];
-  std::snprintf(args, sizeof args,
-                " extrinsics --calib %s --log %s --tag-position %.6f,%.6f,%.6f --tag-rotation "
-                "%.9f,%.9f,%.9f --out %s > %s",
-                (dir / "in.yml").c_str(), (dir / "det.csv").c_str(), tag.p.x(), tag.p.y(),
-                tag.p.z(), rv.x(), rv.y(), rv.z(), (dir / "out.yml").c_str(),
-                (dir / "log.txt").c_str());
-  ASSERT_EQ(std::system((tool_path() + args).c_str()), 0);
+  const std::string cmd = ac::test::extrinsics_command(
+      tool_path(), (dir / "in.yml").string(), (dir / "det.csv").string(), tag,
+      (dir / "out.yml").string(), (dir / "log.txt").string());
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
   const auto out = ap::load_calibration((dir / "out.yml").string());
   ASSERT_TRUE(out.has_value());
   EXPECT_LT((out->t_F_C - ex->t_F_C).norm(), 1e-4);

@@ -23,27 +23,20 @@
 #include "airdock/camera/synthetic_camera.hpp"
 #include "airdock/core/docking_stack.hpp"
 #include "airdock/perception/calibrate.hpp"
+#include "extrinsics_views.hpp"
 
 namespace ac = airdock::camera;
 namespace ap = airdock::perception;
 namespace fs = std::filesystem;
 
-namespace {
-constexpr double kDeg = M_PI / 180.0;
-}
+using airdock::camera::test::kDeg;
 
 TEST(ExtrinsicsRecord, MountErrorRecoveredFromTheCompanionsDetectionLog) {
   const ap::CameraCalibration nominal = ac::default_calibration();  // what the companion has
-  ap::CameraCalibration truth = nominal;                            // how the camera is mounted
-  truth.R_F_C = Eigen::AngleAxisd(2.0 * kDeg, Eigen::Vector3d(0.3, 1.0, -0.4).normalized())
-                    .toRotationMatrix() *
-                nominal.R_F_C;
-  truth.t_F_C += Eigen::Vector3d(0.015, -0.02, 0.03);
+  const ap::CameraCalibration truth =
+      ac::test::mount_with_known_error(nominal);  // how the camera is mounted
   const ac::PlatformGeometry geom = ac::default_geometry();
-  ac::ImageEffects fx;
-  fx.blur_sigma_px = 0.8;
-  fx.noise_sigma = 3.0;
-  auto cam = ac::SyntheticCamera::create(truth, geom, fx);
+  auto cam = ac::SyntheticCamera::create(truth, geom, ac::test::extrinsics_image_effects());
   ASSERT_TRUE(cam.has_value());
   auto tags = airdock::app::FrameTags::create(nominal, ac::detector_config_for(geom));
   ASSERT_TRUE(tags.has_value());
@@ -54,22 +47,11 @@ TEST(ExtrinsicsRecord, MountErrorRecoveredFromTheCompanionsDetectionLog) {
   glue.set_detection_sink([&](const std::string& l) { lines.push_back(l); });
   airdock::core::DockingStack stack;
 
-  const ap::RigidPose tag =
-      ac::upright_tag_pose(Eigen::Vector3d(5.0, 2.0, -2.5), -Eigen::Vector3d::UnitX());
+  const ap::RigidPose tag = ac::test::extrinsics_tag();
   std::mt19937 rng(9);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   int frames = 0;
   for (int k = 0; k < 30; ++k) {
-    // The vehicle moves in a 1.5 m box 1.5-3 m in front of the tag, yawing +-25 deg, rolling and
-    // pitching +-10 deg.
-    ap::RigidPose veh;
-    veh.p = tag.p + Eigen::Vector3d(-2.25 + 0.75 * u(rng), 0.75 * u(rng), 0.9 + 0.4 * u(rng));
-    const Eigen::Vector3d to_tag = tag.p - veh.p;
-    const double yaw = std::atan2(to_tag.y(), to_tag.x()) + 25.0 * kDeg * u(rng);
-    veh.R = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-             Eigen::AngleAxisd(10.0 * kDeg * u(rng), Eigen::Vector3d::UnitY()) *
-             Eigen::AngleAxisd(10.0 * kDeg * u(rng), Eigen::Vector3d::UnitX()))
-                .toRotationMatrix();
+    const ap::RigidPose veh = ac::test::vehicle_pose_viewing(tag, rng);
     const airdock::micros_t t = 1'000'000 + k * 100'000;
     glue.push_pose(t, veh.p, Eigen::Quaterniond(veh.R));
     const cv::Mat img = cam->render(ap::camera_pose_in_world(veh, truth), tag, t);
@@ -88,16 +70,10 @@ TEST(ExtrinsicsRecord, MountErrorRecoveredFromTheCompanionsDetectionLog) {
     for (const auto& l : lines) log << l << "\n";
   }
   ASSERT_TRUE(ap::save_calibration((dir / "in.yml").string(), nominal));
-  const Eigen::AngleAxisd aa(tag.R);
-  const Eigen::Vector3d rv = aa.angle() * aa.axis();
-  char args[1024];
-  std::snprintf(args, sizeof args,
-                " extrinsics --calib %s --log %s --tag-position %.6f,%.6f,%.6f --tag-rotation "
-                "%.9f,%.9f,%.9f --out %s > %s",
-                (dir / "in.yml").c_str(), (dir / "detections.csv").c_str(), tag.p.x(), tag.p.y(),
-                tag.p.z(), rv.x(), rv.y(), rv.z(), (dir / "out.yml").c_str(),
-                (dir / "tool.txt").c_str());
-  ASSERT_EQ(std::system((std::string(DOCK_CALIBRATE_PATH) + args).c_str()), 0);
+  const std::string cmd = ac::test::extrinsics_command(
+      DOCK_CALIBRATE_PATH, (dir / "in.yml").string(), (dir / "detections.csv").string(), tag,
+      (dir / "out.yml").string(), (dir / "tool.txt").string());
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
   const auto out = ap::load_calibration((dir / "out.yml").string());
   ASSERT_TRUE(out.has_value());
   const double before = Eigen::AngleAxisd(nominal.R_F_C.transpose() * truth.R_F_C).angle();
