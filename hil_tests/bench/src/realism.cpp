@@ -99,12 +99,14 @@ perception::CameraCalibration world_calibration(const CameraRealism& cr) {
 
 namespace airdock::bench {
 
-cv::Mat mjpg_roundtrip(const cv::Mat& gray, int quality) {
-  if (quality <= 0) return gray;
-  std::vector<std::uint8_t> buf;
-  if (!cv::imencode(".jpg", gray, buf, {cv::IMWRITE_JPEG_QUALITY, quality})) return gray;
-  cv::Mat out = cv::imdecode(buf, cv::IMREAD_GRAYSCALE);
-  return out.empty() ? gray : out;
+void MjpgRoundtrip::apply(cv::Mat& gray, int quality) {
+  if (quality <= 0 || gray.empty()) return;  // imencode asserts on an empty frame
+  if (!cv::imencode(".jpg", gray, jpeg_, {cv::IMWRITE_JPEG_QUALITY, quality})) return;
+  // imdecode with a destination decodes into decoded_'s memory when its size and type already
+  // match (Mat::create); on failure it releases decoded_, and gray is left as it was.
+  cv::imdecode(jpeg_, cv::IMREAD_GRAYSCALE, &decoded_);
+  if (decoded_.empty() || decoded_.size() != gray.size()) return;
+  cv::swap(gray, decoded_);
 }
 
 namespace {

@@ -199,7 +199,8 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
   micros_t last_sp_rx_us = INT64_MIN;
   std::deque<PendingFrame> frames;
   perception::PoseHistory poses;  // the onboard side's own pose (capture-time camera pose)
-  cv::Mat img;  // the rendered frame, reused: rendering allocates no image memory per frame
+  cv::Mat img;         // the rendered frame, reused: rendering allocates no image memory per frame
+  MjpgRoundtrip mjpg;  // the realistic camera's MJPG encode + decode, its buffers reused likewise
   Quaterniond last_att = q0;
   MissionPhase phase = MissionPhase::kPreflight, prev_phase = MissionPhase::kPreflight;
   micros_t t_observe = -1, t_approach = -1, t_tf = -1, t_terminal = -1;
@@ -323,7 +324,7 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
         if (cam_real.enabled) {
           cam.render_into(img, pf.camera_W_C, pf.cam_twist, pf.tag_W_T, pf.tag_twist,
                           pf.t_capture_us);
-          img = mjpg_roundtrip(img, cam_real.mjpg_quality);
+          mjpg.apply(img, cam_real.mjpg_quality);
         } else {
           cam.render_into(img, pf.camera_W_C, pf.tag_W_T, pf.t_capture_us);
         }

@@ -4,7 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <numbers>
+#include <set>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "airdock/bench/setup.hpp"
 #include "airdock/world/sensors.hpp"
@@ -156,12 +161,35 @@ TEST(Realism, MjpgAndRollingShutter) {
   cv::Mat img(48, 64, CV_8UC1);
   for (int r = 0; r < img.rows; ++r)
     for (int c = 0; c < img.cols; ++c) img.at<std::uint8_t>(r, c) = (r / 5 + c / 3) % 2 ? 220 : 30;
-  const cv::Mat same = mjpg_roundtrip(img, 0);
+  MjpgRoundtrip mjpg;
+  cv::Mat same = img.clone();
+  mjpg.apply(same, 0);
   EXPECT_EQ(cv::norm(same, img, cv::NORM_INF), 0.0);
-  const cv::Mat jpg = mjpg_roundtrip(img, 75);
+  cv::Mat jpg = img.clone();
+  mjpg.apply(jpg, 75);
   ASSERT_EQ(jpg.size(), img.size());
+  ASSERT_EQ(jpg.type(), CV_8UC1);
   EXPECT_GT(cv::norm(jpg, img, cv::NORM_INF), 0.0);  // lossy
   EXPECT_LT(cv::norm(jpg, img, cv::NORM_L1) / static_cast<double>(img.total()), 15.0);
+  // Exactly a fresh encode + decode, frame after frame, in the same two buffers: the frame's
+  // memory alternates between the caller's and the one kept inside (no image allocated per frame).
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(cv::imencode(".jpg", img, bytes, {cv::IMWRITE_JPEG_QUALITY, 75}));
+  const cv::Mat fresh = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+  EXPECT_EQ(cv::norm(jpg, fresh, cv::NORM_INF), 0.0);
+  const std::uint8_t* const first = jpg.data;
+  std::set<const std::uint8_t*> buffers{first};
+  for (int k = 0; k < 4; ++k) {
+    img.copyTo(jpg);  // as render_into fills the trial's frame in place
+    mjpg.apply(jpg, 75);
+    EXPECT_EQ(cv::norm(jpg, fresh, cv::NORM_INF), 0.0) << "frame " << k;
+    buffers.insert(jpg.data);
+  }
+  EXPECT_EQ(buffers.size(), 2U);
+  // A frame the codec refuses (an empty one) stays as it was.
+  cv::Mat empty;
+  mjpg.apply(empty, 75);
+  EXPECT_TRUE(empty.empty());
 
   auto cam_e = camera::SyntheticCamera::create(bench_calibration(), camera::PlatformGeometry{},
                                                camera::ImageEffects{});

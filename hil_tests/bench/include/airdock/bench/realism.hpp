@@ -13,6 +13,8 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -40,8 +42,18 @@ perception::CameraCalibration world_calibration(const CameraRealism& cr);
 
 namespace airdock::bench {
 // The UVC camera's MJPG stream as the onboard side decodes it: the frame JPEG-encoded at
-// `quality` and decoded again (OpenCV imgcodecs, libjpeg). quality <= 0: the frame unchanged.
-cv::Mat mjpg_roundtrip(const cv::Mat& gray, int quality);
+// `quality` and decoded again (OpenCV imgcodecs, libjpeg), in place. The JPEG bytes and the
+// decoded frame are kept between calls, and the decoded frame is swapped into `gray`: a trial's
+// frames of one size reuse the same two images (no image allocation per frame; OpenCV's codec
+// objects are still made per call). quality <= 0, or a frame the codec refuses: `gray` unchanged.
+class MjpgRoundtrip {
+ public:
+  void apply(cv::Mat& gray, int quality);
+
+ private:
+  std::vector<std::uint8_t> jpeg_;
+  cv::Mat decoded_;
+};
 // Geometric mode with a rolling shutter: each corner seen at its row's time, t + (v / rows -
 // 1/2) * readout_s (rows exposed top to bottom around the frame's mid-exposure time), from the
 // camera's and the tag's twists. readout_s = 0: project_corners() itself.
