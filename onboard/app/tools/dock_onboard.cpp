@@ -925,7 +925,6 @@ int main(int argc, char** argv) {
     std::fputs(app::bench_summary_row("flight", docked).c_str(), sf);
     std::fclose(sf);
   }
-  camera.stop();
   if (frame_tags) {
     const auto& n = frame_tags->counters();
     const auto& st = frame_tags->stream_stats();
