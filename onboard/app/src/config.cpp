@@ -188,6 +188,9 @@ constexpr ConfigKey kKeys[] = {
            "preflight: wait this long for the first heartbeat"),
     choice("loop", "clock", "realtime", "realtime|sim",
            "realtime: CLOCK_MONOTONIC; sim: the simulator's clock (SIL lock-step)"),
+    flag("loop", "tick_on_frame", true,
+         "realtime: a tag observation from the camera runs a tick at once (at most one between "
+         "two rate_hz ticks), so its setpoint does not wait for the next one"),
     integer("ground_station", "sysid", "", 255, 0, 255,
             "the ground station's MAVLink system id; start/abort from any other are refused "
             "(0 = any)"),
@@ -543,6 +546,7 @@ OnboardConfig parse(const YAML::Node& root) {
   c.heartbeat_timeout_us = secs(lp.num("heartbeat_timeout_s"));
   c.autopilot_wait_us = secs(lp.num("autopilot_wait_s"));
   c.sim_clock = lp.choice("clock") == "sim";
+  c.tick_on_frame = lp.flag("tick_on_frame");
   lp.finish();
   if (c.sim_clock && c.dev_clock.rfind("udp:", 0) != 0)
     fail(ConfigErrc::BadType,
@@ -670,8 +674,10 @@ std::string summary(const OnboardConfig& c) {
     << ", gate " << (c.dev_gate.empty() ? "-" : c.dev_gate) << "\n"
     << "origin lat " << c.origin.lat_rad / kDeg << " lon " << c.origin.lon_rad / kDeg << " h "
     << c.origin.h_m << " m; loop " << c.loop_rate_hz << " Hz"
-    << (c.sim_clock ? " on the simulator's clock (" + c.dev_clock + ")" : "") << "; log "
-    << c.log_dir << "\n"
+    << (c.sim_clock                           ? " on the simulator's clock (" + c.dev_clock + ")"
+        : c.camera_enabled && c.tick_on_frame ? std::string(" + a tick on each tag observation")
+                                              : std::string())
+    << "; log " << c.log_dir << "\n"
     << "limits tilt " << c.stack.attitude.tilt_max_rad / kDeg << " deg thrust ["
     << c.stack.attitude.thrust_min << ", " << c.stack.attitude.thrust_max << "] hover "
     << c.stack.attitude.hover_thrust << "; camera "

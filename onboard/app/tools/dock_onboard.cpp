@@ -31,8 +31,10 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <atomic>
 #include <chrono>
@@ -140,8 +142,11 @@ struct Input {
 
 // The camera on its own thread (live: grab() and the detector block for tens of ms): V4L2 frames,
 // or a frame stream's datagrams (camera.source frames:udp:... in real time), through FrameTags
-// (the AprilTag detector); the loop drains the corners found as CameraTag records. In lock-step
-// no thread runs: the loop feeds the announced datagrams to FrameTags itself (deterministic).
+// (the AprilTag detector); the loop drains the corners found as CameraTag records. Each
+// observation queued raises wake_fd(), which the loop polls with its deadline (loop.tick_on_frame):
+// the detector stays off the control loop's thread, and its result does not wait for the next
+// tick. In lock-step no thread runs: the loop feeds the announced datagrams to FrameTags itself
+// (deterministic).
 class CameraThread {
  public:
   ~CameraThread() { stop(); }
@@ -220,6 +225,20 @@ class CameraThread {
   bool realtime() const {
     return realtime_;
   }
+  bool running() const {
+    return th_.joinable();
+  }
+  // Readable from an observation's push until lower_wake() (-1: no eventfd, never readable).
+  int wake_fd() const {
+    return wake_.fd();
+  }
+  bool wake_ok() const {
+    return wake_.ok();
+  }
+  // Before a drain: an observation pushed after this raises the signal again.
+  void lower_wake() {
+    (void)wake_.lower();
+  }
   std::uint64_t grab_failures() const {
     return grab_failures_;
   }
@@ -251,8 +270,11 @@ class CameraThread {
  private:
   void push(std::optional<app::TagObservation> o, micros_t t_rx) {
     if (!o) return;
-    std::lock_guard<std::mutex> l(m_);
-    q_.emplace_back(*o, t_rx);
+    {
+      std::lock_guard<std::mutex> l(m_);
+      q_.emplace_back(*o, t_rx);
+    }
+    wake_.raise();
   }
   // Just below the loop's SCHED_FIFO 50: a frame is detected as soon as it is complete, and the
   // loop still preempts the detector (the camera-to-setpoint latency, docs/results.md).
@@ -270,6 +292,7 @@ class CameraThread {
   std::mutex m_;
   std::vector<std::pair<app::TagObservation, micros_t>> q_;
   std::vector<std::pair<micros_t, std::vector<std::uint8_t>>> frames_;
+  app::WakeSignal wake_;
 };
 
 // The companion's side of the lock-step protocol (loop_clock.hpp). wait_until() acknowledges
@@ -722,7 +745,24 @@ int main(int argc, char** argv) {
   const micros_t period_us = static_cast<micros_t>(1e6 / cfg->loop_rate_hz);
   const micros_t end_us = duration_s > 0 ? t0 + static_cast<micros_t>(duration_s * 1e6) : INT64_MAX;
   micros_t deadline = t0;
-  std::uint64_t ticks = 0, overruns = 0;
+  std::uint64_t ticks = 0, overruns = 0, frame_ticks = 0;
+  // Real time with loop.tick_on_frame: the loop waits for its deadline or for a tag observation
+  // (the camera thread's wake signal, or a corner datagram), whichever comes first, and an
+  // observation runs a tick at once instead of waiting up to a period for the next one (the
+  // camera-to-setpoint latency, docs/results.md). At most one such tick between two deadline
+  // ticks, so a flooding camera cannot take the loop over; the deadline ticks keep loop.rate_hz's
+  // schedule (a frame tick does not move it). Lock-step: the simulator's ticks only.
+  std::vector<int> frame_fds;
+  if (!sim && cfg->tick_on_frame) {
+    if (camera.running() && camera.wake_ok()) frame_fds.push_back(camera.wake_fd());
+    if (camera.running() && !camera.wake_ok())
+      std::fprintf(stderr,
+                   "dock_onboard: warning: no eventfd for the camera (%s): its observations wait "
+                   "for the next tick\n",
+                   std::strerror(errno));
+    if (corner_source && camera_link) frame_fds.push_back(camera_link->fd());
+  }
+  bool at_deadline = true;  // whether the tick about to run is the deadline's (or a frame's)
   bool heard = false;
   int rc = 0;
   std::array<std::uint8_t, 4096> buf{};
@@ -830,6 +870,7 @@ int main(int argc, char** argv) {
       }
       grab_failures_seen = gf;
     }
+    camera.lower_wake();  // an observation pushed from here on raises it again
     auto drained = camera.drain();
     for (auto& [t_rx, rec] : drained.frames) {
       (void)log->write(app::RecordKind::CameraFrame, t_rx, rec);
@@ -883,7 +924,7 @@ int main(int argc, char** argv) {
     }
     if (t >= end_us) break;
     if (ticks % 50 == 0) log->flush();
-    deadline += period_us;
+    if (at_deadline) deadline += period_us;
     const micros_t after = now_us();
     if (after > deadline) {  // overrun: count it and re-align instead of bursting to catch up
       ++overruns;
@@ -897,7 +938,20 @@ int main(int argc, char** argv) {
         break;
       }
     } else {
-      app::sleep_until_us(deadline, &g_stop);
+      // After a frame's tick only the deadline wakes the loop, until the deadline's tick.
+      const app::Wake w = app::wait_until_us_or_readable(
+          deadline, at_deadline ? std::span<const int>(frame_fds) : std::span<const int>(),
+          &g_stop);
+      if (w == app::Wake::kError) {
+        std::fprintf(stderr,
+                     "dock_onboard: warning: waiting for the camera failed (%s): ticks on the "
+                     "deadline only from now on\n",
+                     std::strerror(errno));
+        frame_fds.clear();
+        app::sleep_until_us(deadline, &g_stop);
+      }
+      at_deadline = w != app::Wake::kReadable;
+      if (!at_deadline) ++frame_ticks;
     }
   }
   if (sim) sim->bye();
@@ -965,10 +1019,11 @@ int main(int argc, char** argv) {
   std::printf("final phase %s%s\n", core::to_string(last_phase), docked ? " (docked)" : "");
   const auto& s = core.mavlink_stats();
   std::printf(
-      "end: %llu ticks, %llu overruns, mavlink %llu frames, %llu lost, %llu bad crc, "
-      "%llu unknown; log %s.adlog\n",
-      static_cast<unsigned long long>(ticks), static_cast<unsigned long long>(overruns),
-      static_cast<unsigned long long>(s.frames_ok), static_cast<unsigned long long>(s.lost_frames),
+      "end: %llu ticks (%llu on a tag observation), %llu overruns, mavlink %llu frames, %llu "
+      "lost, %llu bad crc, %llu unknown; log %s.adlog\n",
+      static_cast<unsigned long long>(ticks), static_cast<unsigned long long>(frame_ticks),
+      static_cast<unsigned long long>(overruns), static_cast<unsigned long long>(s.frames_ok),
+      static_cast<unsigned long long>(s.lost_frames),
       static_cast<unsigned long long>(s.error_count(io::mavlink::FrameError::BadChecksum)),
       static_cast<unsigned long long>(s.error_count(io::mavlink::FrameError::UnknownMessage)),
       base.c_str());

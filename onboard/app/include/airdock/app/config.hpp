@@ -122,6 +122,10 @@ struct OnboardConfig {
   // realtime: CLOCK_MONOTONIC, absolute deadlines by clock_nanosleep. sim: the simulator's
   // clock (SIL lock-step, loop_clock.hpp); the same loop with its deadlines counted in sim time.
   bool sim_clock = false;
+  // realtime: the loop also wakes when the camera has a tag observation and runs a tick at once
+  // (at most one such tick between two rate_hz ticks, which keep their schedule), so the frame's
+  // setpoint does not wait for the next rate_hz tick. Not in lock-step (the simulator's ticks).
+  bool tick_on_frame = true;
   micros_t heartbeat_timeout_us = 1'500'000;
   micros_t autopilot_wait_us = 10'000'000;  // preflight: wait this long for a heartbeat
   // ground_station: who may start / abort (QGroundControl's ids by default; 0 = any), MAVLink 2

@@ -3,6 +3,10 @@
 // Real time: monotonic_us() reads CLOCK_MONOTONIC in microseconds; sleep_until_us() sleeps to an
 //   absolute CLOCK_MONOTONIC deadline (clock_nanosleep TIMER_ABSTIME, restarted after a signal
 //   unless *stop is set). dock_onboard and the simulator (dock_bench --serve) share these.
+//   wait_until_us_or_readable() is the same wait that also ends as soon as one of the given file
+//   descriptors is readable (ppoll(2)): dock_onboard's loop wakes on its deadline or on a camera
+//   observation, whichever comes first. WakeSignal is the descriptor one thread raises for
+//   another (an eventfd(2) counter): the camera thread raises it when it queued an observation.
 // Lock-step (loop.clock: sim; as PX4 SITL's lockstep, the simulator drives time): the simulator
 //   sends a SimTick for every instant at which it delivered inputs or at which the companion asked
 //   to wake: the companion's time at that instant (kSimEpochUs + simulated time, us) and how many
@@ -34,6 +38,38 @@ namespace airdock::app {
 micros_t monotonic_us();
 // Returns at t_us (CLOCK_MONOTONIC) or as soon as *stop is non-zero after a signal.
 void sleep_until_us(micros_t t_us, const volatile std::sig_atomic_t* stop);
+
+// Why wait_until_us_or_readable() returned: the deadline passed (also when it had passed on the
+// call), a descriptor is readable (or has an error or hang-up for the reader to find; it is
+// checked first, so a readable descriptor wins over a deadline that passed meanwhile), *stop was
+// set by a signal, or ppoll failed (EBADF, ENOMEM, ...; errno says why; the caller must not
+// spin on it).
+enum class Wake : std::uint8_t { kDeadline, kReadable, kStop, kError };
+const char* to_string(Wake w);
+// Waits until t_us (CLOCK_MONOTONIC) or until one of `fds` is readable. No descriptors: the plain
+// sleep to the deadline (sleep_until_us). More than kMaxWaitFds: kError (EINVAL).
+constexpr std::size_t kMaxWaitFds = 8;
+Wake wait_until_us_or_readable(micros_t t_us, std::span<const int> fds,
+                               const volatile std::sig_atomic_t* stop);
+
+// A readable descriptor one thread raises for another (eventfd, non-blocking, close-on-exec).
+// raise() from any thread; lower() returns whether it was raised and makes fd() unreadable
+// again. ok() is false when the kernel refused the eventfd (EMFILE, ENOMEM: errno says why);
+// raise() and lower() are then no-ops and fd() is -1.
+class WakeSignal {
+ public:
+  WakeSignal();
+  ~WakeSignal();
+  WakeSignal(const WakeSignal&) = delete;
+  WakeSignal& operator=(const WakeSignal&) = delete;
+  bool ok() const { return fd_ >= 0; }
+  int fd() const { return fd_; }
+  void raise();
+  bool lower();
+
+ private:
+  int fd_ = -1;
+};
 
 // The simulator's input channels to the companion, in SimTick::sent order.
 enum class SimChannel : std::uint8_t { Autopilot, Gnss, LeaderGnss, Camera, Gate, Command };
