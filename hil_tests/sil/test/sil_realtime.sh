@@ -15,6 +15,8 @@
 # engages offboard and setpoints stream: dock_onboard's camera-to-setpoint latency (capture stamp
 # and frame complete -> the first setpoint after the frame's tag was fed) must have been measured;
 # its figures are printed (docs/results.md), not judged.
+# FRAMES_LOGGED=0 in the environment: dock_onboard's default, no frame into the log (the
+# latency a vehicle flies with; the re-detection check is then left out, the replay is not).
 # usage: sil_realtime.sh <dock_bench> <dock_onboard> <dock_replay> <scenario.yaml> <workdir>
 #                        [watch (default) | fly] [base port (24820)]
 set -u
@@ -33,8 +35,11 @@ fi
 "$BENCH" serve "$SCENARIO" --base-port "$PORT" --realtime --write-config onboard.yaml \
   --config-only || { echo "FAIL: dock_bench serve wrote no config"; exit 1; }
 grep -q "clock: realtime" onboard.yaml || { echo "FAIL: the config is not real time"; exit 1; }
-sed -i 's/^log: {dir: logs}$/log: {dir: logs, camera_frames_every: 1}/' onboard.yaml
-grep -q "camera_frames_every: 1" onboard.yaml || { echo "FAIL: cannot set log.camera_frames_every"; exit 1; }
+FRAMES_LOGGED=${FRAMES_LOGGED:-1}
+if [ "$FRAMES_LOGGED" != 0 ]; then
+  sed -i 's/^log: {dir: logs}$/log: {dir: logs, camera_frames_every: 1}/' onboard.yaml
+  grep -q "camera_frames_every: 1" onboard.yaml || { echo "FAIL: cannot set log.camera_frames_every"; exit 1; }
+fi
 # dock_onboard first: the simulator's first frames must find its socket bound.
 "$ONBOARD" onboard.yaml --duration-s 6 > onboard.txt 2>&1 &
 ONB=$!
@@ -58,10 +63,15 @@ if [ "$MODE" = fly ]; then
   grep -q "^camera-to-setpoint latency: [1-9]" onboard.txt || fail "no camera-to-setpoint latency measured"
 fi
 ADLOG=$(ls logs/onboard-*.adlog | head -1)
-"$REPLAY" "$ADLOG" --expect "${ADLOG%.adlog}.csv" --redetect > replay.txt 2>&1 ||
-  { cat replay.txt; fail "replay or re-detection differs"; }
-grep -q "redetected $F logged frames: $T tags as the run found them (bit-identical), 0 differ" \
-  replay.txt || { cat replay.txt; fail "not every frame was logged and re-detected alike"; }
+if [ "$FRAMES_LOGGED" != 0 ]; then
+  "$REPLAY" "$ADLOG" --expect "${ADLOG%.adlog}.csv" --redetect > replay.txt 2>&1 ||
+    { cat replay.txt; fail "replay or re-detection differs"; }
+  grep -q "redetected $F logged frames: $T tags as the run found them (bit-identical), 0 differ" \
+    replay.txt || { cat replay.txt; fail "not every frame was logged and re-detected alike"; }
+else
+  "$REPLAY" "$ADLOG" --expect "${ADLOG%.adlog}.csv" > replay.txt 2>&1 ||
+    { cat replay.txt; fail "replay differs"; }
+fi
 cat replay.txt
 rm -f "$ADLOG"  # ~55 MB of images
 echo "$LINE"

@@ -131,6 +131,12 @@ void FlightMcap::on_record(const Record& r) {
   if (r.kind == RecordKind::WallClock) {
     if (auto u = decode_wall_clock(r.data); u && !wall_) wall_ = WallClockLink{r.t_us, *u};
   } else if (r.kind == RecordKind::CameraFrame) {
+    frames_.push_back(r);
+  }
+}
+
+void FlightMcap::put_images() {
+  for (const Record& r : frames_) {
     if (auto f = decode_frame_record(r.data)) {
       const auto& m = f->image;
       if (m.stride_bytes == m.width && m.width > 0 && m.height > 0)
@@ -141,6 +147,7 @@ void FlightMcap::on_record(const Record& r) {
                 {m.data, static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height)}));
     }
   }
+  frames_.clear();
 }
 
 void FlightMcap::on_tick(micros_t t, const TickResult& r, const OnboardCore& core) {
@@ -302,9 +309,11 @@ void FlightMcap::on_tick(micros_t t, const TickResult& r, const OnboardCore& cor
     es.push_back(std::move(path));
     put(scene_, t, fx::scene_update(tn, es));
   }
+  put_images();  // the frames received before this tick, after its own messages (header)
 }
 
 Expected<void, McapError> FlightMcap::close(const OnboardCore& core) {
+  put_images();  // frames received after the last tick
   io::mcap::StringMap m;
   auto num = [](auto v) { return std::to_string(v); };
   m["clock"] = "log_time = CLOCK_MONOTONIC of the companion, ns";

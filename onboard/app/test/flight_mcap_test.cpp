@@ -65,6 +65,34 @@ TEST(FlightMcap, ChannelsTimeLinkAndDeterminism) {
             std::string::npos);
 }
 
+// A frame's image goes in after the next tick's messages (its encoding never delays a tick's
+// output), a frame after the last tick at close; nothing is lost either way.
+TEST(FlightMcap, CameraImagesFollowTheNextTickAndCloseFlushesTheRest) {
+  auto cfg = parse_config(kConfig);
+  ASSERT_TRUE(cfg);
+  OnboardCore core(*cfg);
+  FlightMcap m = FlightMcap::in_memory(kConfig);
+  std::vector<std::uint8_t> px(16 * 8, 7);
+  perception::ImageView img{px.data(), 16, 8, 16};
+  m.on_tick(1'000'000, core.tick(1'000'000), core);
+  const std::uint64_t after_first_tick = m.writer().message_count();
+  m.on_record({RecordKind::CameraFrame, 1'000'300, encode_frame_record(img, 1'000'250)});
+  EXPECT_EQ(m.writer().message_count(), after_first_tick);  // kept until the next tick
+  m.on_tick(1'010'000, core.tick(1'010'000), core);
+  const std::uint64_t after_second_tick = m.writer().message_count();
+  // The second tick's signal channels (estimator, planner, mission, gate) and then the image.
+  EXPECT_EQ(after_second_tick, after_first_tick + 4 + 1);
+  m.on_record({RecordKind::CameraFrame, 1'010'300, encode_frame_record(img, 1'010'250)});
+  EXPECT_EQ(m.writer().message_count(), after_second_tick);
+  ASSERT_TRUE(m.close(core));
+  EXPECT_EQ(m.writer().message_count(), after_second_tick + 1);  // the last frame, at close
+  const auto& bytes = m.writer().bytes();
+  const std::string a(bytes.begin(), bytes.end());
+  // Both images, each stamped with its capture time.
+  EXPECT_NE(a.find(R"("timestamp":{"sec":1,"nsec":250000})"), std::string::npos);
+  EXPECT_NE(a.find(R"("timestamp":{"sec":1,"nsec":10250000})"), std::string::npos);
+}
+
 TEST(FlightMcap, WallClockRecordRoundTrip) {
   EXPECT_EQ(decode_wall_clock(encode_wall_clock(-5)), -5);
   EXPECT_EQ(decode_wall_clock(encode_wall_clock(1'766'000'000'000'000)), 1'766'000'000'000'000);

@@ -11,7 +11,11 @@
 //   /plan/reference    foxglove.PoseInFrame     the reference the controller tracks
 //   /scene             foxglove.SceneUpdate     bar (cylinder), gate (cube), planned trajectory
 //                                               (line strip over [now, T_f]) at 10 Hz
-//   /camera/image      foxglove.RawImage        logged camera frames (mono8, data base64)
+//   /camera/image      foxglove.RawImage        logged camera frames (mono8, data base64),
+//                                               written after the next tick's messages (at
+//                                               close if no tick follows): encoding a frame
+//                                               takes milliseconds, and dock_onboard writes a
+//                                               tick's MCAP messages after its setpoint is out
 //   /operator          foxglove.Log             every operator message
 //   /estimator, /planner, /mission, /gate, /timesync: airdock.* JSON-schema channels, per tick
 //     (every number the CSV has for them, plus the planner's and gate's state)
@@ -27,6 +31,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "airdock/app/onboard_core.hpp"
 #include "airdock/app/raw_log.hpp"
@@ -49,7 +54,8 @@ class FlightMcap {
                                                         const std::string& config_text);
   static FlightMcap in_memory(const std::string& config_text);
   FlightMcap() = default;  // closed, writes nothing (Expected needs it)
-  // A raw-log record: CameraFrame -> /camera/image; WallClock -> the time link; others ignored.
+  // A raw-log record: CameraFrame -> /camera/image (kept until the next on_tick or close);
+  // WallClock -> the time link; others ignored.
   void on_record(const Record& r);
   // After OnboardCore::tick(t_us) returned res.
   void on_tick(micros_t t_us, const TickResult& res, const OnboardCore& core);
@@ -60,6 +66,7 @@ class FlightMcap {
  private:
   explicit FlightMcap(io::mcap::McapWriter w, const std::string& config_text);
   void put(std::uint16_t ch, micros_t t_us, const std::string& json);
+  void put_images();
   io::mcap::McapWriter w_;
   bool ok_ = true;
   std::uint16_t tf_ = 0, pose_ = 0, leader_ = 0, aim_ = 0, ref_ = 0, scene_ = 0, image_ = 0,
@@ -69,6 +76,7 @@ class FlightMcap {
   std::optional<WallClockLink> wall_;
   micros_t first_tick_us_ = -1, last_tick_us_ = -1;
   double bar_yaw_rad_ = 0.0;
+  std::vector<Record> frames_;  // CameraFrame records not written yet (put_images)
 };
 
 // The per-tick CSV's plotting variant (io/plot_csv.hpp), in a directory of its own (so globs of
