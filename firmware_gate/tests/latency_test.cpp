@@ -10,16 +10,22 @@
 // Terminal rise (heartbeats with HeartbeatFlag::TerminalRise): the terminal path (0.75-1.5 N) needs
 // one sample less (terminal debounce 1), and it also closes on a light 1.5 N step the normal path
 // ignores.
-// HX711 settling (LoadCellOptions::hx711_settling): the HX711's digital filter settles a step in
-// four conversion periods (datasheet: 50 ms at 80 Hz); the HX711 rows are measured with and
-// without it, the budget with it grows by those four periods (an upper bound: the threshold is
-// crossed before the output has fully settled).
+// HX711 settling: the HX711's digital filter settles a step in four conversion periods
+// (datasheet: 50 ms at 80 Hz). Its model is the world's gauge (hil_tests/world hx711.hpp, the one
+// the bench flies): where the world is built (AIRDOCK_WORLD_HX711, linked by
+// hil_tests/world/CMakeLists.txt: the test, never the gate's HAL, uses it) the HX711 rows are
+// also measured with the force stepped through it every 1 ms loop; the budget then grows by those
+// four periods (an upper bound: the threshold is crossed before the output has fully settled).
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <optional>
 
 #include "gate/gate_host.hpp"
 #include "gatecan/gatecan.hpp"
+#ifdef AIRDOCK_WORLD_HX711
+#include "airdock/world/hx711.hpp"
+#endif
 
 namespace airdock::gate::host {
 namespace {
@@ -50,7 +56,6 @@ Result measure(const Case& c) {
   o.hal.loadcell.counts_per_newton = fast ? 100.0f : 1.0e5f;  // 12-bit ADC: ~40 N full scale
   o.hal.loadcell.zero_counts = fast ? 2048 : 12'000;
   o.hal.loadcell.noise_n = fast ? 0.012f : 0.002f;
-  o.hal.loadcell.hx711_settling = c.settling;
   o.hal.servo.period_us = static_cast<std::uint16_t>((1'000'000 + c.servo_hz / 2) / c.servo_hz);
   o.hal.servo.dead_time_us = 2'000;
   o.hal.servo.s_per_60deg = 0.08f;
@@ -65,12 +70,32 @@ Result measure(const Case& c) {
   const int phases = 16;
   for (int ph = 0; ph < phases; ++ph) {
     GateHost g(o);
+    // The gauge's force as the converter's output reads it: through the HX711 filter, stepped
+    // once per 1 ms loop from power-up, or at once.
+    float force_n = 0.0f;
+#ifdef AIRDOCK_WORLD_HX711
+    std::optional<world::Hx711Settling> hx;
+    if (c.settling) hx.emplace(1e6 / static_cast<double>(period), 1e-6 * o.loop_period_us);
+#endif
+    auto feed_force = [&] {
+#ifdef AIRDOCK_WORLD_HX711
+      if (hx) {
+        g.set_force_n(static_cast<float>(hx->step(force_n)));
+        return;
+      }
+#endif
+      g.set_force_n(force_n);
+    };
     gc::Sender tx;
-    auto set = [&](gc::ParamIndex i, std::int32_t v) {
-      g.push_rx(tx.make(gc::ParamSet{static_cast<std::uint8_t>(i), 0, v}, g.now_us32()));
+    auto step = [&] {
+      feed_force();
       g.step();
     };
-    g.run_for(300'000);
+    auto set = [&](gc::ParamIndex i, std::int32_t v) {
+      g.push_rx(tx.make(gc::ParamSet{static_cast<std::uint8_t>(i), 0, v}, g.now_us32()));
+      step();
+    };
+    for (const micros_t t0 = g.now_us(); g.now_us() - t0 < 300'000;) step();
     if (fast) {
       set(gc::ParamIndex::LoadCellKind, 1);
       set(gc::ParamIndex::CalScale_nN_per_count, 10'000'000);  // 1/100 N per count
@@ -78,7 +103,7 @@ Result measure(const Case& c) {
     }
     set(gc::ParamIndex::ServoRate_Hz, c.servo_hz);
     set(gc::ParamIndex::DebounceSamples, c.debounce);
-    g.run_for(100'000);
+    for (const micros_t t0 = g.now_us(); g.now_us() - t0 < 100'000;) step();
     g.push_rx(
         tx.make(gc::GateCommand{gc::Command::Arm, 0, g.node().config().config_hash}, g.now_us32()));
     const std::uint8_t flags =
@@ -90,14 +115,14 @@ Result measure(const Case& c) {
       if (since_hb++ % 100 == 0) {  // 10 Hz, as gatelink sends it
         g.push_rx(tx.make(gc::OnboardHeartbeat{gc::MissionPhase::Approach, flags, 0}));
       }
-      g.step();
+      step();
     };
     const micros_t t_armed = g.now_us();
     while (g.now_us() - t_armed < 200'000 + (ph * period) / phases) step_with_heartbeat();
     EXPECT_EQ(g.node().state().state, State::kArmed) << c.name;
     EXPECT_EQ(g.node().state().terminal, c.terminal) << c.name;
     const micros_t t_step = g.now_us();
-    g.set_force_n(c.step_n);
+    force_n = c.step_n;
     micros_t t_detect = 0;
     while (g.servo_angle_deg() < g.hal().servo.options().travel_deg - 0.5f &&
            g.now_us() - t_step < 1'000'000) {
@@ -124,10 +149,13 @@ TEST(Latency, ContactToClosedBudget) {
       {"fast ADC + 333 Hz, terminal rise", LoadCellKind::kFastAdc1kHz, 333, 3, true},
       {"HX711 + 50 Hz, terminal, 1.5 N", LoadCellKind::kHx711_80Hz, 50, 2, true, 1.5f},
       {"fast ADC + 333 Hz, terminal, 1.5 N", LoadCellKind::kFastAdc1kHz, 333, 3, true, 1.5f},
+#ifdef AIRDOCK_WORLD_HX711
       {"HX711 settling + 50 Hz servo", LoadCellKind::kHx711_80Hz, 50, 2, false, 8.0f, true},
       {"HX711 settling + 333 Hz servo", LoadCellKind::kHx711_80Hz, 333, 2, false, 8.0f, true},
       {"HX711 settling + 50 Hz, terminal", LoadCellKind::kHx711_80Hz, 50, 2, true, 8.0f, true},
-      {"HX711 settling + 50 Hz, term., 1.5 N", LoadCellKind::kHx711_80Hz, 50, 2, true, 1.5f, true}};
+      {"HX711 settling + 50 Hz, term., 1.5 N", LoadCellKind::kHx711_80Hz, 50, 2, true, 1.5f, true},
+#endif
+  };
   std::printf("contact-to-closed latency (force step -> servo at 60 deg, 16 step phases)\n");
   std::printf("%-36s %10s %10s %10s\n", "front end", "budget ms", "worst ms", "mean ms");
   for (const Case& c : cases) {
@@ -140,40 +168,6 @@ TEST(Latency, ContactToClosedBudget) {
       EXPECT_LE(r.worst_ms, 100.0);
     }
   }
-}
-
-// The settling model itself: a step reaches the HX711's output over four conversion periods
-// (datasheet: 50 ms at 80 Hz); the first conversion after the step reads almost none of it.
-TEST(Hx711Settling, StepSettlesInFourConversionPeriods) {
-  LoadCellOptions o;
-  o.hx711_settling = true;
-  o.noise_n = 0.0f;
-  o.intrinsic_noise_counts = 0;
-  LoadCellSource lc(o);
-  std::int32_t counts = 0;
-  micros_t t = 0;
-  for (; t < 200'000; t += 1'000) (void)lc.read(t, counts);
-  EXPECT_EQ(counts, o.zero_counts);
-  lc.set_force_n(8.0f);
-  const micros_t step_at = t;
-  double first = -1.0, settled_at_ms = -1.0;
-  for (; t < step_at + 200'000; t += 1'000) {
-    if (!lc.read(t, counts)) continue;
-    const double n = (counts - o.zero_counts) / static_cast<double>(o.counts_per_newton);
-    if (first < 0.0) first = n;
-    if (settled_at_ms < 0.0 && n > 0.999 * 8.0) {
-      settled_at_ms = static_cast<double>(t - step_at) / 1000.0;
-    }
-  }
-  EXPECT_LT(first, 0.1 * 8.0);
-  EXPECT_GE(settled_at_ms, 4 * 12.5 - 12.5);  // not before the 4th conversion period ...
-  EXPECT_LE(settled_at_ms, 4 * 12.5 + 12.5);  // ... and by the first conversion after it
-  LoadCellOptions plain = o;
-  plain.hx711_settling = false;
-  LoadCellSource now(plain);
-  now.set_force_n(8.0f);
-  ASSERT_TRUE(now.read(0, counts));
-  EXPECT_EQ(counts, o.zero_counts + 800'000);  // without the model: at once
 }
 
 }  // namespace

@@ -22,3 +22,11 @@ if(AIRDOCK_TESTS)
             test/hx711_test.cpp
     LIBS airdock_world)
 endif()
+
+# The gate's contact-to-closed latency test (firmware_gate/tests/latency_test.cpp) also measures
+# its HX711 rows through this gauge model, the one the bench flies, when the world is built: the
+# test links it here (the gate's host HAL has no settling model of its own and includes no bench).
+if(TARGET gate_latency_test)
+  target_link_libraries(gate_latency_test PRIVATE airdock_world)
+  target_compile_definitions(gate_latency_test PRIVATE AIRDOCK_WORLD_HX711=1)
+endif()

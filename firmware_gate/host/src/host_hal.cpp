@@ -19,42 +19,7 @@ micros_t LoadCellSource::period_us() const {
   return 12'500;
 }
 
-float LoadCellSource::settle(micros_t now_us, float analog_n) {
-  if (box_n_ == 0) {  // powered up and settled on the first input (the gate tares long after)
-    box_n_ = static_cast<int>((period_us() + 500) / 1'000);  // 80 Hz: 13 samples of 1 ms
-    if (box_n_ > kMaxBox) box_n_ = kMaxBox;
-    for (int k = 0; k < 4; ++k) {
-      for (int i = 0; i < box_n_; ++i) box_[k][i] = analog_n;
-      box_sum_[k] = analog_n * static_cast<float>(box_n_);
-    }
-    box_last_us_ = now_us;
-  }
-  // One 1 ms sample per elapsed millisecond (at least one per call).
-  int steps = static_cast<int>((now_us - box_last_us_) / 1'000);
-  if (steps < 1) steps = 1;
-  if (steps > 4 * box_n_) steps = 4 * box_n_;
-  box_last_us_ = now_us;
-  float x = analog_n;
-  for (int s = 0; s < steps; ++s) {
-    x = analog_n;
-    for (int k = 0; k < 4; ++k) {
-      box_sum_[k] += x - box_[k][box_pos_];
-      box_[k][box_pos_] = x;
-      x = box_sum_[k] / static_cast<float>(box_n_);
-    }
-    box_pos_ = (box_pos_ + 1) % box_n_;
-  }
-  return x;
-}
-
 bool LoadCellSource::read(micros_t now_us, std::int32_t& counts) {
-  const bool settling = o_.hx711_settling && o_.kind != LoadCellKind::kFastAdc1kHz;
-  float settled_n = 0.0f;
-  if (settling) {
-    const float t = static_cast<float>(now_us) * 1.0e-6f;
-    settled_n =
-        settle(now_us, force_n_ + o_.vibration_n * std::sin(6.2831853f * o_.vibration_hz * t));
-  }
   if (!connected_ || now_us < next_us_) return false;
   next_us_ = (next_us_ == 0 ? now_us : next_us_) + period_us();
   if (next_us_ <= now_us) next_us_ = now_us + period_us();  // the reader fell behind
@@ -74,9 +39,7 @@ bool LoadCellSource::read(micros_t now_us, std::int32_t& counts) {
   const float u = static_cast<float>(rng_ >> 8) * (2.0f / 16777216.0f) - 1.0f;
   const float t = static_cast<float>(now_us) * 1.0e-6f;
   const float f =
-      (settling ? settled_n
-                : force_n_ + o_.vibration_n * std::sin(6.2831853f * o_.vibration_hz * t)) +
-      o_.noise_n * u;
+      force_n_ + o_.vibration_n * std::sin(6.2831853f * o_.vibration_hz * t) + o_.noise_n * u;
   const bool adc = o_.kind == LoadCellKind::kFastAdc1kHz;
   const std::int32_t chip_noise =
       o_.intrinsic_noise_counts >= 0 ? o_.intrinsic_noise_counts : (adc ? 1 : 30);

@@ -4,8 +4,9 @@
 //   SimClock        int64 us; the HAL reports its low 32 bits, so a start near 2^32 tests wrap
 //   LoadCellSource  force (N) -> counts: HX711 at 80 or 10 Hz (24-bit) or the fast ADC at 1 kHz
 //                   (12-bit, instrumentation amp); adds propeller vibration and noise; can be
-//                   disconnected, stuck, or fed explicit samples (feed_counts); optionally the
-//                   HX711's output settling (its digital filter: 4 conversion periods)
+//                   disconnected, stuck, or fed explicit samples (feed_counts). The HX711's
+//                   output settling (its digital filter) is the world's gauge model
+//                   (hil_tests/world hx711.hpp), applied to the force before set_force_n()
 //   ServoModel      PWM period (new pulse from the next period start), dead time, speed in
 //                   s/60 deg, travel; angle from the pulse by linear interpolation open..closed
 //   CanPort         frames to the gate (rx) and from it (tx), a TX capacity, bus-off injection,
@@ -41,12 +42,6 @@ struct LoadCellOptions {
   // which the gate would rightly call a stuck sensor.
   std::int32_t intrinsic_noise_counts = -1;  // -1: 30 for the HX711, 1 for the fast ADC
   std::uint32_t seed = 1;
-  // HX711 only: each conversion reads the force through the chip's digital filter, whose
-  // output settling time is 4 conversion periods (HX711 datasheet, electrical characteristics:
-  // 50 ms at 80 Hz, 400 ms at 10 Hz): four cascaded averages over one conversion period each
-  // (a sinc^4 decimator), of the force sampled at every read() call (the 1 kHz loop). Off by
-  // default: the bench's world gauge may model the settling itself.
-  bool hx711_settling = false;
 };
 
 class LoadCellSource {
@@ -72,14 +67,6 @@ class LoadCellSource {
   std::int32_t last_ = 0;
   std::uint32_t rng_;
   std::deque<std::int32_t> fed_;
-  // HX711 settling: four boxcars of one conversion period of 1 ms samples each.
-  static constexpr int kMaxBox = 100;  // 10 Hz: 100 samples of 1 ms
-  float box_[4][kMaxBox]{};
-  float box_sum_[4]{};
-  int box_n_ = 0;
-  int box_pos_ = 0;
-  micros_t box_last_us_ = -1;
-  float settle(micros_t now_us, float analog_n);
 };
 
 struct ServoOptions {
