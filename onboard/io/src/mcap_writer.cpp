@@ -23,6 +23,19 @@ constexpr std::array<std::uint32_t, 256> make_crc_table() {
   return t;
 }
 constexpr auto kCrcTable = make_crc_table();
+// Slicing-by-8 (Intel's "slicing-by-8" CRC, Kounavis and Berry 2008): table k gives the CRC of a
+// byte followed by k zero bytes, so eight bytes are folded per step with eight lookups. The same
+// CRC as the byte-wise table (tested on the check value and against it); a frame's megabyte of
+// MCAP is CRC'd twice (chunk and data section), on the loop thread.
+constexpr std::array<std::array<std::uint32_t, 256>, 8> make_slice_tables() {
+  std::array<std::array<std::uint32_t, 256>, 8> t{};
+  t[0] = kCrcTable;
+  for (std::size_t k = 1; k < 8; ++k)
+    for (std::size_t i = 0; i < 256; ++i)
+      t[k][i] = (t[k - 1][i] >> 8) ^ kCrcTable[t[k - 1][i] & 0xFFU];
+  return t;
+}
+constexpr auto kSlices = make_slice_tables();
 
 void u8(Bytes& b, std::uint64_t v) {
   le::put(b, v, 1);
@@ -58,7 +71,17 @@ void record(Bytes& out, Opcode op, const Bytes& body) {
 
 std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t crc) {
   crc = ~crc;
-  for (std::uint8_t b : bytes) crc = kCrcTable[(crc ^ b) & 0xFFU] ^ (crc >> 8);
+  std::size_t i = 0;
+  for (; i + 8 <= bytes.size(); i += 8) {
+    const std::uint32_t lo = crc ^ (static_cast<std::uint32_t>(bytes[i]) |
+                                    static_cast<std::uint32_t>(bytes[i + 1]) << 8 |
+                                    static_cast<std::uint32_t>(bytes[i + 2]) << 16 |
+                                    static_cast<std::uint32_t>(bytes[i + 3]) << 24);
+    crc = kSlices[7][lo & 0xFFU] ^ kSlices[6][(lo >> 8) & 0xFFU] ^ kSlices[5][(lo >> 16) & 0xFFU] ^
+          kSlices[4][lo >> 24] ^ kSlices[3][bytes[i + 4]] ^ kSlices[2][bytes[i + 5]] ^
+          kSlices[1][bytes[i + 6]] ^ kSlices[0][bytes[i + 7]];
+  }
+  for (; i < bytes.size(); ++i) crc = kCrcTable[(crc ^ bytes[i]) & 0xFFU] ^ (crc >> 8);
   return ~crc;
 }
 
@@ -153,10 +176,11 @@ void McapWriter::emit(std::span<const std::uint8_t> b) {
 }
 
 void McapWriter::emit_record(Opcode op, const Bytes& body) {
-  Bytes r;
-  r.reserve(body.size() + 9);
-  record(r, op, body);
-  emit(r);
+  Bytes h;  // opcode and length (9 bytes), then the body straight from the caller's buffer
+  u8(h, static_cast<std::uint8_t>(op));
+  u64(h, body.size());
+  emit(h);
+  emit(body);
 }
 
 Expected<void, McapError> McapWriter::sink_status() const {
@@ -232,14 +256,14 @@ Expected<void, McapError> McapWriter::write_message(std::uint16_t channel_id,
   first_ns_ = std::min(first_ns_, log_time_ns);
   last_ns_ = std::max(last_ns_, log_time_ns);
   chunk_index_[channel_id].emplace_back(log_time_ns, chunk_.size());
-  Bytes m;
-  m.reserve(22 + data.size());
-  u16(m, channel_id);
-  u32(m, ch.next_sequence++);
-  u64(m, log_time_ns);
-  u64(m, publish_time_ns);
-  m.insert(m.end(), data.begin(), data.end());
-  record(chunk_, Opcode::Message, m);
+  // The Message record straight into the chunk (no copy of the data on the way).
+  u8(chunk_, static_cast<std::uint8_t>(Opcode::Message));
+  u64(chunk_, 22 + data.size());
+  u16(chunk_, channel_id);
+  u32(chunk_, ch.next_sequence++);
+  u64(chunk_, log_time_ns);
+  u64(chunk_, publish_time_ns);
+  chunk_.insert(chunk_.end(), data.begin(), data.end());
   ++message_count_;
   ++channel_counts_[channel_id];
   if (chunk_.size() >= opt_.chunk_size) return flush_chunk();
@@ -257,15 +281,14 @@ Expected<void, McapError> McapWriter::write_message(std::uint16_t channel_id,
 Expected<void, McapError> McapWriter::flush_chunk() {
   if (!chunk_.empty()) {
     // Chunk: start, end, uncompressed size, uncompressed CRC, compression "", records (u64 len).
+    // Its fields, then the records from chunk_ itself (not copied into a record first).
     Bytes c;
-    c.reserve(chunk_.size() + 40);
     u64(c, chunk_has_messages_ ? chunk_start_ns_ : 0);
     u64(c, chunk_has_messages_ ? chunk_end_ns_ : 0);
     u64(c, chunk_.size());
     u32(c, crc32(chunk_));
     str(c, "");
     u64(c, chunk_.size());
-    c.insert(c.end(), chunk_.begin(), chunk_.end());
     ChunkIndexRec ix{chunk_has_messages_ ? chunk_start_ns_ : 0,
                      chunk_has_messages_ ? chunk_end_ns_ : 0,
                      offset_,
@@ -274,7 +297,12 @@ Expected<void, McapError> McapWriter::flush_chunk() {
                      0,
                      chunk_.size()};
     const std::uint64_t before = offset_;
-    emit_record(Opcode::Chunk, c);
+    Bytes h;
+    u8(h, static_cast<std::uint8_t>(Opcode::Chunk));
+    u64(h, c.size() + chunk_.size());
+    emit(h);
+    emit(c);
+    emit(chunk_);
     ix.length = offset_ - before;
     // One MessageIndex per channel with messages in the chunk: (log time, offset in the chunk's
     // records), in the order written.

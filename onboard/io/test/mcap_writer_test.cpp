@@ -34,6 +34,34 @@ TEST(McapCrc32, CheckValue) {
   EXPECT_EQ(crc32({p + 4, 5}, crc32({p, 4})), 0xCBF43926U);
 }
 
+// The eight-bytes-at-a-time CRC equals the plain bit-by-bit definition (reflected 0xEDB88320)
+// at every length around the 8-byte steps and for a megabyte, continued or not.
+std::uint32_t crc32_bitwise(const Bytes& b) {
+  std::uint32_t c = 0xFFFFFFFFU;
+  for (std::uint8_t x : b) {
+    c ^= x;
+    for (int k = 0; k < 8; ++k) c = (c & 1U) ? 0xEDB88320U ^ (c >> 1) : c >> 1;
+  }
+  return ~c;
+}
+
+TEST(McapCrc32, EqualsTheBitwiseDefinitionAtEveryLength) {
+  Bytes b(1 << 20);
+  std::uint32_t x = 12345;
+  for (auto& v : b) {
+    x = x * 1103515245U + 12345U;
+    v = static_cast<std::uint8_t>(x >> 24);
+  }
+  for (std::size_t n = 0; n <= 40; ++n) {
+    const Bytes part(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(n));
+    EXPECT_EQ(crc32(part), crc32_bitwise(part)) << n << " bytes";
+    // Split at every point: continuing equals one pass.
+    for (std::size_t k = 0; k <= n; ++k)
+      ASSERT_EQ(crc32(std::span(part).subspan(k), crc32(std::span(part).first(k))), crc32(part));
+  }
+  EXPECT_EQ(crc32(b), crc32_bitwise(b));
+}
+
 struct Written {
   Bytes b;
   std::uint16_t a = 0, c = 0;
