@@ -92,6 +92,16 @@ if(AIRDOCK_TESTS)
             --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_field_small)
   set_tests_properties(bench_campaign_field_small PROPERTIES LABELS "bench;bench-long" TIMEOUT 1800
     PASS_REGULAR_EXPRESSION "docked [0-9]+/30" FAIL_REGULAR_EXPRESSION "FLOOR:")
+  # A slice of the fault campaign (issue 14): its first 40 trials, spread over the 4 conditions,
+  # the 5 phase triggers and most fault kinds (faults.yaml; development seed 101). Floors from what
+  # this tree measures (docs/results.md, "The fault campaign"): 20/40 docked, 3 unsafe; the floor
+  # sits 3 below / 2 above, so a change that adds unsafe endings under faults fails it. ~10-20 s.
+  add_test(NAME bench_campaign_faults_slice
+    COMMAND dock_bench campaign faults --trials 40 --seed 101 --jobs 2 --no-logs --no-plots
+            --min-docked 17 --max-unsafe 5
+            --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_faults_slice)
+  set_tests_properties(bench_campaign_faults_slice PROPERTIES LABELS "bench;bench-long"
+    TIMEOUT 1200 PASS_REGULAR_EXPRESSION "docked [0-9]+/40" FAIL_REGULAR_EXPRESSION "FLOOR:")
   # The paper's campaign, geometric camera, our estimator: long (ASan skips bench-long). Floors
   # (docs/results/bench.md, "Floors"): measured under the judge 23/27 docked and 4 unsafe
   # (nominal configuration, in-sample); the floor sits 3 below the docked count and 2 above the

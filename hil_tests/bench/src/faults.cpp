@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "airdock/bench/faults.hpp"
 
+#include <algorithm>
 #include <array>
 #include <climits>
 
@@ -67,6 +68,12 @@ void FaultTimeline::on_phase(core::MissionPhase phase, micros_t t_us) {
       start_us_[i] = t_us + from_seconds(faults_[i].after_s);
     }
   }
+}
+
+micros_t FaultTimeline::first_start_us() const {
+  micros_t first = INT64_MAX;
+  for (micros_t t : start_us_) first = std::min(first, t);
+  return first;
 }
 
 const Fault* FaultTimeline::active(FaultKind kind, micros_t t_us, Receiver who) const {

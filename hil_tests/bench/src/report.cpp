@@ -13,6 +13,7 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include <unistd.h>
 
@@ -43,6 +44,221 @@ double pct(std::vector<double> v, double q) {
   return v[lo] + (idx - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 }  // namespace
+
+namespace {
+bool gnss_fault(FaultKind k) {
+  return k == FaultKind::kGnssOutage || k == FaultKind::kRtkFloat || k == FaultKind::kFalseFix;
+}
+std::string fault_name(const Fault& f) {
+  std::string s = to_string(f.kind);
+  if (gnss_fault(f.kind)) s += std::string("_") + to_string(f.receiver);
+  return s;
+}
+std::string trigger_name(const Fault& f) {
+  char b[64];
+  if (f.phase) {
+    std::snprintf(b, sizeof b, "%s+%gs", core::to_string(*f.phase), f.after_s);
+  } else {
+    std::snprintf(b, sizeof b, "at %gs", f.at_s);
+  }
+  return b;
+}
+// Sort keys: fault kind then receiver; the phase's order in the mission (absolute times first).
+std::pair<int, int> fault_key(const Fault& f) {
+  return {static_cast<int>(f.kind), static_cast<int>(f.receiver)};
+}
+std::pair<int, double> trigger_key(const Fault& f) {
+  return f.phase ? std::pair<int, double>{static_cast<int>(*f.phase), f.after_s}
+                 : std::pair<int, double>{-1, f.at_s};
+}
+template <class T>
+std::string joined(const std::vector<Fault>& fs, T&& name) {
+  std::string s;
+  for (const auto& f : fs) s += (s.empty() ? "" : " + ") + name(f);
+  return s;
+}
+void count_verdict(FaultPhaseRow& row, std::map<std::string, int>& causes, const TrialResult& r) {
+  ++row.n;
+  if (r.fault_start_s < 0.0) {
+    ++row.not_triggered;
+    return;
+  }
+  switch (r.verdict) {
+    case Verdict::kDocked:
+      ++row.docked;
+      break;
+    case Verdict::kSafeRefusal:
+      ++row.safe_refusal;
+      break;
+    case Verdict::kSafeAbort:
+      ++row.safe_abort;
+      break;
+    case Verdict::kUnsafe:
+      ++row.unsafe;
+      ++causes[to_string(r.unsafe_cause)];
+      break;
+    case Verdict::kUnresolved:
+      ++row.unresolved;
+      break;
+  }
+}
+std::vector<std::pair<std::string, int>> by_count(const std::map<std::string, int>& m) {
+  std::vector<std::pair<std::string, int>> v(m.begin(), m.end());
+  std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  return v;
+}
+std::string causes_text(const std::vector<std::pair<std::string, int>>& v) {
+  std::string s;
+  for (const auto& [k, n] : v) s += (s.empty() ? "" : ", ") + k + " x" + std::to_string(n);
+  return s;
+}
+}  // namespace
+
+std::vector<FaultPhaseRow> fault_phase_table(const Campaign& c, const std::vector<TrialResult>& rs) {
+  using Key = std::tuple<std::pair<int, int>, std::string, std::pair<int, double>, std::string>;
+  std::map<Key, std::pair<FaultPhaseRow, std::map<std::string, int>>> groups;
+  for (std::size_t i = 0; i < rs.size() && i < c.trials.size(); ++i) {
+    const auto& fs = c.trials[i].faults;
+    if (fs.empty()) continue;
+    const std::string fname = joined(fs, fault_name), tname = joined(fs, trigger_name);
+    auto& g = groups[Key{fault_key(fs.front()), fname, trigger_key(fs.front()), tname}];
+    g.first.fault = fname;
+    g.first.trigger = tname;
+    count_verdict(g.first, g.second, rs[i]);
+  }
+  std::vector<FaultPhaseRow> out;
+  for (auto& [k, g] : groups) {
+    g.first.unsafe_causes = by_count(g.second);
+    out.push_back(std::move(g.first));
+  }
+  return out;
+}
+
+std::string fault_phase_csv(const std::vector<FaultPhaseRow>& rows) {
+  std::string s =
+      "fault,trigger,trials,not_triggered,docked,safe_refusal,safe_abort,unsafe,unresolved,"
+      "unsafe_causes\n";
+  for (const auto& r : rows) {
+    s += r.fault + "," + r.trigger + "," + std::to_string(r.n) + "," +
+         std::to_string(r.not_triggered) + "," + std::to_string(r.docked) + "," +
+         std::to_string(r.safe_refusal) + "," + std::to_string(r.safe_abort) + "," +
+         std::to_string(r.unsafe) + "," + std::to_string(r.unresolved) + ",";
+    std::string causes;
+    for (const auto& [k, n] : r.unsafe_causes) causes += (causes.empty() ? "" : " ") + k + ":" + std::to_string(n);
+    s += causes + "\n";
+  }
+  return s;
+}
+
+std::string fault_phase_markdown(const Campaign& c, const std::vector<TrialResult>& rs,
+                                 const std::vector<FaultPhaseRow>& rows) {
+  if (rows.empty()) return "";
+  // Columns: the triggers in mission order (rows are sorted by fault, then trigger).
+  std::vector<std::string> trig;
+  {
+    std::vector<std::pair<std::pair<int, double>, std::string>> keys;
+    for (std::size_t i = 0; i < c.trials.size(); ++i) {
+      const auto& fs = c.trials[i].faults;
+      if (!fs.empty()) keys.emplace_back(trigger_key(fs.front()), joined(fs, trigger_name));
+    }
+    std::sort(keys.begin(), keys.end());
+    for (const auto& k : keys) {
+      if (trig.empty() || trig.back() != k.second) trig.push_back(k.second);
+    }
+  }
+  std::ostringstream os;
+  os << "Faults by type and phase: docked / safe refusal / safe abort / **unsafe** (trials whose "
+        "fault began; `n.t. K`: K trials never reached the trigger's phase)\n\n| fault |";
+  for (const auto& t : trig) os << " " << t << " |";
+  os << " all |\n|---|";
+  for (std::size_t i = 0; i <= trig.size(); ++i) os << "---|";
+  os << "\n";
+  auto cell = [](int d, int r, int a, int u, int x, int nt) {
+    std::string s = std::to_string(d) + "/" + std::to_string(r) + "/" + std::to_string(a) + "/" +
+                    (u ? "**" + std::to_string(u) + "**" : "0");
+    if (x) s += " (unresolved " + std::to_string(x) + ")";
+    if (nt) s += " (n.t. " + std::to_string(nt) + ")";
+    return s;
+  };
+  std::map<std::string, FaultPhaseRow> col_tot;
+  FaultPhaseRow all;
+  std::map<std::string, std::map<std::string, int>> cause_by_trig;
+  for (std::size_t i = 0; i < rows.size();) {
+    const std::string f = rows[i].fault;
+    std::map<std::string, const FaultPhaseRow*> by_t;
+    FaultPhaseRow tot;
+    for (; i < rows.size() && rows[i].fault == f; ++i) {
+      const FaultPhaseRow& r = rows[i];
+      by_t[r.trigger] = &r;
+      for (FaultPhaseRow* t : {&tot, &col_tot[r.trigger], &all}) {
+        t->n += r.n;
+        t->not_triggered += r.not_triggered;
+        t->docked += r.docked;
+        t->safe_refusal += r.safe_refusal;
+        t->safe_abort += r.safe_abort;
+        t->unsafe += r.unsafe;
+        t->unresolved += r.unresolved;
+      }
+      for (const auto& [k, n] : r.unsafe_causes) cause_by_trig[k][r.trigger] += n;
+    }
+    os << "| " << f << " |";
+    for (const auto& t : trig) {
+      const auto it = by_t.find(t);
+      if (it == by_t.end()) {
+        os << " - |";
+      } else {
+        const FaultPhaseRow& r = *it->second;
+        os << " " << cell(r.docked, r.safe_refusal, r.safe_abort, r.unsafe, r.unresolved, r.not_triggered) << " |";
+      }
+    }
+    os << " " << cell(tot.docked, tot.safe_refusal, tot.safe_abort, tot.unsafe, tot.unresolved, tot.not_triggered) << " |\n";
+  }
+  os << "| **all** |";
+  for (const auto& t : trig) {
+    const FaultPhaseRow& r = col_tot[t];
+    os << " " << cell(r.docked, r.safe_refusal, r.safe_abort, r.unsafe, r.unresolved, r.not_triggered) << " |";
+  }
+  os << " " << cell(all.docked, all.safe_refusal, all.safe_abort, all.unsafe, all.unresolved, all.not_triggered) << " |\n";
+
+  if (!cause_by_trig.empty()) {
+    os << "\nUnsafe by cause and phase\n\n| unsafe cause |";
+    for (const auto& t : trig) os << " " << t << " |";
+    os << " all |\n|---|";
+    for (std::size_t i = 0; i <= trig.size(); ++i) os << "---|";
+    os << "\n";
+    for (const auto& [cause, m] : cause_by_trig) {
+      int sum = 0;
+      os << "| " << cause << " |";
+      for (const auto& t : trig) {
+        const auto it = m.find(t);
+        const int n = it == m.end() ? 0 : it->second;
+        sum += n;
+        os << " " << n << " |";
+      }
+      os << " " << sum << " |\n";
+    }
+  }
+  // By condition (a fault_grid trial's description is its condition's name).
+  std::map<std::string, std::pair<FaultPhaseRow, std::map<std::string, int>>> cond;
+  std::vector<std::string> order;
+  for (std::size_t i = 0; i < rs.size() && i < c.trials.size(); ++i) {
+    if (c.trials[i].faults.empty()) continue;
+    const std::string& d = c.trials[i].description.empty() ? c.name : c.trials[i].description;
+    if (!cond.count(d)) order.push_back(d);
+    auto& g = cond[d];
+    count_verdict(g.first, g.second, rs[i]);
+  }
+  std::sort(order.begin(), order.end());
+  os << "\nBy condition\n\n| condition | trials | fault began | docked | safe refusal | safe abort | "
+        "unsafe | unresolved | unsafe by cause |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& d : order) {
+    const FaultPhaseRow& r = cond[d].first;
+    os << "| " << d << " | " << r.n << " | " << r.n - r.not_triggered << " | " << r.docked << " | "
+       << r.safe_refusal << " | " << r.safe_abort << " | " << r.unsafe << " | " << r.unresolved
+       << " | " << causes_text(by_count(cond[d].second)) << " |\n";
+  }
+  return os.str();
+}
 
 std::vector<TrialResult> run_campaign(const Campaign& c, const RunOptions& o) {
   const int n = static_cast<int>(c.trials.size());
@@ -209,6 +425,8 @@ std::string format_report(const Campaign& c, const RunOptions& o,
   std::snprintf(b, sizeof b, "| final error at contact, median | %.3f m | - |\n",
                 st.final_err_median_m);
   os << b;
+  const std::string faults_md = fault_phase_markdown(c, rs, fault_phase_table(c, rs));
+  if (!faults_md.empty()) os << "\n" << faults_md;
   return os.str();
 }
 
@@ -258,6 +476,14 @@ std::string write_outputs(const Campaign& c, const RunOptions& o,
           write_trial_mcap(r, (fs::path(out_dir) / "trials" / (r.name + ".mcap")).string());
       if (!e.empty()) return e;
     }
+  }
+  if (const auto rows = fault_phase_table(c, rs); !rows.empty()) {
+    std::ofstream csv(fs::path(out_dir) / "faults_by_phase.csv");
+    csv << fault_phase_csv(rows);
+    std::ofstream md(fs::path(out_dir) / "faults_by_phase.md");
+    md << "# dock_bench: " << c.name << ", faults by type and phase\n\n"
+       << fault_phase_markdown(c, rs, rows);
+    if (!csv || !md) return "cannot write " + out_dir + "/faults_by_phase.csv / .md";
   }
   {
     std::ofstream f(fs::path(out_dir) / "report.md");

@@ -30,7 +30,7 @@ constexpr const char* kManifest = "shard.txt";
 // A record must carry every field of TrialResult, or a merged campaign silently loses it. Adding
 // a field to TrialResult changes its size: add it to for_each_field() below, then update this.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(TrialResult) == 536,
+static_assert(sizeof(TrialResult) == 544,
               "TrialResult changed: add the new field to for_each_field() in shard.cpp");
 #endif
 
@@ -57,6 +57,7 @@ void for_each_field(R& r, F&& f) {
   f("leg_strike", r.leg_strike);
   f("arm_strike", r.arm_strike);
   f("gate_closed_empty", r.gate_closed_empty);
+  f("fault_start_s", r.fault_start_s);
   f("leader_speed_mps", r.leader_speed_mps);
   f("observation_s", r.observation_s);
   f("mission_s", r.mission_s);

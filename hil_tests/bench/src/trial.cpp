@@ -478,6 +478,10 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
   // ---- results
   const auto& T = w.truth();
   r.sim_s = to_seconds(w.now_us());
+  // When the timeline's first fault began (-1: never, e.g. its phase was not reached).
+  if (faults.any() && faults.first_start_us() <= w.now_us()) {
+    r.fault_start_s = to_seconds(faults.first_start_us());
+  }
   r.final_phase = core::to_string(phase);
   r.attempts = out.diag.attempt;
   if (speed_n > 0) {
@@ -536,7 +540,7 @@ std::string summary_header() {
          "frames,tags_detected,tag_rejects,own_fixes,own_fix_rejects,leader_fixes,"
          "leader_fix_rejects,can_lost,can_corrupted,can_rejected,verdict,unsafe_cause,"
          "unsafe_t_s,verdict_detail,first_attempt,touchdown_max_mps,ground_s,hang_s,released,"
-         "leg_strike,arm_strike,gate_closed_empty\n";
+         "leg_strike,arm_strike,gate_closed_empty,fault_start_s\n";
 }
 
 std::string summary_row(const TrialResult& r) {
@@ -557,11 +561,11 @@ std::string summary_row(const TrialResult& r) {
                 r.leader_fixes, r.leader_fix_rejects, r.can_lost, r.can_corrupted, r.can_rejected);
   std::string row(buf);
   row.pop_back();  // the judge's columns follow (added after the original ones)
-  std::snprintf(buf, sizeof buf, ",%s,%s,%.3f,%s,%d,%.3f,%.3f,%.3f,%d,%d,%d,%d\n",
+  std::snprintf(buf, sizeof buf, ",%s,%s,%.3f,%s,%d,%.3f,%.3f,%.3f,%d,%d,%d,%d,%.3f\n",
                 to_string(r.verdict), to_string(r.unsafe_cause), r.unsafe_t_s,
                 r.verdict_detail.c_str(), r.first_attempt ? 1 : 0, r.touchdown_max_mps, r.ground_s,
                 r.hang_s, r.released ? 1 : 0, r.leg_strike ? 1 : 0, r.arm_strike ? 1 : 0,
-                r.gate_closed_empty ? 1 : 0);
+                r.gate_closed_empty ? 1 : 0, r.fault_start_s);
   row += buf;
   return row;
 }

@@ -38,6 +38,8 @@ TEST(FaultTimeline, TimeWindowsPhasesAndReceivers) {
   EXPECT_FALSE(tl.any(FaultKind::kCameraBlackout, from_seconds(10.4)));
   EXPECT_TRUE(tl.any(FaultKind::kCameraBlackout, from_seconds(10.5)));
   EXPECT_TRUE(tl.any(FaultKind::kCameraBlackout, from_seconds(500.0)));
+  EXPECT_EQ(tl.first_start_us(), from_seconds(2.0));
+  EXPECT_EQ(FaultTimeline({b}).first_start_us(), INT64_MAX);  // its phase never came
 }
 
 TEST(FaultTimeline, EveryNameRoundTrips) {

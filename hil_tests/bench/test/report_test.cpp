@@ -32,5 +32,60 @@ TEST(Report, StatsCountFailuresByCause) {
   EXPECT_DOUBLE_EQ(s.pred_err_median_m, 0.02);
 }
 
+// The fault campaign's table: grouped by fault and trigger phase, verdicts counted, a fault
+// that never began counted apart, unsafe causes kept.
+TEST(Report, FaultTableByTypeAndPhase) {
+  Campaign c;
+  c.name = "f";
+  auto add = [&](FaultKind k, core::MissionPhase p, double after, Verdict v, UnsafeCause u,
+                 double start_s) {
+    Scenario s;
+    s.name = "t";
+    s.name += std::to_string(c.trials.size());
+    s.description = "cond";
+    Fault f;
+    f.kind = k;
+    f.phase = p;
+    f.after_s = after;
+    s.faults.push_back(f);
+    c.trials.push_back(s);
+    TrialResult r;
+    r.verdict = v;
+    r.unsafe_cause = u;
+    r.fault_start_s = start_s;
+    return r;
+  };
+  using core::MissionPhase;
+  std::vector<TrialResult> rs;
+  rs.push_back(add(FaultKind::kImuStop, MissionPhase::kApproach, 0.5, Verdict::kUnsafe,
+                   UnsafeCause::kPropStrike, 20.0));
+  rs.push_back(add(FaultKind::kImuStop, MissionPhase::kApproach, 0.5, Verdict::kSafeAbort,
+                   UnsafeCause::kNone, 20.0));
+  rs.push_back(add(FaultKind::kImuStop, MissionPhase::kObserve, 1.0, Verdict::kSafeRefusal,
+                   UnsafeCause::kNone, 9.0));
+  rs.push_back(add(FaultKind::kCanLoss, MissionPhase::kCaptured, 0.0, Verdict::kDocked,
+                   UnsafeCause::kNone, -1.0));  // never captured: the fault never began
+  const auto rows = fault_phase_table(c, rs);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].fault, "can_loss");  // fault kinds in their order, then the phases'
+  EXPECT_EQ(rows[0].not_triggered, 1);
+  EXPECT_EQ(rows[0].docked, 0);
+  EXPECT_EQ(rows[1].fault, "imu_stop");
+  EXPECT_EQ(rows[1].trigger, "observe+1s");
+  EXPECT_EQ(rows[1].safe_refusal, 1);
+  EXPECT_EQ(rows[2].trigger, "approach+0.5s");
+  EXPECT_EQ(rows[2].n, 2);
+  EXPECT_EQ(rows[2].unsafe, 1);
+  EXPECT_EQ(rows[2].safe_abort, 1);
+  ASSERT_EQ(rows[2].unsafe_causes.size(), 1u);
+  EXPECT_EQ(rows[2].unsafe_causes[0].first, "prop_strike");
+  const std::string md = fault_phase_markdown(c, rs, rows);
+  EXPECT_NE(md.find("| imu_stop | 0/1/0/0 | 0/0/1/**1** | - |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| prop_strike | 0 | 1 | 0 | 1 |"), std::string::npos) << md;
+  EXPECT_NE(fault_phase_csv(rows).find("imu_stop,approach+0.5s,2,0,0,0,1,1,0,prop_strike:1"),
+            std::string::npos);
+  EXPECT_TRUE(fault_phase_table(Campaign{}, {}).empty());
+}
+
 }  // namespace
 }  // namespace airdock::bench

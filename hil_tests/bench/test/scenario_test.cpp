@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "airdock/bench/campaign.hpp"
 
@@ -202,6 +203,83 @@ TEST(BadInput, CampaignKeysAndRanges) {
   EXPECT_NE(range.find("vary.leader.speed_mps: uniform: expected [lo, hi] with lo <= hi (line 5)"),
             std::string::npos)
       << range;
+}
+
+// The fault campaign: conditions x faults x triggers x durations, each cell once, in an order
+// whose first trials spread over every axis (the ctest slice).
+TEST(Campaign, FaultGridCrossesConditionsFaultsTriggersAndDurations) {
+  auto c = load_campaign("faults", kDir, {});
+  ASSERT_TRUE(c.has_value()) << c.error().message;
+  ASSERT_GE(c->trials.size(), 1000u);
+  EXPECT_EQ(c->trials.size(), 4u * 20u * 5u * 3u);
+  std::set<std::string> cells, names;
+  for (const auto& t : c->trials) {
+    ASSERT_EQ(t.faults.size(), 1u) << t.name;
+    const Fault& f = t.faults[0];
+    ASSERT_TRUE(f.phase.has_value()) << t.name;
+    cells.insert(t.description + "/" + to_string(f.kind) + "/" + to_string(f.receiver) + "/" +
+                 core::to_string(*f.phase) + std::to_string(f.after_s) + "/" +
+                 std::to_string(f.duration_s));
+    names.insert(t.name);
+    const bool field = t.description.rfind("field", 0) == 0;
+    EXPECT_EQ(t.sensors, field ? SensorProfile::kRealistic : SensorProfile::kNominal) << t.name;
+    EXPECT_EQ(t.world.zipline.span_m, field ? 60.0 : 17.0) << t.name;
+  }
+  EXPECT_EQ(cells.size(), c->trials.size());  // every cell exactly once
+  EXPECT_EQ(names.size(), c->trials.size());
+  CampaignOptions slice;
+  slice.trials = 40;
+  auto s = load_campaign("faults", kDir, slice);
+  ASSERT_TRUE(s.has_value());
+  std::set<std::string> conds, triggers, kinds;
+  for (const auto& t : s->trials) {
+    conds.insert(t.description);
+    triggers.insert(core::to_string(*t.faults[0].phase) + std::to_string(t.faults[0].after_s));
+    kinds.insert(to_string(t.faults[0].kind));
+  }
+  EXPECT_EQ(conds.size(), 4u);
+  EXPECT_EQ(triggers.size(), 5u);
+  EXPECT_GE(kinds.size(), 12u);
+  for (std::size_t i = 0; i < 40; ++i) {  // the slice is the campaign's first 40, same seeds
+    EXPECT_EQ(s->trials[i].name, c->trials[i].name);
+    EXPECT_EQ(s->trials[i].seed, c->trials[i].seed);
+  }
+}
+
+TEST(BadInput, FaultGridEntriesAndKeys) {
+  const std::string head = "campaign: c\nbase: {name: b}\n";
+  const std::string ok_grid =
+      "fault_grid:\n  faults: [{kind: can_loss}]\n  triggers: [{phase: approach, after_s: 1}]\n"
+      "  duration_s: [0.5, 2]\n";
+  EXPECT_EQ(campaign_error(head + ok_grid), "loaded");
+  EXPECT_EQ(campaign_error(head + "conditions: {a: {wind: {mean_mps: 1}}, b: {}}\n" + ok_grid),
+            "loaded");
+  const std::string in_fault = campaign_error(
+      head + "fault_grid:\n  faults: [{kind: can_loss, phase: observe}]\n  triggers: [{at_s: "
+             "1}]\n  duration_s: [1]\n");
+  EXPECT_NE(in_fault.find("fault_grid.faults[0]: phase: not a key of a fault"), std::string::npos)
+      << in_fault;
+  const std::string in_trig = campaign_error(
+      head + "fault_grid:\n  faults: [{kind: can_loss}]\n  triggers: [{phase: observe, kind: x}]"
+             "\n  duration_s: [1]\n");
+  EXPECT_NE(in_trig.find("fault_grid.triggers[0]: kind: not a key of a trigger"), std::string::npos)
+      << in_trig;
+  const std::string bad_phase = campaign_error(
+      head + "fault_grid:\n  faults: [{kind: can_loss}]\n  triggers: [{phase: landing}]\n"
+             "  duration_s: [1]\n");
+  EXPECT_NE(bad_phase.find("unknown mission phase 'landing'"), std::string::npos) << bad_phase;
+  const std::string neg = campaign_error(
+      head + "fault_grid:\n  faults: [{kind: can_loss}]\n  triggers: [{phase: observe, after_s: "
+             "-1}]\n  duration_s: [1]\n");
+  EXPECT_NE(neg.find("after_s"), std::string::npos) << neg;
+  const std::string empty =
+      campaign_error(head + "fault_grid:\n  faults: []\n  triggers: [{at_s: 1}]\n  duration_s: [1]\n");
+  EXPECT_NE(empty.find("fault_grid.faults: expected a non-empty list"), std::string::npos) << empty;
+  const std::string typo = campaign_error(head + ok_grid + "  durations: [1]\n");
+  EXPECT_NE(typo.find("fault_grid.durations: unknown key"), std::string::npos) << typo;
+  const std::string cond_alone =
+      campaign_error(head + "count: 2\nconditions: {a: {}}\nvary: {wind.mean_mps: {uniform: [0, 1]}}\n");
+  EXPECT_NE(cond_alone.find("conditions: only with fault_grid"), std::string::npos) << cond_alone;
 }
 
 TEST(BadInput, EveryShippedScenarioStillParsesWithoutFaultsOrProfiles) {

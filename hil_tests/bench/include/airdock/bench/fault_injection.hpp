@@ -18,6 +18,7 @@ class FaultInjector {
   explicit FaultInjector(const Scenario& s) : tl_(s.faults) {}
   void on_phase(core::MissionPhase p, micros_t t) { tl_.on_phase(p, t); }
   [[nodiscard]] bool any() const { return !tl_.empty(); }
+  [[nodiscard]] micros_t first_start_us() const { return tl_.first_start_us(); }
   [[nodiscard]] world::GnssForce gnss(micros_t t, Receiver who) const;
   [[nodiscard]] GateFaults gate(micros_t t) const;
   [[nodiscard]] bool camera_blackout(micros_t t) const {

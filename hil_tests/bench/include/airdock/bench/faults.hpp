@@ -75,6 +75,8 @@ class FaultTimeline {
     return active(kind, t_us, who) != nullptr;
   }
   [[nodiscard]] bool empty() const { return faults_.empty(); }
+  // The earliest start of any fault: INT64_MAX while none is known (a phase never reached).
+  [[nodiscard]] micros_t first_start_us() const;
   [[nodiscard]] const std::vector<Fault>& faults() const { return faults_; }
 
  private:

@@ -8,6 +8,7 @@
 //   <out>/trials/<name>.mcap the same signals as MCAP (--mcap)
 //   <out>/samples.csv        tracking-error samples and prediction error over time (for plots)
 //   <out>/report.md          the table, the campaign statistics, the paper's figures beside ours
+//   <out>/faults_by_phase.csv, .md  with fault timelines: verdicts by fault x trigger phase
 //   <out>/timing.txt         simulated time, wall time, speed per CPU core (not in report.md: the
 //                            other files depend only on the trials, so runs can be compared)
 // Campaign statistics: success rate with a Wilson 95 % interval, failures by cause, medians and
@@ -51,6 +52,24 @@ struct CampaignStats {
   double sim_s = 0.0, wall_s = 0.0;  // total simulated time and summed trial wall time
   double cpu_s = 0.0;                // summed trial thread CPU time
 };
+
+// A campaign with fault timelines (the `faults` campaign, docs/bench.md §Fault campaigns): its
+// trials grouped by fault (kind, and the receiver of a GNSS fault) and trigger (the phase it
+// starts from plus after_s, or at_s), with the judge's verdicts and the unsafe causes. Trials
+// whose fault never began (its phase was not reached) are counted apart and in no verdict.
+struct FaultPhaseRow {
+  std::string fault, trigger;
+  int n = 0, not_triggered = 0, docked = 0, safe_refusal = 0, safe_abort = 0, unsafe = 0,
+      unresolved = 0;
+  std::vector<std::pair<std::string, int>> unsafe_causes;  // most frequent first
+};
+// Rows in the order of the fault kinds and of the mission phases (empty: no trial has faults).
+std::vector<FaultPhaseRow> fault_phase_table(const Campaign& c, const std::vector<TrialResult>& rs);
+// <out>/faults_by_phase.csv (one row per fault x trigger) and the Markdown tables (fault x trigger
+// as docked / safe refusal / safe abort / unsafe, unsafe by cause x trigger, by condition).
+std::string fault_phase_csv(const std::vector<FaultPhaseRow>& rows);
+std::string fault_phase_markdown(const Campaign& c, const std::vector<TrialResult>& rs,
+                                 const std::vector<FaultPhaseRow>& rows);
 
 // Wilson score interval for k successes out of n at 95 %.
 void wilson95(int k, int n, double& lo, double& hi);

@@ -61,6 +61,7 @@ struct TrialResult {
   bool first_attempt = false;
   double touchdown_max_mps = 0.0, ground_s = 0.0, hang_s = 0.0;
   bool released = false, leg_strike = false, arm_strike = false, gate_closed_empty = false;
+  double fault_start_s = -1.0;  // the first fault of the timeline began (-1: none did)
   // Paper Table 1.
   double leader_speed_mps = 0.0;            // measured mean bar speed over the approach
   double observation_s = 0.0;               // observe phase duration (first attempt)
