@@ -29,10 +29,9 @@ std::string line_of(const YAML::Node& n) {
 
 // The keys a campaign file may have (docs/bench.md §Campaigns); anything else is a typo.
 Expected<bool, ScenarioError> check_campaign_keys(const YAML::Node& root, const std::string& f) {
-  static const std::set<std::string> kKeys{
-      "campaign", "description", "trials", "base",       "count",
-      "seed",     "vary",        "grid",   "repeat",     "conditions",
-      "fault_grid"};
+  static const std::set<std::string> kKeys{"campaign", "description", "trials",    "base",
+                                           "count",    "seed",        "vary",      "grid",
+                                           "repeat",   "conditions",  "fault_grid"};
   std::string errs;
   for (const auto& e : duplicate_keys(root, f)) errs += (errs.empty() ? "" : "\n") + e;
   for (const auto& kv : root) {
@@ -80,7 +79,6 @@ Expected<YAML::Node, ScenarioError> sample(const YAML::Node& spec, world::Rng& r
       ScenarioError{where + ": expected {uniform: [lo, hi]} or {choice: [...]}" + line_of(spec)});
 }
 
-
 // An overlay merged into a scenario map: maps merge key by key, anything else replaces.
 void merge_into(YAML::Node dst, const YAML::Node& src) {
   for (const auto& kv : src) {
@@ -123,8 +121,8 @@ Expected<bool, ScenarioError> check_entries(const YAML::Node& l, const char* key
     for (const auto& kv : e) {
       const std::string k = kv.first.as<std::string>("?");
       if (!allowed.count(k)) {
-        return unexpected(ScenarioError{where + ": " + k + ": not a key of a " + what +
-                                        line_of(kv.first)});
+        return unexpected(
+            ScenarioError{where + ": " + k + ": not a key of a " + what + line_of(kv.first)});
       }
     }
   }
@@ -237,10 +235,9 @@ Expected<Campaign, ScenarioError> load_campaign(const std::string& set,
       if (!triggers) return unexpected(triggers.error());
       auto durations = fault_grid_list(fg, "duration_s", fname);
       if (!durations) return unexpected(durations.error());
-      if (auto ok = check_entries(*faults, "faults",
-                                  {"kind", "receiver", "delay_ms", "factor", "offset_m"},
-                                  "fault (its start and duration come from triggers and duration_s)",
-                                  fname);
+      if (auto ok = check_entries(
+              *faults, "faults", {"kind", "receiver", "delay_ms", "factor", "offset_m"},
+              "fault (its start and duration come from triggers and duration_s)", fname);
           !ok) {
         return unexpected(ok.error());
       }

@@ -104,7 +104,8 @@ void count_verdict(FaultPhaseRow& row, std::map<std::string, int>& causes, const
 }
 std::vector<std::pair<std::string, int>> by_count(const std::map<std::string, int>& m) {
   std::vector<std::pair<std::string, int>> v(m.begin(), m.end());
-  std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::stable_sort(v.begin(), v.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
   return v;
 }
 std::string causes_text(const std::vector<std::pair<std::string, int>>& v) {
@@ -114,7 +115,8 @@ std::string causes_text(const std::vector<std::pair<std::string, int>>& v) {
 }
 }  // namespace
 
-std::vector<FaultPhaseRow> fault_phase_table(const Campaign& c, const std::vector<TrialResult>& rs) {
+std::vector<FaultPhaseRow> fault_phase_table(const Campaign& c,
+                                             const std::vector<TrialResult>& rs) {
   using Key = std::tuple<std::pair<int, int>, std::string, std::pair<int, double>, std::string>;
   std::map<Key, std::pair<FaultPhaseRow, std::map<std::string, int>>> groups;
   for (std::size_t i = 0; i < rs.size() && i < c.trials.size(); ++i) {
@@ -144,7 +146,8 @@ std::string fault_phase_csv(const std::vector<FaultPhaseRow>& rows) {
          std::to_string(r.safe_refusal) + "," + std::to_string(r.safe_abort) + "," +
          std::to_string(r.unsafe) + "," + std::to_string(r.unresolved) + ",";
     std::string causes;
-    for (const auto& [k, n] : r.unsafe_causes) causes += (causes.empty() ? "" : " ") + k + ":" + std::to_string(n);
+    for (const auto& [k, n] : r.unsafe_causes)
+      causes += (causes.empty() ? "" : " ") + k + ":" + std::to_string(n);
     s += causes + "\n";
   }
   return s;
@@ -208,17 +211,27 @@ std::string fault_phase_markdown(const Campaign& c, const std::vector<TrialResul
         os << " - |";
       } else {
         const FaultPhaseRow& r = *it->second;
-        os << " " << cell(r.docked, r.safe_refusal, r.safe_abort, r.unsafe, r.unresolved, r.not_triggered) << " |";
+        os << " "
+           << cell(r.docked, r.safe_refusal, r.safe_abort, r.unsafe, r.unresolved, r.not_triggered)
+           << " |";
       }
     }
-    os << " " << cell(tot.docked, tot.safe_refusal, tot.safe_abort, tot.unsafe, tot.unresolved, tot.not_triggered) << " |\n";
+    os << " "
+       << cell(tot.docked, tot.safe_refusal, tot.safe_abort, tot.unsafe, tot.unresolved,
+               tot.not_triggered)
+       << " |\n";
   }
   os << "| **all** |";
   for (const auto& t : trig) {
     const FaultPhaseRow& r = col_tot[t];
-    os << " " << cell(r.docked, r.safe_refusal, r.safe_abort, r.unsafe, r.unresolved, r.not_triggered) << " |";
+    os << " "
+       << cell(r.docked, r.safe_refusal, r.safe_abort, r.unsafe, r.unresolved, r.not_triggered)
+       << " |";
   }
-  os << " " << cell(all.docked, all.safe_refusal, all.safe_abort, all.unsafe, all.unresolved, all.not_triggered) << " |\n";
+  os << " "
+     << cell(all.docked, all.safe_refusal, all.safe_abort, all.unsafe, all.unresolved,
+             all.not_triggered)
+     << " |\n";
 
   if (!cause_by_trig.empty()) {
     os << "\nUnsafe by cause and phase\n\n| unsafe cause |";
@@ -249,7 +262,8 @@ std::string fault_phase_markdown(const Campaign& c, const std::vector<TrialResul
     count_verdict(g.first, g.second, rs[i]);
   }
   std::sort(order.begin(), order.end());
-  os << "\nBy condition\n\n| condition | trials | fault began | docked | safe refusal | safe abort | "
+  os << "\nBy condition\n\n| condition | trials | fault began | docked | safe refusal | safe abort "
+        "| "
         "unsafe | unresolved | unsafe by cause |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& d : order) {
     const FaultPhaseRow& r = cond[d].first;

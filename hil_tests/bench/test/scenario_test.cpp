@@ -255,30 +255,34 @@ TEST(BadInput, FaultGridEntriesAndKeys) {
   EXPECT_EQ(campaign_error(head + "conditions: {a: {wind: {mean_mps: 1}}, b: {}}\n" + ok_grid),
             "loaded");
   const std::string in_fault = campaign_error(
-      head + "fault_grid:\n  faults: [{kind: can_loss, phase: observe}]\n  triggers: [{at_s: "
-             "1}]\n  duration_s: [1]\n");
+      head +
+      "fault_grid:\n  faults: [{kind: can_loss, phase: observe}]\n  triggers: [{at_s: "
+      "1}]\n  duration_s: [1]\n");
   EXPECT_NE(in_fault.find("fault_grid.faults[0]: phase: not a key of a fault"), std::string::npos)
       << in_fault;
   const std::string in_trig = campaign_error(
-      head + "fault_grid:\n  faults: [{kind: can_loss}]\n  triggers: [{phase: observe, kind: x}]"
-             "\n  duration_s: [1]\n");
+      head +
+      "fault_grid:\n  faults: [{kind: can_loss}]\n  triggers: [{phase: observe, kind: x}]"
+      "\n  duration_s: [1]\n");
   EXPECT_NE(in_trig.find("fault_grid.triggers[0]: kind: not a key of a trigger"), std::string::npos)
       << in_trig;
-  const std::string bad_phase = campaign_error(
-      head + "fault_grid:\n  faults: [{kind: can_loss}]\n  triggers: [{phase: landing}]\n"
-             "  duration_s: [1]\n");
+  const std::string bad_phase =
+      campaign_error(head +
+                     "fault_grid:\n  faults: [{kind: can_loss}]\n  triggers: [{phase: landing}]\n"
+                     "  duration_s: [1]\n");
   EXPECT_NE(bad_phase.find("unknown mission phase 'landing'"), std::string::npos) << bad_phase;
   const std::string neg = campaign_error(
-      head + "fault_grid:\n  faults: [{kind: can_loss}]\n  triggers: [{phase: observe, after_s: "
-             "-1}]\n  duration_s: [1]\n");
+      head +
+      "fault_grid:\n  faults: [{kind: can_loss}]\n  triggers: [{phase: observe, after_s: "
+      "-1}]\n  duration_s: [1]\n");
   EXPECT_NE(neg.find("after_s"), std::string::npos) << neg;
-  const std::string empty =
-      campaign_error(head + "fault_grid:\n  faults: []\n  triggers: [{at_s: 1}]\n  duration_s: [1]\n");
+  const std::string empty = campaign_error(
+      head + "fault_grid:\n  faults: []\n  triggers: [{at_s: 1}]\n  duration_s: [1]\n");
   EXPECT_NE(empty.find("fault_grid.faults: expected a non-empty list"), std::string::npos) << empty;
   const std::string typo = campaign_error(head + ok_grid + "  durations: [1]\n");
   EXPECT_NE(typo.find("fault_grid.durations: unknown key"), std::string::npos) << typo;
-  const std::string cond_alone =
-      campaign_error(head + "count: 2\nconditions: {a: {}}\nvary: {wind.mean_mps: {uniform: [0, 1]}}\n");
+  const std::string cond_alone = campaign_error(
+      head + "count: 2\nconditions: {a: {}}\nvary: {wind.mean_mps: {uniform: [0, 1]}}\n");
   EXPECT_NE(cond_alone.find("conditions: only with fault_grid"), std::string::npos) << cond_alone;
 }
 

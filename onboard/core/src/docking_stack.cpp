@@ -418,7 +418,8 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
     shift_.reset();
   } else if (mode == ControlMode::kHold) {
     if (!have_hold_) {
-      hold_plan_ = planner_.hold_plan(now_us, current_ref());
+      // The stop is checked against the bar's predicted path and the ground (planner.hpp).
+      hold_plan_ = planner_.hold_plan(now_us, current_ref(), lead);
       have_hold_ = true;
       shift_.reset();  // the new hold starts from the reference actually followed
     } else {

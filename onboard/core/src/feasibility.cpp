@@ -23,6 +23,8 @@ const char* to_string(InputFeasibility r) {
       return "thrust_low";
     case InputFeasibility::kInfeasibleRates:
       return "rates";
+    case InputFeasibility::kInfeasibleTilt:
+      return "tilt";
     case InputFeasibility::kCount:
       break;
   }
@@ -188,6 +190,59 @@ InputFeasibility check_input(const Primitive3& prim, const InputLimits& lim, dou
   r = point_check(L, e2);
   if (r != InputFeasibility::kFeasible) return r;
   return section(prim, L, e1, e2);
+}
+
+double tilt_at(const Primitive3& prim, double t_s) {
+  const Vec3 a = prim.acc(t_s);
+  return std::atan2(std::hypot(a.x(), a.y()), kGravity_mps2 - a.z());
+}
+
+namespace {
+
+bool tilt_point_ok(const Vec3& a, double tan_max) {
+  const double up = kGravity_mps2 - a.z();
+  return up > 0.0 && std::hypot(a.x(), a.y()) <= tan_max * up;
+}
+
+InputFeasibility tilt_section(const Primitive3& prim, double tan_max, double min_section, double t1,
+                              const Vec3& a1, double t2, const Vec3& a2) {
+  // Bound: the largest horizontal acceleration of the box over the smallest upward thrust.
+  double h2 = 0.0, up_min = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    double lo = std::min(a1[i], a2[i]);
+    double hi = std::max(a1[i], a2[i]);
+    acc_range(prim.axis[static_cast<std::size_t>(i)], t1, t2, lo, hi);
+    if (i < 2) {
+      h2 += std::max(lo * lo, hi * hi);
+    } else {
+      up_min = kGravity_mps2 - hi;
+    }
+  }
+  if (up_min > 0.0 && h2 <= tan_max * tan_max * up_min * up_min) return InputFeasibility::kFeasible;
+  if (!(t2 - t1 > min_section)) return InputFeasibility::kIndeterminable;
+  const double tm = 0.5 * (t1 + t2);
+  const Vec3 am = prim.acc(tm);
+  if (!am.allFinite()) return InputFeasibility::kIndeterminable;
+  if (!tilt_point_ok(am, tan_max)) return InputFeasibility::kInfeasibleTilt;
+  const InputFeasibility r = tilt_section(prim, tan_max, min_section, t1, a1, tm, am);
+  if (r != InputFeasibility::kFeasible) return r;
+  return tilt_section(prim, tan_max, min_section, tm, am, t2, a2);
+}
+
+}  // namespace
+
+InputFeasibility check_tilt(const Primitive3& prim, double max_tilt_rad, const InputLimits& lim) {
+  if (!(max_tilt_rad > 0.0) || !(max_tilt_rad < 0.5 * 3.141592653589793) ||
+      !std::isfinite(prim.T_s)) {
+    return InputFeasibility::kIndeterminable;
+  }
+  const double tan_max = std::tan(max_tilt_rad);
+  const Vec3 a1 = prim.acc(0.0), a2 = prim.acc(prim.T_s);
+  if (!a1.allFinite() || !a2.allFinite()) return InputFeasibility::kIndeterminable;
+  if (!tilt_point_ok(a1, tan_max) || !tilt_point_ok(a2, tan_max)) {
+    return InputFeasibility::kInfeasibleTilt;
+  }
+  return tilt_section(prim, tan_max, std::max(lim.min_section_s, 1e-6), 0.0, a1, prim.T_s, a2);
 }
 
 namespace {

@@ -475,6 +475,49 @@ ReplanStatus Planner::replan(airdock::micros_t now_us, const LeaderPredictor& le
   return w < 1.0 ? ReplanStatus::kBlended : ReplanStatus::kReplanned;
 }
 
+double Planner::ground_limit_d(const RefState& from) const {
+  const double floor_d = cfg_.ground_d_m - cfg_.ground_clearance_m;
+  const double v_down = std::max(0.0, from.v_mps.z());
+  const double brake_d = v_down * v_down / (2.0 * cfg_.escape_sink_brake_mps2) +
+                         v_down * cfg_.escape_reaction_s + cfg_.escape_brake_margin_m;
+  // Already at or below the limit, or sinking into it faster than it can stop above it: the
+  // lowest point is where the braking ends (it keeps as much height as it can).
+  return std::max(floor_d,
+                  v_down > 0.0 || from.p_m.z() > floor_d ? from.p_m.z() + brake_d : floor_d);
+}
+
+std::optional<PlanError> Planner::check_escape_stage(const Primitive3& prim, double ground_d,
+                                                     const HalfPlane* under, Plan& plan) const {
+  plan.input = check_input(prim, cfg_.limits);
+  if (is_feasible(plan.input)) plan.input = check_tilt(prim, cfg_.escape_tilt_max_rad, cfg_.limits);
+  if (!is_feasible(plan.input)) return PlanError::kInputInfeasible;
+  const HalfPlane ground{Vec3(0.0, 0.0, ground_d), Vec3(0.0, 0.0, -1.0)};
+  plan.position = check_half_plane(prim, ground);
+  if (is_feasible(plan.position) && under) plan.position = check_half_plane(prim, *under);
+  if (is_feasible(plan.position)) plan.position = check_half_planes(prim, cfg_.geofence);
+  if (!is_feasible(plan.position)) return PlanError::kPositionInfeasible;
+  return std::nullopt;
+}
+
+double Planner::keepout_deficit(Plan& plan, const LeaderPredictor* leader) const {
+  if (!leader) return 0.0;
+  // Per solid: never closer than the margin, or than at the start if already closer.
+  const BodyClearance c0 = min_keepout(plan, 0.0, 0.0, *leader);
+  const BodyClearance cm = min_keepout(plan, 0.0, plan.duration_s(), *leader);
+  const double m = cfg_.escape_keepout_m;
+  plan.keepout_m = std::min(cm.disc_m, cm.gate_m);
+  if (!std::isfinite(plan.keepout_m)) return 0.0;  // no prediction over the plan
+  return std::max(std::min(m, c0.disc_m) - cm.disc_m, std::min(m, c0.gate_m) - cm.gate_m);
+}
+
+namespace {
+// Directions shorter than this are no direction (m/s for the bar's travel, m for an offset).
+constexpr double kMinDirection = 0.05;
+// End points are placed this far inside the ground limit: a primitive that comes to rest exactly
+// on a plane touches it tangentially, which the plane check cannot tell from a crossing.
+constexpr double kGroundTarget_m = 0.01;
+}  // namespace
+
 Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const RefState& from,
                                                const LeaderPredictor& leader) {
   if (!finite_ref(from)) return unexpected(PlanError::kBadInput);
@@ -488,25 +531,24 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
   // Horizontal direction away from the bar's path: the follower's offset from the path line,
   // or (directly under it) the across-bar direction opposite to the bar's travel side.
   Vec3 path(bar_v.x(), bar_v.y(), 0.0);
-  if (path.norm() < 0.05)
+  if (path.norm() < kMinDirection)
     path = Vec3(std::cos(bar_yaw_rad_ + std::numbers::pi / 2.0),
                 std::sin(bar_yaw_rad_ + std::numbers::pi / 2.0), 0.0);
   path.normalize();
   Vec3 off = from.p_m - bar_p;
   off.z() = 0.0;
   off -= path * path.dot(off);
-  Vec3 away = off.norm() > 0.05 ? Vec3(off.normalized()) : Vec3(-path.y(), path.x(), 0.0);
-  // And ahead along the bar's travel (45 deg): the bar then comes towards the follower while it
-  // re-observes (the tag stays in the camera's view, the retry intercepts it head-on). Bench,
-  // Monte Carlo 200: behind (-0.5 path) 126 docked, across only 134, +0.5 path 139, +1.0 143
-  // (500 trials: +0.5 337, +1.0 341).
-  away = (away + 1.0 * path).normalized();
+  Vec3 away = off.norm() > kMinDirection ? Vec3(off.normalized()) : Vec3(-path.y(), path.x(), 0.0);
+  // And ahead along the bar's travel: the bar then comes towards the follower while it
+  // re-observes (the tag stays in the camera's view, the retry intercepts it head-on).
+  away = (away + cfg_.escape_ahead * path).normalized();
   // Bar heights over the next seconds: highest (for the plane the CoM stays under) and lowest
   // (stage 1 drops below it).
   double top = bar ? bar_p.z() : from.p_m.z();
   double low = top;
-  for (int k = 1; k <= 8; ++k) {
-    auto p = leader.predict(now_us + airdock::from_seconds(0.5 * k));
+  const double step = std::max(0.05, cfg_.escape_lookahead_step_s);
+  for (double dt = step; dt <= cfg_.escape_lookahead_s + 1e-9; dt += step) {
+    auto p = leader.predict(now_us + airdock::from_seconds(dt));
     if (p) {
       top = std::min(top, p->p_m.z());
       low = std::max(low, p->p_m.z());
@@ -514,27 +556,31 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
   }
   // The CoM stays below the bar's path (never over it); never asks more than where it is now.
   // A follower that was rising into the bar cannot stop at once: the bound above it allows
-  // the braking climb v_up^2 / (2 * 2 m/s^2) + 0.1 s v_up + 2 cm (else a miss after the
-  // terminal rise has no feasible escape), but never more than the bar's height + clearance
-  // allows anyway.
+  // its braking climb (else a miss after the terminal rise has no feasible escape), but never
+  // more than the bar's height + clearance allows anyway.
   const double v_up = std::max(0.0, -from.v_mps.z());
-  const double brake_climb_m = v_up * v_up / (2.0 * 2.0) + 0.1 * v_up + 0.02;
+  const double brake_climb_m = v_up * v_up / (2.0 * cfg_.escape_brake_mps2) +
+                               cfg_.escape_reaction_s * v_up + cfg_.escape_brake_margin_m;
   const double under_d = std::min(top + cfg_.escape_clearance_m, from.p_m.z() - brake_climb_m);
-  const HalfPlane ground{Vec3(0.0, 0.0, cfg_.ground_d_m - cfg_.ground_clearance_m),
-                         Vec3(0.0, 0.0, -1.0)};
   const HalfPlane under{Vec3(0.0, 0.0, under_d), Vec3(0.0, 0.0, 1.0)};
+  const double ground_d = ground_limit_d(from);
   // Stage 1 ends escape_drop_first_m below the bar's lowest point (or where it is, if lower).
   // Never more than the whole go-around's drop: a bar predicted to fall further (a leader
-  // estimate that jumped) would make every candidate infeasible and leave only the hold.
-  const double z1 =
+  // estimate that jumped) would make every candidate infeasible and leave only the hold. Neither
+  // stage goes below the ground limit (it drops less instead: near the ground the keep-out
+  // decides whether that is still an escape).
+  const double z1 = std::min(
       std::min(std::max(from.p_m.z(), (bar ? low : from.p_m.z()) + cfg_.escape_drop_first_m),
-               from.p_m.z() + std::max(cfg_.escape_drop_m, cfg_.escape_drop_first_m));
-  const double z2 = std::max(z1, from.p_m.z() + cfg_.escape_drop_m);
+               from.p_m.z() + std::max(cfg_.escape_drop_m, cfg_.escape_drop_first_m)),
+      std::max(ground_d - kGroundTarget_m, from.p_m.z()));
+  const double z2 = std::min(std::max(z1, from.p_m.z() + cfg_.escape_drop_m),
+                             std::max(ground_d - kGroundTarget_m, z1));
   // A follower still moving relative to the bar at the miss (rising into it, drifting across)
-  // cannot stop at once: the clearance may shrink by its braking distance at 2 m/s^2 plus 0.1 s
-  // of reaction (the primitive starts at zero jerk) and 5 mm, no more.
+  // cannot stop at once: the clearance may shrink by its braking distance, no more.
   const double v_rel = (from.v_mps - bar_v).norm();
-  const double keepout_tol = 0.005 + v_rel * v_rel / (2.0 * 2.0) + 0.1 * v_rel;
+  const double keepout_tol = cfg_.escape_keepout_tol_m +
+                             v_rel * v_rel / (2.0 * cfg_.escape_brake_mps2) +
+                             cfg_.escape_reaction_s * v_rel;
   PlanError err = PlanError::kInputInfeasible;
   Plan best;
   double best_deficit = 0.0;
@@ -571,32 +617,15 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
       plan.tf_us = now_us + airdock::from_seconds(T1 + T2);
       plan.yaw_ref_rad = from.yaw_rad;
       auto yaw = min_jerk_full(AxisState{from.yaw_rad, from.yaw_rate_rps, 0.0}, from.yaw_rad, 0.0,
-                               0.0, std::min(T1 + T2, 1.0));
+                               0.0, std::min(T1 + T2, cfg_.escape_yaw_time_s));
       if (yaw) plan.yaw = *yaw;
-      plan.input = check_input(plan.prim, cfg_.limits);
-      if (is_feasible(plan.input)) plan.input = check_input(plan.prim2, cfg_.limits);
-      if (!is_feasible(plan.input)) {
-        err = PlanError::kInputInfeasible;
+      auto e = check_escape_stage(plan.prim, ground_d, &under, plan);
+      if (!e) e = check_escape_stage(plan.prim2, ground_d, &under, plan);
+      if (e) {
+        err = *e;
         continue;
       }
-      plan.position = PositionFeasibility::kFeasible;
-      for (const Primitive3* pr : {&plan.prim, &plan.prim2}) {
-        if (is_feasible(plan.position)) plan.position = check_half_plane(*pr, ground);
-        if (is_feasible(plan.position)) plan.position = check_half_plane(*pr, under);
-        if (is_feasible(plan.position)) plan.position = check_half_planes(*pr, cfg_.geofence);
-      }
-      if (!is_feasible(plan.position)) {
-        err = PlanError::kPositionInfeasible;
-        continue;
-      }
-      // Body keep-out over both stages: never closer to the bar than margin or than at start.
-      // Per solid: never closer than the margin, or than at the start if already closer.
-      const BodyClearance c0 = min_keepout(plan, 0.0, 0.0, leader);
-      const BodyClearance cm = min_keepout(plan, 0.0, T1 + T2, leader);
-      const double m = cfg_.escape_keepout_m;
-      const double deficit =
-          std::max(std::min(m, c0.disc_m) - cm.disc_m, std::min(m, c0.gate_m) - cm.gate_m);
-      plan.keepout_m = std::min(cm.disc_m, cm.gate_m);
+      const double deficit = keepout_deficit(plan, &leader);
       plan.keepout_ok = deficit <= keepout_tol;
       plan.p_gate_f_m = p2;
       plan.valid_until_us = plan.tf_us + cfg_.coast_us;
@@ -611,8 +640,18 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
       }
     }
   }
+  // No go-around passes: the fallback stop, checked the same way.
+  Plan stop = stop_plan(now_us, from, &leader);
+  if (is_feasible(stop.input) && is_feasible(stop.position)) {
+    const double deficit = keepout_deficit(stop, &leader);
+    stop.keepout_ok = deficit <= keepout_tol;
+    if (stop.keepout_ok || !have_best || deficit < best_deficit) {
+      adopt(stop);
+      return plan_;
+    }
+  }
   if (have_best) {
-    // No candidate keeps the full clearance: fly the one that keeps the most (braking in place
+    // Neither keeps the full clearance: fly the one that keeps the most (braking in place
     // would keep the body where it is, next to the bar).
     adopt(best);
     return plan_;
@@ -621,32 +660,96 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
   return unexpected(err);
 }
 
-Plan Planner::hold_plan(airdock::micros_t now_us, const RefState& from) const {
-  // Brake smoothly to a stop (rest-to-rest full primitive), then hold that point.
-  Plan plan;
-  plan.escape = true;
-  const double T = 2.0;
+Plan Planner::stop_plan(airdock::micros_t now_us, const RefState& from,
+                        const LeaderPredictor* leader) const {
   const Vec3 p = from.p_m.allFinite() ? from.p_m : Vec3::Zero();
   const Vec3 v = from.v_mps.allFinite() ? from.v_mps : Vec3::Zero();
   const Vec3 a = from.a_mps2.allFinite() ? from.a_mps2 : Vec3::Zero();
-  Vec3 stop = p + v * (T / 2.0);
-  // Never climb on: an upward velocity (e.g. rising into the bar when the mission aborts) is
-  // braked towards a point as far below as it would have carried the vehicle above, so the
-  // hold cannot take the rotors up through the bar (bench: prop strikes after aborts).
-  if (v.z() < 0.0) stop.z() = p.z() - v.z() * (T / 2.0);
-  auto pr = min_jerk_full(p, v, a, stop, Vec3::Zero(), Vec3::Zero(), T);
-  if (pr) plan.prim = *pr;
   const double yaw0 = std::isfinite(from.yaw_rad) ? from.yaw_rad : 0.0;
-  auto yaw = min_jerk_full(AxisState{yaw0, 0.0, 0.0}, yaw0, 0.0, 0.0, 1.0);
-  if (yaw) plan.yaw = *yaw;
-  plan.t0_us = now_us;
-  plan.tf_us = now_us + airdock::from_seconds(T);
-  plan.valid_until_us = INT64_MAX / 2;
-  plan.yaw_ref_rad = yaw0;
-  plan.input = check_input(plan.prim, cfg_.limits);
-  plan.position = PositionFeasibility::kFeasible;
-  plan.p_gate_f_m = plan.prim.pos(T);
-  return plan;
+  RefState start;
+  start.p_m = p;
+  start.v_mps = v;
+  const double ground_d = ground_limit_d(start);
+  Vec3 bar_v = Vec3::Zero();
+  if (leader) {
+    auto b = leader->predict(now_us);
+    if (b) bar_v = b->v_mps;
+  }
+  const double v_rel = (v - bar_v).norm();
+  const double keepout_tol = cfg_.escape_keepout_tol_m +
+                             v_rel * v_rel / (2.0 * cfg_.escape_brake_mps2) +
+                             cfg_.escape_reaction_s * v_rel;
+  Plan best;
+  bool have_best = false;
+  int best_rank = 0;
+  double best_deficit = 0.0;
+  std::vector<double> Ts = cfg_.escape_stop_T_s;
+  if (Ts.empty()) Ts.push_back(2.0);
+  // Sinking towards the ground limit: also the stop that ends exactly on it. Braking to rest
+  // over v T / 2 is the min-jerk stop without overshoot; a shorter distance over the same T
+  // (the clamped candidates) undershoots first and sinks past its end point.
+  if (v.z() > 0.0 && ground_d - kGroundTarget_m - p.z() > 0.0) {
+    const double T_ground = 2.0 * (ground_d - kGroundTarget_m - p.z()) / v.z();
+    if (std::isfinite(T_ground)) Ts.push_back(std::clamp(T_ground, 0.3, 6.0));
+  }
+  for (const double T : Ts) {
+    Plan plan;
+    plan.escape = true;
+    plan.stop = true;
+    // Brake smoothly to a stop (rest-to-rest full primitive), then hold that point.
+    Vec3 stop = p + v * (T / 2.0);
+    // Never climb on: an upward velocity (e.g. rising into the bar when the mission aborts) is
+    // braked towards a point as far below as it would have carried the vehicle above, so the
+    // stop cannot take the rotors up through the bar (bench: prop strikes after aborts).
+    if (v.z() < 0.0) stop.z() = p.z() - v.z() * (T / 2.0);
+    // Never below the ground limit (a descent stops above it; a sinking follower at its braking).
+    stop.z() = std::min(stop.z(), std::max(ground_d - kGroundTarget_m, p.z()));
+    auto pr = min_jerk_full(p, v, a, stop, Vec3::Zero(), Vec3::Zero(), T);
+    if (!pr) continue;
+    plan.prim = *pr;
+    auto yaw = min_jerk_full(AxisState{yaw0, 0.0, 0.0}, yaw0, 0.0, 0.0, cfg_.escape_yaw_time_s);
+    if (yaw) plan.yaw = *yaw;
+    plan.t0_us = now_us;
+    plan.tf_us = now_us + airdock::from_seconds(T);
+    plan.valid_until_us = INT64_MAX / 2;
+    plan.yaw_ref_rad = yaw0;
+    plan.p_gate_f_m = plan.prim.pos(T);
+    const auto e = check_escape_stage(plan.prim, ground_d, nullptr, plan);
+    const double deficit = keepout_deficit(plan, leader);
+    plan.keepout_ok = deficit <= keepout_tol;
+    // Rank: everything holds (0); only the keep-out fails (1); the ground / geofence fails (2);
+    // the inputs fail (3). Ties: the smaller keep-out deficit.
+    const int rank =
+        !e ? (plan.keepout_ok ? 0 : 1) : (*e == PlanError::kPositionInfeasible ? 2 : 3);
+    if (rank == 0) return plan;
+    if (!have_best || rank < best_rank || (rank == best_rank && deficit < best_deficit)) {
+      best = plan;
+      best_rank = rank;
+      best_deficit = deficit;
+      have_best = true;
+    }
+  }
+  if (!have_best) {
+    // No primitive at all (non-finite durations in the configuration): hold where it is.
+    best.escape = best.stop = true;
+    best.t0_us = now_us;
+    best.tf_us = now_us;
+    best.valid_until_us = INT64_MAX / 2;
+    best.yaw_ref_rad = yaw0;
+    auto pr = min_jerk_full(p, Vec3::Zero(), Vec3::Zero(), p, Vec3::Zero(), Vec3::Zero(), 1.0);
+    if (pr) best.prim = *pr;
+    best.p_gate_f_m = p;
+  }
+  return best;
+}
+
+Plan Planner::hold_plan(airdock::micros_t now_us, const RefState& from) const {
+  return stop_plan(now_us, from, nullptr);
+}
+
+Plan Planner::hold_plan(airdock::micros_t now_us, const RefState& from,
+                        const LeaderPredictor& leader) const {
+  return stop_plan(now_us, from, &leader);
 }
 
 }  // namespace airdock::core

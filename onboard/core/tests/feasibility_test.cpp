@@ -103,6 +103,43 @@ TEST(Feasibility, NeverFeasibleWhereDenseSamplingFindsAViolation) {
   EXPECT_GT(plane_mix[2], n_cases / 10);
 }
 
+// The tilt check (escapes, planner.hpp): never feasible where 1 ms sampling finds a tilt above the
+// bound; every verdict reachable; bad bounds indeterminable.
+TEST(Feasibility, TiltNeverFeasibleWhereDenseSamplingExceedsIt) {
+  test::Rng rng(1414);
+  int false_feasible = 0, n_feasible = 0, n_tilt = 0;
+  const int n_cases = AIRDOCK_CORE_FEAS_CASES / 20;
+  for (int c = 0; c < n_cases; ++c) {
+    const Vec3 p0 = rng.uni3(Vec3(-5, -5, -5), Vec3(5, 5, -0.5));
+    const Vec3 v0 = rng.uni3(Vec3(-2, -2, -1), Vec3(2, 2, 1));
+    const Vec3 a0 = rng.uni3(Vec3::Constant(-2), Vec3::Constant(2));
+    const double T = rng.uni(0.4, 3.0);
+    auto pr = min_jerk_full(p0, v0, a0, p0 + rng.uni3(Vec3(-2, -2, -1), Vec3(2, 2, 1)),
+                            rng.uni3(Vec3::Constant(-1), Vec3::Constant(1)), Vec3::Zero(), T);
+    ASSERT_TRUE(pr);
+    const double max_tilt = rng.uni(0.1, 0.9);
+    InputLimits lim;
+    const InputFeasibility r = check_tilt(*pr, max_tilt, lim);
+    n_tilt += r == InputFeasibility::kInfeasibleTilt;
+    if (r != InputFeasibility::kFeasible) continue;
+    ++n_feasible;
+    double worst = 0.0;
+    for (double t = 0.0; t <= T; t += 1e-3) worst = std::max(worst, tilt_at(*pr, t));
+    false_feasible += worst > max_tilt + 1e-9;
+  }
+  EXPECT_EQ(false_feasible, 0);
+  EXPECT_GT(n_feasible, n_cases / 20);
+  EXPECT_GT(n_tilt, n_cases / 20);
+  auto hover = min_jerk_full(Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(),
+                             Vec3::Zero(), 1.0);
+  ASSERT_TRUE(hover);
+  EXPECT_EQ(check_tilt(*hover, 0.3, InputLimits{}), InputFeasibility::kFeasible);
+  EXPECT_NEAR(tilt_at(*hover, 0.5), 0.0, 1e-12);
+  EXPECT_EQ(check_tilt(*hover, 0.0, InputLimits{}), InputFeasibility::kIndeterminable);
+  EXPECT_EQ(check_tilt(*hover, 2.0, InputLimits{}), InputFeasibility::kIndeterminable);
+  EXPECT_STREQ(to_string(InputFeasibility::kInfeasibleTilt), "tilt");
+}
+
 TEST(Feasibility, HoverIsFeasibleAndFreeFallIsNot) {
   auto hover = min_jerk_full(Vec3(0, 0, -2), Vec3::Zero(), Vec3::Zero(), Vec3(0, 0, -2),
                              Vec3::Zero(), Vec3::Zero(), 2.0);

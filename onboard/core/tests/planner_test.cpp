@@ -506,6 +506,186 @@ TEST(Planner, ApproachKeepsTheRotorDiscUnderTheBarsPath) {
   EXPECT_GT(refused, 0);
 }
 
+// What an escape plan does, sampled every 5 ms: the keep-out deficit against the bar's predicted
+// path (per solid, as plan_escape counts it), the lowest point, the largest tilt, thrust and tilt
+// rate of the reference.
+struct EscapeTrace {
+  double deficit = -1e9, lowest_d = -1e9, tilt = 0.0, f_min = 1e9, f_max = 0.0, rate = 0.0;
+};
+EscapeTrace trace_escape(const Plan& e, const Planner& pl, const LeaderPredictor& lead,
+                         double bar_yaw) {
+  EscapeTrace tr;
+  const Vec3 axis(std::cos(bar_yaw), std::sin(bar_yaw), 0.0);
+  auto clearance = [&](airdock::micros_t ti) {
+    const RefState r = e.sample(ti);
+    const Mat3 R = attitude_for_force(r.a_mps2 - gravity_ned(), r.yaw_rad);
+    return body_bar_clearances(r.p_m, R, lead.predict(ti)->p_m, axis, pl.config().body,
+                               pl.config().gate);
+  };
+  const BodyClearance c0 = clearance(e.t0_us);
+  const double m = pl.config().escape_keepout_m;
+  for (double tau = 0.0; tau <= e.duration_s() + 1e-9; tau += 0.005) {
+    const airdock::micros_t ti = e.t0_us + airdock::from_seconds(tau);
+    const BodyClearance c = clearance(ti);
+    tr.deficit = std::max(
+        {tr.deficit, std::min(m, c0.disc_m) - c.disc_m, std::min(m, c0.gate_m) - c.gate_m});
+    const RefState r = e.sample(ti);
+    tr.lowest_d = std::max(tr.lowest_d, r.p_m.z());
+    const Vec3 f = r.a_mps2 - gravity_ned();
+    tr.tilt = std::max(tr.tilt, std::atan2(f.head<2>().norm(), -f.z()));
+    tr.f_min = std::min(tr.f_min, f.norm());
+    tr.f_max = std::max(tr.f_max, f.norm());
+    const bool second = e.staged && tau > e.prim.T_s;
+    const Primitive3& pr = second ? e.prim2 : e.prim;
+    const double tp = std::min(second ? tau - e.prim.T_s : tau, pr.T_s);
+    tr.rate = std::max(tr.rate, tilt_rate_at(pr, tp));
+  }
+  return tr;
+}
+
+// Issue 14: an escape from a fast approach (interception of a 0.65-2 m/s bar in 3-5 s, the
+// miss declared in the terminal rise) low over the ground (the bar 1.4-2.0 m up) never enters the
+// body keep-out, never goes below the minimum height (ground + ground_clearance_m) and is
+// feasible (thrust, tilt rate, tilt). The drop of the go-around alone (1 m) would take most of
+// these below the minimum height: before the ground limit every such candidate failed and the
+// miss became an abort braking next to the bar.
+TEST(Planner, EscapeFromAFastApproachKeepsTheKeepOutTheGroundAndTheLimits) {
+  test::Rng rng(14);
+  const double bar_yaw = std::numbers::pi / 2;
+  int n = 0, n_stop = 0, n_drop_too_deep = 0;
+  double worst_deficit = -1e9, worst_height = 1e9, worst_tilt = 0.0;
+  for (int i = 0; i < 60; ++i) {
+    Planner pl;
+    pl.set_bar_yaw(bar_yaw);
+    FakeLeader lead;
+    lead.v = Vec3(0.0, rng.uni(0.65, 2.0), 0.0);
+    lead.p0 = Vec3(10.0, 0.0, -rng.uni(1.4, 2.0));
+    const PlannerConfig& cfg = pl.config();
+    const airdock::micros_t t0 = 4'000'000;
+    const LeaderPrediction b0 = *lead.predict(t0);
+    RefState start = hover_at(b0.p_m + Vec3(rng.uni(2.0, 3.0), rng.uni(-1.0, 1.0), 0.0), bar_yaw);
+    start.p_m.z() = std::min(-0.7, b0.p_m.z() + rng.uni(0.6, 1.0));
+    const airdock::micros_t tf = t0 + airdock::from_seconds(rng.uni(3.0, 5.0));
+    auto ap = pl.build_approach(t0, tf, start, lead);
+    if (!ap) continue;  // not every fast interception is feasible: those are refused, not flown
+    // The miss: somewhere in the terminal rise (rising into the bar at speed).
+    const airdock::micros_t t_miss = tf - airdock::from_seconds(rng.uni(0.0, 0.8));
+    const RefState from = ap->sample(t_miss);
+    n_drop_too_deep += from.p_m.z() + cfg.escape_drop_m > cfg.ground_d_m - cfg.ground_clearance_m;
+    auto e = pl.plan_escape(t_miss, from, lead);
+    ASSERT_TRUE(e) << "case " << i << ": " << to_string(e.error());
+    ++n;
+    n_stop += e->stop;
+    EXPECT_TRUE(e->keepout_ok) << "case " << i << ": bar " << -lead.p0.z() << " m up at "
+                               << lead.v.y() << " m/s, CoM " << -from.p_m.z() << " m up, v "
+                               << from.v_mps.transpose() << ", stop " << e->stop;
+    EXPECT_TRUE(is_feasible(e->input)) << "case " << i;
+    const EscapeTrace tr = trace_escape(*e, pl, lead, bar_yaw);
+    const double vr = (from.v_mps - lead.predict(t_miss)->v_mps).norm();
+    const double tol = cfg.escape_keepout_tol_m + 0.001 + vr * vr / (2 * cfg.escape_brake_mps2) +
+                       cfg.escape_reaction_s * vr;
+    EXPECT_LE(tr.deficit, tol) << "case " << i;
+    EXPECT_LE(tr.lowest_d, cfg.ground_d_m - cfg.ground_clearance_m + 1e-6) << "case " << i;
+    EXPECT_LE(tr.tilt, cfg.escape_tilt_max_rad + 1e-6) << "case " << i;
+    EXPECT_GE(tr.f_min, cfg.limits.f_min_mps2 - 1e-6) << "case " << i;
+    EXPECT_LE(tr.f_max, cfg.limits.f_max_mps2 + 1e-6) << "case " << i;
+    EXPECT_LE(tr.rate, cfg.limits.omega_max_rps + 1e-6) << "case " << i;
+    worst_deficit = std::max(worst_deficit, tr.deficit - tol);
+    worst_height = std::min(worst_height, cfg.ground_d_m - tr.lowest_d);
+    worst_tilt = std::max(worst_tilt, tr.tilt);
+  }
+  EXPECT_GE(n, 30);
+  EXPECT_GT(n_drop_too_deep, n / 4);  // the ground limit mattered
+  std::printf(
+      "fast-approach escapes: %d planned (%d stops), %d would have dropped below the minimum "
+      "height; worst keep-out margin %.4f m, lowest %.3f m above the ground, largest tilt %.1f "
+      "deg\n",
+      n, n_stop, n_drop_too_deep, -worst_deficit, worst_height,
+      worst_tilt * 180 / std::numbers::pi);
+}
+
+// The fallback: with the back-off walled in (a geofence box 0.6 m around the follower) no
+// go-around is feasible; the stop is flown instead, inside the fence, keeping the bar's clearance
+// and the ground. With no input-feasible candidate at all the escape is refused (the mission
+// then aborts to the hold, itself such a stop).
+TEST(Planner, EscapeFallsBackToAStopThatKeepsTheClearance) {
+  const double bar_yaw = std::numbers::pi / 2;
+  FakeLeader lead;
+  lead.v = Vec3(0.0, 0.4, 0.0);
+  const airdock::micros_t t = 8'000'000;
+  const LeaderPrediction bar = *lead.predict(t);
+  RefState from = hover_at(bar.p_m + Vec3(0.3, 0.0, 0.6), bar_yaw);  // 0.6 m under, beside
+  from.v_mps = bar.v_mps;
+  PlannerConfig cfg;
+  for (int ax = 0; ax < 2; ++ax) {
+    for (double sgn : {-1.0, 1.0}) {
+      Vec3 nrm = Vec3::Zero();
+      nrm[ax] = -sgn;  // feasible on the inside
+      cfg.geofence.push_back(HalfPlane{from.p_m + sgn * 0.6 * Vec3::Unit(ax), nrm});
+    }
+  }
+  Planner pl(cfg);
+  pl.set_bar_yaw(bar_yaw);
+  auto e = pl.plan_escape(t, from, lead);
+  ASSERT_TRUE(e) << to_string(e.error());
+  EXPECT_TRUE(e->stop);
+  EXPECT_FALSE(e->staged);
+  EXPECT_TRUE(e->keepout_ok);
+  EXPECT_TRUE(is_feasible(e->input));
+  EXPECT_TRUE(is_feasible(check_half_planes(e->prim, cfg.geofence)));
+  EXPECT_LT(e->sample(e->tf_us).v_mps.norm(), 1e-9);
+  const EscapeTrace tr = trace_escape(*e, pl, lead, bar_yaw);
+  EXPECT_LE(tr.deficit, cfg.escape_keepout_tol_m);
+  EXPECT_LE(tr.lowest_d, cfg.ground_d_m - cfg.ground_clearance_m);
+  EXPECT_LE(tr.lowest_d, from.p_m.z() + 1e-9 + 0.0);  // a stop never climbs ...
+  EXPECT_GE(tr.lowest_d, from.p_m.z() - 1e-9);        // ... and here needs no drop
+  // Without the fence the go-around itself is flown.
+  Planner free_pl;
+  free_pl.set_bar_yaw(bar_yaw);
+  auto g = free_pl.plan_escape(t, from, lead);
+  ASSERT_TRUE(g);
+  EXPECT_FALSE(g->stop);
+  EXPECT_TRUE(g->staged);
+  // Nothing input-feasible (a vehicle that can only hover, moving at 1.5 m/s): refused.
+  PlannerConfig weak;
+  weak.limits.f_min_mps2 = 9.7;
+  weak.limits.f_max_mps2 = 9.9;
+  Planner wpl(weak);
+  wpl.set_bar_yaw(bar_yaw);
+  RefState fast = from;
+  fast.v_mps = Vec3(1.5, 0.0, 0.0);
+  auto w = wpl.plan_escape(t, fast, lead);
+  ASSERT_FALSE(w);
+  EXPECT_EQ(w.error(), PlanError::kInputInfeasible);
+}
+
+// An abort's hold is the same stop: sinking at 2 m/s 1.2 m over the ground it brakes above the
+// minimum height (the hold before stopped v T / 2 = 2 m lower: into the ground); hovering it is
+// the old hold exactly; below the minimum height it never sinks further than its braking.
+TEST(Planner, HoldStopsAboveTheGround) {
+  Planner pl;
+  const PlannerConfig& cfg = pl.config();
+  RefState sink = hover_at(Vec3(0.0, 0.0, -1.2));
+  sink.v_mps = Vec3(0.3, 0.0, 2.0);
+  const Plan h = pl.hold_plan(0, sink);
+  EXPECT_TRUE(h.stop);
+  EXPECT_TRUE(is_feasible(h.input));
+  double lowest = -1e9;
+  for (double tau = 0.0; tau <= h.prim.T_s; tau += 0.005)
+    lowest = std::max(lowest, h.prim.pos(tau).z());
+  const double v = 2.0;
+  const double allowed = std::max(cfg.ground_d_m - cfg.ground_clearance_m,
+                                  -1.2 + v * v / (2 * cfg.escape_sink_brake_mps2) +
+                                      v * cfg.escape_reaction_s + cfg.escape_brake_margin_m);
+  EXPECT_LE(lowest, allowed + 1e-6);
+  EXPECT_LT(lowest, cfg.ground_d_m - 0.2);  // well above the ground itself
+  EXPECT_LT(h.sample(h.tf_us).v_mps.norm(), 1e-9);
+  // Hovering: the stop is where it is, as before.
+  const Plan still = pl.hold_plan(0, hover_at(Vec3(1.0, 2.0, -3.0)));
+  EXPECT_NEAR((still.sample(still.tf_us).p_m - Vec3(1.0, 2.0, -3.0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(still.prim.T_s, 2.0, 1e-12);
+}
+
 // A retry searches its own horizon range, whatever the first attempt's (fixed) horizon was.
 TEST(Planner, RetrySearchesTheRetryHorizons) {
   PlannerConfig cfg;

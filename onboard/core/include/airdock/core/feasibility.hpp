@@ -39,6 +39,7 @@ enum class InputFeasibility : std::uint8_t {
   kInfeasibleThrustHigh,
   kInfeasibleThrustLow,
   kInfeasibleRates,
+  kInfeasibleTilt,  // check_tilt: the thrust axis leans further from vertical than allowed
   kCount
 };
 
@@ -90,6 +91,16 @@ PositionFeasibility check_half_plane(const Primitive3& prim, const HalfPlane& pl
 // All planes; the first non-feasible verdict is returned (kFeasible for an empty list).
 PositionFeasibility check_half_planes(const Primitive3& prim, std::span<const HalfPlane> planes,
                                       double margin_m = 0.0);
+
+// Tilt feasibility over the whole primitive: the thrust axis (a - g) within max_tilt_rad of
+// vertical (up), i.e. |a_horizontal| <= tan(max_tilt) (g - a_d), by the same sections as
+// check_input (per-axis acceleration bounds from the ends and the jerk's roots; a sampled point
+// outside settles kInfeasibleTilt; sections below lim.min_section_s give kIndeterminable). The
+// attitude controller (attitude.hpp g_kin) clamps the tilt: a plan that needs more is not flown
+// as planned. max_tilt_rad in (0, pi/2).
+InputFeasibility check_tilt(const Primitive3& prim, double max_tilt_rad, const InputLimits& lim);
+// The exact tilt (rad) of the thrust axis from vertical at t.
+double tilt_at(const Primitive3& prim, double t_s);
 
 // Exact thrust magnitude and tilt-rate magnitude at time t (used by the checks at sample
 // points and by tests / dense sampling): f = |a - g|, |omega_xy| = |j - n (n . j)| / f.

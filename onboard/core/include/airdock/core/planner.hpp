@@ -26,12 +26,18 @@
 //   disc leave the bar downwards, with no tilt that would lift the disc's edge into it); stage 2
 //   (escape_T_s) backs off escape_back_m away from the bar's path (horizontally, on the
 //   follower's side, 45 deg ahead along the bar's travel) and down to escape_drop_m in all (stage
-//   1 never drops more than that), to rest. Checked against the input
-//   limits, the ground, the geofence, a plane escape_clearance_m below the bar's highest
-//   predicted height (the CoM never over the bar) and the body keep-out (below). Durations are
-//   tried shortest first; if no candidate keeps the body's clearance, the input-feasible one
-//   with the largest clearance is flown (better than braking where it is) and reported by
-//   Plan::keepout_ok = false.
+//   1 never drops more than that), to rest. Both stages stop at the ground limit (ground_d_m -
+//   ground_clearance_m: the configured ground and clearance against the follower's own height
+//   estimate; lower only by the braking distance of a descent already under way). Checked like
+//   an approach: input limits (thrust, tilt rates), the tilt (escape_tilt_max_rad), the ground,
+//   the geofence, a plane escape_clearance_m below the bar's highest predicted height (the CoM
+//   never over the bar) and the body keep-out (below). Durations are tried shortest first.
+//   Fallback when no go-around passes: a stop (stop_plan: brake to rest, never climbing, never
+//   below the ground limit, over escape_stop_T_s, checked the same way, Plan::stop); if no stop
+//   keeps the body's clearance either, the input-feasible candidate (go-around or stop) with the
+//   smallest keep-out deficit is flown (better than braking blind next to the bar) and reported
+//   by Plan::keepout_ok = false; with no input-feasible candidate at all, kInputInfeasible /
+//   kPositionInfeasible (the mission aborts to the hold, itself such a stop).
 // - Body keep-out (body_bar_clearance): the bar (a 2 w square segment, half length L) must stay
 //   clear of the rotor disc (a cylinder around the rotor plane) and of the gate's walls, with the
 //   attitude the plan's acceleration asks for (thrust along a - g) and the bar's predicted position
@@ -50,6 +56,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "airdock/core/feasibility.hpp"
@@ -141,11 +148,42 @@ struct PlannerConfig {
   double ground_clearance_m = 0.5;
   double overflight_tol_m = 0.02;
   std::vector<HalfPlane> geofence;  // world half-planes, active over the whole plan
-  // Go-around.
+  // Go-around (plan_escape) and the stops of aborts (hold_plan).
   double escape_drop_m = 1.0;
   double escape_back_m = 2.0;
   double escape_clearance_m = 0.1;  // CoM this far below the bar's highest predicted point
   std::vector<double> escape_T_s{2.0, 3.0, 4.0, 6.0};  // stage 2 (back off) durations
+  // The back-off direction: away from the bar's path plus this much of the bar's travel
+  // direction (1: 45 deg ahead). Bench, Monte Carlo 200: behind (-0.5) 126 docked, across only
+  // (0) 134, +0.5 139, +1.0 143 (500 trials: +0.5 337, +1.0 341).
+  double escape_ahead = 1.0;
+  // The bar's predicted path is sampled every escape_lookahead_step_s over escape_lookahead_s
+  // (its highest point bounds the CoM from above, its lowest sets stage 1's drop).
+  double escape_lookahead_s = 4.0;
+  double escape_lookahead_step_s = 0.5;
+  // What the follower can do at the miss: brake at escape_brake_mps2 after escape_reaction_s
+  // (the primitive starts at zero jerk). A follower rising into the bar may climb its braking
+  // distance + escape_brake_margin_m (else a miss after the terminal rise has no escape); the
+  // body keep-out may shrink by the braking distance of the velocity relative to the bar +
+  // escape_keepout_tol_m.
+  double escape_brake_mps2 = 2.0;
+  double escape_reaction_s = 0.1;
+  double escape_brake_margin_m = 0.02;
+  double escape_keepout_tol_m = 0.005;
+  // A descent brakes at up to this (vertical, 60 % of the thrust margin the limits allow:
+  // f_max 18 - g = 8.2 m/s^2; the rest for tracking): a follower sinking towards the ground limit
+  // faster than it can stop above it may go below it by that braking distance, no more.
+  double escape_sink_brake_mps2 = 5.0;
+  double escape_yaw_time_s = 1.0;  // the yaw is held (brought to rest) over this long
+  // Tilt of the thrust axis an escape may ask for (check_tilt): the attitude's clamp is 0.6 rad
+  // (attitude.hpp tilt_max_rad); 0.1 rad of it stays for the LQR's corrections.
+  double escape_tilt_max_rad = 0.5;
+  // The fallback when no go-around is feasible, and the stop of an abort's hold: brake to rest
+  // (never climbing, never below the ground limit) over these durations, the first that passes
+  // every check (input, tilt, ground, geofence, body keep-out) is flown; none: the one that
+  // keeps the most clearance among the input-feasible ones (Plan::keepout_ok false). 2 s first:
+  // the hold that was flown before these checks.
+  std::vector<double> escape_stop_T_s{2.0, 1.5, 3.0, 4.0, 1.0};
   // Stage 1 (drop): the CoM ends this far below the bar's lowest predicted point: the rims' top
   // is 0.20 m above the CoM, the disc's edge rises 0.35 sin(tilt) at the tilt of stage 2.
   double escape_drop_first_m = 0.45;
@@ -185,6 +223,7 @@ struct Plan {
   PositionFeasibility position = PositionFeasibility::kIndeterminable;
   double keepout_m = 1e9;  // smallest body-bar clearance over the checked span (m)
   bool keepout_ok = true;  // the body keep-out held (escapes may fly a best-effort one)
+  bool stop = false;       // escapes: a stop (the fallback, or an abort's hold), not a go-around
 
   bool valid(airdock::micros_t now_us) const { return now_us <= valid_until_us; }
   // Reference at time t: the primitive (clamped); after tf the terminal velocity is held with
@@ -272,8 +311,12 @@ class Planner {
   ReplanStatus replan(airdock::micros_t now_us, const LeaderPredictor& leader);
   Expected<Plan, PlanError> plan_escape(airdock::micros_t now_us, const RefState& from,
                                         const LeaderPredictor& leader);
-  // A hover plan at a point (used after an abort / when no approach exists).
+  // A hover plan at a point (used after an abort / when no approach exists): a stop to rest from
+  // `from` (stop_plan), without the body keep-out (no leader) ...
   Plan hold_plan(airdock::micros_t now_us, const RefState& from) const;
+  // ... or with it (the bar's predicted path, when the leader predicts).
+  Plan hold_plan(airdock::micros_t now_us, const RefState& from,
+                 const LeaderPredictor& leader) const;
 
   bool has_plan() const { return has_plan_; }
   const Plan& current() const { return plan_; }
@@ -292,6 +335,21 @@ class Planner {
   bool approach_keepout(Plan& plan, const LeaderPredictor& leader) const;
   double highest_bar_d(airdock::micros_t now_us, airdock::micros_t tf_us,
                        const LeaderPredictor& leader) const;
+  // The lowest point (NED d) an escape or stop from `from` may reach: the configured ground
+  // (ground_d_m - ground_clearance_m), or lower only by the braking distance of a descent that is
+  // already under way towards or below it.
+  double ground_limit_d(const RefState& from) const;
+  // Input (thrust, rates), tilt, ground, geofence (and the plane `under`, when given) of one
+  // escape stage; nullopt when feasible, else the first failure (plan.input / position: the
+  // verdicts).
+  std::optional<PlanError> check_escape_stage(const Primitive3& prim, double ground_d,
+                                              const HalfPlane* under, Plan& plan) const;
+  // The keep-out deficit of an escape plan (m; <= tol: kept): per solid, how much closer than
+  // min(escape_keepout_m, its clearance at the start) the bar comes. 0 without a prediction.
+  double keepout_deficit(Plan& plan, const LeaderPredictor* leader) const;
+  // The fallback / abort stop (see escape_stop_T_s); leader may be null (no keep-out check).
+  Plan stop_plan(airdock::micros_t now_us, const RefState& from,
+                 const LeaderPredictor* leader) const;
 
   PlannerConfig cfg_;
   double bar_yaw_rad_ = 0.0;
