@@ -102,6 +102,7 @@ void count_verdict(FaultPhaseRow& row, std::map<std::string, int>& causes, const
       break;
   }
 }
+// Cause -> count pairs, most frequent first (ties in the map's order).
 std::vector<std::pair<std::string, int>> by_count(const std::map<std::string, int>& m) {
   std::vector<std::pair<std::string, int>> v(m.begin(), m.end());
   std::stable_sort(v.begin(), v.end(),
@@ -350,11 +351,8 @@ CampaignStats campaign_stats(const std::vector<TrialResult>& rs) {
   }
   s.rate = s.n ? static_cast<double>(s.docked) / s.n : 0.0;
   wilson95(s.docked, s.n, s.lo95, s.hi95);
-  const auto by_count = [](const auto& a, const auto& b) { return a.second > b.second; };
-  for (const auto& kv : causes) s.failures.emplace_back(kv.first, kv.second);
-  std::stable_sort(s.failures.begin(), s.failures.end(), by_count);
-  for (const auto& kv : unsafe_causes) s.unsafe_causes.emplace_back(kv.first, kv.second);
-  std::stable_sort(s.unsafe_causes.begin(), s.unsafe_causes.end(), by_count);
+  s.failures = by_count(causes);
+  s.unsafe_causes = by_count(unsafe_causes);
   s.pred_err_median_m = pct(pe, 0.5);
   s.pred_err_p90_m = pct(pe, 0.9);
   s.pred_err_max_m = pe.empty() ? 0.0 : *std::max_element(pe.begin(), pe.end());
