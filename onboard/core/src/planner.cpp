@@ -642,6 +642,7 @@ Expected<Plan, PlanError> Planner::plan_escape(airdock::micros_t now_us, const R
   }
   // No go-around passes: the fallback stop, checked the same way.
   Plan stop = stop_plan(now_us, from, &leader);
+  stop.valid_until_us = stop.tf_us + cfg_.coast_us;  // as a go-around: the mission re-observes
   if (is_feasible(stop.input) && is_feasible(stop.position)) {
     const double deficit = keepout_deficit(stop, &leader);
     stop.keepout_ok = deficit <= keepout_tol;

@@ -634,6 +634,7 @@ TEST(Planner, EscapeFallsBackToAStopThatKeepsTheClearance) {
   EXPECT_TRUE(is_feasible(e->input));
   EXPECT_TRUE(is_feasible(check_half_planes(e->prim, cfg.geofence)));
   EXPECT_LT(e->sample(e->tf_us).v_mps.norm(), 1e-9);
+  EXPECT_EQ(e->valid_until_us, e->tf_us + cfg.coast_us);  // then the mission re-observes
   const EscapeTrace tr = trace_escape(*e, pl, lead, bar_yaw);
   EXPECT_LE(tr.deficit, cfg.escape_keepout_tol_m);
   EXPECT_LE(tr.lowest_d, cfg.ground_d_m - cfg.ground_clearance_m);
