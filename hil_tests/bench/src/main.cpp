@@ -231,7 +231,9 @@ int main(int argc, char** argv) {
   int trials = 0, jobs = 0;
   std::uint64_t seed = 0;
   auto* camp = app.add_subcommand("campaign", "run a campaign set");
-  camp->add_option("SET", set, "paper | montecarlo | envelope | stress | tests | FILE")->required();
+  camp->add_option("SET", set,
+                   "paper | montecarlo | envelope | field | faults | stress | tests | line | FILE")
+      ->required();
   // Digits only: "-3" is not a count, and CLI11 would wrap "-1" into a 64-bit seed.
   auto digits = [](bool zero_ok) {
     return CLI::Validator(
