@@ -77,9 +77,12 @@ std::string joined(const std::vector<Fault>& fs, T&& name) {
   for (const auto& f : fs) s += (s.empty() ? "" : " + ") + name(f);
   return s;
 }
-void count_verdict(FaultPhaseRow& row, std::map<std::string, int>& causes, const TrialResult& r) {
+// One trial into a row's verdict counts (and its unsafe cause into `causes`); with
+// `fault_only`, a trial whose fault never began counts as not triggered instead.
+void count_verdict(FaultPhaseRow& row, std::map<std::string, int>& causes, const TrialResult& r,
+                   bool fault_only = true) {
   ++row.n;
-  if (r.fault_start_s < 0.0) {
+  if (fault_only && r.fault_start_s < 0.0) {
     ++row.not_triggered;
     return;
   }
@@ -177,13 +180,22 @@ std::string fault_phase_markdown(const Campaign& c, const std::vector<TrialResul
   os << " all |\n|---|";
   for (std::size_t i = 0; i <= trig.size(); ++i) os << "---|";
   os << "\n";
-  auto cell = [](int d, int r, int a, int u, int x, int nt) {
-    std::string s = std::to_string(d) + "/" + std::to_string(r) + "/" + std::to_string(a) + "/" +
-                    (u ? "**" + std::to_string(u) + "**" : "0");
-    if (x) s += " (unresolved " + std::to_string(x) + ")";
-    if (nt) s += " (n.t. " + std::to_string(nt) + ")";
+  // docked / safe refusal / safe abort / **unsafe** (+ unresolved, not triggered when any).
+  auto cell = [](const FaultPhaseRow& r) {
+    std::string s(" ");
+    s += std::to_string(r.docked);
+    s += '/';
+    s += std::to_string(r.safe_refusal);
+    s += '/';
+    s += std::to_string(r.safe_abort);
+    s += '/';
+    s += r.unsafe ? "**" + std::to_string(r.unsafe) + "**" : std::string("0");
+    if (r.unresolved) s += " (unresolved " + std::to_string(r.unresolved) + ")";
+    if (r.not_triggered) s += " (n.t. " + std::to_string(r.not_triggered) + ")";
+    s += " |";
     return s;
   };
+
   std::map<std::string, FaultPhaseRow> col_tot;
   FaultPhaseRow all;
   std::map<std::string, std::map<std::string, int>> cause_by_trig;
@@ -208,31 +220,13 @@ std::string fault_phase_markdown(const Campaign& c, const std::vector<TrialResul
     os << "| " << f << " |";
     for (const auto& t : trig) {
       const auto it = by_t.find(t);
-      if (it == by_t.end()) {
-        os << " - |";
-      } else {
-        const FaultPhaseRow& r = *it->second;
-        os << " "
-           << cell(r.docked, r.safe_refusal, r.safe_abort, r.unsafe, r.unresolved, r.not_triggered)
-           << " |";
-      }
+      os << (it == by_t.end() ? std::string(" - |") : cell(*it->second));
     }
-    os << " "
-       << cell(tot.docked, tot.safe_refusal, tot.safe_abort, tot.unsafe, tot.unresolved,
-               tot.not_triggered)
-       << " |\n";
+    os << cell(tot) << "\n";
   }
   os << "| **all** |";
-  for (const auto& t : trig) {
-    const FaultPhaseRow& r = col_tot[t];
-    os << " "
-       << cell(r.docked, r.safe_refusal, r.safe_abort, r.unsafe, r.unresolved, r.not_triggered)
-       << " |";
-  }
-  os << " "
-     << cell(all.docked, all.safe_refusal, all.safe_abort, all.unsafe, all.unresolved,
-             all.not_triggered)
-     << " |\n";
+  for (const auto& t : trig) os << cell(col_tot[t]);
+  os << cell(all) << "\n";
 
   if (!cause_by_trig.empty()) {
     os << "\nUnsafe by cause and phase\n\n| unsafe cause |";
@@ -316,25 +310,10 @@ CampaignStats campaign_stats(const std::vector<TrialResult>& rs) {
   std::map<std::string, int> causes;
   std::vector<double> pe, fe, tp, tv, gl;
   std::map<std::string, int> unsafe_causes;
+  FaultPhaseRow verdicts;
   for (const auto& r : rs) {
-    switch (r.verdict) {
-      case Verdict::kDocked:
-        s.first_attempt += r.first_attempt ? 1 : 0;
-        break;
-      case Verdict::kSafeRefusal:
-        ++s.safe_refusal;
-        break;
-      case Verdict::kSafeAbort:
-        ++s.safe_abort;
-        break;
-      case Verdict::kUnsafe:
-        ++s.unsafe;
-        ++unsafe_causes[to_string(r.unsafe_cause)];
-        break;
-      case Verdict::kUnresolved:
-        ++s.unresolved;
-        break;
-    }
+    count_verdict(verdicts, unsafe_causes, r, false);
+    if (r.verdict == Verdict::kDocked && r.first_attempt) ++s.first_attempt;
     if (r.docked) {
       ++s.docked;
     } else {
@@ -349,6 +328,10 @@ CampaignStats campaign_stats(const std::vector<TrialResult>& rs) {
     s.wall_s += r.wall_s;
     s.cpu_s += r.cpu_s;
   }
+  s.safe_refusal = verdicts.safe_refusal;
+  s.safe_abort = verdicts.safe_abort;
+  s.unsafe = verdicts.unsafe;
+  s.unresolved = verdicts.unresolved;
   s.rate = s.n ? static_cast<double>(s.docked) / s.n : 0.0;
   wilson95(s.docked, s.n, s.lo95, s.hi95);
   s.failures = by_count(causes);
