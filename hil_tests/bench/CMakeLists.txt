@@ -29,6 +29,7 @@ add_library(airdock_bench
   src/setup.cpp
   src/report.cpp
   src/faults.cpp
+  src/autopilot_sim.cpp
   src/fault_injection.cpp
   src/realism.cpp
   src/config_error.cpp
@@ -57,7 +58,8 @@ endif()
 if(AIRDOCK_TESTS)
   airdock_gtest(bench_unit_test LABEL bench
     SOURCES test/scenario_test.cpp test/can_port_test.cpp test/report_test.cpp test/judge_test.cpp
-            test/faults_test.cpp test/realism_test.cpp test/config_error_test.cpp
+            test/faults_test.cpp test/autopilot_sim_test.cpp test/realism_test.cpp
+            test/config_error_test.cpp
             test/shard_test.cpp test/trial_mcap_test.cpp
     LIBS airdock_bench)
   target_compile_definitions(bench_unit_test PRIVATE

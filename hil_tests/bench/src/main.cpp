@@ -10,6 +10,7 @@
 //   dock_bench serve SCENARIO.yaml [--duration-s S] [--base-port P] [--realtime] [--start-at-s T]
 //              [--camera rendered|geometric] [--start-via-mavlink] [--gate can:IFACE]
 //              [--origin LAT LON H] [--write-config FILE [--config-only]]   (also: --serve)
+//              [--companion-restarts N [--restart-gap-s S]]
 // SET: paper | montecarlo | envelope | stress | tests, or a campaign / scenario file.
 // serve: the SIL server (serve.hpp, docs/sil.md): the scenario's simulated vehicle behind
 // MAVLink/UBX/tag/CAN sockets for dock_onboard; its exit status is serve()'s.
@@ -296,6 +297,15 @@ int main(int argc, char** argv) {
                   "write dock_onboard's config for this scenario and these ports");
   srv->add_flag("--config-only", so.config_only, "write the config and exit");
   srv->add_option("--truth-log", so.truth_log, "write the world's truth (CSV, 100 Hz)");
+  srv->add_option("--companion-restarts", so.companion_restarts,
+                  "a companion that ends (or goes silent) may be replaced by a new one this many "
+                  "times: the world flies on without it for --restart-gap-s, then waits for the "
+                  "new one's hello")
+      ->check(CLI::Range(0, 10));
+  srv->add_option("--restart-gap-s", so.restart_gap_s,
+                  "simulated seconds without a companion before the restarted one connects")
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
   // The spelling: dock_bench --serve SCENARIO ...
   std::vector<char*> args(argv, argv + argc);
   if (argc > 1 && std::string(argv[1]) == "--serve") args[1] = const_cast<char*>("serve");

@@ -14,7 +14,9 @@
 
 #include "airdock/app/loop_clock.hpp"
 #include "airdock/app/tag_glue.hpp"
+#include "airdock/bench/autopilot_sim.hpp"
 #include "airdock/bench/config_error.hpp"
+#include "airdock/bench/fault_injection.hpp"
 #include "airdock/bench/gate_loop.hpp"
 #include "airdock/bench/scenario.hpp"
 #include "airdock/bench/setup.hpp"
@@ -44,9 +46,16 @@ void on_signal(int) {
 constexpr double kDeg = 180.0 / std::numbers::pi;
 // GPS time of week at sim t = 0 (an arbitrary epoch, well inside the week).
 constexpr std::int64_t kTow0Ms = 345'600'000;
-constexpr std::uint32_t kPx4Posctl = 3, kPx4Offboard = io::autopilot::kPx4MainModeOffboard;
-constexpr micros_t kOffboardLossUs = 500'000;  // PX4 COM_OF_LOSS_T
 constexpr std::uint8_t kGcsSysid = 255;
+constexpr std::uint8_t kMavResultDenied = 2;  // MAV_RESULT_DENIED
+
+// The mission phase the companion reports to the ground station ("airdock: mission: approach"),
+// which starts the scenario's phase-relative faults (what a ground station sees, nothing more).
+std::optional<core::MissionPhase> phase_of_statustext(std::string_view text) {
+  constexpr std::string_view kPrefix = "airdock: mission: ";
+  if (text.substr(0, kPrefix.size()) != kPrefix) return std::nullopt;
+  return mission_phase_from(std::string(text.substr(kPrefix.size())));
+}
 
 std::uint32_t itow_ms(micros_t t_valid_us) {
   return static_cast<std::uint32_t>(kTow0Ms + t_valid_us / 1000);
@@ -259,7 +268,11 @@ int serve(const ServeOptions& o) {
   const gate::host::GateHostOptions go = gate_host_options(s);
   gate::host::GateHost gate(go);
 
-  // The autopilot (PX4-like): POSCTL hold until OFFBOARD with a live setpoint stream.
+  // The autopilot: PX4's offboard rules with the parameters docs/vehicle-setup.md sets
+  // (autopilot_sim.hpp); position mode (the pilot's) until OFFBOARD.
+  AutopilotSim autopilot(AutopilotSimConfig{}, ApMode::kPosition, true);
+  FaultInjector faults(s);
+  bool link_down = false;  // autopilot_link_loss: nothing either way on the MAVLink link
   mav::Sender tx(1, 1);
   mav::Sender gcs(kGcsSysid, 190);  // QGroundControl's ids
   std::uint64_t statustexts = 0;
@@ -268,18 +281,30 @@ int serve(const ServeOptions& o) {
   std::array<std::uint32_t, app::kSimChannels> sent{};
   auto count = [&](SimChannel ch) { ++sent[static_cast<std::size_t>(ch)]; };
   auto send = [&](const auto& m) {
+    if (link_down) return;
     if ((*ap)->write({frame.data(), tx.encode(m, frame)})) count(SimChannel::Autopilot);
   };
-  std::uint32_t main_mode = kPx4Posctl;
-  bool armed = true;                              // the scenario starts in the air
   world::PositionHold ap_hold(s.world.follower);  // the autopilot's own position controller
   world::AttitudeTarget sp = ap_hold.update(0.0, start, yaw0, start, Vector3d::Zero());
   // Companion setpoints reach the attitude loop after the bench's link delay (setup.hpp).
   std::deque<std::pair<micros_t, world::AttitudeTarget>> sp_queue;
   world::AttitudeTarget companion_sp = sp;
   Vector3d hold = start;
-  micros_t first_sp = -1, last_sp = std::numeric_limits<micros_t>::min() / 2;
   std::uint32_t frame_seq = 0;
+  // What each companion (a restart makes a new one) did to the autopilot.
+  struct CompanionCounts {
+    std::uint64_t setpoints = 0, offboard_requests = 0, offboard_accepted = 0, hold_requests = 0;
+  } cc;
+  int companion_no = 1;
+  auto print_companion = [&](micros_t t) {
+    std::printf(
+        "dock_bench serve: [%.3f] companion %d: %llu setpoints, %llu OFFBOARD requests (%llu "
+        "accepted), %llu hold requests\n",
+        to_seconds(t), companion_no, static_cast<unsigned long long>(cc.setpoints),
+        static_cast<unsigned long long>(cc.offboard_requests),
+        static_cast<unsigned long long>(cc.offboard_accepted),
+        static_cast<unsigned long long>(cc.hold_requests));
+  };
   std::uint64_t setpoints = 0, tags_sent = 0, frames_sent = 0, own_fixes = 0, leader_fixes = 0,
                 can_tx = 0, can_rx = 0, sim_ticks = 0;
   struct Pending {
@@ -339,7 +364,7 @@ int serve(const ServeOptions& o) {
       return 0;
     }
   };
-  if (!o.realtime) {
+  auto wait_hello = [&]() {
     bool hello = false;
     for (int waited = 0; !hello && waited < kCompanionWaitMs && !g_stop; waited += 100) {
       auto n = (*clock_sock)->read(buf, 100);
@@ -348,7 +373,10 @@ int serve(const ServeOptions& o) {
         hello = a && a->t_us == app::kSimHello;
       }
     }
-    if (!hello) {
+    return hello;
+  };
+  if (!o.realtime) {
+    if (!wait_hello()) {
       std::fprintf(stderr, "dock_bench serve: no companion on the clock port %d within %d s\n",
                    base + 8, kCompanionWaitMs / 1000);
       return 4;
@@ -384,8 +412,54 @@ int serve(const ServeOptions& o) {
   bool fault_applied = false, gate_hung = false;
   micros_t crash_t = -1;
   const char* crash_what = "";
-  while (!g_stop && w.now_us() < t_end && !companion_gone) {
+  int restarts_left = o.companion_restarts;
+  micros_t companion_back_us = -1;  // a restart: the world flies without a companion until then
+  bool takeover_done = false, link_was_down = false, imu_was_stopped = false;
+  std::uint32_t ap_transitions = autopilot.transitions();
+  while (!g_stop && w.now_us() < t_end) {
     const micros_t now = w.now_us();
+    if (companion_gone) {
+      if (restarts_left <= 0 || o.realtime) break;
+      if (companion_back_us < 0) {
+        print_companion(now);
+        std::printf("dock_bench serve: [%.3f] companion gone: flying on without it for %.1f s\n",
+                    to_seconds(now), o.restart_gap_s);
+        companion_back_us = now + from_seconds(o.restart_gap_s);
+        rx = mav::FrameParser{};
+      } else if (now >= companion_back_us) {
+        std::printf("dock_bench serve: [%.3f] waiting for the restarted companion\n",
+                    to_seconds(now));
+        if (!wait_hello()) {
+          std::fprintf(stderr, "dock_bench serve: no restarted companion within %d s\n",
+                       kCompanionWaitMs / 1000);
+          rc_err = 4;
+          break;
+        }
+        --restarts_left;
+        companion_gone = false;
+        companion_back_us = -1;
+        ++companion_no;
+        cc = CompanionCounts{};
+        sent = {};
+        if ((rc_err = lockstep(now)) != 0) break;
+        std::printf("dock_bench serve: [%.3f] companion %d connected\n", to_seconds(now),
+                    companion_no);
+      }
+    }
+    // ---- faults on the autopilot's side (the scenario's timeline)
+    link_down = faults.autopilot_link_lost(now);
+    if (link_down != link_was_down) {
+      std::printf("dock_bench serve: [%.3f] fault autopilot_link_loss %s\n", to_seconds(now),
+                  link_down ? "begins" : "ends");
+      link_was_down = link_down;
+    }
+    if (faults.pilot_takeover(now) && !takeover_done) {
+      // The pilot flips the mode switch to position mode (whatever the mode was).
+      autopilot.set_rc({true, ApMode::kPosition, false}, now);
+      takeover_done = true;
+      std::printf("dock_bench serve: [%.3f] fault pilot_takeover: mode switch to position\n",
+                  to_seconds(now));
+    }
     // ---- companion -> autopilot (lock-step: exactly what the last ack announced)
     if (o.realtime) {
       for (int k = 0; k < 64; ++k) {
@@ -396,6 +470,7 @@ int serve(const ServeOptions& o) {
     }
     while (auto f = rx.next()) {
       if (!f->has_value()) continue;
+      if (link_down) continue;  // lost on the way
       const mav::Frame& fr = f->value();
       if (fr.msgid == mav::SetAttitudeTarget::kId) {
         const auto m = mav::decode<mav::SetAttitudeTarget>(fr).value();
@@ -406,8 +481,8 @@ int serve(const ServeOptions& o) {
           a.thrust_norm = std::clamp(static_cast<double>(m.thrust), 0.0, 1.0);
           sp_queue.emplace_back(now + kSetpointDelayUs, a);
           ++setpoints;
-          if (first_sp < 0 || now - last_sp > kOffboardLossUs) first_sp = now;
-          last_sp = now;
+          ++cc.setpoints;
+          autopilot.on_setpoint(now);
         }
       } else if (fr.msgid == mav::Timesync::kId) {
         const auto m = mav::decode<mav::Timesync>(fr).value();
@@ -416,6 +491,7 @@ int serve(const ServeOptions& o) {
         // The ground station's view of the companion's operator messages.
         const auto st = mav::decode<mav::Statustext>(fr).value();
         ++statustexts;
+        if (const auto ph = phase_of_statustext(st.view())) faults.on_phase(*ph, now);
         std::printf("dock_bench serve: [%.3f] GCS STATUSTEXT sev %u: %.*s\n", to_seconds(now),
                     st.severity, static_cast<int>(st.view().size()), st.view().data());
       } else if (fr.msgid == mav::CommandAck::kId) {
@@ -428,20 +504,32 @@ int serve(const ServeOptions& o) {
         const auto c = mav::decode<mav::CommandLong>(fr).value();
         std::uint8_t result = io::autopilot::kMavResultUnsupported;
         if (c.command == io::autopilot::kCmdDoSetMode) {
-          const auto mode = static_cast<std::uint32_t>(c.param[1]);
-          const bool streaming =
-              first_sp >= 0 && now - last_sp < kOffboardLossUs && now - first_sp >= kOffboardLossUs;
-          if (mode == kPx4Offboard && !streaming) {
-            result = io::autopilot::kMavResultFailed;  // PX4 needs the setpoint stream first
-          } else {
-            if (mode != kPx4Offboard) hold = w.truth().follower.p_ned;
-            main_mode = mode;
+          const auto mode = AutopilotSim::mode_from_mavlink(ApFlavour::kPx4,
+                                                            static_cast<std::uint32_t>(c.param[1]),
+                                                            static_cast<std::uint32_t>(c.param[2]));
+          if (mode == ApMode::kOffboard) ++cc.offboard_requests;
+          if (mode == ApMode::kHold) ++cc.hold_requests;
+          if (!mode) {
+            result = io::autopilot::kMavResultUnsupported;
+          } else if (autopilot.request_mode(*mode, now)) {
             result = io::autopilot::kMavResultAccepted;
+            if (mode == ApMode::kOffboard) ++cc.offboard_accepted;
+          } else {
+            result = io::autopilot::kMavResultFailed;  // e.g. PX4: no setpoint stream yet
           }
+          std::printf("dock_bench serve: [%.3f] DO_SET_MODE %s from %u/%u: %s%s%s\n",
+                      to_seconds(now), mode ? to_string(*mode) : "unknown", fr.sysid, fr.compid,
+                      result == io::autopilot::kMavResultAccepted ? "accepted" : "refused",
+                      result == io::autopilot::kMavResultFailed ? ": " : "",
+                      result == io::autopilot::kMavResultFailed ? autopilot.last_reason() : "");
           next_hb = now;
         } else if (c.command == io::autopilot::kCmdComponentArmDisarm) {
-          armed = c.param[0] > 0.5f;
-          result = io::autopilot::kMavResultAccepted;
+          const auto& Fc = w.truth().follower;
+          result = autopilot.request_arm(c.param[0] > 0.5f,
+                                         c.param[1] == io::autopilot::kForceDisarmMagic,
+                                         Fc.ground_contact, now)
+                       ? io::autopilot::kMavResultAccepted
+                       : kMavResultDenied;
           next_hb = now;
         }
         send(mav::CommandAck{c.command, result, 0, 0, fr.sysid, fr.compid});
@@ -451,20 +539,34 @@ int serve(const ServeOptions& o) {
       companion_sp = sp_queue.front().second;
       sp_queue.pop_front();
     }
-    // ---- the autopilot's choice: companion setpoints in OFFBOARD, else its position hold
+    // ---- the autopilot's choice (autopilot_sim.hpp): companion setpoints in OFFBOARD, else its
+    // own hold / land on its own position estimate
     const auto& F0 = w.truth().follower;
-    if (main_mode == kPx4Offboard && now - last_sp > kOffboardLossUs) {  // offboard lost -> hold
-      main_mode = kPx4Posctl;
-      hold = F0.p_ned;
+    const AutopilotSim::Control ctl = autopilot.step(now, F0.ground_contact);
+    if (autopilot.transitions() != ap_transitions) {
+      ap_transitions = autopilot.transitions();
+      std::printf("dock_bench serve: [%.3f] autopilot: %s%s (%s)\n", to_seconds(now),
+                  to_string(autopilot.mode()), autopilot.armed() ? "" : ", disarmed",
+                  autopilot.last_reason());
       next_hb = now;
     }
-    if (!armed) {
-      sp.q_W_Bsp = F0.q_W_B;
-      sp.thrust_norm = 0.0;
-    } else if (main_mode == kPx4Offboard) {
-      sp = companion_sp;
-    } else {
-      sp = ap_hold.update(to_seconds(s.world.dt_us), hold, yaw0, F0.p_ned + ap_err, F0.v_ned);
+    if (ctl.new_anchor) hold = F0.p_ned;
+    const double dt_s = to_seconds(s.world.dt_us);
+    switch (ctl.kind) {
+      case AutopilotSim::Kind::kMotorsOff:
+        sp.q_W_Bsp = F0.q_W_B;
+        sp.thrust_norm = 0.0;
+        break;
+      case AutopilotSim::Kind::kCompanion:
+        sp = companion_sp;
+        break;
+      case AutopilotSim::Kind::kDescend:
+        hold.z() += ctl.descend_mps * dt_s;  // NED: down
+        sp = ap_hold.update(dt_s, hold, yaw0, F0.p_ned + ap_err, F0.v_ned);
+        break;
+      case AutopilotSim::Kind::kHoldAnchor:
+        sp = ap_hold.update(dt_s, hold, yaw0, F0.p_ned + ap_err, F0.v_ned);
+        break;
     }
     // ---- physics and sensors (run_trial's)
     const world::WorldTruth& T = w.step(sp, servo_closed_fraction(gate));
@@ -490,7 +592,8 @@ int serve(const ServeOptions& o) {
                    F.p_ned.y(), F.p_ned.z(), F.v_ned.x(), F.v_ned.y(), F.v_ned.z(), L.bar_ned.x(),
                    L.bar_ned.y(), L.bar_ned.z(), T.gate_point_ned.x(), T.gate_point_ned.y(),
                    T.gate_point_ned.z());
-    const double gauge_n = sensors.sample(s, w);
+    const double gauge_n = sensors.sample(s, w, faults.gnss(t, Receiver::kLeader),
+                                          faults.gnss(t, Receiver::kFollower));
     // The scenario's gate fault, as the in-process trial's gate loop injects it.
     if (!fault_applied && s.fault.gate != GateFault::kNone && t >= from_seconds(s.fault.time_s)) {
       fault_applied = true;
@@ -517,7 +620,14 @@ int serve(const ServeOptions& o) {
       if ((*own_gnss)->write(b)) count(SimChannel::Gnss);
       ++own_fixes;
     }
+    const bool imu_stopped = faults.imu_lost(t);
+    if (imu_stopped != imu_was_stopped && !link_down) {
+      std::printf("dock_bench serve: [%.3f] fault imu_stop %s\n", to_seconds(t),
+                  imu_stopped ? "begins" : "ends");
+    }
+    imu_was_stopped = imu_stopped;
     while (auto m = sensors.imu.pop(t)) {
+      if (imu_stopped) continue;  // the stream stopped (or the whole link)
       mav::AttitudeQuaternion aq;
       aq.time_boot_ms = static_cast<std::uint32_t>(m->t_valid_us / 1000);
       aq.q1 = static_cast<float>(m->q_W_B.w());
@@ -553,11 +663,13 @@ int serve(const ServeOptions& o) {
     }
     if (t >= next_hb) {
       send(mav::Heartbeat{2, io::autopilot::kMavAutopilotPx4,
-                          static_cast<std::uint8_t>(armed ? 129 : 1), main_mode << 16, 4, 3});
+                          static_cast<std::uint8_t>(autopilot.armed() ? 129 : 1),
+                          AutopilotSim::custom_mode(ApFlavour::kPx4, autopilot.mode()), 4, 3});
       next_hb = t + 500'000;
     }
     // Camera: capture with the true poses, deliver the corners after the camera's latency.
-    if (auto tc = sensors.cam_clock.capture_due(t); tc && s.noise.camera_enabled) {
+    if (auto tc = sensors.cam_clock.capture_due(t);
+        tc && s.noise.camera_enabled && !faults.camera_blackout(*tc)) {
       frames.push_back({*tc, sensors.cam_clock.arrival_us(*tc),
                         perception::camera_pose_in_world(
                             perception::RigidPose{F.q_W_B.toRotationMatrix(), F.p_ned}, calib),
@@ -590,7 +702,8 @@ int serve(const ServeOptions& o) {
     }
     // The operator: on the companion's command socket, or from the ground station as
     // MAV_CMD_MISSION_START, routed by the autopilot (PX4 forwards it on the companion link).
-    if (!start_sent && t >= t_start_cmd) {
+    // (Not while the MAVLink link is down when it goes that way: the operator retries later.)
+    if (!start_sent && t >= t_start_cmd && !companion_gone && !(o.start_via_mavlink && link_down)) {
       if (o.start_via_mavlink) {
         mav::CommandLong c;
         c.target_system = 1;
@@ -621,14 +734,23 @@ int serve(const ServeOptions& o) {
           ++can_rx;
         }
       }
-    } else {
+    } else if (!companion_gone) {
       bool any = false;
       for (std::uint32_t n : sent) any = any || n > 0;
       if (any || t >= wake) {
-        if ((rc_err = lockstep(t)) != 0) break;
+        rc_err = lockstep(t);
+        // A companion that went silent (killed) is gone; with restarts left another may come.
+        if (rc_err == 4 && restarts_left > 0) {
+          rc_err = 0;
+          companion_gone = true;
+        }
+        if (rc_err != 0) break;
       }
+    } else {
+      sent = {};  // nobody listens while the companion is gone
     }
   }
+  print_companion(w.now_us());
   if (truth) std::fclose(truth);
   const auto& F = w.truth().follower;
   const double dist = (w.truth().gate_point_ned - w.truth().leader.bar_ned).norm();
@@ -638,7 +760,7 @@ int serve(const ServeOptions& o) {
       "%llu STATUSTEXT, "
       "gate-bar %.3f m, %s, follower at %.2f %.2f %.2f\n",
       to_seconds(w.now_us()), static_cast<unsigned long long>(setpoints),
-      main_mode == kPx4Offboard ? "OFFBOARD" : "POSCTL", armed ? "armed" : "disarmed",
+      to_string(autopilot.mode()), autopilot.armed() ? "armed" : "disarmed",
       static_cast<unsigned long long>(own_fixes), static_cast<unsigned long long>(leader_fixes),
       static_cast<unsigned long long>(frames_sent), static_cast<unsigned long long>(tags_sent),
       static_cast<unsigned long long>(can_tx), static_cast<unsigned long long>(can_rx),

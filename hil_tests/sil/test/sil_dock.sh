@@ -51,7 +51,8 @@ run() {  # run <dir> <rendered|geometric> [extra serve options]
   if [ -n "$EXTRA" ]; then  # started by the ground station's MAV_CMD_MISSION_START
     grep -q "GCS: command 300 acknowledged by 1/191, result 0" sil.txt ||
       fail "the companion did not accept the ground station's MISSION_START"
-    grep -q "operator: start (engaging offboard)" onboard.txt || fail "no start from MAVLink"
+    grep -q "operator: start (waiting for preflight)" onboard.txt || fail "no start from MAVLink"
+    grep -q "preflight passed: engaging offboard" onboard.txt || fail "no engagement after preflight"
   fi
   if [ "$CAM" = rendered ]; then
     # "camera frames: F through the detector, T with the tag, ...; stream D datagrams, X frames

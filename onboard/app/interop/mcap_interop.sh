@@ -51,7 +51,9 @@ EOC
     # Every cell of the plotting CSV is a number (or NaN); events hold the phase changes.
     awk -F, 'NR>1 { for (i = 1; i <= NF; i++) if ($i !~ /^-?([0-9.]+([eE][-+]?[0-9]+)?|NaN|Inf)$/) { print "cell " $i; bad=1 } }
              END { exit bad }' "$B.plot/signals.csv" || fail "a non-numeric cell in the plot CSV"
-    grep -q '^[0-9.]*,link,"engaged"$' "$B.plot/events.csv" || fail "no link change to engaged in the events"
+    # No preflight passes here (no GNSS, no gate): the start waits, nothing engages (issue 14).
+    grep -q '^[0-9.]*,link,"ready"$' "$B.plot/events.csv" || fail "no link change to ready in the events"
+    grep -q '^[0-9.]*,link,"engaged"$' "$B.plot/events.csv" && fail "engaged although preflight never passed"
     grep -q ',operator,"operator: start' "$B.plot/events.csv" || fail "no operator message in the events"
     # The Foxglove / Lichtblick layout parses, and its topics are ones the flight or bench write.
     node -e 'const l = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));

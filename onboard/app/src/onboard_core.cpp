@@ -361,8 +361,7 @@ void OnboardCore::on_command_long(const mav::Frame& f, micros_t t) {
   }
   std::uint8_t result = ap::kMavResultUnsupported;
   if (c->command == ap::kCmdMissionStart) {
-    on_command("start", t);
-    result = ap::kMavResultAccepted;
+    result = on_command("start", t) ? ap::kMavResultAccepted : kMavResultDenied;
   } else if (c->command == ap::kCmdDoGoAround) {
     on_command("abort", t);
     result = ap::kMavResultAccepted;
@@ -373,22 +372,41 @@ void OnboardCore::on_command_long(const mav::Frame& f, micros_t t) {
   send(mav::CommandAck{c->command, result, 0, 0, f.sysid, f.compid}, pending_);
 }
 
-void OnboardCore::on_command(const std::string& cmd, micros_t t) {
+bool OnboardCore::on_command(const std::string& cmd, micros_t t) {
   ++n_.commands;
   if (cmd == "start") {
-    seq_.request_engage(t);
-    messages_.push_back(
-        {kSeverityNotice,
-         "operator: start (engaging " +
-             std::string(cfg_.mode.flavour == ap::Flavour::Px4 ? "offboard" : "guided") + ")"});
+    // No automatic re-engagement (issue 14): a mission that ended (abort, hand-over after a
+    // link loss or a takeover, docked) is not started again by this process.
+    const auto st = seq_.state();
+    if (last_phase_ != core::MissionPhase::kPreflight || last_needs_operator_start_ ||
+        abort_requested_) {
+      messages_.push_back({kSeverityError, std::string("operator: start refused: the mission "
+                                                       "ended (") +
+                                               core::to_string(last_phase_) +
+                                               "); restart dock_onboard for a new mission"});
+      return false;
+    }
+    if (!seq_.link_up()) {
+      messages_.push_back({kSeverityError, "operator: start refused: no autopilot heartbeat"});
+      return false;
+    }
+    if (start_pending_ || st == ap::Sequencer::State::Streaming ||
+        st == ap::Sequencer::State::Requested || st == ap::Sequencer::State::Engaged)
+      return true;  // already starting
+    start_pending_ = true;
+    start_pending_since_us_ = t;
+    messages_.push_back({kSeverityNotice, "operator: start (waiting for preflight)"});
   } else if (cmd == "abort") {
     abort_requested_ = true;
+    start_pending_ = false;
     messages_.push_back({kSeverityWarning, "operator: abort (autopilot hold mode)"});
   } else {
     ++n_.unknown_commands;
     messages_.push_back({kSeverityWarning,
                          "operator: unknown command '" + cmd.substr(0, 32) + "' (start | abort)"});
+    return false;
   }
+  return true;
 }
 
 TickResult OnboardCore::tick(micros_t now_us) {
@@ -425,6 +443,27 @@ TickResult OnboardCore::tick(micros_t now_us) {
                                                core::to_string(r.out.diag.failsafe_trigger) +
                                                ": autopilot hold, streaming stopped"});
   }
+  last_needs_operator_start_ = r.out.needs_operator_start;
+  // Engagement: the mode is requested only once preflight passed (every check but the mode);
+  // until then nothing streams. A start that waits longer than kStartWaitUs is refused.
+  if (start_pending_ && !abort_requested_) {
+    if (r.out.phase == core::MissionPhase::kPreflight && r.out.diag.preflight_ok) {
+      start_pending_ = false;
+      engage_requested_ = true;
+      stack_.set_engage_requested(true);
+      seq_.request_engage(now_us);
+      messages_.push_back(
+          {kSeverityNotice,
+           "preflight passed: engaging " +
+               std::string(cfg_.mode.flavour == ap::Flavour::Px4 ? "offboard" : "guided")});
+    } else if (now_us - start_pending_since_us_ > kStartWaitUs) {
+      start_pending_ = false;
+      std::string why = "preflight has not passed in 5 s";
+      if (r.out.diag.refused_by != core::FailsafeTrigger::kCount)
+        why += std::string(" (") + core::to_string(r.out.diag.refused_by) + ")";
+      messages_.push_back({kSeverityError, "operator: start refused: " + why});
+    }
+  }
   if (tag_) tag_->push_pose(now_us, r.out.diag.p_hat_m, q_W_B_);
   gate_.poll(now_us, r.to_gate);
   r.gate_state = gate_.state();
@@ -434,19 +473,12 @@ TickResult OnboardCore::tick(micros_t now_us) {
   const bool engaging = state == ap::Sequencer::State::Streaming ||
                         state == ap::Sequencer::State::Requested ||
                         state == ap::Sequencer::State::Engaged;
-  if (!abort_requested_ && !r.out.needs_operator_start && engaging) {
-    std::array<double, 4> q{1, 0, 0, 0};
-    double thrust = cfg_.stack.attitude.hover_thrust;
-    if (r.out.send_setpoint) {
-      const core::Quat& qs = r.out.setpoint.q_W_B;
-      q = {qs.w(), qs.x(), qs.y(), qs.z()};
-      thrust = r.out.setpoint.thrust_norm;
-    } else {
-      // Level at the current heading: what the vehicle does if offboard engages before the
-      // mission takes control.
-      const double yaw = core::yaw_of(q_W_B_.toRotationMatrix());
-      q = {std::cos(yaw / 2), 0, 0, std::sin(yaw / 2)};
-    }
+  // Only the stack's own outputs leave (issue 14): no placeholder setpoint keeps the autopilot in
+  // offboard while the stack has nothing to say; the autopilot's offboard-loss action acts then.
+  if (!abort_requested_ && !r.out.needs_operator_start && engaging && r.out.send_setpoint) {
+    const core::Quat& qs = r.out.setpoint.q_W_B;
+    const std::array<double, 4> q{qs.w(), qs.x(), qs.y(), qs.z()};
+    const double thrust = r.out.setpoint.thrust_norm;
     if (auto sp = ap::attitude_setpoint(q, thrust, time_boot_ms, cfg_.autopilot)) {
       send(*sp, r.to_autopilot);
       seq_.note_setpoint_sent(now_us);
@@ -464,10 +496,23 @@ TickResult OnboardCore::tick(micros_t now_us) {
     disarm_requested_ = true;
   }
   if (abort_requested_ && !abort_sent_) {
-    send(ap::hold_mode_command(cfg_.mode.flavour, cfg_.autopilot), r.to_autopilot);
+    // Only a mode we asked for is handed back: before the engagement the pilot's mode stays.
+    if (state == ap::Sequencer::State::Requested || state == ap::Sequencer::State::Engaged)
+      send(ap::hold_mode_command(cfg_.mode.flavour, cfg_.autopilot), r.to_autopilot);
     abort_sent_ = true;
   }
   auto o = seq_.tick(now_us);
+  // The engagement ends with the mode: refused, taken over, or the link lost; the operator
+  // starts again (nothing re-engages by itself).
+  const auto st_after = seq_.state();
+  if (engage_requested_ &&
+      (st_after == ap::Sequencer::State::Failed || st_after == ap::Sequencer::State::TakenOver ||
+       st_after == ap::Sequencer::State::LinkLost || st_after == ap::Sequencer::State::Ready)) {
+    engage_requested_ = false;
+    stack_.set_engage_requested(false);
+    if (st_after == ap::Sequencer::State::Failed)
+      messages_.push_back({kSeverityError, "engagement failed: the autopilot refused the mode"});
+  }
   if (o.command) send(*o.command, r.to_autopilot);
   r.events = o.events;
   r.events.pilot_takeover = r.events.pilot_takeover || takeover_;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # dock_onboard as a program: clear errors and exit codes, then a live run against fake_autopilot
-# over UDP (offboard engaged only after the setpoint stream), then dock_replay reproducing the
+# over UDP (no setpoint, no OFFBOARD request while preflight fails), then dock_replay reproducing the
 # run's per-tick outputs bit for bit from its raw log.
 set -u
 ONBOARD=$1 REPLAY=$2 FAKE=$3 WORK=$4
@@ -55,9 +55,10 @@ check no-autopilot-again 4 "no heartbeat from the autopilot" "$ONBOARD" "$WORK/g
 n=$(ls "$WORK"/logs/onboard-*.adlog | wc -l)
 if [[ $n -ne 2 ]]; then echo "FAIL logs: two runs left $n logs"; ls -l "$WORK/logs"; fails=$((fails + 1)); else echo "ok   logs: two runs, two logs"; fi
 
-# Live run: the fake vehicle streams for 4 s; the operator says "start" after 0.5 s; dock_onboard
-# streams setpoints, requests OFFBOARD after 1 s of stream; the fake vehicle stops at 4 s and
-# dock_onboard reports the lost autopilot (exit 4) one heartbeat timeout later.
+# Live run: the fake vehicle streams for 4 s; the operator says "start" after 0.5 s; preflight
+# cannot pass (no GNSS, no gate, no camera), so dock_onboard streams no setpoint and requests no
+# OFFBOARD (issue 14); the fake vehicle stops at 4 s and dock_onboard reports the lost autopilot
+# (exit 4) one heartbeat timeout later.
 rm -rf "$WORK/logs"
 "$FAKE" 24540 24580 4 > "$WORK/fake.txt" 2>&1 &
 fake=$!
@@ -71,14 +72,16 @@ rc=$?
 wait $fake; frc=$?
 cat "$WORK/fake.txt"
 tail -4 "$WORK/onboard.txt"
-if [[ $frc -ne 0 ]]; then echo "FAIL live: the fake vehicle never entered OFFBOARD"; fails=$((fails + 1)); fi
+if [[ $frc -ne 1 ]] || ! grep -q "^fake_autopilot: 0 setpoints, 0 mode requests, offboard never entered" "$WORK/fake.txt"; then
+  echo "FAIL live: setpoints or a mode request reached the fake vehicle before preflight passed"; fails=$((fails + 1))
+fi
 if [[ $rc -ne 4 ]] || ! grep -q "lost the autopilot" "$WORK/onboard.txt"; then
   echo "FAIL live: dock_onboard exit $rc, want 4 with 'lost the autopilot'"; fails=$((fails + 1))
 fi
-if ! grep -q "operator: start" "$WORK/onboard.txt"; then echo "FAIL live: start command not seen"; fails=$((fails + 1)); fi
+if ! grep -q "operator: start (waiting for preflight)" "$WORK/onboard.txt"; then echo "FAIL live: start command not seen"; fails=$((fails + 1)); fi
 log=$(ls "$WORK"/logs/*.adlog | head -1)
 check replay-bit-for-bit 0 "outputs identical" "$REPLAY" "$log" --expect "${log%.adlog}.csv" --out "$WORK/replay.csv"
-if ! grep -q ",engaged," "${log%.adlog}.csv"; then echo "FAIL live: never engaged in the csv"; fails=$((fails + 1)); fi
+if grep -q ",engaged," "${log%.adlog}.csv"; then echo "FAIL live: engaged in the csv without preflight"; fails=$((fails + 1)); fi
 # A corrupted log is refused with a clear error.
 printf 'garbage' > "$WORK/bad.adlog"
 check replay-bad-log 5 "not an airdock log" "$REPLAY" "$WORK/bad.adlog"

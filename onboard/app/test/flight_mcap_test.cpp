@@ -57,7 +57,7 @@ TEST(FlightMcap, ChannelsTimeLinkAndDeterminism) {
   EXPECT_EQ(a, run_flight());
   EXPECT_NE(a.find("foxglove.PoseInFrame"), std::string::npos);
   EXPECT_NE(a.find(R"("encoding":"mono8","step":16)"), std::string::npos);
-  EXPECT_NE(a.find(R"x("message":"operator: start (engaging offboard)")x"), std::string::npos);
+  EXPECT_NE(a.find(R"x("message":"operator: start (waiting for preflight)")x"), std::string::npos);
   EXPECT_NE(a.find("airdock.time_link"), std::string::npos);
   EXPECT_NE(a.find("unix_minus_monotonic_us"), std::string::npos);
   EXPECT_NE(a.find("1765999999000000"), std::string::npos);  // unix - monotonic at the record

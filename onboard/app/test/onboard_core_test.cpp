@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
-// OnboardCore as a timeline: PX4 heartbeats, the operator's start, the setpoint stream before
-// the OFFBOARD request, engagement, pilot takeover, abort to hold mode; then the same records fed
-// to a second core give byte-identical outputs (the replay property).
+// OnboardCore as a timeline: PX4 heartbeats, the operator's start (waiting for preflight: no
+// setpoint, no mode request before it passes), abort; then the same records fed to a second core
+// give byte-identical outputs (the replay property).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -80,7 +81,11 @@ std::vector<Record> session() {
 }
 }  // namespace
 
-TEST(OnboardCore, EngagesAfterTheStreamAndSeesTheTakeover) {
+// The session's start comes while preflight cannot pass (one float-less fix, no leader, no gate,
+// no camera): nothing streams, no mode is requested, nothing engages, even when the vehicle
+// reports OFFBOARD by itself (issue 14). The engagement after a passed preflight (stream, then
+// the request) is sil_dock_onboard's (docs/sil.md) and the Sequencer's (io_autopilot_test).
+TEST(OnboardCore, NothingStreamsOrEngagesBeforePreflightPasses) {
   OnboardCore core(config());
   ASSERT_TRUE(core.ok());
   micros_t first_setpoint = -1, mode_request = -1;
@@ -103,10 +108,10 @@ TEST(OnboardCore, EngagesAfterTheStreamAndSeesTheTakeover) {
     engaged = engaged || res.link_state == io::autopilot::Sequencer::State::Engaged;
     takeover = takeover || res.events.pilot_takeover;
   }
-  EXPECT_EQ(first_setpoint, 1'201'000);                 // first tick after "start"
-  EXPECT_GE(mode_request - first_setpoint, 1'000'000);  // a full second of stream first
-  EXPECT_TRUE(engaged);
-  EXPECT_TRUE(takeover);
+  EXPECT_EQ(first_setpoint, -1);
+  EXPECT_EQ(mode_request, -1);
+  EXPECT_FALSE(engaged);
+  EXPECT_FALSE(takeover);
   EXPECT_EQ(core.counters().own_fixes, 1U);
   EXPECT_GT(core.counters().imu, 100U);
 }
@@ -126,24 +131,50 @@ TEST(OnboardCore, ReplayOfTheSameRecordsIsBitIdentical) {
   EXPECT_EQ(a, b);
 }
 
-TEST(OnboardCore, AbortSendsHoldModeAndStopsSetpoints) {
+// Engagement (issue 14): a start while preflight fails (no GNSS, no gate, no camera here)
+// streams nothing and requests no mode; after kStartWaitUs it is refused with its reason. An
+// abort before the engagement leaves the pilot's mode alone (no hold command), and a start after
+// the abort is refused: the mission ended.
+TEST(OnboardCore, StartWhilePreflightFailsStreamsNothingAndIsRefused) {
   OnboardCore core(config());
   mav::Sender px4(1, 1);
   core.on_record(frame(mav::Heartbeat{2, 12, 129, 3U << 16, 4, 3}, 0, px4));
   core.on_record(Record{RecordKind::CommandRx, 10, {'s', 't', 'a', 'r', 't'}});
-  EXPECT_TRUE(core.tick(20).sent_setpoint);
-  core.on_record(Record{RecordKind::CommandRx, 30, {'a', 'b', 'o', 'r', 't'}});
-  const TickResult r = core.tick(40);
+  std::vector<std::string> said;
+  int setpoints = 0, mode_commands = 0;
+  for (micros_t t = 20; t < 6'000'000; t += 10'000) {
+    if (t % 500'000 < 10'000)
+      core.on_record(frame(mav::Heartbeat{2, 12, 129, 3U << 16, 4, 3}, t - 1, px4));
+    const TickResult r = core.tick(t);
+    setpoints += r.sent_setpoint;
+    for (const auto& f : frames_of(r.to_autopilot)) {
+      if (f.msgid == mav::SetAttitudeTarget::kId) ++setpoints;
+      if (f.msgid == mav::CommandLong::kId) ++mode_commands;
+    }
+    said.insert(said.end(), r.operator_messages.begin(), r.operator_messages.end());
+  }
+  EXPECT_EQ(setpoints, 0);
+  EXPECT_EQ(mode_commands, 0);
+  ASSERT_GE(said.size(), 2U);
+  EXPECT_EQ(said[0], "operator: start (waiting for preflight)");
+  EXPECT_NE(std::find(said.begin(), said.end(),
+                      "operator: start refused: preflight has not passed in 5 s (own_fix_lost)"),
+            said.end())
+      << said.back();
+  core.on_record(Record{RecordKind::CommandRx, 6'000'010, {'a', 'b', 'o', 'r', 't'}});
+  TickResult r = core.tick(6'000'020);
   EXPECT_FALSE(r.sent_setpoint);
-  bool hold = false;
-  for (const auto& f : frames_of(r.to_autopilot))
-    if (f.msgid == mav::CommandLong::kId) hold = mav::decode<mav::CommandLong>(f)->param[1] == 4.0F;
-  EXPECT_TRUE(hold);
-  core.on_record(Record{RecordKind::CommandRx, 50, {'x'}});
+  for (const auto& f : frames_of(r.to_autopilot)) EXPECT_NE(f.msgid, mav::CommandLong::kId);
+  core.on_record(Record{RecordKind::CommandRx, 6'000'030, {'s', 't', 'a', 'r', 't'}});
+  r = core.tick(6'000'040);
+  ASSERT_FALSE(r.operator_messages.empty());
+  EXPECT_EQ(r.operator_messages[0].rfind("operator: start refused: the mission ended", 0), 0U)
+      << r.operator_messages[0];
+  core.on_record(Record{RecordKind::CommandRx, 6'000'050, {'x'}});
   EXPECT_EQ(core.counters().unknown_commands, 1U);
 }
 
-TEST(OnboardCore, ArduPilotEulerAttitudeSetsTheHoverHeading) {
+TEST(OnboardCore, ArduPilotEulerAttitudeSetsTheHeading) {
   auto c = parse_config(R"(
 vehicle: {autopilot: ardupilot}
 origin: {lat_deg: 40.82, lon_deg: -96.70, height_m: 350}
@@ -157,11 +188,11 @@ devices: {autopilot: "udp:0.0.0.0:14550"}
   core.on_record(frame(mav::Attitude{10, 0.0F, 0.0F, 1.0F, 0, 0, 0}, 5, apm));  // yaw 1 rad
   core.on_record(Record{RecordKind::CommandRx, 10, {'s', 't', 'a', 'r', 't'}});
   const TickResult r = core.tick(20);
-  ASSERT_TRUE(r.sent_setpoint);
-  // Level hover setpoint at the vehicle's heading: q = (cos 0.5, 0, 0, sin 0.5).
-  EXPECT_NEAR(r.q[0], std::cos(0.5), 1e-6);
-  EXPECT_NEAR(r.q[3], std::sin(0.5), 1e-6);
-  EXPECT_NEAR(r.thrust, 0.5, 1e-6);
+  // No placeholder setpoint (preflight has not passed); the attitude is the vehicle's heading:
+  // q = (cos 0.5, 0, 0, sin 0.5).
+  EXPECT_FALSE(r.sent_setpoint);
+  EXPECT_NEAR(r.attitude.w(), std::cos(0.5), 1e-6);
+  EXPECT_NEAR(r.attitude.z(), std::sin(0.5), 1e-6);
 }
 
 namespace {
@@ -197,10 +228,11 @@ TEST(OnboardCore, GroundStationStartsAndAbortsByMavlinkCommand) {
   TickResult r = core.tick(8);
   EXPECT_FALSE(r.sent_setpoint);
   EXPECT_TRUE(acks_of(r).empty());
-  // MAV_CMD_MISSION_START to the companion: start, acknowledged to the sender.
+  // MAV_CMD_MISSION_START to the companion: start (waiting for preflight: nothing streams yet),
+  // acknowledged to the sender.
   core.on_record(frame(gcs_command(300, 191), 10, gcs));
   r = core.tick(20);
-  EXPECT_TRUE(r.sent_setpoint);
+  EXPECT_FALSE(r.sent_setpoint);
   auto acks = acks_of(r);
   ASSERT_EQ(acks.size(), 1U);
   EXPECT_EQ(acks[0].command, 300);
@@ -212,17 +244,19 @@ TEST(OnboardCore, GroundStationStartsAndAbortsByMavlinkCommand) {
   acks = acks_of(core.tick(30));
   ASSERT_EQ(acks.size(), 1U);
   EXPECT_EQ(acks[0].result, 3);
-  // MAV_CMD_DO_GO_AROUND: abort to the autopilot's hold mode, setpoints stop.
+  // MAV_CMD_DO_GO_AROUND: abort; not engaged yet, so no hold command (the pilot's mode stays).
   core.on_record(frame(gcs_command(191, 191), 35, gcs));
   r = core.tick(40);
   EXPECT_FALSE(r.sent_setpoint);
-  bool hold = false;
-  for (const auto& f : frames_of(r.to_autopilot))
-    if (f.msgid == mav::CommandLong::kId) hold = mav::decode<mav::CommandLong>(f)->param[1] == 4.0F;
-  EXPECT_TRUE(hold);
+  for (const auto& f : frames_of(r.to_autopilot)) EXPECT_NE(f.msgid, mav::CommandLong::kId);
   ASSERT_EQ(acks_of(r).size(), 1U);
   EXPECT_EQ(acks_of(r)[0].command, 191);
-  EXPECT_EQ(core.counters().mavlink_commands, 3U);
+  // A start after the abort is denied: the mission ended.
+  core.on_record(frame(gcs_command(300, 191), 45, gcs));
+  acks = acks_of(core.tick(50));
+  ASSERT_EQ(acks.size(), 1U);
+  EXPECT_EQ(acks[0].result, 2);  // DENIED
+  EXPECT_EQ(core.counters().mavlink_commands, 4U);
 }
 
 TEST(OnboardCore, OperatorMessagesReachTheGroundStationAsStatustext) {
@@ -233,11 +267,11 @@ TEST(OnboardCore, OperatorMessagesReachTheGroundStationAsStatustext) {
   TickResult r = core.tick(20);
   auto texts = texts_of(r);
   ASSERT_EQ(texts.size(), 1U);
-  EXPECT_EQ(texts[0].view(), "airdock: operator: start (engaging offboard)");
+  EXPECT_EQ(texts[0].view(), "airdock: operator: start (waiting for preflight)");
   EXPECT_EQ(texts[0].severity, 5);  // NOTICE
   EXPECT_EQ(texts[0].id, 0);        // one chunk
   ASSERT_EQ(r.operator_messages.size(), 1U);
-  EXPECT_EQ(r.operator_messages[0], "operator: start (engaging offboard)");
+  EXPECT_EQ(r.operator_messages[0], "operator: start (waiting for preflight)");
   // A long text goes in 50-character chunks with one id; the last holds the NUL.
   const std::string junk = "a-very-long-operator-command-that-nobody-knows";
   core.on_record(Record{RecordKind::CommandRx, 30, {junk.begin(), junk.end()}});
@@ -303,8 +337,8 @@ TEST(OnboardCore, SigningRefusesUnsignedReplayedStaleForeignKeyAndForeignIdComma
   const Record start = frame(gcs_command(300, 191), 15, gcs);
   core.on_record(start);
   r = core.tick(20);
-  EXPECT_TRUE(r.sent_setpoint);
   ASSERT_EQ(acks_of(r).size(), 1U);
+  EXPECT_EQ(acks_of(r)[0].result, 0);  // ACCEPTED (the start then waits for preflight)
   for (const auto& f : frames_of(r.to_autopilot)) EXPECT_TRUE(f.signed_frame) << f.msgid;
   // The same frame again (a replay by someone who recorded it): refused.
   core.on_record(start);

@@ -257,6 +257,7 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   MissionInputs in;
   in.now_us = now_us;
   in.offboard_active = vehicle_.offboard_active;
+  in.engage_requested = engage_requested_;
   in.armed = vehicle_.armed;
   in.autopilot_last_us = vehicle_last_us_;
   in.battery = vehicle_.battery;
@@ -474,8 +475,11 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   }
   out.send_setpoint =
       ok_ && mode != ControlMode::kIdle && ekf_.initialised() && !mission_.needs_operator_start;
-  controlling_ = out.send_setpoint && (mode == ControlMode::kHold || mode == ControlMode::kTrack ||
-                                       mode == ControlMode::kEscape);
+  // Our thrust is flown only once the autopilot is in offboard / guided: before that (the stream
+  // the mode switch needs) the disturbance and hover-thrust estimates must not learn from it.
+  controlling_ =
+      out.send_setpoint && vehicle_.offboard_active &&
+      (mode == ControlMode::kHold || mode == ControlMode::kTrack || mode == ControlMode::kEscape);
   if (out.send_setpoint) last_sp_ = sp;
   out.setpoint = sp;
   out.control = mode;
@@ -504,6 +508,7 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   diag_.failsafe = mission_.failsafe;
   diag_.failsafe_trigger = mission_.failsafe_trigger;
   diag_.refused_by = mission_.refused_by;
+  diag_.preflight_ok = mission_.preflight_ok;
   diag_.leader_ok = in.leader_initialised;
   auto now_pred = lead.predict(now_us);
   diag_.have_prediction = static_cast<bool>(now_pred);

@@ -309,11 +309,12 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       const bool tag_seen = !stale(in.tag_last_seen_us, now, cfg.tag_recent_us) ||
                             (!leader_lost && in.leader_last_update_us != INT64_MIN &&
                              !stale(in.tag_last_seen_us, now, cfg.tag_seen_max_age_us));
-      const bool ready = s.refused_by == FailsafeTrigger::kCount && in.rtk_fixed && !own_fix_lost &&
-                         tag_seen && in.gate_self_test_ok && in.gate_config_hash_ok &&
-                         in.offboard_active && in.armed && !gate_silent && !gate_fault &&
-                         (in.gate_state == GateState::kOpen || in.gate_state == GateState::kArmed);
-      if (ready) {
+      s.preflight_ok = s.refused_by == FailsafeTrigger::kCount && in.rtk_fixed && !own_fix_lost &&
+                       tag_seen && in.gate_self_test_ok && in.gate_config_hash_ok && in.armed &&
+                       !gate_silent && !gate_fault &&
+                       (in.gate_state == GateState::kOpen || in.gate_state == GateState::kArmed);
+      if (s.preflight_ok && in.offboard_active) {
+        s.preflight_ok = false;
         go(MissionPhase::kArmGate);
       } else if (in_phase > cfg.preflight_timeout_us) {
         s.cause = AbortCause::kPreflightTimeout;
@@ -416,7 +417,10 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
   const airdock::micros_t t_in = now - s.phase_since_us;
   switch (s.phase) {
     case MissionPhase::kPreflight:
-      o.control = in.offboard_active ? ControlMode::kHold : ControlMode::kIdle;
+      // Engaging: hold on the own estimate (trusted: preflight passed) to make the stream.
+      o.control = in.offboard_active || (in.engage_requested && s.preflight_ok)
+                      ? ControlMode::kHold
+                      : ControlMode::kIdle;
       o.run_leader_estimation = true;
       break;
     case MissionPhase::kArmGate:

@@ -356,6 +356,36 @@ TEST(Mission, PreflightAcceptsAnOlderTagSightingWhileTheLeaderIsTracked) {
   }
 }
 
+// Engagement (issue 14): preflight reports when every check but the mode passes; only then,
+// and only while the companion engages, does it hold (the stream the mode switch needs is made
+// of stack outputs); without the engagement nothing is commanded.
+TEST(Mission, PreflightHoldsOnlyWhileEngagingAfterItsChecksPassed) {
+  Sim sim;
+  MissionInputs in = healthy(1'000'000);
+  in.offboard_active = false;
+  in.gate_self_test_ok = false;  // one check failing
+  in.engage_requested = true;
+  EXPECT_EQ(sim.step(in), MissionPhase::kPreflight);
+  EXPECT_FALSE(sim.s.preflight_ok);
+  EXPECT_EQ(sim.last.control, ControlMode::kIdle);
+  in.gate_self_test_ok = true;
+  in.engage_requested = false;
+  EXPECT_EQ(sim.step(in), MissionPhase::kPreflight);
+  EXPECT_TRUE(sim.s.preflight_ok);
+  EXPECT_EQ(sim.last.control, ControlMode::kIdle);  // not engaging: leave the autopilot alone
+  in.engage_requested = true;
+  EXPECT_EQ(sim.step(in), MissionPhase::kPreflight);
+  EXPECT_EQ(sim.last.control, ControlMode::kHold);
+  in.rtk_fixed = false;  // a check failing again stops the hold (and so the stream)
+  EXPECT_EQ(sim.step(in), MissionPhase::kPreflight);
+  EXPECT_FALSE(sim.s.preflight_ok);
+  EXPECT_EQ(sim.last.control, ControlMode::kIdle);
+  in.rtk_fixed = true;
+  in.offboard_active = true;  // the autopilot shows the mode: preflight passed
+  EXPECT_EQ(sim.step(in), MissionPhase::kArmGate);
+  EXPECT_FALSE(sim.s.preflight_ok);
+}
+
 struct AbortCase {
   const char* name;
   void (*mutate)(MissionInputs&);

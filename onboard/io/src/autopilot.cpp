@@ -263,6 +263,7 @@ Sequencer::Output Sequencer::tick(micros_t now_us) {
   Output out;
   if (have_hb_ && state_ != State::LinkLost && now_us - last_hb_us_ > cfg_.heartbeat_timeout_us) {
     state_ = State::LinkLost;
+    engage_wanted_ = false;  // no re-engagement by itself when the link returns (issue 14)
     out.events.link_lost = true;
     mode_cmd_.active = false;
     arm_cmd_.active = false;

@@ -182,6 +182,33 @@ TEST(AutopilotSequencer, RejectionRetriesAndLinkLoss) {
   (void)last_hb;
 }
 
+TEST(AutopilotSequencer, NoReengagementWhenTheLinkReturns) {
+  Sequencer::Config c;
+  c.min_stream_us = 0;
+  c.min_setpoints = 1;
+  Sequencer seq(c);
+  seq.on_heartbeat(px4_hb(kPx4Position, true), 0);
+  seq.request_engage(0);
+  seq.note_setpoint_sent(0);
+  ASSERT_TRUE(seq.tick(0).command);
+  seq.on_heartbeat(px4_hb(6, true), 10'000);
+  ASSERT_EQ(seq.state(), Sequencer::State::Engaged);
+  ASSERT_TRUE(seq.tick(2'000'000).events.link_lost);  // no heartbeat for 1.99 s
+  // The link returns (the autopilot in its offboard-loss hold): ready, not streaming, and no
+  // mode request however long setpoints were offered.
+  seq.on_heartbeat(px4_hb(kPx4Position, true), 3'000'000);
+  EXPECT_EQ(seq.state(), Sequencer::State::Ready);
+  for (micros_t t = 3'000'000; t < 5'000'000; t += 10'000) {
+    if (t % 500'000 == 0) seq.on_heartbeat(px4_hb(kPx4Position, true), t);
+    seq.note_setpoint_sent(t);
+    EXPECT_FALSE(seq.tick(t).command) << t;
+  }
+  // The operator starts again: engages as before.
+  seq.request_engage(5'000'000);
+  seq.note_setpoint_sent(5'000'000);
+  EXPECT_TRUE(seq.tick(5'000'000).command);
+}
+
 TEST(AutopilotSequencer, SetpointGapWhileEngagedIsReported) {
   Sequencer::Config c;
   c.min_stream_us = 0;

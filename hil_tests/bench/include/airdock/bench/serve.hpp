@@ -62,6 +62,11 @@ struct ServeOptions {
   std::string write_config;  // "" = none; else dock_onboard YAML (+ <stem>-camera.yaml)
   bool config_only = false;  // write the config and return
   std::string truth_log;     // "" = none; else the world's truth at 100 Hz (CSV, header line)
+  // A companion restart (a crashed dock_onboard restarted by systemd): when the companion ends
+  // or goes silent, the world flies on without it for restart_gap_s (simulated), then serve
+  // waits for a new companion's hello and drives its clock from there; at most this many times.
+  int companion_restarts = 0;
+  double restart_gap_s = 2.0;
 };
 
 // dock_onboard's time from "start" to OFFBOARD engaged: PX4's 0.5 s of setpoint stream, then

@@ -131,7 +131,8 @@ class OnboardCore {
  private:
   void on_mavlink(const io::mavlink::Frame& f, micros_t t_us);
   void on_ubx(const io::ubx::Frame& f, micros_t t_us, bool leader);
-  void on_command(const std::string& cmd, micros_t t_us);
+  // true: accepted (a start waits for preflight; refused with its reason otherwise).
+  bool on_command(const std::string& cmd, micros_t t_us);
   void on_command_long(const io::mavlink::Frame& f, micros_t t_us);
   // MAV_SEVERITY; kSeverityEcho: the autopilot's own text, shown but not sent back.
   static constexpr std::uint8_t kSeverityCritical = 2, kSeverityError = 3, kSeverityWarning = 4,
@@ -186,6 +187,13 @@ class OnboardCore {
   micros_t start_us_ = -1;
   micros_t next_heartbeat_us_ = 0;
   micros_t next_timesync_us_ = 0;
+  // Engagement (docs/io.md): the operator's start waits at most kStartWaitUs for preflight to
+  // pass, then the stack holds (its own setpoints make the stream) and the mode is requested.
+  static constexpr micros_t kStartWaitUs = 5'000'000;
+  bool start_pending_ = false;
+  micros_t start_pending_since_us_ = 0;
+  bool engage_requested_ = false;
+  bool last_needs_operator_start_ = false;
   bool abort_requested_ = false;
   bool abort_sent_ = false;
   bool disarm_requested_ = false;

@@ -161,6 +161,7 @@ struct StackDiagnostics {
   FailsafeAction failsafe = FailsafeAction::kContinue;
   FailsafeTrigger failsafe_trigger = FailsafeTrigger::kCount;
   FailsafeTrigger refused_by = FailsafeTrigger::kCount;
+  bool preflight_ok = false;  // kPreflight: every check passes but the mode (MissionState)
   // Leader.
   bool leader_ok = false;
   bool have_prediction = false;
@@ -226,6 +227,8 @@ class DockingStack {
                                 airdock::micros_t now_us);
   void on_gate(const GateInput& g);
   void on_vehicle(const VehicleStatus& v);
+  // The companion engages offboard / guided (MissionInputs::engage_requested).
+  void set_engage_requested(bool e) { engage_requested_ = e; }
   // Any camera frame (detection or not), receive time: the camera's freshness (failsafe
   // kCameraLost, monitored from the first frame on). A tag out of view is not a lost camera.
   void on_camera_frame(airdock::micros_t now_us);
@@ -261,6 +264,7 @@ class DockingStack {
   std::uint8_t gate_events_ = 0;
   airdock::micros_t gate_last_us_ = INT64_MIN;
   VehicleStatus vehicle_{};
+  bool engage_requested_ = false;
   airdock::micros_t tag_last_us_ = INT64_MIN;
   airdock::micros_t own_fix_last_us_ = INT64_MIN;
   airdock::micros_t ekf_ready_us_ = INT64_MAX;  // receive time of the fix that initialised the EKF

@@ -126,6 +126,10 @@ struct MissionInputs {
   airdock::micros_t now_us = 0;
   // Vehicle.
   bool offboard_active = false;  // false: the pilot took over (or not yet handed over)
+  // The companion is engaging offboard / guided (the operator's start, accepted once preflight
+  // passed): preflight holds on the own estimate, so that the stream the mode switch needs
+  // (PX4: setpoints above 2 Hz before OFFBOARD) is made of stack outputs.
+  bool engage_requested = false;
   bool armed = false;
   airdock::micros_t autopilot_last_us = INT64_MIN;  // last message (INT64_MIN: not monitored)
   BatteryState battery = BatteryState::kUnknown;    // the autopilot's battery warning
@@ -179,6 +183,9 @@ struct MissionState {
   FailsafeAction failsafe = FailsafeAction::kContinue;
   FailsafeTrigger failsafe_trigger = FailsafeTrigger::kCount;
   FailsafeTrigger refused_by = FailsafeTrigger::kCount;
+  // kPreflight: every check passes but the vehicle's mode (offboard / guided not active yet):
+  // the companion may request the mode now (and only now).
+  bool preflight_ok = false;
   // Latched by a hand-over (link loss, takeover, own estimate untrustworthy): nothing is
   // streamed again, whatever the autopilot's mode does next; the operator starts a new mission.
   bool needs_operator_start = false;
