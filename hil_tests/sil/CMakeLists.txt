@@ -41,6 +41,19 @@ if(AIRDOCK_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/sil-latency fly 24850)
   set_tests_properties(sil_latency_realtime PROPERTIES LABELS "bench" TIMEOUT 60 RUN_SERIAL TRUE
                        SKIP_RETURN_CODE 77)
+  # The autopilot-side failsafe rows (docs/failsafe.md) as SIL tests of dock_onboard against
+  # serve's simulated autopilot (autopilot_sim.hpp): judged on the mode requests, the setpoints
+  # and the final phase, never on wall-clock time. Each ~2-3 s wall (restart ~13 s: serve notices
+  # the killed companion after its 10 s ack timeout).
+  set(_port 24900)
+  foreach(case link_loss takeover imu_stop preflight_fails restart)
+    add_test(NAME sil_failsafe_${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/sil_failsafe.sh $<TARGET_FILE:dock_bench>
+                     $<TARGET_FILE:dock_onboard> ${CMAKE_CURRENT_SOURCE_DIR}/scenarios
+                     ${CMAKE_CURRENT_BINARY_DIR}/sil-failsafe-${case} ${case} ${_port})
+    set_tests_properties(sil_failsafe_${case} PROPERTIES LABELS "sil" TIMEOUT 180)
+    math(EXPR _port "${_port} + 10")
+  endforeach()
   # The MCAP of a SIL flight and of a bench trial read by @mcap/core (onboard/app/interop).
   find_program(AIRDOCK_NODE node)
   if(AIRDOCK_NODE)
