@@ -182,7 +182,9 @@ TEST(AutopilotSequencer, RejectionRetriesAndLinkLoss) {
   (void)last_hb;
 }
 
-TEST(AutopilotSequencer, NoReengagementWhenTheLinkReturns) {
+namespace {
+// A sequencer engaged in OFFBOARD at 10 ms (no minimum stream).
+Sequencer engaged_sequencer() {
   Sequencer::Config c;
   c.min_stream_us = 0;
   c.min_setpoints = 1;
@@ -190,8 +192,14 @@ TEST(AutopilotSequencer, NoReengagementWhenTheLinkReturns) {
   seq.on_heartbeat(px4_hb(kPx4Position, true), 0);
   seq.request_engage(0);
   seq.note_setpoint_sent(0);
-  ASSERT_TRUE(seq.tick(0).command);
+  EXPECT_TRUE(seq.tick(0).command);
   seq.on_heartbeat(px4_hb(6, true), 10'000);
+  return seq;
+}
+}  // namespace
+
+TEST(AutopilotSequencer, NoReengagementWhenTheLinkReturns) {
+  Sequencer seq = engaged_sequencer();
   ASSERT_EQ(seq.state(), Sequencer::State::Engaged);
   ASSERT_TRUE(seq.tick(2'000'000).events.link_lost);  // no heartbeat for 1.99 s
   // The link returns (the autopilot in its offboard-loss hold): ready, not streaming, and no
@@ -210,15 +218,7 @@ TEST(AutopilotSequencer, NoReengagementWhenTheLinkReturns) {
 }
 
 TEST(AutopilotSequencer, SetpointGapWhileEngagedIsReported) {
-  Sequencer::Config c;
-  c.min_stream_us = 0;
-  c.min_setpoints = 1;
-  Sequencer seq(c);
-  seq.on_heartbeat(px4_hb(kPx4Position, true), 0);
-  seq.request_engage(0);
-  seq.note_setpoint_sent(0);
-  ASSERT_TRUE(seq.tick(0).command);
-  seq.on_heartbeat(px4_hb(6, true), 10'000);
+  Sequencer seq = engaged_sequencer();
   ASSERT_EQ(seq.state(), Sequencer::State::Engaged);
   EXPECT_FALSE(seq.tick(200'000).events.setpoint_gap);
   EXPECT_TRUE(seq.tick(400'000).events.setpoint_gap);
