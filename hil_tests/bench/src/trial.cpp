@@ -12,15 +12,18 @@
 
 #include <time.h>
 
+#include "airdock/bench/autopilot_sim.hpp"
 #include "airdock/bench/can_port.hpp"
 #include "airdock/bench/config_error.hpp"
 #include "airdock/bench/fault_injection.hpp"
 #include "airdock/bench/gate_loop.hpp"
 #include "airdock/bench/judge.hpp"
 #include "airdock/bench/realism.hpp"
+#include "airdock/bench/serve.hpp"
 #include "airdock/bench/setup.hpp"
 #include "airdock/camera/synthetic_camera.hpp"
 #include "airdock/core/docking_stack.hpp"
+#include "airdock/io/autopilot.hpp"
 #include "airdock/perception/pose_history.hpp"
 #include "airdock/perception/tag_detector.hpp"
 #include "airdock/perception/tag_fix.hpp"
@@ -194,9 +197,26 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
   world::AttitudeTarget sp = ap_hold.update(0.0, start, yaw0, start, Vector3d::Zero());
   Judge judge(JudgeParams{}, s.world);
   std::deque<std::pair<micros_t, world::AttitudeTarget>> sp_queue;
-  bool offboard_sp = false;  // the autopilot follows companion setpoints
+  world::AttitudeTarget companion_sp = sp;
   Vector3d hold_point = start;
-  micros_t last_sp_rx_us = INT64_MIN;
+  // The autopilot: PX4's offboard rules (autopilot_sim.hpp), serve's; the companion engages it
+  // as dock_onboard does: the operator's start kEngageLeadS before the hand-over, the mode
+  // requested once preflight passed and the stack's own setpoints streamed (io's Sequencer).
+  AutopilotSim autopilot(AutopilotSimConfig{}, ApMode::kPosition, true);
+  io::autopilot::Sequencer seq;
+  const micros_t t_start_cmd = from_seconds(std::max(0.0, s.mission.handover_s - kEngageLeadS));
+  bool start_pending = false, start_sent = false, takeover_done = false;
+  std::uint32_t ap_transitions = autopilot.transitions();
+  micros_t next_hb = 0;
+  auto heartbeat = [&](micros_t t) {
+    io::mavlink::Heartbeat hb{2,
+                              io::autopilot::kMavAutopilotPx4,
+                              static_cast<std::uint8_t>(autopilot.armed() ? 129 : 1),
+                              AutopilotSim::custom_mode(ApFlavour::kPx4, autopilot.mode()),
+                              4,
+                              3};
+    (void)seq.on_heartbeat(hb, t);
+  };
   std::deque<PendingFrame> frames;
   perception::PoseHistory poses;  // the onboard side's own pose (capture-time camera pose)
   cv::Mat img;  // the rendered frame, reused: rendering allocates no image memory per frame
@@ -228,27 +248,31 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
 
   while (w.now_us() < t_end || judge.wants_time(t_end)) {
     const micros_t now = w.now_us();
-    // ---- autopilot: companion setpoints (after the link delay) or its own position hold.
+    // ---- autopilot (autopilot_sim.hpp): companion setpoints (after the link delay) in
+    // OFFBOARD, else its own hold where it is (offboard loss, takeover, hand-over).
     while (!sp_queue.empty() && sp_queue.front().first <= now) {
-      sp = sp_queue.front().second;
+      companion_sp = sp_queue.front().second;
       sp_queue.pop_front();
-      last_sp_rx_us = now;
-      offboard_sp = true;
+      autopilot.on_setpoint(now);
     }
-    // A pilot takeover switches the autopilot out of offboard (it holds position).
-    const bool offboard = now >= handover && !faults.pilot_takeover(now);
-    if (faults.pilot_takeover(now) && offboard_sp) {
-      hold_point = w.truth().follower.p_ned;
-      offboard_sp = false;
+    // A pilot takeover: the mode switch to position mode (it holds position).
+    if (faults.pilot_takeover(now) && !takeover_done) {
+      autopilot.set_rc({true, ApMode::kPosition, false}, now);
+      takeover_done = true;
     }
-    if (!offboard || !offboard_sp || now - last_sp_rx_us > 500'000) {
-      // PX4 offboard loss failsafe (COM_OF_LOSS_T 0.5 s) -> position hold where it is.
-      if (offboard_sp && now - last_sp_rx_us > 500'000) {
-        hold_point = w.truth().follower.p_ned;
-        offboard_sp = false;
-      }
+    {
       const auto& f = w.truth().follower;
-      sp = ap_hold.update(dt_world_s, hold_point, yaw0, f.p_ned + ap_err, f.v_ned);
+      const AutopilotSim::Control ctl = autopilot.step(now, f.ground_contact);
+      if (ctl.new_anchor) hold_point = f.p_ned;
+      if (ctl.kind == AutopilotSim::Kind::kDescend) hold_point.z() += ctl.descend_mps * dt_world_s;
+      if (ctl.kind == AutopilotSim::Kind::kCompanion) {
+        sp = companion_sp;
+      } else if (ctl.kind == AutopilotSim::Kind::kMotorsOff) {
+        sp.q_W_Bsp = f.q_W_B;
+        sp.thrust_norm = 0.0;
+      } else {
+        sp = ap_hold.update(dt_world_s, hold_point, yaw0, f.p_ned + ap_err, f.v_ned);
+      }
     }
 
     // ---- physics
@@ -359,18 +383,49 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
     if (t >= next_ctrl) {
       next_ctrl += kControlPeriodUs;
       // Without the MAVLink link no HEARTBEAT arrives: the stack's vehicle status goes stale.
-      if (!faults.autopilot_link_lost(t)) stack.on_vehicle(core::VehicleStatus{t, offboard, true});
+      const bool link_lost = faults.autopilot_link_lost(t);
+      if (!link_lost && (t >= next_hb || autopilot.transitions() != ap_transitions)) {
+        heartbeat(t);  // 2 Hz, and at once on a mode change (as serve's autopilot)
+        next_hb = t + 500'000;
+        ap_transitions = autopilot.transitions();
+      }
+      const bool offboard = seq.state() == io::autopilot::Sequencer::State::Engaged;
+      if (!link_lost) stack.on_vehicle(core::VehicleStatus{t, offboard, autopilot.armed()});
+      if (!start_sent && t >= t_start_cmd) start_sent = start_pending = true;
       out = stack.step(t);
       faults.on_phase(out.phase, t);
       // Only an initialised own estimate can place a tag in the world (before it p_hat is 0 and
       // the first frames put the tag metres off).
       if (stack.ekf().initialised()) poses.push(t, out.diag.p_hat_m, last_att);
-      if (out.send_setpoint && offboard && !faults.autopilot_link_lost(t)) {
+      // dock_onboard's engagement (onboard_core.cpp): the mode only once preflight passed.
+      if (start_pending && out.phase == MissionPhase::kPreflight && out.diag.preflight_ok) {
+        start_pending = false;
+        stack.set_engage_requested(true);
+        seq.request_engage(t);
+      }
+      if (out.send_setpoint) {
         world::AttitudeTarget a;
         a.q_W_Bsp = out.setpoint.q_W_B;
         a.thrust_norm = out.setpoint.thrust_norm;
         if (out.request_disarm) a.thrust_norm = 0.0;  // forced disarm: motors stop
-        sp_queue.emplace_back(t + kSetpointDelayUs, a);
+        if (!link_lost) sp_queue.emplace_back(t + kSetpointDelayUs, a);
+        seq.note_setpoint_sent(t);
+      }
+      // The hand-over asks for the autopilot's hold (dock_onboard's hold-mode command).
+      if (out.autopilot_request != core::AutopilotRequest::kNone && !link_lost)
+        (void)autopilot.request_mode(ApMode::kHold, t);
+      if (const auto so = seq.tick(t); so.command && !link_lost) {
+        const io::mavlink::CommandLong& c = *so.command;
+        const auto m =
+            AutopilotSim::mode_from_mavlink(ApFlavour::kPx4, static_cast<std::uint32_t>(c.param[1]),
+                                            static_cast<std::uint32_t>(c.param[2]));
+        const bool ok =
+            c.command == io::autopilot::kCmdDoSetMode && m && autopilot.request_mode(*m, t);
+        (void)seq.on_command_ack(
+            io::mavlink::CommandAck{
+                c.command, ok ? io::autopilot::kMavResultAccepted : io::autopilot::kMavResultFailed,
+                0, 0, 1, 191},
+            t);
       }
       gate.command(t, out.gate_command, out.phase, out.terminal_rise);
       prev_phase = phase;
