@@ -11,7 +11,7 @@
 # raw log. A third run with the geometric camera (tag corners over UDP), started by the ground
 # station's MAV_CMD_MISSION_START over MAVLink instead of the command socket, must be acknowledged,
 # dock and replay too; every run's mission phases reach the ground station as STATUSTEXT.
-# The scenario docks at 13.2 s: the runs are 16 s (dock_onboard 15.5 s).
+# The scenario docks at 13.5 s: the runs are 16 s (dock_onboard 15.5 s).
 # quick (sanitizer builds, where rendering and detecting every frame is ~15x slower): one
 # rendered run and the geometric one, no second rendered run to compare (determinism is the
 # Release stage's check; memory errors are this one's).

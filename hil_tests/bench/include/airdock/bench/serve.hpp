@@ -69,8 +69,11 @@ struct ServeOptions {
   double restart_gap_s = 2.0;
 };
 
-// dock_onboard's time from "start" to OFFBOARD engaged: PX4's 0.5 s of setpoint stream, then
-// DO_SET_MODE, its ack and the heartbeat that shows the mode (measured: 1.01 s in lock-step).
+// dock_onboard's time from "start" to OFFBOARD engaged once preflight has passed: its 1 s of
+// setpoint stream, then DO_SET_MODE, its ack and the heartbeat that shows the mode (measured:
+// 1.01 s in lock-step; plus the wait for preflight when the start comes earlier: 1.35 s on
+// tests/stationary.yaml, started at 0 s, preflight passed at 0.34 s). The bench's trial starts
+// its engagement this long before the hand-over too (trial.cpp).
 constexpr double kEngageLeadS = 1.0;
 
 int serve(const ServeOptions& o);
