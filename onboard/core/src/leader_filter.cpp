@@ -216,6 +216,8 @@ void LeaderFilter::reset() {
   last_fused_us_.fill(INT64_MIN);
   counters_ = FusionCounters{};
   report_ = FusionReport{};
+  wave_ = Wave{};
+  wave_pending_ = false;
   in_head_ = 0;
   in_n_ = 0;
   in_wrapped_ = false;
@@ -252,6 +254,11 @@ Vec3 LeaderFilter::deflection_m() const {
     b[i] = model(i) == MotionModel::kConstantAcceleration ? s_.ca[k].x(4) : s_.cv[k].x(3);
   }
   return b;
+}
+
+Vec3 LeaderFilter::wave_sigma_m() const {
+  if (!cfg_.wave_adapt) return Vec3::Zero();
+  return Vec3(std::sqrt(wave_.var[0]), std::sqrt(wave_.var[1]), std::sqrt(wave_.var[2]));
 }
 
 Vec3 LeaderFilter::bias_sigma_m() const {
@@ -406,6 +413,40 @@ void LeaderFilter::initialise(const Sample& s) {
   init_ = true;
 }
 
+// Covariance matching of the line's waves (header, docs/core.md "Line waves"): the GNSS
+// innovation's variance is h P h^T + r_gnss + sigma_w^2 (the antenna rides the wave; the prior
+// innovation is taken before the update). S already holds h P h^T + r_gnss + r_wave, so the
+// expected variance without the wave is S - r_wave. The innovation's variance is taken about
+// its own exponentially weighted mean, so a manoeuvre (innovations of one sign) is not taken
+// for a wave. Only the GNSS is used: its sigma is the receiver's, while the tag's variance is
+// dominated by the inflated attitude model. The sample is clipped at the gate (an outlier that
+// passed is not a wave).
+void LeaderFilter::update_wave_variance(const Sample& s, const Vec3& nu, const Vec3& S,
+                                        const Vec3& r_wave) {
+  Wave& w = wave_;
+  const double dt =
+      w.t_us == INT64_MIN ? 0.2 : std::clamp(airdock::to_seconds(s.t_us - w.t_us), 0.0, 1.0);
+  w.t_us = std::max(w.t_us, s.t_us);
+  const double alpha = 1.0 - std::exp(-std::max(dt, 0.05) / std::max(cfg_.wave_time_s, 1e-3));
+  const double alpha_mean =
+      1.0 - std::exp(-std::max(dt, 0.05) / std::max(cfg_.wave_mean_time_s, 1e-3));
+  const double var_max = cfg_.wave_sigma_max_m * cfg_.wave_sigma_max_m;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const int i = static_cast<int>(k);
+    const double lim = std::sqrt(cfg_.nis_gate * S[i]);
+    const double n = std::clamp(nu[i], -lim, lim);
+    w.m1[k] += alpha_mean * (n - w.m1[k]);
+    w.ms[k] += alpha * (S[i] - r_wave[i] - w.ms[k]);
+    w.mr[k] += alpha * (s.r[i] - w.mr[k]);
+    // Variance about the (faster) running mean: a step or a ramp goes into the mean within
+    // ~wave_mean_time_s, a wave of >= 0.5 Hz mostly does not (gain 0.3 at 0.5 Hz, 1 s).
+    w.m2c[k] += alpha * ((n - w.m1[k]) * (n - w.m1[k]) - w.m2c[k]);
+    const double var_nu = w.m2c[k];
+    const double excess = var_nu - w.ms[k] - cfg_.wave_detect_ratio * w.mr[k];
+    w.var[k] = std::clamp(excess, 0.0, var_max);
+  }
+}
+
 // Fuses s into st (at t_st <= s.t_us). gate = false re-fuses a previously accepted sample.
 FusionStatus LeaderFilter::fuse_now(State& st, airdock::micros_t& t_st, const Sample& s,
                                     bool gate) {
@@ -417,11 +458,19 @@ FusionStatus LeaderFilter::fuse_now(State& st, airdock::micros_t& t_st, const Sa
   Vec3 nu_sel;
   Vec3 S_sel;
   std::array<double, 3> nu_cv{}, S_cv{}, nu_ca{}, S_ca{};
+  // The line's waves as coloured measurement noise of the estimated variance (header).
+  Vec3 r_wave = Vec3::Zero();
+  if (cfg_.wave_adapt) {
+    for (int i = 0; i < 3; ++i) {
+      r_wave[i] = cfg_.wave_corr_factor * wave_.var[static_cast<std::size_t>(i)];
+    }
+  }
   for (std::size_t k = 0; k < 3; ++k) {
     const int i = static_cast<int>(k);
     const Swing sw = swing_of(cfg_, k);
-    innovation<6>(tmp.cv[k].x, tmp.cv[k].P, gnss, sw, zc[i], s.r[i], nu_cv[k], S_cv[k]);
-    innovation<7>(tmp.ca[k].x, tmp.ca[k].P, gnss, sw, zc[i], s.r[i], nu_ca[k], S_ca[k]);
+    const double r = s.r[i] + r_wave[i];
+    innovation<6>(tmp.cv[k].x, tmp.cv[k].P, gnss, sw, zc[i], r, nu_cv[k], S_cv[k]);
+    innovation<7>(tmp.ca[k].x, tmp.ca[k].P, gnss, sw, zc[i], r, nu_ca[k], S_ca[k]);
     if (!(S_cv[k] > 0.0) || !(S_ca[k] > 0.0) || !std::isfinite(S_cv[k]) ||
         !std::isfinite(S_ca[k])) {
       return FusionStatus::kRejectCov;
@@ -430,6 +479,10 @@ FusionStatus LeaderFilter::fuse_now(State& st, airdock::micros_t& t_st, const Sa
     nu_sel[i] = ca ? nu_ca[k] : nu_cv[k];
     S_sel[i] = ca ? S_ca[k] : S_cv[k];
     nis += nu_sel[i] * nu_sel[i] / S_sel[i];
+  }
+  if (gate && gnss && cfg_.wave_adapt && wave_pending_) {
+    wave_pending_ = false;
+    update_wave_variance(s, nu_sel, S_sel, r_wave);
   }
   if (gate) {
     report_.innovation_m = nu_sel;
@@ -456,6 +509,11 @@ FusionStatus LeaderFilter::fuse_now(State& st, airdock::micros_t& t_st, const Sa
 
 FusionStatus LeaderFilter::fuse(const Sample& s, airdock::micros_t now_us) {
   report_.source = s.src;
+  // A run of rejects of one source is the fading memory's (a manoeuvre: ramp, speed change),
+  // not a wave: a wave's larger innovations alternate with accepted ones, so only the first
+  // rejects of a run teach the wave estimate.
+  wave_pending_ =
+      src_rejects_[static_cast<std::size_t>(s.src)] < std::max(1, cfg_.inflate_after_rejects);
   FusionStatus st = FusionStatus::kRejectBadInput;
   auto finish = [&](FusionStatus r) {
     report_.status = r;
@@ -635,7 +693,9 @@ Expected<LeaderPrediction, PredictError> LeaderFilter::predict(airdock::micros_t
       out.v_mps[i] = x(1) + x(d + 1);
       const double dd2 = -sw.wn * sw.wn * x(d) - 2.0 * sw.zeta * sw.wn * x(d + 1) + x(d + 2) + u[i];
       out.a_mps2[i] = (n_kin == 3 ? x(2) : 0.0) + (sw.wn > 0.0 ? dd2 : 0.0);
-      out.cov_p_m2(i, i) = P(0, 0) + 2.0 * P(0, d) + P(d, d);
+      // The wave's displacement at t is unknown (it is not a state): its variance is added.
+      const double wave = cfg_.wave_adapt ? wave_.var[k] : 0.0;
+      out.cov_p_m2(i, i) = P(0, 0) + 2.0 * P(0, d) + P(d, d) + wave;
       out.cov_v_m2ps2(i, i) = P(1, 1) + 2.0 * P(1, d + 1) + P(d + 1, d + 1);
     };
     if (model(i) == MotionModel::kConstantAcceleration) {

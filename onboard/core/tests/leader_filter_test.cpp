@@ -700,3 +700,99 @@ TEST(LeaderFilter, WindInputReplaysExactlyOutOfSequence) {
 
 }  // namespace
 }  // namespace airdock::core
+
+// ---- Line waves (issue 15): a trolley on a waving line (world zipline.cpp's three modes).
+namespace airdock::core {
+namespace {
+
+struct WaveLine {
+  double amp_m = 0.06;  // first mode; mode n has amp / n at n f
+  double freq_hz = 0.85;
+  double lateral = 0.5;  // sideways share
+  std::array<double, 6> phase{};
+  Vec3 p0{2.0, 0.0, -3.5};
+  Vec3 v{0.5, 0.0, 0.0};
+  Vec3 wave(double t) const {
+    Vec3 w = Vec3::Zero();
+    for (int n = 1; n <= 3; ++n) {
+      const double om = 2.0 * std::numbers::pi * n * freq_hz;
+      w.z() += amp_m / n * std::sin(om * t + phase[static_cast<std::size_t>(n - 1)]);
+      w.y() += lateral * amp_m / n * std::sin(om * t + phase[static_cast<std::size_t>(n + 2)]);
+    }
+    return w;
+  }
+  Vec3 mean(double t) const { return p0 + v * t; }
+  Vec3 pos(double t) const { return mean(t) + wave(t); }
+};
+
+struct WaveRun {
+  double err_1s_m = 0.0;             // |prediction 1 s ahead - truth|, mean over the runs
+  double err_9s_m = 0.0;             // 9.5 s ahead (the paper's longest horizon)
+  double nees_9s = 0.0;              // 3-dof NEES of the 9.5 s prediction, mean over the runs
+  Vec3 wave_sigma_m = Vec3::Zero();  // the filter's estimate at the end, mean over the runs
+};
+
+// 10 s of GNSS (5 Hz, 2 cm, 100 ms late) and tags (30 Hz, 3 cm) on a waving line, then the
+// predictions 1 s and 9.5 s ahead against the true (waving) position.
+WaveRun wave_run(double amp_m, double freq_hz, bool adapt, int runs = 20) {
+  WaveRun out;
+  for (int r = 0; r < runs; ++r) {
+    test::Rng rng(static_cast<std::uint32_t>(700 + r));
+    WaveLine line;
+    line.amp_m = amp_m;
+    line.freq_hz = freq_hz;
+    for (double& ph : line.phase) ph = rng.uni(0.0, 2.0 * std::numbers::pi);
+    LeaderFilterConfig cfg;
+    cfg.r_marker_P_m.setZero();
+    cfg.wave_adapt = adapt;
+    LeaderFilter f(cfg);
+    std::vector<std::pair<airdock::micros_t, Vec3>> late;
+    const airdock::micros_t t_end = 10'000'000;
+    for (airdock::micros_t t = 0; t <= t_end; t += 33'333) {
+      const double ts = airdock::to_seconds(t);
+      f.fuse_vision(t, line.pos(ts) + rng.gauss3(0.03), Vec3::Constant(0.03), t);
+      if ((t / 33'333) % 6 == 0) late.emplace_back(t, line.pos(ts) + rng.gauss3(0.02));
+      while (!late.empty() && late.front().first + 100'000 <= t) {
+        f.fuse_gnss(late.front().first, late.front().second, Vec3::Constant(0.02), t);
+        late.erase(late.begin());
+      }
+    }
+    const auto p1 = f.predict(t_end + 1'000'000);
+    const auto p9 = f.predict(t_end + 9'500'000);
+    if (!p1 || !p9) return WaveRun{1e9, 1e9, 1e9, Vec3::Zero()};
+    out.err_1s_m += (p1->p_m - line.pos(11.0)).norm() / runs;
+    const Vec3 e9 = p9->p_m - line.pos(19.5);
+    out.err_9s_m += e9.norm() / runs;
+    out.nees_9s += e9.dot(p9->cov_p_m2.inverse() * e9) / runs;
+    out.wave_sigma_m += f.wave_sigma_m() / runs;
+  }
+  return out;
+}
+
+TEST(LeaderFilterWaves, EstimatesTheWaveAndPredictsTheMeanPath) {
+  const WaveRun on = wave_run(0.06, 0.85, true);
+  const WaveRun off = wave_run(0.06, 0.85, false);
+  std::printf(
+      "waves 6 cm 0.85 Hz: err 1 s %.3f / %.3f m, 9.5 s %.3f / %.3f m (adapt / off), "
+      "NEES %.1f / %.1f, sigma_w %.3f %.3f %.3f m\n",
+      on.err_1s_m, off.err_1s_m, on.err_9s_m, off.err_9s_m, on.nees_9s, off.nees_9s,
+      on.wave_sigma_m.x(), on.wave_sigma_m.y(), on.wave_sigma_m.z());
+  // The wave's RMS: vertical sqrt(sum (a/n)^2 / 2) = 4.7 cm, sideways half of it, along none.
+  EXPECT_NEAR(on.wave_sigma_m.z(), 0.047, 0.02);
+  EXPECT_NEAR(on.wave_sigma_m.y(), 0.023, 0.015);
+  EXPECT_LT(on.wave_sigma_m.x(), 0.01);
+  EXPECT_LT(on.err_9s_m, 0.7 * off.err_9s_m);
+  EXPECT_LT(on.err_1s_m, off.err_1s_m);
+  // Honest covariance: the error at 9.5 s is within it (3 dof: mean NEES ~3), not overconfident.
+  EXPECT_LT(on.nees_9s, 6.0);
+}
+
+TEST(LeaderFilterWaves, AStillLineAddsNothing) {
+  const WaveRun on = wave_run(0.0, 0.85, true);
+  const WaveRun off = wave_run(0.0, 0.85, false);
+  EXPECT_LT(on.wave_sigma_m.maxCoeff(), 0.005);
+  EXPECT_LT(on.err_9s_m, 1.1 * off.err_9s_m + 0.005);
+}
+
+}  // namespace
+}  // namespace airdock::core

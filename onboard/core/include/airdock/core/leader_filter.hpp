@@ -122,6 +122,30 @@ struct LeaderFilterConfig {
   // sigma is all there is).
   Vec3 vision_att_sigma_rad = Vec3(0.008, 0.008, 0.02);
   double vision_att_corr_factor = 150.0;
+  // Line waves (issue 15): a real line carries string waves (a few cm at 0.5-4 Hz: the first
+  // modes of 17 m of string) that move the trolley, and so the bar, about its mean path. No
+  // frequency or amplitude is configured (they are not measurable in advance and change with
+  // tension and wind): the filter estimates the waves' variance per axis from the GNSS
+  // innovations (covariance matching, docs/core.md "Line waves"),
+  //   sigma_w^2 = E_EW((nu - m)^2) - E_EW(h P h^T + r_gnss) - wave_detect_ratio E_EW(r_gnss), in
+  //   [0, wave_sigma_max_m^2], moments exponentially weighted over wave_time_s,
+  // the innovation's variance about its running mean m (over wave_mean_time_s): a wave's
+  // innovations alternate in sign and average to zero over a period, a manoeuvre's (speed
+  // change, a GNSS jump) keep their sign and go into the mean, so a speed change is left to the
+  // fading memory and not taken for a wave; wave_detect_ratio keeps the estimate's own scatter
+  // (~0.2 of the variance over ~40 fixes) out (a share of the receiver's variance, not of h P h^T:
+  // that grows with r_wave itself). and treats the wave as coloured measurement noise of that
+  // variance on both sources (r += wave_corr_factor sigma_w^2: consecutive samples within the
+  // wave's correlation time see the same displacement, so without the factor the filter would
+  // average it "away" as it did the camera's attitude error), so that the motion states follow the
+  // mean path instead of the wave (and the acceleration model stops extrapolating a wave's crest).
+  // The wave at the predicted time is unknown: predict() adds sigma_w^2 to the position covariance.
+  bool wave_adapt = true;
+  double wave_time_s = 4.0;        // EW time constant of the variance estimate (~4 periods)
+  double wave_mean_time_s = 1.0;   // EW time constant of the innovation's running mean
+  double wave_corr_factor = 6.0;   // samples (GNSS 5 Hz + tags 30 Hz) per ~0.2 s of wave
+  double wave_sigma_max_m = 0.25;  // clamp of the estimate (a line waving more: refuse)
+  double wave_detect_ratio = 0.5;  // excess over the expected variance below this is noise
 };
 
 struct FusionCounters {
@@ -186,6 +210,8 @@ class LeaderFilter final : public LeaderPredictor {
   // Estimated horizontal displacement of the bar from under the antenna (pendulum state d; zero
   // on the vertical axis and when swing_length_m = 0).
   Vec3 deflection_m() const;
+  // Estimated standard deviation of the line's waves per NED axis (m; zero with wave_adapt off).
+  Vec3 wave_sigma_m() const;
   // Known horizontal specific force on the platform from t_us on (m/s^2, NED; the aerodynamic
   // drag / platform mass from the wind estimate, WindPrior), held until the next call (zero-
   // order hold; z ignored). It drives the pendulum as an input (d'' = ... + u + f), so the
@@ -239,6 +265,22 @@ class LeaderFilter final : public LeaderPredictor {
     Vec3 u = Vec3::Zero();
   };
   void inflate(State& st) const;  // fading memory after a run of rejects
+  // Line-wave variance from a fused GNSS sample's prior innovation nu and variance S.
+  // Not part of State: it learns from every gated GNSS sample, rejected ones included (a wave
+  // larger than the filter expects is first seen as chi-square rejects), once per sample; an
+  // out-of-sequence replay uses the current estimate (so OOSM equals in-order fusion exactly
+  // only while the estimate is unchanged).
+  void update_wave_variance(const Sample& s, const Vec3& nu, const Vec3& S, const Vec3& r_wave);
+  struct Wave {
+    std::array<double, 3> var{};  // estimated line-wave variance per axis (m^2)
+    // Exponentially weighted moments of the GNSS innovation per axis: mean (over
+    // wave_mean_time_s), mean square about that mean, the
+    // mean of its expected variance without the wave (h P h^T + r_gnss) and of r_gnss.
+    std::array<double, 3> m1{}, m2c{}, ms{}, mr{};
+    airdock::micros_t t_us = INT64_MIN;  // capture time of the newest GNSS that updated it
+  };
+  Wave wave_{};
+  bool wave_pending_ = false;  // the sample being fused has not updated the estimate yet
   Vec3 lever(LeaderSource src) const;
 
   LeaderFilterConfig cfg_;
