@@ -5,9 +5,8 @@ description: >-
   waves of 4-8 cm at 0.5-1.2 Hz (the line's first three modes, world zipline.hpp) and a static
   sag of 0 - 1.2 m (a taut to a slack 17 m line), 3 x 3 x 3 cells, two draws each of the
   leader's speed (0.3-0.65 m/s, the paper's), the start along the line, the wind (0-2 m/s from
-  any direction) and the follower's start. The flight code's configuration is drawn from its
-  measurement errors (config_error realistic, the line survey included); it is never given the
-  waves or the sag.
+  any direction) and the follower's start. Nominal sensors and configuration (m08's); the flight
+  code is never given the waves or the sag (the leader filter estimates the waves' variance).
 base: paper/m08.yaml
 seed: 1515
 grid:
