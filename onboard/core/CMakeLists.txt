@@ -13,6 +13,7 @@ add_library(airdock_core STATIC
   src/wind_prior.cpp
   src/lqr.cpp
   src/attitude.cpp
+  src/commit_gate.cpp
   src/planner.cpp
   src/failsafe.cpp
   src/mission.cpp
@@ -26,7 +27,7 @@ if(AIRDOCK_TESTS)
   # test) so the ASan stage stays fast. AIRDOCK_CORE_FEAS_CASES overrides the count.
   set(AIRDOCK_CORE_FEAS_CASES "" CACHE STRING "override the number of random feasibility cases")
   foreach(t min_jerk feasibility leader_ls leader_filter follower_ekf wind_prior lqr attitude
-            planner failsafe mission docking_stack closed_loop)
+            commit_gate planner failsafe mission docking_stack closed_loop)
     airdock_gtest(core_${t}_test LABEL onboard SOURCES tests/${t}_test.cpp LIBS airdock_core)
   endforeach()
   if(AIRDOCK_CORE_FEAS_CASES)

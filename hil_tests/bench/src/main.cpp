@@ -203,6 +203,9 @@ int main(int argc, char** argv) {
   bool no_logs = false, no_plots = false, mcap = false;
   // --sensors / --config-error: forced on every trial; "" keeps each scenario's own key.
   std::string sensors, config_error;
+  // --windows auto: the automatic observation window and horizon on every trial ("": each
+  // scenario's own mission.observation_s / horizon_s).
+  std::string windows;
   auto add_common = [&](CLI::App* sc) {
     sc->add_option("--out", out, "output directory")->capture_default_str();
     sc->add_option("--camera", camera, "rendered (real images + AprilTag detector) | geometric")
@@ -222,6 +225,10 @@ int main(int argc, char** argv) {
                    "none | realistic measurement errors of the flight code's configuration "
                    "(default: each scenario's)")
         ->check(CLI::IsMember({"none", "realistic"}));
+    sc->add_option("--windows", windows,
+                   "auto: the automatic observation window and horizon on every trial "
+                   "(default: each scenario's)")
+        ->check(CLI::IsMember({"auto"}));
   };
   std::string scenario_file;
   auto* run = app.add_subcommand("run", "run one scenario file");
@@ -351,6 +358,10 @@ int main(int argc, char** argv) {
   for (Scenario& t : c->trials) {
     if (!sensors.empty()) {
       t.sensors = sensors == "realistic" ? SensorProfile::kRealistic : SensorProfile::kNominal;
+    }
+    if (windows == "auto") {
+      t.mission.observation_s = 0.0;
+      t.mission.horizon_s = 0.0;
     }
     if (!config_error.empty()) {
       t.config_error =

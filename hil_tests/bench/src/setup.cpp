@@ -61,11 +61,9 @@ core::DockingStackConfig stack_config(const Scenario& s, const TrialOptions& opt
     c.planner.n_candidates = 1;
   }
   if (s.mission.observation_s > 0.0) {
-    // The paper's fixed observation window: it ends at observation_s, whatever the covariance.
+    // The paper's fixed observation window: no approach before observation_s; then the commit
+    // gate (predicted uncertainty at T_f) decides, as in the automatic mode (issue 14).
     c.mission.observe_min_us = from_seconds(s.mission.observation_s);
-    c.planner.sigma_across_max_m = 1e3;
-    c.planner.sigma_along_max_m = 1e3;
-    c.planner.sigma_vert_max_m = 1e3;
   }
   c.mission.max_attempts = s.mission.max_attempts;
   c.attitude.hover_thrust = 1.0 / s.world.follower.thrust_to_weight;  // nominal, then estimated

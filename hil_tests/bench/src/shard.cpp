@@ -30,7 +30,7 @@ constexpr const char* kManifest = "shard.txt";
 // A record must carry every field of TrialResult, or a merged campaign silently loses it. Adding
 // a field to TrialResult changes its size: add it to for_each_field() below, then update this.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(TrialResult) == 536,
+static_assert(sizeof(TrialResult) == 584,
               "TrialResult changed: add the new field to for_each_field() in shard.cpp");
 #endif
 
@@ -41,6 +41,9 @@ void for_each_field(R& r, F&& f) {
   f("seed", r.seed);
   f("outcome", r.outcome);
   f("cause", r.cause);
+  f("refusal", r.refusal);
+  f("commit_sigma_across_m", r.commit_sigma_across_m);
+  f("commit_own_sigma_m", r.commit_own_sigma_m);
   f("final_phase", r.final_phase);
   f("attempts", r.attempts);
   f("docked", r.docked);

@@ -384,6 +384,10 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
           have_aim = true;
           r.observation_s = to_seconds(t - t_observe);
           r.mission_s = to_seconds(t_tf - t);
+          if (out.diag.last_search.have_commit) {
+            r.commit_sigma_across_m = out.diag.last_search.commit.total.across_m;
+            r.commit_own_sigma_m = out.diag.last_search.commit.own.across_m;
+          }
         }
         if ((phase == MissionPhase::kDocked || phase == MissionPhase::kAbort) && t_terminal < 0) {
           t_terminal = t;
@@ -479,6 +483,7 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
   const auto& T = w.truth();
   r.sim_s = to_seconds(w.now_us());
   r.final_phase = core::to_string(phase);
+  r.refusal = core::to_string(stack.mission().refusal);
   r.attempts = out.diag.attempt;
   if (speed_n > 0) {
     r.follower_mean_speed_mps = speed_sum / speed_n;
@@ -536,7 +541,8 @@ std::string summary_header() {
          "frames,tags_detected,tag_rejects,own_fixes,own_fix_rejects,leader_fixes,"
          "leader_fix_rejects,can_lost,can_corrupted,can_rejected,verdict,unsafe_cause,"
          "unsafe_t_s,verdict_detail,first_attempt,touchdown_max_mps,ground_s,hang_s,released,"
-         "leg_strike,arm_strike,gate_closed_empty\n";
+         "leg_strike,arm_strike,gate_closed_empty,refusal,commit_sigma_across_m,"
+         "commit_own_sigma_m\n";
 }
 
 std::string summary_row(const TrialResult& r) {
@@ -562,6 +568,10 @@ std::string summary_row(const TrialResult& r) {
                 r.verdict_detail.c_str(), r.first_attempt ? 1 : 0, r.touchdown_max_mps, r.ground_s,
                 r.hang_s, r.released ? 1 : 0, r.leg_strike ? 1 : 0, r.arm_strike ? 1 : 0,
                 r.gate_closed_empty ? 1 : 0);
+  row += buf;
+  row.pop_back();  // the commit gate's columns follow
+  std::snprintf(buf, sizeof buf, ",%s,%.4f,%.4f\n", r.refusal.c_str(), r.commit_sigma_across_m,
+                r.commit_own_sigma_m);
   row += buf;
   return row;
 }

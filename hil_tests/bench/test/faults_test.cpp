@@ -122,7 +122,9 @@ TEST(FaultInjection, EachFaultActsOnTheTrial) {
   EXPECT_LT(own.own_fixes + 15, base.own_fixes);  // 4 s at 5 Hz
   const TrialResult lead =
       trial_with("faults: [{kind: gnss_outage, receiver: leader, at_s: 2, duration_s: 4}]\n");
-  EXPECT_LT(lead.leader_fixes + 15, base.leader_fixes);
+  // Per simulated second: the commit gate waits for the leader estimate to fit again after the
+  // outage, so this trial runs longer than the base one.
+  EXPECT_LT(lead.leader_fixes + 15, base.leader_fixes * lead.sim_s / base.sim_s);
 
   const TrialResult blind = trial_with("faults: [{kind: camera_blackout, at_s: 0}]\n");
   EXPECT_EQ(blind.frames, 0u);

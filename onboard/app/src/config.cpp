@@ -428,7 +428,8 @@ OnboardConfig parse(const YAML::Node& root) {
   if (c.stack.planner.T_max_s <= c.stack.planner.T_min_s)
     fail(ConfigErrc::OutOfRange, "mission.horizon_max_s must exceed mission.horizon_min_s");
   // The paper's fixed windows (optional): a fixed horizon replaces the horizon search, a fixed
-  // observation time replaces the prediction-covariance test (as the bench's scenarios do).
+  // observation time is the least observation (as the bench's scenarios do); the commit gate on
+  // the predicted uncertainty at T_f applies in both modes (issue 14).
   const double fixed_h = m.num("horizon_s");
   if (fixed_h > 0.0) {
     c.stack.planner.T_min_s = fixed_h;
@@ -440,9 +441,6 @@ OnboardConfig parse(const YAML::Node& root) {
     c.stack.mission.observe_min_us = secs(fixed_obs);
     if (c.stack.mission.observe_max_us <= c.stack.mission.observe_min_us)
       c.stack.mission.observe_max_us = c.stack.mission.observe_min_us + secs(1.0);
-    c.stack.planner.sigma_across_max_m = 1e3;
-    c.stack.planner.sigma_along_max_m = 1e3;
-    c.stack.planner.sigma_vert_max_m = 1e3;
   }
   c.stack.bar_yaw_rad = m.num("bar_yaw_deg") * kDeg;
   c.stack.mission.latch_switch_fitted = m.flag("latch_switch_fitted");

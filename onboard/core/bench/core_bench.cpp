@@ -147,7 +147,7 @@ void BM_HorizonSearch100(benchmark::State& st) {
   const ac::LeaderFilter lead = observed_leader(t);
   ac::PlannerConfig cfg;
   cfg.n_candidates = 100;
-  cfg.sigma_across_max_m = cfg.sigma_along_max_m = cfg.sigma_vert_max_m = 10.0;  // all pass
+  cfg.commit.enabled = false;  // all pass the commit gate
   const bool full_scan = st.range(0) != 0;
   if (full_scan) cfg.terminal_acc_max_mps2 = 1e-6;  // none feasible: all 100 checked
   ac::Planner pl(cfg);

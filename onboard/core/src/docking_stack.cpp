@@ -43,12 +43,20 @@ const char* to_string(StackError e) {
   return "?";
 }
 
+namespace {
+// The planner's tracking margin measures tilt against the attitude's own clamp.
+PlannerConfig with_tilt_limit(PlannerConfig p, const AttitudeConfig& a) {
+  p.tilt_max_rad = a.tilt_max_rad;
+  return p;
+}
+}  // namespace
+
 DockingStack::DockingStack(const DockingStackConfig& cfg)
     : cfg_(cfg),
       leader_(cfg.leader),
       paper_(cfg.paper),
       ekf_(cfg.ekf),
-      planner_(cfg.planner),
+      planner_(with_tilt_limit(cfg.planner, cfg.attitude)),
       hover_(cfg.attitude.hover_thrust),
       wind_(cfg.wind) {
   leader_.set_platform_yaw(cfg.bar_yaw_rad);
@@ -154,6 +162,7 @@ void DockingStack::on_imu(const ImuSample& imu) {
 
 EkfUpdate DockingStack::on_follower_gnss(const GnssFix& fix, airdock::micros_t now_us) {
   rtk_fixed_ = fix.rtk_fixed;
+  own_fix_sigma_m_ = Vec3(fix.sigma_p_m.x(), fix.sigma_p_m.y(), fix.sigma_p_m.z());
   if (!ekf_.initialised()) {
     if (!fix.p_m.allFinite() || !fix.v_mps.allFinite()) return EkfUpdate::kRejectBadInput;
     ekf_.initialise(fix.t_capture_us, fix.p_m, fix.has_velocity ? fix.v_mps : Vec3::Zero(),
@@ -285,6 +294,7 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   }
   in.horizon_found =
       have_search_ && now_us - last_search_us_ <= cfg_.search_period_us && search_.tf_us > now_us;
+  in.refusal = diag_.last_search.refusal;
   in.plan_valid = have_plan && !cur.escape && cur.valid(now_us);
   in.plan_tf_us = have_plan ? cur.tf_us : 0;
   in.plan_rise_end_us =
@@ -364,7 +374,12 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   if (mo.run_horizon_search && ekf_.initialised() &&
       (last_search_us_ == INT64_MIN || now_us - last_search_us_ >= cfg_.search_period_us)) {
     last_search_us_ = now_us;
-    auto hc = planner_.search_horizon(now_us, current_ref(), lead, mission_.attempt > 0);
+    // The commit gate's own part: the EKF's position covariance, floored by the fix's reported
+    // accuracy while it is RTK float (commit_gate.hpp).
+    diag_.own_cov_m2 =
+        own_position_cov(ekf_.P().topLeftCorner<3, 3>(), rtk_fixed_, own_fix_sigma_m_);
+    auto hc = planner_.search_horizon(now_us, current_ref(), lead, mission_.attempt > 0,
+                                      diag_.own_cov_m2, &diag_.last_search);
     have_search_ = static_cast<bool>(hc);
     if (hc) {
       search_ = *hc;

@@ -97,13 +97,15 @@ constexpr FailsafeAction L = FailsafeAction::kLand;
 // IMU stale, EKF diverged) hand over (nothing of ours to hold on); the leader's and the gate's
 // faults hold on the own estimate away from the bar, go around from an approach, and let an
 // escape in progress finish (the next phase judges again); attached, nothing pulls on the bar
-// (the slip or a gate problem: attached hover; the own fix is not needed on the bar); a link
+// (the slip or a gate problem: attached hover; the own fix is not needed on the bar); an RTK
+// float away from the bar (arm gate, observe) holds on: the commit gate (commit_gate.hpp) keeps
+// the approach from starting while the float's accuracy does not fit the gate; a link
 // loss or takeover always hands over, attached or not; docked (disarmed) nothing applies.
 constexpr std::array<std::array<FailsafeAction, kPhases>, kTriggers> kTable{{
     /* autopilot_link_lost   */ {R, O, O, O, O, O, C, O, O, O},
     /* pilot_takeover        */ {C, O, O, O, O, O, C, O, O, O},
     /* own_fix_lost          */ {R, O, O, O, C, C, C, O, O, O},
-    /* own_fix_float         */ {R, H, H, G, C, C, C, C, C, C},
+    /* own_fix_float         */ {R, C, C, G, C, C, C, C, C, C},
     /* imu_stale             */ {R, O, O, O, A, A, C, O, O, O},
     /* own_estimate_diverged */ {R, O, O, O, A, A, C, O, O, O},
     /* leader_lost           */ {C, C, H, G, C, C, C, C, C, C},

@@ -84,6 +84,8 @@ const char* to_string(AbortCause c) {
       return "battery_low";
     case AbortCause::kBatteryCritical:
       return "battery_critical";
+    case AbortCause::kUncertainAtTf:
+      return "uncertain_at_tf";
     case AbortCause::kCount:
       break;
   }
@@ -339,12 +341,20 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       } else if (in.gate_state == GateState::kOpen) {
         go(MissionPhase::kArmGate);  // the gate lost its armed state (e.g. reset): re-arm
       } else if (in.horizon_found && in_phase >= observe_min(s, cfg)) {
+        // The search passed the commit gate (uncertainty at T_f) and the planner's checks.
         go(MissionPhase::kApproach);
         ++s.attempt;
         s.attempt_contact = false;
+        s.refusal = PlanRefusal::kNone;
         o.start_approach = true;
-      } else if (in_phase > cfg.observe_max_us) {
-        abort_with(AbortCause::kNoFeasiblePlan);
+      } else {
+        if (in_phase >= observe_min(s, cfg) && in.refusal != PlanRefusal::kNone) {
+          s.refusal = in.refusal;  // keep observing; say why
+        }
+        if (in_phase > cfg.observe_max_us) {
+          abort_with(is_uncertainty(s.refusal) ? AbortCause::kUncertainAtTf
+                                               : AbortCause::kNoFeasiblePlan);
+        }
       }
       break;
     case MissionPhase::kApproach:

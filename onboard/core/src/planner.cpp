@@ -367,51 +367,129 @@ Expected<Plan, PlanError> Planner::build_approach(airdock::micros_t now_us, aird
   return plan;
 }
 
+double Planner::across_tolerance_m() const {
+  return std::max(0.0, cfg_.body.channel_inner_half_m - cfg_.body.bar_half_width_m);
+}
+
+PlanRefusal Planner::tracking_margin(const Plan& plan) const {
+  if (!(cfg_.horizon_margin >= 0.0)) return PlanRefusal::kNone;
+  const double keep = 1.0 - std::clamp(cfg_.horizon_margin, 0.0, 0.9);
+  const InputLimits& L = cfg_.limits;
+  // Margins on top of the hard limits (check_input already tightened those by limits.margin).
+  const double f_lo = L.f_min_mps2 / keep, f_hi = L.f_max_mps2 * keep;
+  const double tan_tilt = std::tan(std::clamp(cfg_.tilt_max_rad * keep, 0.0, 1.5));
+  const double w_hi = L.omega_max_rps * keep;
+  const Primitive3& pr = plan.prim;
+  const double T = pr.T_s;
+  const double t_track = std::max(0.0, T - std::max(0.0, cfg_.tracking_window_s));
+  constexpr int kN = 100;  // 100 samples: the min-jerk profiles are quintics (smooth)
+  double a_track = pr.acc(t_track).norm();  // the window's start exactly, then the grid
+  for (int k = 0; k <= kN; ++k) {
+    const double t = T * k / kN;
+    const Vec3 a = pr.acc(t);
+    const Vec3 f = a - gravity_ned();  // specific force (NED; -z is up)
+    const double fn = f.norm();
+    if (!(fn >= f_lo && fn <= f_hi)) return PlanRefusal::kThrustMargin;
+    // Tilt of the thrust axis: the controller's g_kin clamps at tilt_max and then cannot track.
+    const double f_up = -f.z();
+    if (!(f_up > 0.0) || !(std::hypot(f.x(), f.y()) <= tan_tilt * f_up)) {
+      return PlanRefusal::kTiltMargin;
+    }
+    // Tilt rate |omega_xy| = |j x n| / f (Mueller et al. Eq. 32 bounds it by |j| / f).
+    const Vec3 n = f / fn;
+    const Vec3 j = pr.jerk(t);
+    if (!((j - n * n.dot(j)).norm() / fn <= w_hi)) return PlanRefusal::kRateMargin;
+    if (t >= t_track) a_track = std::max(a_track, a.norm());
+  }
+  if (!(cfg_.tracking_lag_s2 * a_track <= cfg_.tracking_tol_m)) return PlanRefusal::kTrackingError;
+  return PlanRefusal::kNone;
+}
+
 Expected<HorizonChoice, PlanError> Planner::search_horizon(airdock::micros_t now_us,
                                                            const RefState& from,
                                                            const LeaderPredictor& leader,
-                                                           bool retry) const {
+                                                           bool retry, const Mat3& own_cov_m2,
+                                                           HorizonReport* report) const {
   HorizonChoice out;
+  HorizonReport& rep = out.report;
+  auto done = [&](PlanError e) -> Expected<HorizonChoice, PlanError> {
+    if (report) *report = rep;
+    return unexpected(e);
+  };
   const int n = std::max(1, retry ? cfg_.retry_n_candidates : cfg_.n_candidates);
   const double T_lo = retry ? cfg_.retry_T_min_s : cfg_.T_min_s;
   const double T_hi = retry ? std::max(cfg_.retry_T_min_s, cfg_.retry_T_max_s) : cfg_.T_max_s;
-  const Vec3 e_along(std::cos(bar_yaw_rad_), std::sin(bar_yaw_rad_), 0.0);
-  const Vec3 e_across(-std::sin(bar_yaw_rad_), std::cos(bar_yaw_rad_), 0.0);
+  // A search (not the user's fixed horizon) also needs the tracking margin.
+  const bool searched = n > 1 && T_hi > T_lo;
+  const double tol_across = across_tolerance_m();
+  auto reached = [&](PlanRefusal r) { rep.refusal = std::max(rep.refusal, r); };
   auto now_pred = leader.predict(now_us);
-  if (!now_pred) return unexpected(PlanError::kNoPrediction);
+  if (!now_pred) {
+    rep.refusal = PlanRefusal::kNoPrediction;
+    return done(PlanError::kNoPrediction);
+  }
+  // The commit gate (commit_gate.hpp): the bar's uncertainty at T_f as the approach's last aim
+  // correction sees it - the current estimate propagated over the correction's look-ahead
+  // (CommitGateConfig::lookahead_s; the replans carry the aim until the freeze) - plus the own
+  // position's. The same for every candidate.
+  auto contact =
+      leader.predict(now_us + airdock::from_seconds(std::max(0.0, cfg_.commit.lookahead_s)));
+  if (!contact) {
+    rep.refusal = PlanRefusal::kNoPrediction;
+    return done(PlanError::kNoPrediction);
+  }
+  rep.commit = commit_uncertainty(contact->cov_p_m2, own_cov_m2, bar_yaw_rad_);
+  rep.have_commit = true;
+  const PlanRefusal gate = commit_check(rep.commit, tol_across, cfg_.commit);
+  if (gate != PlanRefusal::kNone) {
+    rep.refusal = gate;
+    return done(PlanError::kCovarianceTooLarge);
+  }
   bool any_prediction = false;
   for (int k = 0; k < n; ++k) {
     const double T = n == 1 ? T_lo : T_lo + (T_hi - T_lo) * k / (n - 1);
     const airdock::micros_t tf = now_us + airdock::from_seconds(T);
     auto aim = leader.predict(tf);
-    if (!aim) continue;
-    any_prediction = true;
-    const Mat3& C = aim->cov_p_m2;
-    const double s_across = std::sqrt(std::max(0.0, e_across.dot(C * e_across)));
-    const double s_along = std::sqrt(std::max(0.0, e_along.dot(C * e_along)));
-    const double s_vert = std::sqrt(std::max(0.0, C(2, 2)));
-    if (s_across > cfg_.sigma_across_max_m || s_along > cfg_.sigma_along_max_m ||
-        s_vert > cfg_.sigma_vert_max_m) {
+    if (!aim) {
+      reached(PlanRefusal::kNoPrediction);
       continue;
     }
-    ++out.n_cov_ok;
-    ++out.n_checked;
+    any_prediction = true;
+    ++rep.n_cov_ok;
+    ++rep.n_checked;
     // Highest point of the path: the current and terminal predictions and the midpoint.
     double top = std::min(now_pred->p_m.z(), aim->p_m.z());
     auto mid = leader.predict(now_us + (tf - now_us) / 2);
     if (mid) top = std::min(top, mid->p_m.z());
     auto plan = build_to(now_us, tf, from, *aim, top);
-    if (plan && approach_keepout(*plan, leader)) {
-      out.T_s = T;
-      out.tf_us = tf;
-      out.index = k;
-      out.plan = *plan;
-      return out;
+    if (!plan) {
+      reached(plan.error() == PlanError::kPositionInfeasible ? PlanRefusal::kPositionInfeasible
+                                                             : PlanRefusal::kInputInfeasible);
+      continue;
     }
+    if (!approach_keepout(*plan, leader)) {
+      reached(PlanRefusal::kKeepout);
+      continue;
+    }
+    const PlanRefusal margin = searched ? tracking_margin(*plan) : PlanRefusal::kNone;
+    if (margin != PlanRefusal::kNone) {
+      reached(margin);
+      continue;
+    }
+    out.T_s = T;
+    out.tf_us = tf;
+    out.index = k;
+    out.plan = *plan;
+    out.n_cov_ok = rep.n_cov_ok;
+    out.n_checked = rep.n_checked;
+    rep.refusal = PlanRefusal::kNone;
+    rep.leader_tf = commit_uncertainty(aim->cov_p_m2, Mat3::Zero(), bar_yaw_rad_).leader;
+    if (report) *report = rep;
+    return out;
   }
-  if (!any_prediction) return unexpected(PlanError::kNoPrediction);
-  if (out.n_cov_ok == 0) return unexpected(PlanError::kCovarianceTooLarge);
-  return unexpected(PlanError::kNoFeasibleHorizon);
+  if (!any_prediction) return done(PlanError::kNoPrediction);
+  if (rep.n_cov_ok == 0) return done(PlanError::kCovarianceTooLarge);
+  return done(PlanError::kNoFeasibleHorizon);
 }
 
 void Planner::adopt(const Plan& p) {

@@ -154,13 +154,14 @@ struct World {
         if (getenv("DBG") && t % 1'000'000 == 0) {
           auto pr = st.leader().predict(t + 5'000'000);
           std::printf(
-              "t %.1f phase %s err %s T %.2f sig5 %.3f %.3f %.3f p %.2f %.2f %.2f truth %.2f %.2f "
+              "t %.1f phase %s err %s ref %s T %.2f sig5 %.3f %.3f %.3f p %.2f %.2f %.2f truth "
+              "%.2f %.2f "
               "%.2f\n",
               airdock::to_seconds(t), to_string(out.phase), to_string(out.diag.last_plan_error),
-              out.diag.last_search_T_s, pr ? std::sqrt(pr->cov_p_m2(0, 0)) : -1.0,
-              pr ? std::sqrt(pr->cov_p_m2(1, 1)) : -1.0, pr ? std::sqrt(pr->cov_p_m2(2, 2)) : -1.0,
-              out.diag.p_hat_m.x(), out.diag.p_hat_m.y(), out.diag.p_hat_m.z(), plant.p.x(),
-              plant.p.y(), plant.p.z());
+              to_string(out.diag.last_search.refusal), out.diag.last_search_T_s,
+              pr ? std::sqrt(pr->cov_p_m2(0, 0)) : -1.0, pr ? std::sqrt(pr->cov_p_m2(1, 1)) : -1.0,
+              pr ? std::sqrt(pr->cov_p_m2(2, 2)) : -1.0, out.diag.p_hat_m.x(), out.diag.p_hat_m.y(),
+              out.diag.p_hat_m.z(), plant.p.x(), plant.p.y(), plant.p.z());
         }
         if (t == outage_to) outage_drift_m = (out.diag.p_hat_m - plant.p).norm();
         if (outage_to >= 0 && t > outage_to) {

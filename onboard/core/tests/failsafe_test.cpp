@@ -121,7 +121,7 @@ TEST(Failsafe, OwnFixFloat) {
   s.rtk_fixed = false;  // detected with the first float fix
   expect_only(s, FailsafeTrigger::kOwnFixFloat);
   // Decimetres: good enough to hover and to escape, not to dock.
-  expect_row(FailsafeTrigger::kOwnFixFloat, "RHHGCCCCCC");
+  expect_row(FailsafeTrigger::kOwnFixFloat, "RCCGCCCCCC");
 }
 
 TEST(Failsafe, ImuStale) {

@@ -611,5 +611,63 @@ TEST(Mission, InvariantsOverRandomInputSequences) {
   }
 }
 
+// The commit gate in every mode: a refused search keeps the mission observing (the follower
+// holds, the search goes on) with the refusal's cause, and commits as soon as a search passes;
+// an observation that never commits ends at observe_max with the cause: uncertain_at_tf for the
+// commit gate's refusals, no_feasible_plan for the planner's. An RTK float while observing is
+// not an abort any more (the gate refuses the approach instead).
+TEST(Mission, ObservationWaitsForTheCommitGateThenRefusesWithItsCause) {
+  struct Case {
+    PlanRefusal refusal;
+    AbortCause cause;
+  };
+  for (const Case c : {Case{PlanRefusal::kOwnUncertain, AbortCause::kUncertainAtTf},
+                       Case{PlanRefusal::kLeaderUncertain, AbortCause::kUncertainAtTf},
+                       Case{PlanRefusal::kTiltMargin, AbortCause::kNoFeasiblePlan}}) {
+    for (const bool commits : {true, false}) {
+      Sim sim;
+      sim.cfg.observe_min_us = 10'000'000;  // the paper's fixed 10 s window
+      sim.cfg.observe_max_us = 20'000'000;
+      MissionInputs in = healthy(sim.t);
+      sim.step(in);
+      sim.t += 10'000;
+      in = healthy(sim.t);
+      in.gate_state = GateState::kArmed;
+      ASSERT_EQ(sim.step(in), MissionPhase::kObserve);
+      const airdock::micros_t t_obs = sim.t;
+      // 15 s of refusals, past the fixed window: still observing, holding, searching.
+      for (sim.t = t_obs + 100'000; sim.t < t_obs + 15'000'000; sim.t += 100'000) {
+        in = healthy(sim.t);
+        in.gate_state = GateState::kArmed;
+        in.refusal = c.refusal;
+        in.rtk_fixed = c.refusal != PlanRefusal::kOwnUncertain;  // own: the fix is float
+        ASSERT_EQ(sim.step(in), MissionPhase::kObserve) << to_string(c.refusal);
+        EXPECT_EQ(sim.last.control, ControlMode::kHold);
+        EXPECT_EQ(sim.last.run_horizon_search, sim.t - t_obs >= sim.cfg.observe_min_us);
+      }
+      EXPECT_EQ(sim.s.refusal, c.refusal);
+      if (commits) {
+        in = healthy(sim.t);
+        in.gate_state = GateState::kArmed;
+        in.horizon_found = true;
+        EXPECT_EQ(sim.step(in), MissionPhase::kApproach);
+        EXPECT_TRUE(sim.last.start_approach);
+        EXPECT_EQ(sim.s.refusal, PlanRefusal::kNone);
+        continue;
+      }
+      for (; sim.t <= t_obs + sim.cfg.observe_max_us + 100'000; sim.t += 100'000) {
+        in = healthy(sim.t);
+        in.gate_state = GateState::kArmed;
+        in.refusal = c.refusal;
+        sim.step(in);
+      }
+      EXPECT_EQ(sim.s.phase, MissionPhase::kAbort);
+      EXPECT_EQ(sim.s.cause, c.cause) << to_string(c.refusal);
+      EXPECT_EQ(sim.s.refusal, c.refusal);
+      EXPECT_EQ(sim.s.failsafe, FailsafeAction::kHoldOwnEstimate);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace airdock::core

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Planner: gate capture point aiming, yaw alignment, horizon search (shortest feasible T under
-// the covariance bound), replanning (freeze / blend / keep last valid), validity, go-around.
+// Planner: gate capture point aiming, yaw alignment, horizon search (shortest T passing the
+// commit gate, the hard checks and - searched - the tracking margin), replanning (freeze / blend /
+// keep last valid), validity, go-around.
 #include "airdock/core/planner.hpp"
 
 #include <gtest/gtest.h>
@@ -127,7 +128,7 @@ TEST(Planner, YawReferenceTakesTheNearerOfTheTwoAlignedHeadings) {
   EXPECT_NEAR(p->yaw_ref_rad, 0.3 + std::numbers::pi, 1e-12);
 }
 
-TEST(Planner, HorizonSearchReturnsTheShortestFeasibleHorizonMeetingTheBound) {
+TEST(Planner, HorizonSearchReturnsTheShortestHorizonPassingEveryCheck) {
   PlannerConfig cfg;
   cfg.T_min_s = 1.0;
   cfg.T_max_s = 12.0;
@@ -135,30 +136,119 @@ TEST(Planner, HorizonSearchReturnsTheShortestFeasibleHorizonMeetingTheBound) {
   pl.set_bar_yaw(std::numbers::pi / 2);
   FakeLeader lead;
   const RefState from = hover_at(Vec3(4, -1, -3));
-  auto hc = pl.search_horizon(0, from, lead);
+  HorizonReport rep;
+  auto hc = pl.search_horizon(0, from, lead, false, Mat3::Zero(), &rep);
   ASSERT_TRUE(hc) << to_string(hc.error());
-  // Brute force over the same candidates.
+  EXPECT_EQ(rep.refusal, PlanRefusal::kNone);
+  EXPECT_TRUE(rep.have_commit);
+  // Brute force over the same candidates: commit gate, hard checks, then the tracking margin.
   int expect = -1;
   for (int k = 0; k < cfg.n_candidates && expect < 0; ++k) {
     const double T = cfg.T_min_s + (cfg.T_max_s - cfg.T_min_s) * k / (cfg.n_candidates - 1);
     const airdock::micros_t tf = airdock::from_seconds(T);
-    auto aim = lead.predict(tf);
-    if (std::sqrt(aim->cov_p_m2(0, 0)) > cfg.sigma_across_max_m) continue;
-    if (pl.build_approach(0, tf, from, lead)) expect = k;
+    auto p = pl.build_approach(0, tf, from, lead);
+    if (p && pl.tracking_margin(*p) == PlanRefusal::kNone) expect = k;
   }
   EXPECT_EQ(hc->index, expect);
   EXPECT_GT(hc->index, 0);  // the shortest candidates are infeasible (too far in 1 s)
   EXPECT_TRUE(is_feasible(hc->plan.input));
-  // A tighter bound than the shortest horizon can give: covariance too large.
+  // The gate judged the bar at its look-ahead (1 s: sigma 0.009 m); the whole horizon's sigma
+  // is reported beside it.
+  const auto at_lookahead = lead.predict(airdock::from_seconds(cfg.commit.lookahead_s));
+  EXPECT_NEAR(rep.commit.leader.across_m, std::sqrt(at_lookahead->cov_p_m2(0, 0)), 1e-12);
+  EXPECT_NEAR(rep.leader_tf.across_m, std::sqrt(hc->plan.aim.cov_p_m2(0, 0)), 1e-12);
+  // A margin no prediction can meet: the commit gate refuses, and says it is the leader.
   PlannerConfig tight = cfg;
-  tight.sigma_across_max_m = 0.001;
-  EXPECT_EQ(Planner(tight).search_horizon(0, from, lead).error(), PlanError::kCovarianceTooLarge);
-  // Limits nothing can meet: no feasible horizon.
+  tight.commit.k_sigma = 100.0;
+  EXPECT_EQ(Planner(tight).search_horizon(0, from, lead, false, Mat3::Zero(), &rep).error(),
+            PlanError::kCovarianceTooLarge);
+  EXPECT_EQ(rep.refusal, PlanRefusal::kLeaderUncertain);
+  // Limits nothing can meet: no feasible horizon, for the input limits.
   PlannerConfig weak = cfg;
   weak.limits.f_max_mps2 = 9.0;
-  EXPECT_EQ(Planner(weak).search_horizon(0, from, lead).error(), PlanError::kNoFeasibleHorizon);
+  EXPECT_EQ(Planner(weak).search_horizon(0, from, lead, false, Mat3::Zero(), &rep).error(),
+            PlanError::kNoFeasibleHorizon);
+  EXPECT_EQ(rep.refusal, PlanRefusal::kInputInfeasible);
   lead.fail = true;
-  EXPECT_EQ(pl.search_horizon(0, from, lead).error(), PlanError::kNoPrediction);
+  EXPECT_EQ(pl.search_horizon(0, from, lead, false, Mat3::Zero(), &rep).error(),
+            PlanError::kNoPrediction);
+  EXPECT_EQ(rep.refusal, PlanRefusal::kNoPrediction);
+}
+
+// The automatic horizon keeps tilt, thrust and rates below their limits by the margin and the
+// predicted tracking error within its tolerance: it is longer than the shortest feasible one, and
+// the shortest feasible one violates the margin.
+TEST(Planner, AutomaticHorizonKeepsTrackingMargin) {
+  PlannerConfig cfg;
+  cfg.T_min_s = 2.0;
+  cfg.T_max_s = 12.0;
+  PlannerConfig bare = cfg;
+  bare.horizon_margin = -1.0;  // off: the shortest feasible horizon (before issue 15)
+  FakeLeader lead;
+  lead.v = Vec3(0.0, 1.5, 0.0);  // a fast bar, 6 m away
+  lead.growth_mps = 0.002;
+  Planner pl(cfg), pb(bare);
+  pl.set_bar_yaw(std::numbers::pi / 2);
+  pb.set_bar_yaw(std::numbers::pi / 2);
+  const RefState from = hover_at(Vec3(4, -1, -3));
+  auto with = pl.search_horizon(0, from, lead);
+  auto without = pb.search_horizon(0, from, lead);
+  ASSERT_TRUE(with);
+  ASSERT_TRUE(without);
+  EXPECT_GT(with->T_s, without->T_s + 0.3);
+  EXPECT_NE(pl.tracking_margin(without->plan), PlanRefusal::kNone);
+  EXPECT_EQ(pl.tracking_margin(with->plan), PlanRefusal::kNone);
+  // Check the margins on dense samples of the chosen primitive.
+  const Primitive3& pr = with->plan.prim;
+  const double keep = 1.0 - cfg.horizon_margin;
+  double a_end = 0.0;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = pr.T_s * k / 1000;
+    const Vec3 f = pr.acc(t) - gravity_ned();
+    EXPECT_LE(f.norm(), cfg.limits.f_max_mps2 * keep + 1e-6);
+    EXPECT_GE(f.norm(), cfg.limits.f_min_mps2 / keep - 1e-6);
+    EXPECT_LE(std::atan2(std::hypot(f.x(), f.y()), -f.z()), cfg.tilt_max_rad * keep + 0.01);
+    if (t >= pr.T_s - cfg.tracking_window_s) a_end = std::max(a_end, pr.acc(t).norm());
+  }
+  EXPECT_LE(cfg.tracking_lag_s2 * a_end, cfg.tracking_tol_m * 1.02);
+  // A margin that cannot be met names itself.
+  PlannerConfig strict = cfg;
+  strict.tracking_tol_m = 1e-6;
+  HorizonReport rep;
+  EXPECT_FALSE(Planner(strict).search_horizon(0, from, lead, false, Mat3::Zero(), &rep));
+  EXPECT_EQ(rep.refusal, PlanRefusal::kTrackingError);
+  PlannerConfig low_tilt = cfg;
+  low_tilt.tilt_max_rad = 0.02;
+  EXPECT_FALSE(Planner(low_tilt).search_horizon(0, from, lead, false, Mat3::Zero(), &rep));
+  EXPECT_EQ(rep.refusal, PlanRefusal::kTiltMargin);
+}
+
+// The commit gate holds for the paper's fixed horizon too (no search, no tracking margin): the
+// own estimate on RTK float, or a leader prediction wider than the gate, refuses the approach.
+TEST(Planner, CommitGateAppliesToAFixedHorizon) {
+  PlannerConfig cfg;
+  cfg.T_min_s = cfg.T_max_s = 7.0;
+  cfg.n_candidates = 1;
+  cfg.tracking_tol_m = 1e-6;  // not applied to a fixed horizon
+  Planner pl(cfg);
+  pl.set_bar_yaw(std::numbers::pi / 2);
+  FakeLeader lead;
+  lead.growth_mps = 0.002;
+  const RefState from = hover_at(Vec3(8, -1, -4), std::numbers::pi / 2);
+  const Mat3 rtk = Vec3(0.01, 0.01, 0.015).cwiseAbs2().asDiagonal();
+  HorizonReport rep;
+  auto ok = pl.search_horizon(0, from, lead, false, rtk, &rep);
+  ASSERT_TRUE(ok) << to_string(rep.refusal);
+  EXPECT_NEAR(ok->T_s, 7.0, 1e-9);
+  EXPECT_GT(rep.commit.own.across_m, 0.0);
+  const Mat3 flt = own_position_cov(rtk, false, Vec3(0.15, 0.15, 0.22));
+  EXPECT_EQ(pl.search_horizon(0, from, lead, false, flt, &rep).error(),
+            PlanError::kCovarianceTooLarge);
+  EXPECT_EQ(rep.refusal, PlanRefusal::kOwnUncertain);
+  lead.sigma0_m = 0.05;  // a leader estimate 5 cm across now (e.g. its GNSS on float)
+  EXPECT_EQ(pl.search_horizon(0, from, lead, false, rtk, &rep).error(),
+            PlanError::kCovarianceTooLarge);
+  EXPECT_EQ(rep.refusal, PlanRefusal::kLeaderUncertain);
 }
 
 TEST(Planner, ReplanFreezesBlendsAndKeepsTheLastValidPlan) {
@@ -511,10 +601,10 @@ TEST(Planner, RetrySearchesTheRetryHorizons) {
   PlannerConfig cfg;
   cfg.T_min_s = cfg.T_max_s = 9.5;  // the paper's fixed horizon
   cfg.n_candidates = 1;
-  cfg.sigma_across_max_m = cfg.sigma_along_max_m = cfg.sigma_vert_max_m = 1e3;
   Planner pl(cfg);
   pl.set_bar_yaw(std::numbers::pi / 2);
   FakeLeader lead;
+  lead.growth_mps = 0.002;  // the commit gate passes at 9.5 s
   const RefState from = hover_at(Vec3(8, -1, -4), std::numbers::pi / 2);
   auto first = pl.search_horizon(0, from, lead);
   ASSERT_TRUE(first);

@@ -49,6 +49,12 @@ struct TrialResult {
   std::uint64_t seed = 0;
   Outcome outcome = Outcome::kTimeout;
   std::string cause;  // failure cause ("" when docked)
+  // Why the approach did not commit (the mission's last refusal: commit gate or planner,
+  // core::PlanRefusal; "none" once it committed and nothing refused after).
+  std::string refusal = "none";
+  // The commit gate's uncertainty at the first approach's start: the total across the bar
+  // (leader + own) and the own part, m (-1: never committed).
+  double commit_sigma_across_m = -1.0, commit_own_sigma_m = -1.0;
   std::string final_phase;
   int attempts = 0;
   bool docked = false;    // the judge's verdict is docked

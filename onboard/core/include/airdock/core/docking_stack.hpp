@@ -175,6 +175,10 @@ struct StackDiagnostics {
   ReplanStatus last_replan = ReplanStatus::kNoPlan;
   PlanError last_plan_error = PlanError::kNoPlan;
   double last_search_T_s = 0.0;
+  // The last horizon search's account (refusal cause, uncertainty at T_f, leader and own) and
+  // the own position covariance the commit gate used (m^2, NED; floored while RTK float).
+  HorizonReport last_search{};
+  Mat3 own_cov_m2 = Mat3::Zero();
   // Follower.
   Vec3 p_hat_m = Vec3::Zero();
   Vec3 v_hat_mps = Vec3::Zero();
@@ -265,6 +269,7 @@ class DockingStack {
   airdock::micros_t own_fix_last_us_ = INT64_MIN;
   airdock::micros_t ekf_ready_us_ = INT64_MAX;  // receive time of the fix that initialised the EKF
   bool rtk_fixed_ = false;
+  Vec3 own_fix_sigma_m_ = Vec3::Constant(1e9);  // the last fix's reported accuracy (NED)
   airdock::micros_t leader_last_us_ = INT64_MIN;
   airdock::micros_t leader_gnss_last_us_ = INT64_MIN;  // last fused leader GNSS (receive time)
   airdock::micros_t camera_last_us_ = INT64_MIN;

@@ -6,8 +6,11 @@
 // actions to take). Phases:
 //   kPreflight (RTK fixed, tag seen, gate self-test passed, gate configuration hash matches,
 //   vehicle in offboard/guided) -> kArmGate (ARM sent until the gate reports ARMED) ->
-//   kObserve (leader estimation; ends when the planner's horizon search succeeds and at least
-//   observe_min_us elapsed, reobserve_min_us on a retry: the leader estimate has run all along)
+//   kObserve (leader estimation; ends when the planner's horizon search succeeds - which
+//   includes the commit gate, commit_gate.hpp: the predicted leader + own uncertainty at T_f
+//   fits the gate, in every mode - and at least observe_min_us elapsed (a fixed observation
+//   window: observe_min_us is the window), reobserve_min_us on a retry: the leader estimate has
+//   run all along; no commit by observe_max_us: abort with the refusal's cause)
 //   -> kApproach (tracking, replanning) -> kCaptured (gate CLOSED) ->
 //   kRampDown (latch confirmed: thrust ramps down while the load must stay on the bar) ->
 //   kDocked (disarm requested; terminal)
@@ -37,6 +40,7 @@
 
 #include <cstdint>
 
+#include "airdock/core/commit_gate.hpp"
 #include "airdock/core/failsafe.hpp"
 #include "airdock/core/mission_types.hpp"
 #include "airdock/time.hpp"
@@ -142,7 +146,9 @@ struct MissionInputs {
   airdock::micros_t leader_gnss_last_us = INT64_MIN;   // last fused (INT64_MIN: not monitored)
   airdock::micros_t camera_last_frame_us = INT64_MIN;  // any frame (INT64_MIN: not monitored)
   // Planner.
-  bool horizon_found = false;              // search_horizon succeeded at this step
+  bool horizon_found = false;  // search_horizon succeeded at this step
+  // The last horizon search's refusal cause (commit gate or planner; kNone when it succeeded).
+  PlanRefusal refusal = PlanRefusal::kNone;
   bool plan_valid = false;                 // the current plan is valid at now_us
   airdock::micros_t plan_tf_us = 0;        // end of the current plan
   airdock::micros_t plan_rise_end_us = 0;  // approach: end of the rise past tf (0: tf)
@@ -183,6 +189,10 @@ struct MissionState {
   // streamed again, whatever the autopilot's mode does next; the operator starts a new mission.
   bool needs_operator_start = false;
   double attached_scale0 = 1.0;  // thrust scale when the attached hover began
+  // Observe: why the approach has not committed (the last search's refusal while observing;
+  // kNone once it commits). An observation that times out aborts with it: kUncertainAtTf for the
+  // commit gate's causes, kNoFeasiblePlan for the planner's.
+  PlanRefusal refusal = PlanRefusal::kNone;
 };
 
 struct MissionOutput {

@@ -48,6 +48,9 @@ enum class AbortCause : std::uint8_t {
   kCameraLost,
   kBatteryLow,
   kBatteryCritical,
+  // Observation timed out with the commit gate refusing: the predicted leader or own
+  // uncertainty at T_f never fitted the gate (MissionState::refusal says which).
+  kUncertainAtTf,
   kCount
 };
 const char* to_string(AbortCause c);

@@ -9,9 +9,18 @@
 // nearest to the current yaw, reached by a 1-D full min-jerk yaw primitive over yaw_time_s.
 //
 // - search_horizon(): candidates T = T_min .. T_max (n_candidates, ascending); returns the
-//   shortest T whose predicted covariance meets the bounds (across the bar, along it,
-//   vertical) AND whose primitive passes the input and position checks. Observation ends when it
-//   succeeds (the seed paper's future work).
+//   shortest T that passes, in this order: the commit gate (commit_gate.hpp: the bar's position
+//   uncertainty at T_f as the approach's last aim correction sees it - the current estimate's
+//   covariance propagated over commit.lookahead_s, the replans carrying the aim to the freeze -
+//   plus the own position covariance, on the gate's axes, k_sigma x sigma within the gate's
+//   tolerance; one verdict for all candidates), the input and position checks, the keep-out,
+//   and - when it is a search (T_min < T_max, or a retry) - the tracking margin: tilt, thrust and
+//   tilt rate over the primitive within (1 - horizon_margin) of their limits, and the predicted
+//   tracking error at T_f (tracking_lag_s2 x the largest |a_ref| in the primitive's last
+//   tracking_window_s) within tracking_tol_m. A fixed horizon (T_min = T_max, the paper's) needs
+//   the commit gate and the hard limits only. Observation ends when it succeeds (the seed paper's
+//   future work); on failure HorizonReport says why (PlanRefusal: the most advanced check any
+//   candidate reached) with the uncertainty of the shortest candidate.
 // - start_approach(): first plan from a reference state to T_f.
 // - replan(): fixed T_f, from the current plan's reference at now (not from the estimate, so the
 //   reference stays continuous). Frozen in the last freeze_s (no change); in the blend_s before
@@ -52,6 +61,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "airdock/core/commit_gate.hpp"
 #include "airdock/core/feasibility.hpp"
 #include "airdock/core/leader_prediction.hpp"
 #include "airdock/core/min_jerk.hpp"
@@ -63,8 +73,8 @@ enum class PlanError : std::uint8_t {
   kBadInput,            // non-finite state, T_f in the past or shorter than min_T_s
   kInputInfeasible,     // thrust / rate limits (incl. indeterminable)
   kPositionInfeasible,  // a half-plane (incl. indeterminable)
-  kCovarianceTooLarge,  // no candidate met the prediction-covariance bound
-  kNoFeasibleHorizon,   // candidates met the bound but none was feasible
+  kCovarianceTooLarge,  // no candidate passed the commit gate (uncertainty at T_f)
+  kNoFeasibleHorizon,   // candidates passed the commit gate but none was feasible
   kNoPlan,              // replan() without a current plan
   kCount
 };
@@ -126,9 +136,21 @@ struct PlannerConfig {
   double T_min_s = 2.0;
   double T_max_s = 12.0;
   int n_candidates = 100;
-  double sigma_across_max_m = 0.04;  // prediction std across the bar (horizontal)
-  double sigma_along_max_m = 0.12;   // along the bar
-  double sigma_vert_max_m = 0.04;    // vertical
+  // The commit gate, for every candidate (fixed windows included): leader + own uncertainty at
+  // T_f within the gate's tolerance (across: body's channel inner half-width - bar half-width).
+  CommitGateConfig commit{};
+  // Tracking margin of a searched horizon (T_min_s < T_max_s, retries): the shortest feasible
+  // horizon met the tilt clamp and tracked 0.5-1 m off (issue 15). Limits tightened by
+  // horizon_margin (tilt: of tilt_max_rad, the attitude's clamp, which DockingStack copies in;
+  // thrust: limits.f_min / f_max; rate: limits.omega_max), and the predicted tracking error at
+  // T_f: tracking_lag_s2 x max |a_ref| over the primitive's last tracking_window_s (the bench's
+  // regression of the tracking error on a_ref over the paper campaign's approaches, docs/core.md
+  // "LQR weights") within tracking_tol_m. horizon_margin < 0: off.
+  double horizon_margin = 0.3;
+  double tilt_max_rad = 0.6;
+  double tracking_lag_s2 = 0.035;
+  double tracking_window_s = 0.5;
+  double tracking_tol_m = 0.025;
   // Replanning.
   double min_T_s = 0.05;  // shortest remaining time a plan may be built for
   double freeze_s = 0.3;
@@ -217,13 +239,24 @@ BodyClearance body_bar_clearances(const Vec3& p_com_m, const Mat3& R_W_B, const 
                                   const Vec3& bar_axis, const BodyGeometry& body,
                                   const GateGeometry& gate);
 
+// A horizon search's account of itself (success or not).
+struct HorizonReport {
+  PlanRefusal refusal = PlanRefusal::kNone;  // failure: the most advanced check reached
+  CommitUncertainty commit{};  // what the commit gate judged (leader at its look-ahead, own)
+  bool have_commit = false;
+  AxisSigma leader_tf{};  // success: the bar's prediction sigma over the whole chosen horizon
+  int n_cov_ok = 0;       // candidates that passed the commit gate
+  int n_checked = 0;      // candidates fully checked
+};
+
 struct HorizonChoice {
   double T_s = 0.0;
   airdock::micros_t tf_us = 0;
   int index = -1;     // candidate index
-  int n_cov_ok = 0;   // candidates that met the covariance bound
+  int n_cov_ok = 0;   // candidates that passed the commit gate
   int n_checked = 0;  // candidates fully checked
   Plan plan{};        // the plan for that horizon (not yet adopted)
+  HorizonReport report{};
 };
 
 // Geofence half-planes of a zipline test range: stay between the two poles (a clearance
@@ -256,10 +289,19 @@ class Planner {
   Expected<Plan, PlanError> build_approach(airdock::micros_t now_us, airdock::micros_t tf_us,
                                            const RefState& from,
                                            const LeaderPredictor& leader) const;
-  // retry: a later attempt (horizons in [retry_T_min_s, retry_T_max_s]).
+  // retry: a later attempt (horizons in [retry_T_min_s, retry_T_max_s]). own_cov_m2: the own
+  // position covariance for the commit gate (own_position_cov; zero: the leader's part only).
+  // report (optional): why it failed, and the uncertainty at T_f.
   Expected<HorizonChoice, PlanError> search_horizon(airdock::micros_t now_us, const RefState& from,
                                                     const LeaderPredictor& leader,
-                                                    bool retry = false) const;
+                                                    bool retry = false,
+                                                    const Mat3& own_cov_m2 = Mat3::Zero(),
+                                                    HorizonReport* report = nullptr) const;
+  // The tracking margin of an approach plan (see PlannerConfig::horizon_margin): kNone or the
+  // first margin it violates (tilt, thrust, rate, tracking error).
+  PlanRefusal tracking_margin(const Plan& plan) const;
+  // The gate's capture tolerance across the bar (body geometry).
+  double across_tolerance_m() const;
   // Smallest body-bar clearances (disc, gate) of a plan over plan time [t_from_s, t_to_s],
   // sampled every keepout_sample_s (at most 200 samples; the bar at its predicted position at
   // each sample); +inf without a prediction.
