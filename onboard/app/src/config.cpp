@@ -111,9 +111,13 @@ constexpr ConfigKey kKeys[] = {
     number("mission", "horizon_max_s", "s", 12.0, 1.0, 60.0,
            "longest planned approach (above horizon_min_s)"),
     number("mission", "horizon_s", "s", 0.0, 0.0, 60.0,
-           "> 0: the paper's fixed approach horizon instead of the horizon search"),
+           "> 0: the paper's fixed approach horizon instead of the horizon search (0, the "
+           "default: the shortest horizon with tracking margin; it docked more, and more "
+           "safely, than the fixed windows in the bench's paper and field campaigns)"),
     number("mission", "observation_s", "s", 0.0, 0.0, 600.0,
-           "> 0: the paper's fixed observation time instead of the prediction-covariance test"),
+           "> 0: the paper's fixed observation time, the least before an approach (0: "
+           "observe_min_s); either way the approach commits only when the predicted "
+           "uncertainty at T_f fits the gate, else it observes on until observe_max_s"),
     number("mission", "bar_yaw_deg", "deg", 0.0, -360.0, 360.0,
            "the bar's heading on the platform"),
     flag("mission", "latch_switch_fitted", true, "the gate has a latch limit switch"),
