@@ -82,5 +82,43 @@ TEST(BenchMission, SameSeedByteIdenticalCsvWithOneOrTwoJobs) {
   }
 }
 
+// The commit gate with the paper's fixed windows (issue 14): m08 with the leader's receiver on RTK
+// float for the whole mission. Before the gate, such approaches committed at the window's end and
+// ended in prop strikes (10 of 20 over leader speeds, horizons and winds; docs/results.md); now the
+// observation goes on while the leader's uncertainty does not fit and the mission refuses, hovering.
+TrialResult float_trial(const std::string& fault) {
+  auto s = parse_scenario_text(R"(
+name: commit-float
+seed: 208
+duration_s: 45
+leader: {speed_mps: 0.64, start_s_m: 1.0}
+follower: {start: {along_m: -1.0, across_m: 3.0, below_m: 1.0}}
+wind: {mean_mps: 1.1, from_deg: 296}
+mission: {observation_s: 10.0, horizon_s: 9.5}
+faults: [)" + fault + "]\n",
+                               "commit-float");
+  EXPECT_TRUE(s.has_value()) << s.error().message;
+  return run_trial(*s, TrialOptions{});
+}
+
+TEST(BenchMission, CommitGateRefusesALeaderOnRtkFloat) {
+  const TrialResult r =
+      float_trial("{kind: rtk_float, receiver: leader, at_s: 0.0, duration_s: 60.0}");
+  EXPECT_EQ(r.cause, "abort:uncertain_at_tf") << why(r);
+  EXPECT_EQ(r.refusal, "leader_uncertain") << why(r);
+  EXPECT_EQ(r.attempts, 0);
+  EXPECT_EQ(r.verdict, Verdict::kSafeRefusal) << why(r);
+}
+
+// The follower's own fix on RTK float for 12 s from 1 s into the 10 s window: no abort any more
+// (it was own_fix_float); the approach waits for the fix to return, then docks.
+TEST(BenchMission, OwnRtkFloatWhileObservingWaitsThenDocks) {
+  const TrialResult r = float_trial(
+      "{kind: rtk_float, receiver: follower, phase: observe, after_s: 1.0, duration_s: 12.0}");
+  EXPECT_EQ(r.outcome, Outcome::kDocked) << why(r);
+  EXPECT_GT(r.observation_s, 13.0);
+  EXPECT_EQ(r.refusal, "none");
+}
+
 }  // namespace
 }  // namespace airdock::bench
