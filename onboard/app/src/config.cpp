@@ -111,9 +111,13 @@ constexpr ConfigKey kKeys[] = {
     number("mission", "horizon_max_s", "s", 12.0, 1.0, 60.0,
            "longest planned approach (above horizon_min_s)"),
     number("mission", "horizon_s", "s", 0.0, 0.0, 60.0,
-           "> 0: the paper's fixed approach horizon instead of the horizon search"),
+           "> 0: the paper's fixed approach horizon instead of the horizon search (0, the "
+           "default: the shortest horizon with tracking margin; it docked more, and more "
+           "safely, than the fixed windows in the bench's paper and field campaigns)"),
     number("mission", "observation_s", "s", 0.0, 0.0, 600.0,
-           "> 0: the paper's fixed observation time instead of the prediction-covariance test"),
+           "> 0: the paper's fixed observation time, the least before an approach (0: "
+           "observe_min_s); either way the approach commits only when the predicted "
+           "uncertainty at T_f fits the gate, else it observes on until observe_max_s"),
     number("mission", "bar_yaw_deg", "deg", 0.0, -360.0, 360.0,
            "the bar's heading on the platform"),
     flag("mission", "latch_switch_fitted", true, "the gate has a latch limit switch"),
@@ -431,7 +435,8 @@ OnboardConfig parse(const YAML::Node& root) {
   if (c.stack.planner.T_max_s <= c.stack.planner.T_min_s)
     fail(ConfigErrc::OutOfRange, "mission.horizon_max_s must exceed mission.horizon_min_s");
   // The paper's fixed windows (optional): a fixed horizon replaces the horizon search, a fixed
-  // observation time replaces the prediction-covariance test (as the bench's scenarios do).
+  // observation time is the least observation (as the bench's scenarios do); the commit gate on
+  // the predicted uncertainty at T_f applies in both modes (issue 14).
   const double fixed_h = m.num("horizon_s");
   if (fixed_h > 0.0) {
     c.stack.planner.T_min_s = fixed_h;
@@ -443,9 +448,6 @@ OnboardConfig parse(const YAML::Node& root) {
     c.stack.mission.observe_min_us = secs(fixed_obs);
     if (c.stack.mission.observe_max_us <= c.stack.mission.observe_min_us)
       c.stack.mission.observe_max_us = c.stack.mission.observe_min_us + secs(1.0);
-    c.stack.planner.sigma_across_max_m = 1e3;
-    c.stack.planner.sigma_along_max_m = 1e3;
-    c.stack.planner.sigma_vert_max_m = 1e3;
   }
   c.stack.bar_yaw_rad = m.num("bar_yaw_deg") * kDeg;
   c.stack.mission.latch_switch_fitted = m.flag("latch_switch_fitted");
