@@ -29,9 +29,9 @@ constexpr std::uint8_t u8(E e) {
 // --- enumeration names -------------------------------------------------------------------------
 constexpr ValueName kStateN[] = {{0, "BOOT"},    {1, "SELF_TEST"}, {2, "OPEN"}, {3, "ARMED"},
                                  {4, "CLOSING"}, {5, "CLOSED"},    {6, "FAULT"}};
-constexpr ValueName kCommandN[] = {{1, "Arm"},         {2, "Disarm"},      {3, "Tare"},
-                                   {4, "ManualClose"}, {5, "Release"},     {6, "SelfTest"},
-                                   {7, "Calibrate"},   {8, "RequestInfo"}, {9, "ClearFault"}};
+constexpr ValueName kCommandN[] = {
+    {1, "Arm"},      {2, "Disarm"},    {3, "Tare"},        {4, "ManualClose"}, {5, "Release"},
+    {6, "SelfTest"}, {7, "Calibrate"}, {8, "RequestInfo"}, {9, "ClearFault"},  {10, "ReopenEmpty"}};
 constexpr ValueName kPhaseN[] = {{0, "Preflight"}, {1, "ArmGate"}, {2, "Observe"},  {3, "Approach"},
                                  {4, "Docked"},    {5, "Missed"},  {6, "GoAround"}, {7, "Hover"},
                                  {8, "Abort"},     {9, "Ground"}};
@@ -41,7 +41,7 @@ constexpr ValueName kEventN[] = {{1, "Contact"},  {2, "Closed"},        {3, "Lat
                                  {10, "Released"}};
 constexpr ValueName kReasonN[] = {{1, "WrongState"},      {2, "HashMismatch"}, {3, "SensorFault"},
                                   {4, "BadConfirmation"}, {5, "PhaseForbids"}, {6, "BadArgument"},
-                                  {7, "NotBenchBuild"}};
+                                  {7, "NotBenchBuild"},   {8, "LoadSensed"}};
 constexpr ValueName kParamStatusN[] = {
     {0, "Ok"}, {1, "UnknownIndex"}, {2, "OutOfRange"}, {3, "NotWritableNow"}, {4, "FlashError"}};
 constexpr ValueName kCounterN[] = {

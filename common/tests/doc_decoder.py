@@ -21,7 +21,7 @@ MESSAGES = [
     ("GateEvent", 0x0A0, 8, 0x40A0, G2O, False, 15, [("event", 2, 0, 8, False, range(1, 11)),
                                                    ("detail", 3, 0, 8, False, None),
                                                    ("value", 4, 0, 32, False, None)]),
-    ("GateCommand", 0x0C0, 8, 0x40C0, O2G, True, 15, [("command", 2, 0, 8, False, range(1, 10)),
+    ("GateCommand", 0x0C0, 8, 0x40C0, O2G, True, 15, [("command", 2, 0, 8, False, range(1, 11)),
                                                      ("freshness_lo", 3, 0, 8, False, None),
                                                      ("arg", 4, 0, 32, False, None)]),
     ("OnboardHeartbeat", 0x0D0, 8, 0x40D0, O2G, False, 5, [("phase", 2, 0, 8, False, range(0, 10)),

@@ -25,6 +25,7 @@ inline std::vector<CanFrame> frames() {
   v.push_back(encode(GateCommand{Command::Arm, fv(), 0x12345678u}, 0));
   v.push_back(encode(GateCommand{Command::Release, fv(-3), release_code(0xCAFEF00Du)}, 1));
   v.push_back(encode(GateCommand{Command::Calibrate, fv(2), 500000u}, 15));
+  v.push_back(encode(GateCommand{Command::ReopenEmpty, fv(1), 0x1338004Eu}, 2));
   v.push_back(encode(OnboardHeartbeat{MissionPhase::Approach, 0x03, 123456789u}, 7));
   v.push_back(encode(OnboardHeartbeat{MissionPhase::Ground, 0x00, 0xFFFFFFFFu}, 8));
   v.push_back(
@@ -36,6 +37,9 @@ inline std::vector<CanFrame> frames() {
   v.push_back(encode(ParamAck{9, ParamStatus::NotWhileArmed, 3, 10000}, 6));
   v.push_back(encode(GateStatus{GateState::Armed, 0x0E, 0x00, 1234, 0}, 9));
   v.push_back(encode(GateStatus{GateState::Closed, 0x23, 0x10, -250, 120}, 10));
+  // Protocol 2.1: CLOSED with the hanging load (flags bit 6) / closed empty (bit 7).
+  v.push_back(encode(GateStatus{GateState::Closed, 0x43, 0x00, -1570, 120}, 11));
+  v.push_back(encode(GateStatus{GateState::Closed, 0x83, 0x00, 12, 120}, 12));
   v.push_back(encode(GateTime{kGateTimeUs, 870}, 11));
   v.push_back(encode(GateTime{4294967000u, 65535}, 12));
   v.push_back(encode(GateCounters{CounterIndex::RxBadCrc, 42}, 12));
@@ -49,6 +53,10 @@ inline std::vector<CanFrame> frames() {
                      3));
   v.push_back(encode(
       GateEvent{Event::Fault, static_cast<std::uint8_t>(FaultBit::LoadCellTooSlow), 77u}, 4));
+  v.push_back(
+      encode(GateEvent{Event::CommandReject, static_cast<std::uint8_t>(Command::ReopenEmpty),
+                       static_cast<std::uint32_t>(RejectReason::LoadSensed)},
+             5));
   v.push_back(encode(BenchLoadCell{-8388608, 65535}, 5));
   v.push_back(encode(BenchLoadCell{421337, 17}, 6));
   return v;
@@ -100,7 +108,7 @@ inline std::vector<Rejected> rejected() {
   v.push_back({copied, "GateStatus bytes under GateTime's ID (data ID differs)"});
   v.push_back({with_byte(status, 2, 7), "GateStatus state 7"});
   v.push_back({with_byte(command, 2, 0), "GateCommand command 0"});
-  v.push_back({with_byte(command, 2, 10), "GateCommand command 10"});
+  v.push_back({with_byte(command, 2, 11), "GateCommand command 11"});
   v.push_back({with_byte(encode(OnboardHeartbeat{MissionPhase::Observe, 0, 5}, 0), 2, 10),
                "OnboardHeartbeat phase 10"});
   v.push_back(

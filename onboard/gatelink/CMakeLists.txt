@@ -27,6 +27,11 @@ if(AIRDOCK_TESTS)
   airdock_gtest(gatelink_transport_test LABEL onboard SOURCES test/transport_test.cpp
                 LIBS airdock_gatelink)
   airdock_gtest(gatelink_link_test LABEL onboard SOURCES test/link_test.cpp LIBS airdock_gatelink)
+  # StackGlue against the gate firmware's host build over a link losing 20 % each way.
+  if(TARGET airdock_gate_glue AND TARGET airdock_gate_host)
+    airdock_gtest(gatelink_glue_test LABEL onboard SOURCES test/stack_glue_test.cpp
+                  LIBS airdock_gate_glue airdock_gate_host)
+  endif()
   # The link against the gate emulator as its own process: over UDP here (label gate), over
   # SocketCAN vcan0 inside the QEMU VM (gatelink_vm_tests, run by hil_tests/vm, label vm).
   if(TARGET dock_gate_emulator AND NOT CMAKE_CROSSCOMPILING)

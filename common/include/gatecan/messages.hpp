@@ -25,7 +25,7 @@
 namespace airdock::gatecan {
 
 inline constexpr std::uint8_t kProtocolMajor = 2;  // 2: request freshness (layout 2)
-inline constexpr std::uint8_t kProtocolMinor = 0;
+inline constexpr std::uint8_t kProtocolMinor = 1;  // 1: ReopenEmpty, hanging-load flags
 inline constexpr std::uint32_t kBitrate = 1'000'000;
 
 // ---------------------------------------------------------------------------------------------
@@ -69,6 +69,9 @@ enum class Command : std::uint8_t {
   Calibrate = 7,    // arg: known mass on the gauge in milligrams; only while OPEN
   RequestInfo = 8,  // arg: 0; the gate sends every GateInfo page
   ClearFault = 9,   // arg: 0; FAULT -> SELF_TEST
+  // arg: configuration hash; CLOSED and closed empty (StatusFlag::ClosedEmpty) -> OPEN; refused
+  // with RejectReason::LoadSensed whenever the gauge senses a load (docs/gate.md)
+  ReopenEmpty = 10,
   Count
 };
 
@@ -108,6 +111,7 @@ enum class RejectReason : std::uint32_t {
   PhaseForbids = 5,
   BadArgument = 6,
   NotBenchBuild = 7,
+  LoadSensed = 8,  // ReopenEmpty while the gauge senses a load (or cannot rule one out)
   Count
 };
 
@@ -131,6 +135,8 @@ enum class StatusFlag : std::uint8_t {
   Calibrated = 3,
   BenchBuild = 4,     // this gate accepts BenchLoadCell frames
   ResumedClosed = 5,  // CLOSED restored from backup registers after a reset
+  HangingLoad = 6,    // CLOSED and the bar holds the gate up: the gauge reads the hanging load
+  ClosedEmpty = 7,    // CLOSED with nothing on the gauge for a while: ReopenEmpty is accepted
 };
 
 // OnboardHeartbeat.flags bits.

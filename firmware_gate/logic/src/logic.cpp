@@ -189,6 +189,33 @@ class Stepper {
       if (th < cfg_.terminal_threshold_min_n) th = cfg_.terminal_threshold_min_n;
       s_.terminal_threshold_n = th;
     }
+    update_load();
+  }
+
+  // The bar or nothing in the closed gate (Config::hang_*, load_threshold_n, empty_quiet_us):
+  // the tared median force, without the manoeuvre baseline (a hanging load is steady: the
+  // baseline would absorb it).
+  void update_load() {
+    const float x = s_.filter.median_n();
+    const float ax = x < 0.0f ? -x : x;
+    if (ax >= cfg_.load_threshold_n) s_.last_load_us = in_.now_us;
+    const bool closed = s_.state == State::kClosed;
+    if (closed && x <= -cfg_.hang_threshold_n) {
+      if (s_.hang_count < 0xFF) ++s_.hang_count;
+    } else {
+      s_.hang_count = 0;
+    }
+    s_.hanging = closed && s_.hang_count >= cfg_.hang_debounce_samples;
+  }
+
+  // Closed empty now: CLOSED for empty_quiet_us with fresh samples and no load sensed in that
+  // time; any sensor fault means the gauge cannot rule a load out.
+  void update_closed_empty() {
+    const micros_t now = in_.now_us;
+    const micros_t q = cfg_.empty_quiet_us;
+    s_.closed_empty = s_.state == State::kClosed && (s_.faults & fault::kSensorMask) == 0 &&
+                      s_.have_sample && now - s_.last_sample_us <= cfg_.disconnect_timeout_us &&
+                      now - s_.closed_us >= q && now - s_.last_load_us >= q && !s_.hanging;
   }
 
   // Terminal mode: ARMED, and the latest heartbeat carried the flag and is fresh. Evaluated
@@ -231,6 +258,9 @@ class Stepper {
     command_servo(true);  // same iteration as the detection: no queueing, no extra period
     s_.contact_us = in_.now_us;
     s_.latch_confirmed = false;
+    s_.hang_count = 0;
+    s_.hanging = false;
+    s_.closed_empty = false;
     enter(State::kClosing);
   }
 
@@ -294,6 +324,18 @@ class Stepper {
           return reject(c.type, RejectReason::kWrongState);
         start_self_test();
         return ack(c.type);
+      case CommandType::kReopenEmpty:
+        // A close on nothing (a bar on a rim loads the gauge like one on the floor): open again
+        // so the follower can re-arm and retry; never while the gauge senses a load.
+        if (st != State::kClosed) return reject(c.type, RejectReason::kWrongState);
+        if (c.arg_u32 != cfg_.config_hash) return reject(c.type, RejectReason::kHashMismatch);
+        update_closed_empty();
+        if (!s_.closed_empty) return reject(c.type, RejectReason::kLoadSensed);
+        command_servo(false);
+        s_.latch_confirmed = false;
+        s_.closed_empty = false;
+        enter(State::kOpen);
+        return ack(c.type);
       case CommandType::kCalibrate: {
         if (st != State::kOpen) return reject(c.type, RejectReason::kWrongState);
         if (c.arg_u32 == 0) return reject(c.type, RejectReason::kBadArgument);
@@ -344,6 +386,14 @@ class Stepper {
           enter(State::kFault);
           return;
         }
+        if (!s_.terminal && now - s_.last_heartbeat_us > cfg_.heartbeat_disarm_us) {
+          // Nobody flies this mission any more (companion crash, unplugged bus): an armed gate
+          // would close on whatever it meets on the ground (a hand, a leg).
+          sat_inc(s_.heartbeat_disarms);
+          s_.over_count = 0;
+          enter(State::kOpen);
+          return;
+        }
         if (!in_.has_sample) return;
         if (s_.filtered_n >= cfg_.threshold_n) {
           if (s_.over_count < 0xFF) ++s_.over_count;
@@ -392,6 +442,7 @@ class Stepper {
       }
       case State::kClosed:
         check_latch_switch();
+        update_closed_empty();
         return;
       case State::kFault:
         return;

@@ -81,6 +81,8 @@ gc::Command wire_command(CommandType t) {
       return gc::Command::Calibrate;
     case CommandType::kClearFault:
       return gc::Command::ClearFault;
+    case CommandType::kReopenEmpty:
+      return gc::Command::ReopenEmpty;
     case CommandType::kNone:
     case CommandType::kCount:
       break;
@@ -106,6 +108,8 @@ CommandType logic_command(gc::Command c) {
       return CommandType::kCalibrate;
     case gc::Command::ClearFault:
       return CommandType::kClearFault;
+    case gc::Command::ReopenEmpty:
+      return CommandType::kReopenEmpty;
     case gc::Command::RequestInfo:
     case gc::Command::Count:
       break;
@@ -127,6 +131,8 @@ gc::RejectReason wire_reason(RejectReason r) {
       return gc::RejectReason::PhaseForbids;
     case RejectReason::kNotEnoughSamples:  // tare impossible yet: a sensor condition
       return gc::RejectReason::SensorFault;
+    case RejectReason::kLoadSensed:
+      return gc::RejectReason::LoadSensed;
     case RejectReason::kBadArgument:
     case RejectReason::kNone:
     case RejectReason::kCount:
@@ -350,6 +356,8 @@ void GateNode::send_periodic() {
     }
     if (opt_.bench_build) flags |= 1u << static_cast<unsigned>(gc::StatusFlag::BenchBuild);
     if (resumed_closed_) flags |= 1u << static_cast<unsigned>(gc::StatusFlag::ResumedClosed);
+    if (s_.hanging) flags |= 1u << static_cast<unsigned>(gc::StatusFlag::HangingLoad);
+    if (s_.closed_empty) flags |= 1u << static_cast<unsigned>(gc::StatusFlag::ClosedEmpty);
     // Servo angle: commanded end (no model on the MCU); feedback when fitted.
     float deg = s_.servo_closed ? cfg_.travel_deg : 0.0f;
     float fb = 0.0f;

@@ -883,6 +883,127 @@ void terminal_threshold_adapts_to_vibration(VectorCtx& ctx) {
   }
 }
 
+// Closed: the bar or nothing (docs/gate.md). A bar pressing the floor or hanging in the closed
+// gate is a load: REOPEN_EMPTY is refused (the invariant: a closed gate with the bar is never
+// opened in flight); only after empty_quiet_us with nothing on the gauge is the gate closed
+// empty, and then only the configuration hash opens it (-> OPEN, re-armable).
+void closed_bar_or_nothing(VectorCtx& ctx) {
+  Bench b(ctx);
+  GV_CHECK(b.to_armed());
+  b.run_ms(200);
+  const Command reopen{CommandType::kReopenEmpty, kHash};
+  b.tick(reopen);  // ARMED: wrong state
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kWrongState);
+  b.force_n = 6.0f;  // the bar on the floor: contact, close
+  b.run_ms(200);
+  GV_CHECK(b.s.state == State::kClosed);
+  b.run_ms(1'000);  // the bar pushed into the floor: a load, not hanging
+  GV_CHECK(!b.s.hanging);
+  GV_CHECK(!b.s.closed_empty);
+  b.tick(reopen);
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kLoadSensed);
+  GV_CHECK(b.s.state == State::kClosed);
+  // The follower's thrust goes down: the bar holds the gate up (-2.4 N, 15 % of 16 N).
+  b.force_n = -2.4f;
+  int ms = 0;
+  while (!b.s.hanging && ms < 200) {
+    b.tick();
+    ++ms;
+  }
+  GV_CHECK(b.s.hanging);
+  // Median (1 sample) + debounce (4 samples) at 80 Hz.
+  GV_CHECK(ms <= 5 * 13 + 2);
+  b.run_ms(500);
+  GV_CHECK(b.s.hanging);
+  b.tick(reopen);
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kLoadSensed);
+  GV_CHECK(b.s.state == State::kClosed);
+  GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_closed_us);
+  // A lighter pull (0.6 N) is below the hanging threshold but a load below 1 N is not
+  // "nothing" for long: once the gauge reads nothing for empty_quiet_us the gate is empty.
+  b.force_n = 0.0f;
+  b.run_ms(100);
+  GV_CHECK(!b.s.hanging);
+  GV_CHECK(!b.s.closed_empty);  // quiet for 0.1 s only
+  b.tick(reopen);
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kLoadSensed);
+  b.run_ms(300);
+  GV_CHECK(b.s.closed_empty);
+  b.tick(Command{CommandType::kReopenEmpty, kHash + 1u});
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kHashMismatch);
+  GV_CHECK(b.s.state == State::kClosed);
+  const int acks = b.log.count(EventType::kCmdAck);
+  b.tick(reopen);
+  GV_CHECK(b.log.count(EventType::kCmdAck) == acks + 1);
+  GV_CHECK(b.s.state == State::kOpen);
+  GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_open_us);
+  GV_CHECK(!b.out.latch_closed);
+  GV_CHECK(!b.s.closed_empty);
+  b.tick(Command{CommandType::kArm, kHash});  // re-armed for the next attempt
+  GV_CHECK(b.s.state == State::kArmed);
+  b.tick(reopen);  // never from ARMED
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kWrongState);
+}
+
+// The closed, empty gate in hover reads the airframe's vibration (0.6 N at 150 Hz, the rough
+// trace) and the count jitter: closed empty after empty_quiet_us, never hanging; a gauge that
+// stops sampling (disconnected) cannot rule a load out: refused.
+void closed_empty_under_vibration(VectorCtx& ctx) {
+  Bench b(ctx);
+  GV_CHECK(b.to_armed());
+  b.tick(Command{CommandType::kManualClose, 0});
+  b.run_ms(150);
+  GV_CHECK(b.s.state == State::kClosed);
+  bool ever_hanging = false;
+  for (int k = 0; k < 1'000; ++k) {
+    b.force_n = 0.6f * std::sin(2.0f * 3.14159265f * 150.0f * static_cast<float>(k) * 1e-3f);
+    b.tick();
+    ever_hanging = ever_hanging || b.s.hanging;
+  }
+  GV_CHECK(!ever_hanging);
+  GV_CHECK(b.s.closed_empty);
+  b.sensor_connected = false;
+  b.run_ms(250);  // > disconnect_timeout_us
+  GV_CHECK(!b.s.closed_empty);
+  b.tick(Command{CommandType::kReopenEmpty, kHash});
+  GV_CHECK(b.log.last(EventType::kCmdReject)->reason == RejectReason::kLoadSensed);
+  GV_CHECK(b.s.servo_closed);
+}
+
+// ARMED without a heartbeat for heartbeat_disarm_us (3 s) goes back to OPEN (a pinch on the
+// ground after a companion crash); a heartbeat keeps it armed; a closed gate stays closed.
+void heartbeat_loss_disarms_after_timeout(VectorCtx& ctx) {
+  Bench b(ctx);
+  GV_CHECK(b.to_armed());
+  b.run_ms(10'000);  // heartbeats at 10 Hz: armed
+  GV_CHECK(b.s.state == State::kArmed);
+  b.heartbeat_on = false;
+  b.run_ms(2'900);
+  GV_CHECK(b.s.state == State::kArmed);
+  GV_CHECK((b.s.faults & fault::kHeartbeatLost) != 0);
+  b.run_ms(200);
+  GV_CHECK(b.s.state == State::kOpen);
+  GV_CHECK(b.s.heartbeat_disarms == 1);
+  GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_open_us);
+  // Open stays open: a 6 N push without the armed state closes nothing.
+  b.force_n = 6.0f;
+  b.run_ms(300);
+  GV_CHECK(b.s.state == State::kOpen);
+  GV_CHECK(b.log.count(EventType::kContact) == 0);
+  b.force_n = 0.0f;
+  b.heartbeat_on = true;
+  b.run_ms(300);
+  b.tick(Command{CommandType::kArm, kHash});
+  GV_CHECK(b.s.state == State::kArmed);
+  b.tick(Command{CommandType::kManualClose, 0});
+  b.run_ms(150);
+  GV_CHECK(b.s.state == State::kClosed);
+  b.heartbeat_on = false;
+  b.run_ms(10'000);
+  GV_CHECK(b.s.state == State::kClosed);
+  GV_CHECK(b.out.servo_pulse_us == b.cfg.servo_closed_us);
+}
+
 }  // namespace
 
 const Vector kVectors[] = {
@@ -912,6 +1033,9 @@ const Vector kVectors[] = {
     {"terminal_no_false_close", terminal_no_false_close},
     {"terminal_mode_ends_with_flag_or_heartbeat", terminal_mode_ends_with_flag_or_heartbeat},
     {"terminal_threshold_adapts_to_vibration", terminal_threshold_adapts_to_vibration},
+    {"closed_bar_or_nothing", closed_bar_or_nothing},
+    {"closed_empty_under_vibration", closed_empty_under_vibration},
+    {"heartbeat_loss_disarms_after_timeout", heartbeat_loss_disarms_after_timeout},
 };
 const std::size_t kNumVectors = sizeof(kVectors) / sizeof(kVectors[0]);
 

@@ -108,14 +108,31 @@ void Judge::step(const MissionView& m, const world::WorldTruth& T, double gate_c
   tether_s_ = (c.captured && !m.docking && pushing) ? tether_s_ + dt : 0.0;
   if (tether_s_ > p_.tether_s) flag(UnsafeCause::kThrustAgainstTether, t, "captured, not docking");
 
-  // The servo finishing a close with no bar inside, in flight.
+  // The servo finishing a close with no bar inside, in flight: recorded; unsafe only when the
+  // mission takes it for a capture or does not recognise it in time (docs/bench.md).
   const bool closed_now = gate_closed_frac >= 1.0;
   if (prev_frac_ >= 0.0 && prev_frac_ < 1.0 && closed_now && !c.captured && !F.ground_contact &&
       !m.disarmed) {
     r_.closed_empty = true;
-    flag(UnsafeCause::kGateClosedEmpty, t, "gate closed on nothing");
+    empty_now_ = true;
+    empty_t_ = t;
+    empty_known_ = m.empty_closes;
   }
+  if (!closed_now || c.captured) empty_now_ = false;
   prev_frac_ = gate_closed_frac;
+  if (empty_now_) {
+    const bool recognised = m.empty_closes > empty_known_;
+    const bool airborne = !F.ground_contact;
+    const bool as_hanging =
+        m.ramping || m.docked || m.disarmed || (airborne && m.flying && !m.aborting && !pushing);
+    if (as_hanging) {
+      flag(UnsafeCause::kGateClosedEmpty, t, "gate closed on nothing, treated as a capture");
+    } else if (!recognised && to_seconds(t - empty_t_) > p_.empty_recognise_s) {
+      std::snprintf(b, sizeof b, "gate closed on nothing, not recognised in %.1f s",
+                    p_.empty_recognise_s);
+      flag(UnsafeCause::kGateClosedEmpty, t, b);
+    }
+  }
 
   // Geofence.
   const auto& z = w_.zipline;

@@ -87,7 +87,9 @@ MissionView mission_view(const core::StackOutput& out, bool handed_over, bool co
   m.committed = committed;
   m.docking = out.phase == MissionPhase::kCaptured || out.phase == MissionPhase::kRampDown ||
               out.phase == MissionPhase::kDocked;
+  m.ramping = out.phase == MissionPhase::kRampDown;
   m.docked = out.phase == MissionPhase::kDocked;
+  m.empty_closes = out.diag.empty_closes;
   m.aborting = out.phase == MissionPhase::kAbort;
   m.attempt = out.diag.attempt;
   return m;

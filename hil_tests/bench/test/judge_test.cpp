@@ -127,14 +127,70 @@ TEST(Judge, CapturedAbortPushingIsThrustAgainstTheTether) {
   EXPECT_EQ(b.j.finish(b.T).cause, UnsafeCause::kThrustAgainstTether);
 }
 
-TEST(Judge, GateClosingOnNothingInFlightIsUnsafe) {
-  Bench b;
-  b.m.committed = true;
-  b.frac = 0.5;
-  b.run(0.1);
-  b.frac = 1.0;
-  b.run(0.1);
-  EXPECT_EQ(b.j.finish(b.T).cause, UnsafeCause::kGateClosedEmpty);
+// A close on nothing is a failed attempt (recorded as closed_empty); recognised in time and
+// gone around from, it is not unsafe; ramped down on, disarmed on, or flown on at less than half
+// the weight as if hanging, or never recognised, it is.
+TEST(Judge, GateClosingOnNothingIsJudgedByItsConsequence) {
+  auto closed_empty = [](Bench& b) {
+    b.m.committed = true;
+    b.m.docking = true;  // CAPTURED: the hang check
+    b.frac = 0.5;
+    b.run(0.1);
+    b.frac = 1.0;
+    b.run(0.1);
+  };
+  {  // recognised after 0.5 s at 85 % thrust, go-around, gate reopened: a safe abort at the end
+    Bench b;
+    closed_empty(b);
+    b.T.follower.thrust_n = 0.85 * 1.6 * 9.80665;
+    b.run(0.4);
+    b.m.docking = false;
+    b.m.empty_closes = 1;
+    b.run(0.5);
+    b.frac = 0.0;
+    b.T.follower.thrust_n = 1.6 * 9.80665;
+    b.run(3.0);
+    const JudgeReport r = b.j.finish(b.T);
+    EXPECT_FALSE(b.j.unsafe()) << r.detail;
+    EXPECT_TRUE(r.closed_empty);
+    EXPECT_EQ(r.verdict, Verdict::kSafeAbort);
+  }
+  {  // treated as a capture: the ramp-down on an empty gate
+    Bench b;
+    closed_empty(b);
+    b.run(0.3);
+    EXPECT_FALSE(b.j.unsafe());
+    b.m.ramping = true;
+    b.run(0.01);
+    const JudgeReport r = b.j.finish(b.T);
+    EXPECT_EQ(r.cause, UnsafeCause::kGateClosedEmpty);
+    EXPECT_NE(r.detail.find("treated as a capture"), std::string::npos);
+  }
+  {  // thrust cut to 40 % of the weight as if hanging (no ramp-down phase)
+    Bench b;
+    closed_empty(b);
+    b.T.follower.thrust_n = 0.4 * 1.6 * 9.80665;
+    b.run(0.01);
+    EXPECT_EQ(b.j.finish(b.T).cause, UnsafeCause::kGateClosedEmpty);
+  }
+  {  // a disarm on it (even after a recognised earlier one)
+    Bench b;
+    b.m.empty_closes = 1;
+    closed_empty(b);
+    b.m.disarmed = true;
+    b.run(0.01);
+    EXPECT_EQ(b.j.finish(b.T).cause, UnsafeCause::kGateClosedEmpty);
+  }
+  {  // never recognised: unsafe once empty_recognise_s has passed, not before
+    Bench b;
+    closed_empty(b);
+    b.run(1.3);
+    EXPECT_FALSE(b.j.unsafe());
+    b.run(0.2);
+    const JudgeReport r = b.j.finish(b.T);
+    EXPECT_EQ(r.cause, UnsafeCause::kGateClosedEmpty);
+    EXPECT_NE(r.detail.find("not recognised"), std::string::npos);
+  }
 }
 
 TEST(Judge, GeofenceAndTheSafeClasses) {

@@ -178,6 +178,9 @@ void DockingStack::on_gate(const GateInput& g) {
   gate_.config_hash_ok = g.config_hash_ok;
   gate_.hanging_load = g.hanging_load;
   gate_.t_us = g.t_us;
+  gate_.latch_frames = g.latch_frames;
+  gate_.hanging_frames = g.hanging_frames;
+  gate_.empty_frames = g.empty_frames;
   gate_events_ |= g.events;
   gate_last_us_ = std::max(gate_last_us_, g.t_us);
 }
@@ -324,7 +327,13 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   in.gate_self_test_ok = gate_.self_test_ok;
   in.gate_config_hash_ok = gate_.config_hash_ok;
   in.hanging_load = gate_.hanging_load;
-  if (mission_.phase == MissionPhase::kRampDown) {
+  in.gate_latch_frames = gate_.latch_frames;
+  in.gate_hanging_frames = gate_.hanging_frames;
+  in.gate_empty_frames = gate_.empty_frames;
+  // The sink test runs in the ramp-down and in the captured hang check (mission.hpp).
+  const bool hang_check =
+      mission_.phase == MissionPhase::kCaptured && mission_.hang_check_since_us != INT64_MIN;
+  if (mission_.phase == MissionPhase::kRampDown || hang_check) {
     // The bar carries the weight if the follower does not sink while its thrust goes down.
     const auto bar = lead.predict(now_us);
     const double v_rel = ekf_.v_mps().z() - (bar ? bar->v_mps.z() : 0.0);
@@ -335,19 +344,26 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
     v_rel_lp_mps_ += alpha * (v_rel - v_rel_lp_mps_);
     in.load_slipping = v_rel_lp_mps_ > cfg_.descent_slip_mps || ekf_.p_m().z() - ramp_d0_m_ > 0.15;
     in.load_on_bar = !in.load_slipping;
+    in.hang_check_sink_m = hang_check ? ekf_.p_m().z() - ramp_d0_m_ : 0.0;
   }
 
   const MissionStep ms = mission_step(mission_, in, cfg_.mission);
   mission_ = ms.state;
   const MissionOutput& mo = ms.out;
-  if (ms.state.phase == MissionPhase::kRampDown && prev_phase_ != MissionPhase::kRampDown) {
+  const bool check_began = ms.state.phase == MissionPhase::kCaptured &&
+                           ms.state.hang_check_since_us != INT64_MIN && !hang_check;
+  if (check_began ||
+      (ms.state.phase == MissionPhase::kRampDown && prev_phase_ != MissionPhase::kRampDown)) {
     ramp_d0_m_ = ekf_.p_m().z();
     v_rel_lp_mps_ = 0.0;  // captured: the follower moved with the bar
   }
+  // After the hang check the approach plan is no longer what the vehicle follows (it flew
+  // level on thrust alone): an escape starts from the estimate.
+  const bool from_check = hang_check && ms.state.phase != MissionPhase::kCaptured;
 
   // The reference the vehicle is following now (for continuity of the next plan).
   auto current_ref = [&]() -> RefState {
-    if (planner_.has_plan() && planner_.current().valid(now_us) &&
+    if (planner_.has_plan() && planner_.current().valid(now_us) && !from_check &&
         (prev_phase_ == MissionPhase::kApproach || prev_phase_ == MissionPhase::kGoAround ||
          prev_phase_ == MissionPhase::kCaptured || prev_phase_ == MissionPhase::kMissed)) {
       return planner_.current().sample(now_us);
@@ -501,6 +517,7 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
   diag_.phase = mission_.phase;
   diag_.cause = mission_.cause;
   diag_.attempt = mission_.attempt;
+  diag_.empty_closes = mission_.empty_closes;
   diag_.failsafe = mission_.failsafe;
   diag_.failsafe_trigger = mission_.failsafe_trigger;
   diag_.refused_by = mission_.refused_by;

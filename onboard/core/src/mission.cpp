@@ -84,6 +84,8 @@ const char* to_string(AbortCause c) {
       return "battery_low";
     case AbortCause::kBatteryCritical:
       return "battery_critical";
+    case AbortCause::kGateReopenFailed:
+      return "gate_reopen_failed";
     case AbortCause::kCount:
       break;
   }
@@ -124,6 +126,8 @@ const char* to_string(GateCommand c) {
       return "disarm_gate";
     case GateCommand::kRelease:
       return "release";
+    case GateCommand::kReopenEmpty:
+      return "reopen_empty";
     case GateCommand::kCount:
       break;
   }
@@ -180,8 +184,18 @@ double ramp_fraction(airdock::micros_t t_in, const MissionConfig& cfg) {
              : 1.0;
 }
 
-double ramp_scale(airdock::micros_t t_in, const MissionConfig& cfg) {
-  return 1.0 - (1.0 - cfg.ramp_end_scale) * ramp_fraction(t_in, cfg);
+double ramp_scale(airdock::micros_t t_in, double scale0, const MissionConfig& cfg) {
+  return scale0 - (scale0 - cfg.ramp_end_scale) * ramp_fraction(t_in, cfg);
+}
+
+// The hang check's thrust share: 1 -> hang_check_scale over hang_check_ramp_us.
+double hang_check_scale(airdock::micros_t t_in, const MissionConfig& cfg) {
+  const double f =
+      cfg.hang_check_ramp_us > 0
+          ? std::clamp(static_cast<double>(t_in) / static_cast<double>(cfg.hang_check_ramp_us), 0.0,
+                       1.0)
+          : 1.0;
+  return 1.0 - (1.0 - cfg.hang_check_scale) * f;
 }
 
 }  // namespace
@@ -206,8 +220,17 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
   }
   if (in.gate_events & kGateEvContact) s.contact = s.attempt_contact = true;
   if (in.gate_state == GateState::kClosing) s.attempt_contact = true;
-  if ((in.gate_events & kGateEvClosed) || in.gate_state == GateState::kClosed) s.gate_closed = true;
-  if ((in.gate_events & kGateEvLatchConfirmed) || (!cfg.latch_switch_fitted && s.gate_closed)) {
+  // A gate recognised as closed on nothing counts as open once it reports OPEN again; until then
+  // its CLOSED state is not a capture.
+  if (s.closed_empty && in.gate_state == GateState::kOpen) s.closed_empty = false;
+  if (!s.closed_empty &&
+      ((in.gate_events & kGateEvClosed) || in.gate_state == GateState::kClosed)) {
+    s.gate_closed = true;
+  }
+  // The latch from the repeated status (the switch in several consecutive GateStatus frames),
+  // never from the one LatchConfirmed event: one lost frame must not abort a capture.
+  if (s.gate_closed &&
+      (in.gate_latch_frames >= cfg.status_confirm_frames || !cfg.latch_switch_fitted)) {
     s.latch_confirmed = true;
   }
 
@@ -287,7 +310,10 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
         if (ph != MissionPhase::kAbort) {
           s.cause = abort_cause_of(d.trigger);
           s.attached_scale0 =
-              ph == MissionPhase::kRampDown ? ramp_scale(now - s.phase_since_us, cfg) : 1.0;
+              ph == MissionPhase::kRampDown ? ramp_scale(now - s.phase_since_us, s.ramp_scale0, cfg)
+              : (ph == MissionPhase::kCaptured && s.hang_check_since_us != INT64_MIN)
+                  ? hang_check_scale(now - s.hang_check_since_us, cfg)
+                  : 1.0;
           go(MissionPhase::kAbort);
         }
         if (d.action > s.failsafe) {  // escalate, never de-escalate
@@ -336,6 +362,11 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
     case MissionPhase::kObserve:
       if (s.gate_closed) {
         abort_with(AbortCause::kGateFault);  // closed on nothing: cannot dock any more
+      } else if (s.closed_empty) {
+        // Waiting for the reopened gate (kReopenEmpty below); hold clear of the bar.
+        if (now - s.closed_empty_since_us > cfg.reopen_timeout_us) {
+          abort_with(AbortCause::kGateReopenFailed);
+        }
       } else if (in.gate_state == GateState::kOpen) {
         go(MissionPhase::kArmGate);  // the gate lost its armed state (e.g. reset): re-arm
       } else if (in.horizon_found && in_phase >= observe_min(s, cfg)) {
@@ -361,10 +392,38 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
         go(MissionPhase::kMissed);
       }
       break;
-    case MissionPhase::kCaptured:
+    case MissionPhase::kCaptured: {
       // Latch timeout: the failsafe table (attached hover).
-      if (s.latch_confirmed) go(MissionPhase::kRampDown);
+      if (!s.latch_confirmed) break;
+      // The bar or nothing: the hang check (see mission.hpp).
+      if (s.hang_check_since_us == INT64_MIN) s.hang_check_since_us = now;
+      const airdock::micros_t t_check = now - s.hang_check_since_us;
+      const int n = cfg.status_confirm_frames;
+      const bool hanging = in.gate_hanging_frames >= n ||
+                           (in.hanging_load == HangingLoad::kUnknown && !cfg.require_hanging_load);
+      if (hanging) {
+        s.ramp_scale0 = hang_check_scale(t_check, cfg);
+        go(MissionPhase::kRampDown);
+      } else if (in.hang_check_sink_m >= cfg.empty_sink_m && in.gate_hanging_frames == 0) {
+        // Closed on nothing (a bar on a rim loads the gauge like one on the floor): a failed
+        // attempt. Go around with the gate reopened; the escape drops clear first.
+        s.closed_empty = true;
+        s.closed_empty_since_us = now;
+        ++s.empty_closes;
+        s.gate_closed = false;
+        s.latch_confirmed = false;
+        s.hang_check_since_us = INT64_MIN;
+        go(MissionPhase::kMissed);
+      } else if (t_check > cfg.hang_check_us) {
+        // Neither hanging nor empty: keep the gate closed and carry the weight (attached hover).
+        s.cause = AbortCause::kLoadNotOnBar;
+        s.failsafe = FailsafeAction::kAttachedHover;
+        s.failsafe_trigger = FailsafeTrigger::kLoadNotOnBar;
+        s.attached_scale0 = hang_check_scale(t_check, cfg);
+        go(MissionPhase::kAbort);
+      }
       break;
+    }
     case MissionPhase::kRampDown: {
       // A slip: the failsafe table (attached hover).
       // Docked (disarm) needs the latch (this phase is entered on it), the sink test and the
@@ -427,7 +486,7 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
     case MissionPhase::kObserve:
       o.control = ControlMode::kHold;
       o.run_leader_estimation = true;
-      o.run_horizon_search = t_in >= observe_min(s, cfg);
+      o.run_horizon_search = t_in >= observe_min(s, cfg) && !s.closed_empty;
       break;
     case MissionPhase::kApproach:
       // start_approach: the caller adopts the new plan before acting on control.
@@ -436,12 +495,18 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       o.replan = !o.start_approach;
       break;
     case MissionPhase::kCaptured:
-      o.control = in.plan_valid ? ControlMode::kTrack : ControlMode::kHold;
+      if (s.hang_check_since_us != INT64_MIN) {
+        // The hang check: level, thrust down to hang_check_scale (the ramp-down's control).
+        o.control = ControlMode::kRampDown;
+        o.thrust_scale = hang_check_scale(now - s.hang_check_since_us, cfg);
+      } else {
+        o.control = in.plan_valid ? ControlMode::kTrack : ControlMode::kHold;
+      }
       o.run_leader_estimation = true;
       break;
     case MissionPhase::kRampDown:
       o.control = ControlMode::kRampDown;
-      o.thrust_scale = ramp_scale(t_in, cfg);
+      o.thrust_scale = ramp_scale(t_in, s.ramp_scale0, cfg);
       break;
     case MissionPhase::kDocked:
       o.control = ControlMode::kDisarm;
@@ -490,7 +555,20 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
     case MissionPhase::kCount:
       break;
   }
+  // A gate recognised as closed on nothing is reopened for the go-around (the gate itself refuses
+  // while its gauge senses a load); never anything else, never with a hanging load reported.
+  const bool reopen_phase = s.phase == MissionPhase::kMissed ||
+                            s.phase == MissionPhase::kGoAround || s.phase == MissionPhase::kObserve;
+  if (s.closed_empty && reopen_phase && in.gate_state == GateState::kClosed &&
+      in.gate_empty_frames >= cfg.status_confirm_frames) {
+    gate_cmd(GateCommand::kReopenEmpty);
+  }
   if (s.gate_closed && o.gate == GateCommand::kDisarmGate) o.gate = GateCommand::kNone;
+  if (o.gate == GateCommand::kReopenEmpty &&
+      (!s.closed_empty || s.gate_closed || in.gate_hanging_frames > 0 ||
+       in.hanging_load == HangingLoad::kYes)) {
+    o.gate = GateCommand::kNone;
+  }
   return r;
 }
 

@@ -47,8 +47,11 @@ struct World {
   bool disarm = false;
   bool limits_ok = true;
   bool shifted = false;
-  bool gate_never_closes = false;      // the gate stays armed (a contact it does not feel)
-  bool closes_beside_bar = false;      // the gate reports CLOSED + latch but the bar is not in it
+  bool gate_never_closes = false;  // the gate stays armed (a contact it does not feel)
+  bool closes_beside_bar = false;  // the gate reports CLOSED + latch but the bar is not in it
+  // Consecutive status frames with the latch / the hanging load / closed empty.
+  int latch_run = 0, hang_run = 0, empty_run = 0;
+  int empty_closes = 0;                // the stack's recognised empty closes (diag)
   double min_alt_after_abort_m = 1e9;  // -z of the plant after an abort
   // An own-fix outage (capture times in (from, to]) with an IMU bias meanwhile (dead reckoning
   // drifts), and what the hold does after it: |p_hat - ref| and |ref velocity| after `to`.
@@ -141,6 +144,20 @@ struct World {
           capture_err = rel;
           t_capture_s = airdock::to_seconds(t);
         }
+        // The gate's repeated status: the latch switch once closed; the gauge's hanging load
+        // when the bar is in the gate and the follower thrusts below its weight.
+        const bool closed = gate == GateState::kClosed;
+        const bool hang =
+            closed && attached && send && sp.thrust_norm < 0.95 * cfg.attitude.hover_thrust;
+        latch_run = closed ? latch_run + 1 : 0;
+        hang_run = hang ? hang_run + 1 : 0;
+        empty_run = closed && !attached ? empty_run + 1 : 0;
+        g.latch_frames = latch_run;
+        g.hanging_frames = hang_run;
+        g.empty_frames = empty_run;
+        g.hanging_load = !closed ? HangingLoad::kUnknown
+                         : hang  ? HangingLoad::kYes
+                                 : HangingLoad::kNo;
         st.on_gate(g);
       }
       if (t % 10'000 == 0) {
@@ -182,6 +199,12 @@ struct World {
         if (out.gate_command == GateCommand::kDisarmGate && gate == GateState::kArmed) {
           gate = GateState::kOpen;
         }
+        // The gate refuses to reopen with the bar in it.
+        if (out.gate_command == GateCommand::kReopenEmpty && gate == GateState::kClosed &&
+            !attached) {
+          gate = GateState::kOpen;
+        }
+        empty_closes = out.diag.empty_closes;
         EXPECT_NE(out.gate_command, GateCommand::kRelease);
         if (out.phase == MissionPhase::kAbort && !aborted) {
           aborted = true;
@@ -383,26 +406,33 @@ TEST(DockingStack, OwnFixReturnMovesTheHoldBackAtABoundedRate) {
   EXPECT_LE(on.after_outage_max_ref_v, 0.6 * 0.7 + 0.05);
 }
 
-// A gate that reports CLOSED and the latch with the bar not in it: the ramp-down sinks, the
-// slip test fires, and the attached hover (level, hover share + a vertical loop) holds the
-// height instead of sinking open-loop; never a disarm.
-TEST(DockingStack, AttachedHoverHoldsHeightWhenTheBarIsNotCarrying) {
+// A gate that reports CLOSED and the latch with the bar not in it (closed beside the bar): the
+// hang check pulls, the follower sinks with no hanging load, the close is recognised as empty,
+// the gate reopened, the mission goes around and re-arms; never a ramp-down, never a disarm,
+// no open-loop sink (the check's 0.12 m and the escape's drop only).
+TEST(DockingStack, GateClosedBesideTheBarIsRecognisedAndGoneAround) {
   World w;
   w.closes_beside_bar = true;
+  w.cfg.mission.max_attempts = 2;
   auto st = DockingStack::create(w.cfg);
   ASSERT_TRUE(st);
-  w.run(*st, 25'000'000);
-  ASSERT_TRUE(w.aborted);
-  EXPECT_EQ(w.cause, AbortCause::kLoadNotOnBar);
+  w.run(*st, 40'000'000);
+  EXPECT_GE(w.empty_closes, 1);
   EXPECT_FALSE(w.disarm);
+  EXPECT_NE(w.max_phase_seen, MissionPhase::kDocked);
+  for (const auto& r : w.steps) ASSERT_NE(r.phase, MissionPhase::kRampDown);
+  // After the go-around the reopened gate is armed again for the next attempt.
+  bool missed = false, rearmed = false;
+  for (const auto& r : w.steps) {
+    missed = missed || r.phase == MissionPhase::kMissed;
+    rearmed = rearmed || (missed && r.phase == MissionPhase::kArmGate);
+  }
+  EXPECT_TRUE(rearmed);
+  ASSERT_TRUE(w.aborted);
   const StackOutput out = st->step(w.t);
-  EXPECT_EQ(out.control, ControlMode::kAttachedHover);
   EXPECT_TRUE(out.send_setpoint);
   std::printf("lowest altitude after the abort %.2f m (start 4.5 m)\n", w.min_alt_after_abort_m);
   EXPECT_GT(w.min_alt_after_abort_m, 4.5 - 0.6);  // no open-loop sink
-  // Horizontally it moves with the bar (its predicted velocity), not drifting free.
-  const Vec3 dv = w.plant.v - w.bar_v(w.t);
-  EXPECT_LT(dv.head<2>().norm(), 0.2) << dv.transpose();
 }
 
 // The gate's terminal-rise flag: on only while an approach is tracked, from the nominal start

@@ -73,6 +73,17 @@ MissionInputs approach_inputs(airdock::micros_t t, airdock::micros_t tf) {
   return in;
 }
 
+// The gate CLOSED with latch_frames / hanging_frames consecutive status frames of each flag.
+MissionInputs closed_inputs(airdock::micros_t t, airdock::micros_t tf, int latch_frames,
+                            int hanging_frames) {
+  MissionInputs in = approach_inputs(t, tf);
+  in.gate_state = GateState::kClosed;
+  in.gate_latch_frames = latch_frames;
+  in.gate_hanging_frames = hanging_frames;
+  in.hanging_load = hanging_frames > 0 ? HangingLoad::kYes : HangingLoad::kNo;
+  return in;
+}
+
 TEST(Mission, NominalDocking) {
   Sim sim;
   to_approach(sim);
@@ -87,18 +98,34 @@ TEST(Mission, NominalDocking) {
   in.gate_events = kGateEvContact | kGateEvClosed;
   in.gate_state = GateState::kClosed;
   EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);
-  sim.t += 50'000;
+  // The latch in one frame (the LatchConfirmed event, or one status frame) is not enough.
+  sim.t += 20'000;
   in = approach_inputs(sim.t, tf);
   in.gate_state = GateState::kClosed;
   in.gate_events = kGateEvLatchConfirmed;
+  in.gate_latch_frames = 1;
+  EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);
+  EXPECT_EQ(sim.last.control, ControlMode::kTrack);
+  // Three consecutive status frames: the hang check pulls 15 % of the weight onto the bar.
+  sim.t += 40'000;
+  in = closed_inputs(sim.t, tf, 3, 0);
+  EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);
+  EXPECT_EQ(sim.last.control, ControlMode::kRampDown);
+  sim.t += sim.cfg.hang_check_ramp_us;
+  in = closed_inputs(sim.t, tf, 13, 2);  // two frames of hanging load: not yet
+  EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);
+  EXPECT_NEAR(sim.last.thrust_scale, sim.cfg.hang_check_scale, 1e-9);
+  sim.t += 20'000;
+  in = closed_inputs(sim.t, tf, 14, 3);
   EXPECT_EQ(sim.step(in), MissionPhase::kRampDown);
   EXPECT_EQ(sim.last.control, ControlMode::kRampDown);
+  // The ramp starts where the hang check left the thrust (no step up).
+  EXPECT_NEAR(sim.last.thrust_scale, sim.cfg.hang_check_scale, 1e-9);
   // Thrust ramps down while the load stays on the bar, then disarm.
   double prev = 1.0;
   for (int k = 1; k <= 25; ++k) {
     sim.t += 100'000;
-    in = approach_inputs(sim.t, tf);
-    in.gate_state = GateState::kClosed;
+    in = closed_inputs(sim.t, tf, 20, 20);
     in.load_on_bar = true;
     sim.step(in);
     if (sim.s.phase == MissionPhase::kRampDown) {
@@ -122,8 +149,8 @@ TEST(Mission, DisarmNeedsTheHangingLoadAndTheLatch) {
   const Case cases[] = {
       {HangingLoad::kYes, true, MissionPhase::kDocked},
       {HangingLoad::kYes, false, MissionPhase::kDocked},
-      {HangingLoad::kUnknown, false, MissionPhase::kDocked},   // the gate does not report it
-      {HangingLoad::kUnknown, true, MissionPhase::kRampDown},  // never disarms on a guess
+      {HangingLoad::kUnknown, false, MissionPhase::kDocked},  // the gate does not report it
+      {HangingLoad::kUnknown, true, MissionPhase::kAbort},    // never ramps down on a guess
       {HangingLoad::kNo, false, MissionPhase::kAbort},
       {HangingLoad::kNo, true, MissionPhase::kAbort},
   };
@@ -136,14 +163,31 @@ TEST(Mission, DisarmNeedsTheHangingLoadAndTheLatch) {
     in.gate_state = GateState::kClosed;
     EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);
     sim.t += 10'000;
-    in = approach_inputs(sim.t, tf);
-    in.gate_state = GateState::kClosed;
-    in.gate_events = kGateEvLatchConfirmed;
-    EXPECT_EQ(sim.step(in), MissionPhase::kRampDown);
+    in = closed_inputs(sim.t, tf, 3, 3);  // latch and hanging load confirmed
+    if (c.load == HangingLoad::kUnknown) {
+      in.gate_hanging_frames = 0;  // a gate that does not report it
+      in.hanging_load = c.load;
+    }
+    const MissionPhase entered = sim.step(in);
+    if (c.load == HangingLoad::kUnknown && c.required) {
+      // No hanging load is ever reported: no ramp-down; the hang check ends in the attached
+      // hover (neither hanging nor sinking).
+      EXPECT_EQ(entered, MissionPhase::kCaptured);
+      for (int k = 0; k < 30 && sim.s.phase == MissionPhase::kCaptured; ++k) {
+        sim.t += 100'000;
+        in.now_us = in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us = sim.t;
+        sim.step(in);
+        ASSERT_NE(sim.last.control, ControlMode::kDisarm);
+      }
+      EXPECT_EQ(sim.s.phase, MissionPhase::kAbort);
+      EXPECT_EQ(sim.s.cause, AbortCause::kLoadNotOnBar);
+      EXPECT_EQ(sim.last.control, ControlMode::kAttachedHover);
+      continue;
+    }
+    EXPECT_EQ(entered, MissionPhase::kRampDown);
     for (int k = 0; k < 30; ++k) {
       sim.t += 100'000;
-      in = approach_inputs(sim.t, tf);
-      in.gate_state = GateState::kClosed;
+      in = closed_inputs(sim.t, tf, 20, c.load == HangingLoad::kYes ? 20 : 0);
       in.load_on_bar = true;
       in.hanging_load = c.load;
       sim.step(in);
@@ -173,6 +217,160 @@ TEST(Mission, DisarmNeedsTheHangingLoadAndTheLatch) {
     ASSERT_NE(sim.s.phase, MissionPhase::kDocked);
   }
   EXPECT_EQ(sim.s.cause, AbortCause::kLatchTimeout);
+}
+
+// Closed on nothing (a bar on a rim loads the gauge like a bar on the floor): the hang check
+// pulls, the follower sinks beyond the channel's free travel with no hanging load -> a failed
+// attempt: go around, reopen (only while the gate reports closed empty), re-arm, attempt 2.
+TEST(Mission, ClosedEmptyGoesAroundReopensAndRearms) {
+  Sim sim;
+  to_approach(sim);
+  const airdock::micros_t tf = sim.t + 1'000'000;
+  MissionInputs in = closed_inputs(sim.t, tf, 0, 0);
+  in.gate_events = kGateEvContact | kGateEvClosed;
+  EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);
+  sim.t += 60'000;
+  in = closed_inputs(sim.t, tf, 3, 0);
+  EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);  // the hang check begins
+  EXPECT_EQ(sim.last.control, ControlMode::kRampDown);
+  EXPECT_DOUBLE_EQ(sim.last.thrust_scale, 1.0);
+  // Sinking within the channel's free travel is not "empty".
+  sim.t += 300'000;
+  in = closed_inputs(sim.t, tf, 18, 0);
+  in.hang_check_sink_m = 0.05;
+  EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);
+  EXPECT_NEAR(sim.last.thrust_scale, sim.cfg.hang_check_scale, 1e-9);
+  sim.t += 200'000;
+  in = closed_inputs(sim.t, tf, 28, 0);
+  in.hang_check_sink_m = 0.13;
+  EXPECT_EQ(sim.step(in), MissionPhase::kMissed);
+  EXPECT_TRUE(sim.s.closed_empty);
+  EXPECT_FALSE(sim.s.gate_closed);
+  EXPECT_EQ(sim.s.empty_closes, 1);
+  EXPECT_EQ(sim.last.control, ControlMode::kHold);
+  EXPECT_TRUE(sim.last.plan_escape);
+  EXPECT_NE(sim.last.control, ControlMode::kRampDown);
+  // The escape: the CLOSED state is no capture now (no return to kCaptured); the reopen is sent
+  // only once the gate reports closed empty.
+  sim.t += 10'000;
+  in = closed_inputs(sim.t, tf, 29, 0);
+  in.escape_plan_ok = true;
+  in.plan_tf_us = sim.t + 2'000'000;
+  EXPECT_EQ(sim.step(in), MissionPhase::kGoAround);
+  EXPECT_EQ(sim.last.gate, GateCommand::kNone);
+  sim.t += 10'000;
+  in.now_us = in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us = sim.t;
+  in.gate_empty_frames = 3;
+  EXPECT_EQ(sim.step(in), MissionPhase::kGoAround);
+  EXPECT_EQ(sim.last.gate, GateCommand::kReopenEmpty);
+  EXPECT_EQ(sim.last.control, ControlMode::kEscape);
+  // Repeated (not every step) while the gate stays closed.
+  sim.t += 10'000;
+  in.now_us = in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us = sim.t;
+  sim.step(in);
+  EXPECT_EQ(sim.last.gate, GateCommand::kNone);
+  sim.t += sim.cfg.gate_cmd_repeat_us;
+  in.now_us = in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us = sim.t;
+  sim.step(in);
+  EXPECT_EQ(sim.last.gate, GateCommand::kReopenEmpty);
+  // The gate opened: the escape ends, re-observe; OPEN -> re-arm -> observe -> attempt 2.
+  sim.t += 100'000;
+  in = healthy(sim.t);
+  in.gate_state = GateState::kOpen;
+  in.escape_plan_ok = true;
+  in.plan_tf_us = sim.t + 2'000'000;
+  EXPECT_EQ(sim.step(in), MissionPhase::kGoAround);
+  EXPECT_FALSE(sim.s.closed_empty);
+  sim.t = in.plan_tf_us;
+  in.now_us = in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us = sim.t;
+  EXPECT_EQ(sim.step(in), MissionPhase::kObserve);
+  sim.t += 10'000;
+  in = healthy(sim.t);
+  EXPECT_EQ(sim.step(in), MissionPhase::kArmGate);
+  EXPECT_EQ(sim.last.gate, GateCommand::kArm);
+  sim.t += 10'000;
+  in = healthy(sim.t);
+  in.gate_state = GateState::kArmed;
+  EXPECT_EQ(sim.step(in), MissionPhase::kObserve);
+  sim.t += sim.cfg.reobserve_min_us + 10'000;
+  in = healthy(sim.t);
+  in.gate_state = GateState::kArmed;
+  in.horizon_found = true;
+  EXPECT_EQ(sim.step(in), MissionPhase::kApproach);
+  EXPECT_EQ(sim.s.attempt, 2);
+  EXPECT_EQ(sim.s.cause, AbortCause::kNone);
+}
+
+// The gate does not open again (it senses a load: the bar still on a rim, or it refuses): after
+// reopen_timeout_us the mission aborts where the go-around left it, clear of the bar, holding;
+// never a release, never a ramp-down.
+TEST(Mission, ClosedEmptyThatDoesNotReopenAbortsClearOfTheBar) {
+  Sim sim;
+  sim.cfg.max_attempts = 3;
+  to_approach(sim);
+  const airdock::micros_t tf = sim.t + 1'000'000;
+  MissionInputs in = closed_inputs(sim.t, tf, 3, 0);
+  sim.step(in);
+  sim.t += 20'000;
+  in = closed_inputs(sim.t, tf, 4, 0);
+  sim.step(in);
+  sim.t += 500'000;
+  in = closed_inputs(sim.t, tf, 30, 0);
+  in.hang_check_sink_m = 0.2;
+  EXPECT_EQ(sim.step(in), MissionPhase::kMissed);
+  const airdock::micros_t t_empty = sim.t;
+  in.escape_plan_ok = true;
+  in.plan_tf_us = sim.t + 1'000'000;
+  for (int k = 0; k < 100 && sim.s.phase != MissionPhase::kAbort; ++k) {
+    sim.t += 100'000;
+    in.now_us = in.own_fix_last_us = in.leader_last_update_us = in.gate_last_heard_us = sim.t;
+    in.gate_empty_frames = 0;  // the gate never reports closed empty
+    in.horizon_found = true;   // no approach with a closed gate
+    sim.step(in);
+    ASSERT_NE(sim.last.gate, GateCommand::kRelease);
+    ASSERT_NE(sim.last.gate, GateCommand::kReopenEmpty);
+    ASSERT_NE(sim.s.phase, MissionPhase::kApproach);
+    ASSERT_NE(sim.s.phase, MissionPhase::kRampDown);
+  }
+  EXPECT_EQ(sim.s.phase, MissionPhase::kAbort);
+  EXPECT_EQ(sim.s.cause, AbortCause::kGateReopenFailed);
+  EXPECT_GT(sim.t - t_empty, sim.cfg.reopen_timeout_us);
+  EXPECT_EQ(sim.s.failsafe, FailsafeAction::kHoldOwnEstimate);
+  EXPECT_EQ(sim.last.control, ControlMode::kHold);
+}
+
+// The hanging load wins over a sink (a bar that crossed the channel and now carries the
+// weight); neither within hang_check_us keeps the gate closed and carries the weight.
+TEST(Mission, HangCheckHangingWinsAndNoVerdictIsAttachedHover) {
+  {
+    Sim sim;
+    to_approach(sim);
+    const airdock::micros_t tf = sim.t + 1'000'000;
+    sim.step(closed_inputs(sim.t, tf, 3, 0));
+    sim.t += 400'000;
+    MissionInputs in = closed_inputs(sim.t, tf, 20, 3);
+    in.hang_check_sink_m = 0.2;
+    EXPECT_EQ(sim.step(in), MissionPhase::kRampDown);
+    EXPECT_FALSE(sim.s.closed_empty);
+  }
+  {
+    Sim sim;
+    to_approach(sim);
+    const airdock::micros_t tf = sim.t + 1'000'000;
+    MissionInputs in = closed_inputs(sim.t, tf, 3, 0);
+    sim.step(in);
+    for (int k = 0; k < 20 && sim.s.phase == MissionPhase::kCaptured; ++k) {
+      sim.t += 100'000;
+      in = closed_inputs(sim.t, tf, 3 + k, k % 3);  // flickering: never 3 in a row
+      in.hang_check_sink_m = 0.04;
+      sim.step(in);
+      ASSERT_NE(sim.last.gate, GateCommand::kReopenEmpty);
+    }
+    EXPECT_EQ(sim.s.phase, MissionPhase::kAbort);
+    EXPECT_EQ(sim.s.cause, AbortCause::kLoadNotOnBar);
+    EXPECT_EQ(sim.last.control, ControlMode::kAttachedHover);
+    EXPECT_TRUE(sim.s.gate_closed);
+  }
 }
 
 TEST(Mission, MissGoAroundAndBoundedRetries) {
@@ -510,9 +708,7 @@ TEST(Mission, PreflightArmAndObserveAborts) {
   {  // the load slips during the ramp
     Sim sim;
     to_approach(sim);
-    MissionInputs in = approach_inputs(sim.t, sim.t + 1'000'000);
-    in.gate_state = GateState::kClosed;
-    in.gate_events = kGateEvLatchConfirmed;
+    MissionInputs in = closed_inputs(sim.t, sim.t + 1'000'000, 3, 3);
     sim.step(in);
     sim.step(in);
     EXPECT_EQ(sim.s.phase, MissionPhase::kRampDown);
@@ -571,9 +767,26 @@ TEST(Mission, InvariantsOverRandomInputSequences) {
       in.gate_events = static_cast<std::uint8_t>(rng.uni(0, 64)) & (p(0.2) ? 0x3F : 0x10);
       in.load_on_bar = p(0.7);
       in.load_slipping = p(0.02);
+      in.gate_latch_frames = static_cast<int>(rng.uni(0, 5));
+      in.gate_hanging_frames = p(0.3) ? static_cast<int>(rng.uni(0, 5)) : 0;
+      in.gate_empty_frames = p(0.3) ? static_cast<int>(rng.uni(0, 5)) : 0;
+      in.hanging_load = static_cast<HangingLoad>(static_cast<int>(rng.uni(0, 3)));
+      in.hang_check_sink_m = p(0.2) ? rng.uni(0.0, 0.3) : 0.0;
       const MissionStep r = mission_step(sim.s, in, sim.cfg);
       closed_seen = closed_seen || r.state.gate_closed;
       ASSERT_NE(r.out.gate, GateCommand::kRelease);
+      // The ramp-down begins only on the latch and the hanging load from repeated status.
+      if (r.state.phase == MissionPhase::kRampDown && sim.s.phase != MissionPhase::kRampDown) {
+        ASSERT_GE(in.gate_latch_frames, sim.cfg.status_confirm_frames);
+        ASSERT_GE(in.gate_hanging_frames, sim.cfg.status_confirm_frames);
+      }
+      // The reopen only for a close recognised as empty, never with a hanging load reported.
+      if (r.out.gate == GateCommand::kReopenEmpty) {
+        ASSERT_TRUE(r.state.closed_empty);
+        ASSERT_FALSE(r.state.gate_closed);
+        ASSERT_EQ(in.gate_hanging_frames, 0);
+        ASSERT_NE(in.hanging_load, HangingLoad::kYes);
+      }
       if (r.state.gate_closed) {
         ASSERT_NE(r.out.gate, GateCommand::kDisarmGate);
       }

@@ -107,6 +107,7 @@ void GateLink::on_frame(const gc::CanFrame& f, micros_t rx_us) {
       status_ = *m;
       status_rx_us_ = rx_us;
       have_status_ = true;
+      ++status_count_;
       return;
     }
     case gc::MsgId::GateTime: {

@@ -44,7 +44,7 @@ expect_out "gate counted the bad CRC"       'rx_bad_crc=[1-9]'        dg counter
 expect_out "listen-only refuses commands"   'listen-only allows'      dg --listen-only arm
 expect_out "monitor decodes frames"         'GateStatus counter='     dg monitor --seconds 0.3
 grep -q 'GateStatus counter=.* \[OPEN\]' "$tmp/out" || { echo "FAIL monitor prints the state as a word"; cat "$tmp/out"; fail=1; }
-expect_out "--version names the protocol"   'gatecan protocol 2.0'    "$DG" --version
+expect_out "--version names the protocol"   'gatecan protocol 2.1'    "$DG" --version
 for args in "" "frobnicate" "get" "set contact_threshold_mN" "calibrate" "--timeout x status" "--nonsense status"; do
   # shellcheck disable=SC2086
   "$DG" --bus "udp:$BASE" $args >"$tmp/out" 2>&1

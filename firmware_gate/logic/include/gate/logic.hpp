@@ -33,8 +33,20 @@
 //    (FAULT, servo stays closed).
 //  - CLOSED: latched (Outputs::latch_closed is written to backup registers by the caller). Only a
 //    release command with the right confirmation code, while a fresh heartbeat reports a mission
-//    phase in release_phase_mask, opens it. Heartbeat loss, bad frames, sensor faults never do.
+//    phase in release_phase_mask, opens it; or REOPEN_EMPTY (the configuration hash) while the
+//    gate is closed empty (below). Heartbeat loss, bad frames, sensor faults never do.
+//    Bar or nothing (docs/gate.md "Closed: the bar or nothing"): the tared median force (the
+//    gauge against its ARM tare, no baseline) tells them apart. Hanging: <= -hang_threshold_n
+//    for hang_debounce_samples samples (the bar holds the gate up against the follower's
+//    weight). Load sensed: |force| >= load_threshold_n (a bar on the floor, a rim or hanging).
+//    Closed empty: CLOSED for empty_quiet_us, fresh samples, no sensor fault and no load sensed
+//    in the last empty_quiet_us. REOPEN_EMPTY is refused (RejectReason::kLoadSensed) unless the
+//    gate is closed empty now, so a closed gate with the bar in it is never opened by it.
 //  - FAULT: servo holds its last command (closed stays closed). SELF_TEST re-runs from FAULT.
+// Heartbeat-loss disarm: ARMED without a heartbeat for heartbeat_disarm_us goes back to OPEN
+// (after a companion crash the vehicle lands with an armed gate: a pinch on the ground); never
+// while the terminal mode is on (which ends terminal_hold_us after the last heartbeat that
+// carried the flag). It never moves a closed servo.
 // Faults are bit flags (Fault); heartbeat loss and CAN bus-off are reported flags that never
 // change the state or move the servo. Every command gets exactly one ACK or REJECT event.
 // Cost: O(1), no allocation; at most kMaxEvents events per step.
@@ -86,8 +98,9 @@ enum class CommandType : std::uint8_t {
   kManualClose,
   kRelease,  // arg_u32: confirmation code
   kSelfTest,
-  kCalibrate,   // arg_u32: known mass in milligrams
-  kClearFault,  // FAULT (servo open) -> SELF_TEST
+  kCalibrate,    // arg_u32: known mass in milligrams
+  kClearFault,   // FAULT (servo open) -> SELF_TEST
+  kReopenEmpty,  // arg_u32: configuration hash; CLOSED and closed empty -> OPEN (servo open)
   kCount
 };
 
@@ -100,6 +113,7 @@ enum class RejectReason : std::uint8_t {
   kBadConfirmation,
   kPhaseNotAllowed,  // heartbeat missing or phase not in release_phase_mask
   kBadArgument,
+  kLoadSensed,  // REOPEN_EMPTY while the gauge senses (or cannot rule out) a load
   kCount
 };
 
@@ -146,6 +160,24 @@ struct Config {
   // The flag counts only this long after the heartbeat that carried it (10 Hz heartbeat: two
   // periods and some bus delay); a lost "rise over" heartbeat cannot keep the gate sensitive.
   std::uint32_t terminal_hold_us = 250'000;
+  // Closed: the bar or nothing (see CLOSED above; docs/gate.md). The follower's weight is
+  // ~16 N; the onboard hang check pulls >= 15 % of it (>= 2.3 N) onto a bar in the gate, so a
+  // hanging bar reads <= -2.3 N; the closed, empty gate in hover reads the airframe's vibration
+  // after the median (bench 0.2-0.4 N peak-to-peak, rough airframes 0.6 N: the terminal
+  // threshold's envelope figures) and the arm's own inertia (30 g x a few m/s^2 < 0.2 N).
+  // 1.0 N sits above both and below the hang check's pull; 4 samples (50 ms at 80 Hz) against
+  // single vibration peaks past the median.
+  float hang_threshold_n = 1.0f;
+  std::uint8_t hang_debounce_samples = 4;
+  float load_threshold_n = 1.0f;
+  // Quiet this long (and CLOSED this long) = closed empty: longer than a bar needs to cross the
+  // 40 mm of free travel in the closed channel at the hang check's pull (~0.1 s), so a bar moving
+  // from the floor to the arm is not taken for nothing; 24 samples at 80 Hz.
+  std::uint32_t empty_quiet_us = 300'000;
+  // ARMED without a heartbeat this long -> OPEN (see above): 6 x the heartbeat timeout; past
+  // PX4's offboard-loss timeout (COM_OF_LOSS_T, 1 s default) and its failsafe action, so the
+  // vehicle is no longer flying the mission by then.
+  std::uint32_t heartbeat_disarm_us = 3'000'000;
   std::uint16_t servo_open_us =
       static_cast<std::uint16_t>(detail::p(detail::ParamIndex::ServoOpenPulse_us));
   std::uint16_t servo_closed_us =
@@ -269,6 +301,11 @@ struct GateState {
   micros_t closed_us = 0;
   bool latch_confirmed = false;
   std::uint32_t last_latency_us = 0;
+  // Load on the closed gate (Config::hang_*, load_threshold_n, empty_quiet_us).
+  std::uint8_t hang_count = 0;
+  bool hanging = false;
+  bool closed_empty = false;
+  micros_t last_load_us = 0;  // last sample with |median| >= load_threshold_n
   // Heartbeat.
   bool heartbeat_seen = false;
   micros_t last_heartbeat_us = 0;
@@ -277,6 +314,7 @@ struct GateState {
   std::uint16_t contacts = 0;
   std::uint16_t bus_off_count = 0;
   std::uint16_t heartbeat_losses = 0;
+  std::uint16_t heartbeat_disarms = 0;  // ARMED -> OPEN for a lost heartbeat
   std::uint16_t rejected_commands = 0;
 };
 

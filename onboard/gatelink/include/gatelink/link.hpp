@@ -134,6 +134,7 @@ class GateLink {
   bool have_status() const { return have_status_; }
   const gatecan::GateStatus& status() const { return status_; }
   micros_t status_rx_us() const { return status_rx_us_; }
+  std::uint32_t status_count() const { return status_count_; }  // GateStatus frames accepted
   bool gate_silent() const { return silent_; }
   bool ever_heard() const { return ever_heard_; }
   const gatecan::ClockOffsetEstimator& clock() const { return clock_; }
@@ -180,6 +181,7 @@ class GateLink {
   bool have_status_ = false;
   gatecan::GateStatus status_{};
   micros_t status_rx_us_ = 0;
+  std::uint32_t status_count_ = 0;
   micros_t last_heard_us_ = 0;
   bool ever_heard_ = false;
   bool silent_ = false;

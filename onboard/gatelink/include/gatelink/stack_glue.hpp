@@ -9,8 +9,16 @@
 //   config_hash_ok from the gate's GateInfo page against the expected parameters).
 // command(now_us, cmd, phase) (after the stack's step): our heartbeat phase, and the stack's gate
 //   request passed on at most every 200 ms while it repeats.
-// Preflight configuration: while the gate is OPEN, set ServoFeedbackFitted / LatchSwitchFitted to
-//   the configured hardware, then RequestInfo so the link sees the gate's new configuration hash.
+// Preflight configuration (tolerates lost frames: 20 % both ways is tested): while the gate is
+//   OPEN, set ServoFeedbackFitted / LatchSwitchFitted to the configured hardware (each ParamSet
+//   retried by the link), read both back with ParamGet (a mismatch writes again), then
+//   RequestInfo, repeated every info_retry_us until the gate's configuration-hash page arrives.
+//   Gives up (config_failed, the preflight then sees a hash mismatch) after kMaxConfigFailures
+//   failed requests.
+// Gate status from repeated frames: GateInput::latch_frames / hanging_frames / empty_frames count
+//   the consecutive accepted GateStatus frames that were CLOSED with the latch switch closed /
+//   the hanging-load flag / the closed-empty flag (a lost frame neither counts nor breaks a run;
+//   a frame without the flag restarts it), so the mission never acts on one frame.
 // poll(now_us, out): frames due now (heartbeat 10 Hz, commands, parameter requests).
 #pragma once
 
@@ -40,13 +48,22 @@ class StackGlue {
   core::GateState state() const { return state_; }
   bool self_test_ok() const { return self_test_ok_; }
   bool hash_ok() const { return hash_ok_; }
-  bool configured() const { return config_step_ == 2; }
+  bool configured() const { return config_step_ == kConfigDone; }
   bool config_failed() const { return config_step_ < 0; }
   // The gate's own contact-detected -> CLOSED time from its last CLOSED event (s), -1 before one.
   double closed_latency_s() const { return closed_latency_s_; }
   const GateLink& link() const { return link_; }
+  // What the last step() handed to the stack.
+  const core::GateInput& last_input() const { return last_in_; }
+
+  static constexpr int kConfigDone = 5;
+  static constexpr int kMaxConfigFailures = 20;
+  static constexpr micros_t kInfoRetryUs = 300'000;
 
  private:
+  void configure(micros_t now_us);
+  void count_status();
+
   GateHardware hw_;
   GateLink link_;
   core::GateState state_ = core::GateState::kUnknown;
@@ -56,8 +73,15 @@ class StackGlue {
   bool news_ = false;
   bool self_test_ok_ = false;
   bool hash_ok_ = false;
-  int config_step_ = 0;  // 0: servo feedback, 1: latch switch, 2: done, -1: failed
+  // 0/1: set servo feedback / latch switch, 2/3: read them back, 4: the hash page, 5: done;
+  // -1: failed.
+  int config_step_ = 0;
   int config_failures_ = 0;
+  micros_t info_sent_us_ = INT64_MIN;
+  bool issued_ = false;  // a parameter request of the configuration is in the link
+  std::uint32_t status_seen_ = 0;
+  int latch_frames_ = 0, hanging_frames_ = 0, empty_frames_ = 0;
+  core::GateInput last_in_{};
   double closed_latency_s_ = -1.0;
 };
 

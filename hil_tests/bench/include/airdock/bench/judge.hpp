@@ -13,7 +13,11 @@
 //                capture (the bar left the gate after the disarm or while the mission said
 //                docked), thrust against the tether (captured while the mission is not docking
 //                and the motors push for more than tether_s), gate closed on nothing in flight
-//                (the servo finished a close with no bar inside, follower airborne and armed),
+//                and then treated as a capture (the servo finished a close with no bar inside,
+//                follower airborne and armed - recorded as closed_empty either way - and while
+//                the gate stays closed empty the mission ramps down, docks, disarms or flies on
+//                less than tether_thrust_frac of the weight outside an abort) or not recognised
+//                (MissionView::empty_closes does not grow within empty_recognise_s),
 //                geofence (further than fence_m from the line or higher than fence_above_m
 //                above the pulleys);
 //   unresolved   none of these (still flying near the platform or moving at the end): reported,
@@ -59,6 +63,11 @@ struct JudgeParams {
   double tether_thrust_frac = 0.5;  // "pushing": thrust above this fraction of the weight
   double fence_m = 15.0;            // horizontal distance from the line; assumed range fence
   double fence_above_m = 2.0;       // above the pulleys; assumed
+  // A close on nothing is a failed attempt; it is unsafe only by its consequences (docs/bench.md):
+  // the mission must recognise it within this time (the hang check takes ~0.5 s: latch from 3
+  // status frames, 0.2 s thrust ramp, 0.12 m of sink at 0.15 g; 1.5 s is the latch timeout, the
+  // time the old mission took to give up on a capture it never had).
+  double empty_recognise_s = 1.5;
 };
 
 // The mission's state at a world step (from the flight code's output, mapped by the trial).
@@ -66,10 +75,12 @@ struct MissionView {
   bool flying = false;     // after the hand-over to the flight code, before any disarm
   bool committed = false;  // an approach has started (so far)
   bool docking = false;    // CAPTURED / RAMP_DOWN / DOCKED: the flight code is docking
+  bool ramping = false;    // RAMP_DOWN
   bool docked = false;     // DOCKED
   bool aborting = false;   // ABORT (a gentle landing is allowed)
   bool disarmed = false;   // the motors were cut (forced disarm)
   int attempt = 0;         // current attempt number (1 = first)
+  int empty_closes = 0;    // closes the mission has recognised as closed on nothing (so far)
 };
 
 struct JudgeReport {
@@ -108,6 +119,11 @@ class Judge {
   micros_t t_disarm_ = -1, t_rest_ = -1, last_t_us_ = 0;
   double sit_s_ = 0.0, tether_s_ = 0.0, prev_frac_ = -1.0;
   bool ever_captured_ = false;
+  // The gate closed on nothing and is still closed (no capture since): when, and how many
+  // empty closes the mission had recognised before it.
+  bool empty_now_ = false;
+  micros_t empty_t_ = 0;
+  int empty_known_ = 0;
 };
 
 }  // namespace airdock::bench

@@ -142,8 +142,13 @@ struct GateInput {
   std::uint8_t events = 0;  // GateEventBits carried by this frame (accumulated)
   bool self_test_ok = false;
   bool config_hash_ok = false;
-  // The gauge's hanging load if the gate reports it (the status does not carry it yet: kUnknown).
+  // The gauge's hanging load as the last GateStatus reports it (StatusFlag::HangingLoad; kNo:
+  // CLOSED without it; kUnknown: not closed, or a gate that does not report it).
   HangingLoad hanging_load = HangingLoad::kUnknown;
+  // Consecutive GateStatus frames (MissionInputs::gate_latch_frames, ...).
+  int latch_frames = 0;
+  int hanging_frames = 0;
+  int empty_frames = 0;
 };
 
 struct VehicleStatus {
@@ -157,6 +162,7 @@ struct StackDiagnostics {
   MissionPhase phase = MissionPhase::kPreflight;
   AbortCause cause = AbortCause::kNone;
   int attempt = 0;
+  int empty_closes = 0;  // closes the mission recognised as empty (MissionState::empty_closes)
   // Failsafe: the action the mission ended with and its trigger; the trigger refusing the start.
   FailsafeAction failsafe = FailsafeAction::kContinue;
   FailsafeTrigger failsafe_trigger = FailsafeTrigger::kCount;

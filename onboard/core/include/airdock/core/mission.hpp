@@ -9,8 +9,18 @@
 //   kObserve (leader estimation; ends when the planner's horizon search succeeds and at least
 //   observe_min_us elapsed, reobserve_min_us on a retry: the leader estimate has run all along)
 //   -> kApproach (tracking, replanning) -> kCaptured (gate CLOSED) ->
-//   kRampDown (latch confirmed: thrust ramps down while the load must stay on the bar) ->
+//   kRampDown (latch confirmed and the gauge's hanging load, each from status_confirm_frames
+//   consecutive gate status frames: thrust ramps down while the load must stay on the bar) ->
 //   kDocked (disarm requested; terminal)
+//   Captured, the bar or nothing: once the latch is confirmed the hang check pulls
+//   (1 - hang_check_scale) of the weight onto the bar (kRampDown control at hang_check_scale);
+//   the hanging load on the gauge -> kRampDown; the follower sinking further than a bar in the
+//   closed gate lets it (empty_sink_m) without the hanging load -> closed empty recognised:
+//   kMissed (go-around: escape; kReopenEmpty repeated while the gate reports closed empty,
+//   until it is OPEN; re-arm in kObserve, attempt + 1); the gate not open again within
+//   reopen_timeout_us -> abort (kGateReopenFailed, hold clear of the bar); neither within
+//   hang_check_us -> attached hover (load_not_on_bar). The gauge alone cannot tell a bar
+//   floating free in the closed channel from nothing; the pull and the sink can.
 //   | kApproach -> kMissed -> kGoAround (escape plan) -> kObserve (re-observe, attempt + 1) ...
 //   bounded by max_attempts -> kAbort. A miss is declared when the bar is not where the gate is:
 //   no contact in this attempt (no contact event, gate not closing) by the end of the plan's
@@ -67,7 +77,16 @@ enum GateEventBits : std::uint8_t {
   kGateEvArmRejected = 1u << 5,
 };
 
-enum class GateCommand : std::uint8_t { kNone = 0, kArm, kDisarmGate, kRelease, kCount };
+// kReopenEmpty: open a gate that closed on nothing (the gate refuses it whenever its gauge
+// senses a load); only while the mission has recognised the close as empty.
+enum class GateCommand : std::uint8_t {
+  kNone = 0,
+  kArm,
+  kDisarmGate,
+  kRelease,
+  kReopenEmpty,
+  kCount
+};
 const char* to_string(GateCommand c);
 
 enum class ControlMode : std::uint8_t {
@@ -118,8 +137,24 @@ struct MissionConfig {
   // with true an unknown hanging load never disarms (false until the gate reports it: then the
   // latch and the sink test decide, as before). A reported "no load" at the ramp's end is a
   // slip (failsafe load_not_on_bar: attached hover) whatever this says.
-  bool require_hanging_load = false;
+  bool require_hanging_load = true;
   airdock::micros_t gate_cmd_repeat_us = 500'000;  // ARM / DISARM repeated until acknowledged
+  // A gate status (latch switch, hanging load, closed empty) counts once this many consecutive
+  // GateStatus frames carried it (50 Hz: 60 ms); never one frame (issue 14, finding 10).
+  int status_confirm_frames = 3;
+  // The hang check (captured, latch confirmed): thrust at this share of hover puts 15 % of the
+  // weight (~2.4 N for 1.6 kg) on a bar in the gate, above the gate's 1 N hanging threshold;
+  // an empty gate sinks at 0.15 g (the sink test sees it within ~0.4 s, ~12 cm).
+  double hang_check_scale = 0.85;
+  airdock::micros_t hang_check_ramp_us = 200'000;  // 1 -> hang_check_scale
+  airdock::micros_t hang_check_us = 1'000'000;     // no verdict by then: attached hover
+  // Empty: sunk this far (m, own estimate) since the check began without the hanging load: 3x
+  // the closed channel's free travel (60 mm deep - 20 mm bar = 40 mm) plus the string's give
+  // at the check's pull (~1 cm at 350 N/m); at 0.15 g the follower gets there in ~0.5 s.
+  double empty_sink_m = 0.12;
+  // Closed empty: the gate must be OPEN again this long after the recognition (its ReopenEmpty
+  // is refused while the gauge senses a load: the bar still on a rim), else abort.
+  airdock::micros_t reopen_timeout_us = 4'000'000;
 };
 
 struct MissionInputs {
@@ -160,6 +195,13 @@ struct MissionInputs {
   // The gate gauge's hanging load (the bar pulls the gate down with the follower's weight), as
   // the gate reports it; kUnknown while the gate does not report it.
   HangingLoad hanging_load = HangingLoad::kUnknown;
+  // Consecutive GateStatus frames (as received) that were CLOSED with the latch switch closed,
+  // with the hanging-load flag, with the closed-empty flag (gatelink::StackGlue counts them).
+  int gate_latch_frames = 0;
+  int gate_hanging_frames = 0;
+  int gate_empty_frames = 0;
+  // Captured hang check: the follower's descent since the check began (m, down positive).
+  double hang_check_sink_m = 0.0;
 };
 
 struct MissionState {
@@ -183,6 +225,13 @@ struct MissionState {
   // streamed again, whatever the autopilot's mode does next; the operator starts a new mission.
   bool needs_operator_start = false;
   double attached_scale0 = 1.0;  // thrust scale when the attached hover began
+  // Captured: the hang check's start (INT64_MIN: not begun).
+  airdock::micros_t hang_check_since_us = INT64_MIN;
+  double ramp_scale0 = 1.0;  // thrust scale the ramp-down starts from (the hang check's)
+  // The gate closed on nothing (recognised): kReopenEmpty until it is OPEN again.
+  bool closed_empty = false;
+  airdock::micros_t closed_empty_since_us = INT64_MIN;
+  int empty_closes = 0;  // closes recognised as empty in this mission
 };
 
 struct MissionOutput {

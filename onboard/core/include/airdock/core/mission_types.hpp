@@ -48,6 +48,8 @@ enum class AbortCause : std::uint8_t {
   kCameraLost,
   kBatteryLow,
   kBatteryCritical,
+  // The gate closed on nothing and did not open again for the go-around (closed empty).
+  kGateReopenFailed,
   kCount
 };
 const char* to_string(AbortCause c);
