@@ -256,6 +256,8 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
   const bool leader_lost =
       !in.leader_initialised || stale(in.leader_last_update_us, now, cfg.leader_timeout_us);
 
+  const bool hanging_confirmed = in.gate_hanging_frames >= cfg.status_confirm_frames;
+  const bool sink_slip = in.load_slipping;
   // The failsafe table, judged in the phase this step starts in; with the bar in the closed gate
   // an approach, miss or go-around counts as captured (nothing may pull against it).
   const MissionPhase ph = s.phase;
@@ -277,10 +279,13 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
     sig.gate_fault = gate_fault;
     sig.latch_timed_out = ph == MissionPhase::kCaptured && !s.latch_confirmed &&
                           now - s.phase_since_us > cfg.latch_timeout_us;
-    // A slip: the sink test, or the gauge reporting no hanging load once the ramp is down.
-    sig.load_slipping = ph == MissionPhase::kRampDown &&
-                        (in.load_slipping || (in.hanging_load == HangingLoad::kNo &&
-                                              now - s.phase_since_us >= cfg.ramp_us));
+    // A slip: the gauge reporting no hanging load once the ramp is down, or the sink test unless
+    // the gauge keeps reporting the hanging load (the bar carries the follower; the sink test
+    // reads the own estimate, which can drift by decimetres on the bar: bench field-84).
+    sig.load_slipping =
+        ph == MissionPhase::kRampDown &&
+        ((sink_slip && !hanging_confirmed) ||
+         (in.hanging_load == HangingLoad::kNo && now - s.phase_since_us >= cfg.ramp_us));
     sig.geofence_breach = in.geofence_breach;
     sig.battery = in.battery;
     MissionPhase judged = ph;
@@ -404,7 +409,11 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       if (hanging) {
         s.ramp_scale0 = hang_check_scale(t_check, cfg);
         go(MissionPhase::kRampDown);
-      } else if (in.hang_check_sink_m >= cfg.empty_sink_m && in.gate_hanging_frames == 0) {
+      } else if (in.hang_check_sink_m >= cfg.empty_sink_m && in.gate_hanging_frames == 0 &&
+                 in.gate_empty_frames >= n) {
+        // Both the sink (a bar floating in the channel reads nothing on the gauge) and the
+        // gate's closed-empty report (nothing on the gauge for 300 ms: a bar pulled down with a
+        // soft line sinks too, bench field-72 seed 101, but it loads the gauge).
         // Closed on nothing (a bar on a rim loads the gauge like one on the floor): a failed
         // attempt. Go around with the gate reopened; the escape drops clear first.
         s.closed_empty = true;
@@ -428,9 +437,11 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       // A slip: the failsafe table (attached hover).
       // Docked (disarm) needs the latch (this phase is entered on it), the sink test and the
       // gauge's hanging load when the gate reports it (or always, require_hanging_load).
-      const bool hanging = in.hanging_load == HangingLoad::kYes ||
+      // The hanging load from repeated status overrides the sink test (see the failsafe above).
+      const bool hanging = hanging_confirmed ||
                            (in.hanging_load == HangingLoad::kUnknown && !cfg.require_hanging_load);
-      if (in_phase >= cfg.ramp_us && in.load_on_bar && !in.load_slipping && hanging &&
+      const bool sinking = sink_slip && !hanging_confirmed;
+      if (in_phase >= cfg.ramp_us && (in.load_on_bar || hanging_confirmed) && !sinking && hanging &&
           s.latch_confirmed) {
         go(MissionPhase::kDocked);
       }

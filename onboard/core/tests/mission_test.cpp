@@ -240,9 +240,17 @@ TEST(Mission, ClosedEmptyGoesAroundReopensAndRearms) {
   in.hang_check_sink_m = 0.05;
   EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);
   EXPECT_NEAR(sim.last.thrust_scale, sim.cfg.hang_check_scale, 1e-9);
-  sim.t += 200'000;
+  // Sunk beyond the free travel, but the gate's gauge is not quiet (a bar pulled down on a soft
+  // line loads it): not empty either.
+  sim.t += 100'000;
+  in = closed_inputs(sim.t, tf, 23, 0);
+  in.hang_check_sink_m = 0.13;
+  in.gate_empty_frames = 2;
+  EXPECT_EQ(sim.step(in), MissionPhase::kCaptured);
+  sim.t += 100'000;
   in = closed_inputs(sim.t, tf, 28, 0);
   in.hang_check_sink_m = 0.13;
+  in.gate_empty_frames = 3;
   EXPECT_EQ(sim.step(in), MissionPhase::kMissed);
   EXPECT_TRUE(sim.s.closed_empty);
   EXPECT_FALSE(sim.s.gate_closed);
@@ -250,9 +258,10 @@ TEST(Mission, ClosedEmptyGoesAroundReopensAndRearms) {
   EXPECT_EQ(sim.last.control, ControlMode::kHold);
   EXPECT_TRUE(sim.last.plan_escape);
   EXPECT_NE(sim.last.control, ControlMode::kRampDown);
+  EXPECT_EQ(sim.last.gate, GateCommand::kReopenEmpty);  // at once
   // The escape: the CLOSED state is no capture now (no return to kCaptured); the reopen is sent
-  // only once the gate reports closed empty.
-  sim.t += 10'000;
+  // again only while the gate reports closed empty.
+  sim.t += sim.cfg.gate_cmd_repeat_us;
   in = closed_inputs(sim.t, tf, 29, 0);
   in.escape_plan_ok = true;
   in.plan_tf_us = sim.t + 2'000'000;
@@ -317,6 +326,7 @@ TEST(Mission, ClosedEmptyThatDoesNotReopenAbortsClearOfTheBar) {
   sim.t += 500'000;
   in = closed_inputs(sim.t, tf, 30, 0);
   in.hang_check_sink_m = 0.2;
+  in.gate_empty_frames = 5;
   EXPECT_EQ(sim.step(in), MissionPhase::kMissed);
   const airdock::micros_t t_empty = sim.t;
   in.escape_plan_ok = true;
@@ -721,7 +731,14 @@ TEST(Mission, PreflightArmAndObserveAborts) {
     EXPECT_EQ(sim.s.phase, MissionPhase::kRampDown);
     const double ramp_scale = sim.last.thrust_scale;
     EXPECT_LT(ramp_scale, 1.0);
+    // The sink test alone, while the gauge keeps reporting the hanging load (the own estimate
+    // drifting on the bar): the bar carries the follower, the ramp goes on.
     in.load_slipping = true;
+    in.gate_hanging_frames = 40;
+    EXPECT_EQ(sim.step(in), MissionPhase::kRampDown);
+    // The gauge loses the hanging load as well (the bar leaves the gate's hold): a slip.
+    in.gate_hanging_frames = 0;
+    in.hanging_load = HangingLoad::kNo;
     EXPECT_EQ(sim.step(in), MissionPhase::kAbort);
     EXPECT_EQ(sim.s.cause, AbortCause::kLoadNotOnBar);
     EXPECT_EQ(sim.last.control, ControlMode::kAttachedHover);

@@ -15,7 +15,8 @@
 //   Captured, the bar or nothing: once the latch is confirmed the hang check pulls
 //   (1 - hang_check_scale) of the weight onto the bar (kRampDown control at hang_check_scale);
 //   the hanging load on the gauge -> kRampDown; the follower sinking further than a bar in the
-//   closed gate lets it (empty_sink_m) without the hanging load -> closed empty recognised:
+//   closed gate lets it (empty_sink_m) without the hanging load, and the gate reporting closed
+//   empty (nothing on its gauge for 300 ms), each from repeated status -> closed empty recognised:
 //   kMissed (go-around: escape; kReopenEmpty repeated while the gate reports closed empty,
 //   until it is OPEN; re-arm in kObserve, attempt + 1); the gate not open again within
 //   reopen_timeout_us -> abort (kGateReopenFailed, hold clear of the bar); neither within
