@@ -95,7 +95,8 @@ if(AIRDOCK_TESTS)
   # The paper's campaign, geometric camera, our estimator: long (ASan skips bench-long). Floors
   # (docs/results/bench.md, "Floors"): measured under the judge 23/27 docked and 4 unsafe
   # (nominal configuration, in-sample); the floor sits 3 below the docked count and 2 above the
-  # unsafe count, so a change that loses docks or adds unsafe endings fails it.
+  # unsafe count, so a change that loses docks or adds unsafe endings fails it. Since the
+  # closed-empty go-around (docs/failsafe.md): 27/27, 0 unsafe; the floors are the integrator's.
   add_test(NAME bench_campaign_paper
     COMMAND dock_bench campaign paper --jobs 2 --no-logs --no-plots --min-docked 20
             --max-unsafe 6 --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_paper)
