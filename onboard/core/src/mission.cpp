@@ -86,6 +86,8 @@ const char* to_string(AbortCause c) {
       return "battery_critical";
     case AbortCause::kUncertainAtTf:
       return "uncertain_at_tf";
+    case AbortCause::kGateReopenFailed:
+      return "gate_reopen_failed";
     case AbortCause::kCount:
       break;
   }
@@ -126,6 +128,8 @@ const char* to_string(GateCommand c) {
       return "disarm_gate";
     case GateCommand::kRelease:
       return "release";
+    case GateCommand::kReopenEmpty:
+      return "reopen_empty";
     case GateCommand::kCount:
       break;
   }
@@ -182,8 +186,18 @@ double ramp_fraction(airdock::micros_t t_in, const MissionConfig& cfg) {
              : 1.0;
 }
 
-double ramp_scale(airdock::micros_t t_in, const MissionConfig& cfg) {
-  return 1.0 - (1.0 - cfg.ramp_end_scale) * ramp_fraction(t_in, cfg);
+double ramp_scale(airdock::micros_t t_in, double scale0, const MissionConfig& cfg) {
+  return scale0 - (scale0 - cfg.ramp_end_scale) * ramp_fraction(t_in, cfg);
+}
+
+// The hang check's thrust share: 1 -> hang_check_scale over hang_check_ramp_us.
+double hang_check_scale(airdock::micros_t t_in, const MissionConfig& cfg) {
+  const double f =
+      cfg.hang_check_ramp_us > 0
+          ? std::clamp(static_cast<double>(t_in) / static_cast<double>(cfg.hang_check_ramp_us), 0.0,
+                       1.0)
+          : 1.0;
+  return 1.0 - (1.0 - cfg.hang_check_scale) * f;
 }
 
 }  // namespace
@@ -208,8 +222,17 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
   }
   if (in.gate_events & kGateEvContact) s.contact = s.attempt_contact = true;
   if (in.gate_state == GateState::kClosing) s.attempt_contact = true;
-  if ((in.gate_events & kGateEvClosed) || in.gate_state == GateState::kClosed) s.gate_closed = true;
-  if ((in.gate_events & kGateEvLatchConfirmed) || (!cfg.latch_switch_fitted && s.gate_closed)) {
+  // A gate recognised as closed on nothing counts as open once it reports OPEN again; until then
+  // its CLOSED state is not a capture.
+  if (s.closed_empty && in.gate_state == GateState::kOpen) s.closed_empty = false;
+  if (!s.closed_empty &&
+      ((in.gate_events & kGateEvClosed) || in.gate_state == GateState::kClosed)) {
+    s.gate_closed = true;
+  }
+  // The latch from the repeated status (the switch in several consecutive GateStatus frames),
+  // never from the one LatchConfirmed event: one lost frame must not abort a capture.
+  if (s.gate_closed &&
+      (in.gate_latch_frames >= cfg.status_confirm_frames || !cfg.latch_switch_fitted)) {
     s.latch_confirmed = true;
   }
 
@@ -235,6 +258,8 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
   const bool leader_lost =
       !in.leader_initialised || stale(in.leader_last_update_us, now, cfg.leader_timeout_us);
 
+  const bool hanging_confirmed = in.gate_hanging_frames >= cfg.status_confirm_frames;
+  const bool sink_slip = in.load_slipping;
   // The failsafe table, judged in the phase this step starts in; with the bar in the closed gate
   // an approach, miss or go-around counts as captured (nothing may pull against it).
   const MissionPhase ph = s.phase;
@@ -256,10 +281,13 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
     sig.gate_fault = gate_fault;
     sig.latch_timed_out = ph == MissionPhase::kCaptured && !s.latch_confirmed &&
                           now - s.phase_since_us > cfg.latch_timeout_us;
-    // A slip: the sink test, or the gauge reporting no hanging load once the ramp is down.
-    sig.load_slipping = ph == MissionPhase::kRampDown &&
-                        (in.load_slipping || (in.hanging_load == HangingLoad::kNo &&
-                                              now - s.phase_since_us >= cfg.ramp_us));
+    // A slip: the gauge reporting no hanging load once the ramp is down, or the sink test unless
+    // the gauge keeps reporting the hanging load (the bar carries the follower; the sink test
+    // reads the own estimate, which can drift by decimetres on the bar: bench field-84).
+    sig.load_slipping =
+        ph == MissionPhase::kRampDown &&
+        ((sink_slip && !hanging_confirmed) ||
+         (in.hanging_load == HangingLoad::kNo && now - s.phase_since_us >= cfg.ramp_us));
     sig.geofence_breach = in.geofence_breach;
     sig.battery = in.battery;
     MissionPhase judged = ph;
@@ -289,7 +317,10 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
         if (ph != MissionPhase::kAbort) {
           s.cause = abort_cause_of(d.trigger);
           s.attached_scale0 =
-              ph == MissionPhase::kRampDown ? ramp_scale(now - s.phase_since_us, cfg) : 1.0;
+              ph == MissionPhase::kRampDown ? ramp_scale(now - s.phase_since_us, s.ramp_scale0, cfg)
+              : (ph == MissionPhase::kCaptured && s.hang_check_since_us != INT64_MIN)
+                  ? hang_check_scale(now - s.hang_check_since_us, cfg)
+                  : 1.0;
           go(MissionPhase::kAbort);
         }
         if (d.action > s.failsafe) {  // escalate, never de-escalate
@@ -339,6 +370,11 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
     case MissionPhase::kObserve:
       if (s.gate_closed) {
         abort_with(AbortCause::kGateFault);  // closed on nothing: cannot dock any more
+      } else if (s.closed_empty) {
+        // Waiting for the reopened gate (kReopenEmpty below); hold clear of the bar.
+        if (now - s.closed_empty_since_us > cfg.reopen_timeout_us) {
+          abort_with(AbortCause::kGateReopenFailed);
+        }
       } else if (in.gate_state == GateState::kOpen) {
         go(MissionPhase::kArmGate);  // the gate lost its armed state (e.g. reset): re-arm
       } else if (in.horizon_found && in_phase >= observe_min(s, cfg)) {
@@ -372,17 +408,51 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
         go(MissionPhase::kMissed);
       }
       break;
-    case MissionPhase::kCaptured:
+    case MissionPhase::kCaptured: {
       // Latch timeout: the failsafe table (attached hover).
-      if (s.latch_confirmed) go(MissionPhase::kRampDown);
+      if (!s.latch_confirmed) break;
+      // The bar or nothing: the hang check (see mission.hpp).
+      if (s.hang_check_since_us == INT64_MIN) s.hang_check_since_us = now;
+      const airdock::micros_t t_check = now - s.hang_check_since_us;
+      const int n = cfg.status_confirm_frames;
+      const bool hanging = in.gate_hanging_frames >= n ||
+                           (in.hanging_load == HangingLoad::kUnknown && !cfg.require_hanging_load);
+      if (hanging) {
+        s.ramp_scale0 = hang_check_scale(t_check, cfg);
+        go(MissionPhase::kRampDown);
+      } else if (in.hang_check_sink_m >= cfg.empty_sink_m && in.gate_hanging_frames == 0 &&
+                 in.gate_empty_frames >= n) {
+        // Both the sink (a bar floating in the channel reads nothing on the gauge) and the
+        // gate's closed-empty report (nothing on the gauge for 300 ms: a bar pulled down with a
+        // soft line sinks too, bench field-72 seed 101, but it loads the gauge).
+        // Closed on nothing (a bar on a rim loads the gauge like one on the floor): a failed
+        // attempt. Go around with the gate reopened; the escape drops clear first.
+        s.closed_empty = true;
+        s.closed_empty_since_us = now;
+        ++s.empty_closes;
+        s.gate_closed = false;
+        s.latch_confirmed = false;
+        s.hang_check_since_us = INT64_MIN;
+        go(MissionPhase::kMissed);
+      } else if (t_check > cfg.hang_check_us) {
+        // Neither hanging nor empty: keep the gate closed and carry the weight (attached hover).
+        s.cause = AbortCause::kLoadNotOnBar;
+        s.failsafe = FailsafeAction::kAttachedHover;
+        s.failsafe_trigger = FailsafeTrigger::kLoadNotOnBar;
+        s.attached_scale0 = hang_check_scale(t_check, cfg);
+        go(MissionPhase::kAbort);
+      }
       break;
+    }
     case MissionPhase::kRampDown: {
       // A slip: the failsafe table (attached hover).
       // Docked (disarm) needs the latch (this phase is entered on it), the sink test and the
       // gauge's hanging load when the gate reports it (or always, require_hanging_load).
-      const bool hanging = in.hanging_load == HangingLoad::kYes ||
+      // The hanging load from repeated status overrides the sink test (see the failsafe above).
+      const bool hanging = hanging_confirmed ||
                            (in.hanging_load == HangingLoad::kUnknown && !cfg.require_hanging_load);
-      if (in_phase >= cfg.ramp_us && in.load_on_bar && !in.load_slipping && hanging &&
+      const bool sinking = sink_slip && !hanging_confirmed;
+      if (in_phase >= cfg.ramp_us && (in.load_on_bar || hanging_confirmed) && !sinking && hanging &&
           s.latch_confirmed) {
         go(MissionPhase::kDocked);
       }
@@ -441,7 +511,7 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
     case MissionPhase::kObserve:
       o.control = ControlMode::kHold;
       o.run_leader_estimation = true;
-      o.run_horizon_search = t_in >= observe_min(s, cfg);
+      o.run_horizon_search = t_in >= observe_min(s, cfg) && !s.closed_empty;
       break;
     case MissionPhase::kApproach:
       // start_approach: the caller adopts the new plan before acting on control.
@@ -450,12 +520,18 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
       o.replan = !o.start_approach;
       break;
     case MissionPhase::kCaptured:
-      o.control = in.plan_valid ? ControlMode::kTrack : ControlMode::kHold;
+      if (s.hang_check_since_us != INT64_MIN) {
+        // The hang check: level, thrust down to hang_check_scale (the ramp-down's control).
+        o.control = ControlMode::kRampDown;
+        o.thrust_scale = hang_check_scale(now - s.hang_check_since_us, cfg);
+      } else {
+        o.control = in.plan_valid ? ControlMode::kTrack : ControlMode::kHold;
+      }
       o.run_leader_estimation = true;
       break;
     case MissionPhase::kRampDown:
       o.control = ControlMode::kRampDown;
-      o.thrust_scale = ramp_scale(t_in, cfg);
+      o.thrust_scale = ramp_scale(t_in, s.ramp_scale0, cfg);
       break;
     case MissionPhase::kDocked:
       o.control = ControlMode::kDisarm;
@@ -504,7 +580,20 @@ MissionStep mission_step(const MissionState& s0, const MissionInputs& in,
     case MissionPhase::kCount:
       break;
   }
+  // A gate recognised as closed on nothing is reopened for the go-around (the gate itself refuses
+  // while its gauge senses a load); never anything else, never with a hanging load reported.
+  const bool reopen_phase = s.phase == MissionPhase::kMissed ||
+                            s.phase == MissionPhase::kGoAround || s.phase == MissionPhase::kObserve;
+  if (s.closed_empty && reopen_phase && in.gate_state == GateState::kClosed &&
+      in.gate_empty_frames >= cfg.status_confirm_frames) {
+    gate_cmd(GateCommand::kReopenEmpty);
+  }
   if (s.gate_closed && o.gate == GateCommand::kDisarmGate) o.gate = GateCommand::kNone;
+  if (o.gate == GateCommand::kReopenEmpty &&
+      (!s.closed_empty || s.gate_closed || in.gate_hanging_frames > 0 ||
+       in.hanging_load == HangingLoad::kYes)) {
+    o.gate = GateCommand::kNone;
+  }
   return r;
 }
 

@@ -51,6 +51,8 @@ enum class AbortCause : std::uint8_t {
   // Observation timed out with the commit gate refusing: the predicted leader or own
   // uncertainty at T_f never fitted the gate (MissionState::refusal says which).
   kUncertainAtTf,
+  // The gate closed on nothing and did not open again for the go-around (closed empty).
+  kGateReopenFailed,
   kCount
 };
 const char* to_string(AbortCause c);
