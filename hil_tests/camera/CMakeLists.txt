@@ -16,6 +16,8 @@ if(AIRDOCK_TESTS)
     SOURCES tests/synthetic_camera_test.cpp LIBS airdock_camera)
   airdock_gtest(perception_golden_test LABEL perception
     SOURCES tests/golden_detection_test.cpp LIBS airdock_camera)
+  airdock_gtest(perception_range_test LABEL perception
+    SOURCES tests/range_detection_test.cpp LIBS airdock_camera opencv_imgcodecs)
   airdock_gtest(perception_calibrate_test LABEL perception
     SOURCES tests/calibrate_test.cpp LIBS airdock_camera opencv_imgcodecs)
   target_compile_definitions(perception_calibrate_test PRIVATE

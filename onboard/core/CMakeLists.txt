@@ -16,6 +16,7 @@ add_library(airdock_core STATIC
   src/planner.cpp
   src/failsafe.cpp
   src/mission.cpp
+  src/yaw_policy.cpp
   src/docking_stack.cpp)
 target_include_directories(airdock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airdock_core PUBLIC Eigen3::Eigen airdock_common)
@@ -26,7 +27,7 @@ if(AIRDOCK_TESTS)
   # test) so the ASan stage stays fast. AIRDOCK_CORE_FEAS_CASES overrides the count.
   set(AIRDOCK_CORE_FEAS_CASES "" CACHE STRING "override the number of random feasibility cases")
   foreach(t min_jerk feasibility leader_ls leader_filter follower_ekf wind_prior lqr attitude
-            planner failsafe mission docking_stack closed_loop)
+            planner failsafe mission docking_stack closed_loop yaw_policy)
     airdock_gtest(core_${t}_test LABEL onboard SOURCES tests/${t}_test.cpp LIBS airdock_core)
   endforeach()
   if(AIRDOCK_CORE_FEAS_CASES)

@@ -3,7 +3,8 @@
 //   dock_bench run SCENARIO.yaml [--camera rendered|geometric] [--estimator ours|paper]
 //              [--sensors nominal|realistic] [--config-error none|realistic] --out DIR
 //   dock_bench campaign SET [--trials N] [--seed S] [--jobs J] [--camera ...] [--estimator ...]
-//              [--sensors ...] [--config-error ...] [--no-logs] [--no-plots] [--mcap] --out DIR
+//              [--sensors ...] [--config-error ...] [--yaw-policy on|off] [--vision on|off]
+//              [--no-logs] [--no-plots] [--mcap] --out DIR
 //              (--mcap: trials/<name>.mcap too)
 //   dock_bench merge SHARD_DIR... [--no-plots] --out DIR      (docs/scale.md)
 //   dock_bench progress SHARD_DIR...
@@ -203,7 +204,16 @@ int main(int argc, char** argv) {
   bool no_logs = false, no_plots = false, mcap = false;
   // --sensors / --config-error: forced on every trial; "" keeps each scenario's own key.
   std::string sensors, config_error;
+  std::string yaw_policy = "on", vision = "on";  // ablations (issue 15)
   auto add_common = [&](CLI::App* sc) {
+    sc->add_option("--yaw-policy", yaw_policy,
+                   "on | off: the heading that keeps the tag in view (off: the plans' headings)")
+        ->check(CLI::IsMember({"on", "off"}))
+        ->capture_default_str();
+    sc->add_option("--vision", vision,
+                   "on | off: tag observations fused into the leader estimate (off: GNSS only)")
+        ->check(CLI::IsMember({"on", "off"}))
+        ->capture_default_str();
     sc->add_option("--out", out, "output directory")->capture_default_str();
     sc->add_option("--camera", camera, "rendered (real images + AprilTag detector) | geometric")
         ->check(CLI::IsMember({"rendered", "geometric"}))
@@ -335,6 +345,8 @@ int main(int argc, char** argv) {
   RunOptions ro;
   ro.trial.camera = camera == "rendered" ? CameraMode::kRendered : CameraMode::kGeometric;
   ro.trial.estimator = estimator == "paper" ? Estimator::kPaper : Estimator::kOurs;
+  ro.trial.yaw_policy = yaw_policy == "on";
+  ro.trial.fuse_vision = vision == "on";
   ro.write_logs = !no_logs;
   ro.write_mcap = mcap;
   ro.jobs = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

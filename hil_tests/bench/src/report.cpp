@@ -83,7 +83,13 @@ CampaignStats campaign_stats(const std::vector<TrialResult>& rs) {
   CampaignStats s;
   s.n = static_cast<int>(rs.size());
   std::map<std::string, int> causes;
-  std::vector<double> pe, fe, tp, tv, gl;
+  std::vector<double> pe, fe, tp, tv, gl, across;
+  struct Pool : TrialResult::PhaseView {
+    void add(const TrialResult::PhaseView& v) {
+      captures += v.captures;
+      in_view += v.in_view;
+    }
+  } view_obs, view_appr, view_term;
   std::map<std::string, int> unsafe_causes;
   for (const auto& r : rs) {
     switch (r.verdict) {
@@ -114,6 +120,19 @@ CampaignStats campaign_stats(const std::vector<TrialResult>& rs) {
     if (r.gate_latency_s >= 0.0) gl.push_back(r.gate_latency_s);
     for (float x : r.track_err_m) tp.push_back(static_cast<double>(x));
     for (float x : r.track_verr_mps) tv.push_back(static_cast<double>(x));
+    view_obs.add(r.view_observe);
+    view_appr.add(r.view_approach);
+    view_term.add(r.view_terminal);
+    const std::uint32_t oa_n = r.view_observe.captures + r.view_approach.captures;
+    if (oa_n > 0) {
+      ++s.n_view;
+      if (r.view_observe.in_view + r.view_approach.in_view >= 0.8 * oa_n) ++s.view80_trials;
+    }
+    s.tags_fused += r.tags_fused;
+    s.tags_fused_observe += r.view_observe.fused;
+    s.tags_fused_approach += r.view_approach.fused;
+    s.tags_fused_terminal += r.view_terminal.fused;
+    if (r.contact) across.push_back(std::abs(r.err_across_m));
     s.sim_s += r.sim_s;
     s.wall_s += r.wall_s;
     s.cpu_s += r.cpu_s;
@@ -136,6 +155,14 @@ CampaignStats campaign_stats(const std::vector<TrialResult>& rs) {
   s.track_v_p80_mps = pct(tv, 0.8);
   s.track_v_p95_mps = pct(tv, 0.95);
   s.gate_latency_median_s = pct(gl, 0.5);
+  s.view_observe = view_obs.fraction();
+  s.view_approach = view_appr.fraction();
+  s.view_terminal = view_term.fraction();
+  TrialResult::PhaseView oa;
+  oa.captures = view_obs.captures + view_appr.captures;
+  oa.in_view = view_obs.in_view + view_appr.in_view;
+  s.view_obs_appr = oa.fraction();
+  s.across_abs_median_m = pct(across, 0.5);
   return s;
 }
 
@@ -208,6 +235,24 @@ std::string format_report(const Campaign& c, const RunOptions& o,
   os << b;
   std::snprintf(b, sizeof b, "| final error at contact, median | %.3f m | - |\n",
                 st.final_err_median_m);
+  os << b;
+  std::snprintf(b, sizeof b, "| across-bar error at contact, median of abs | %.3f m | - |\n",
+                st.across_abs_median_m);
+  os << b;
+  std::snprintf(b, sizeof b,
+                "| tag in view: observe / approach / terminal rise (pooled capture times) | %.3f "
+                "/ %.3f / %.3f | - |\n",
+                st.view_observe, st.view_approach, st.view_terminal);
+  os << b;
+  std::snprintf(b, sizeof b,
+                "| tag in view over observe + approach; trials with >= 80 %% | %.3f; %d/%d | - |\n",
+                st.view_obs_appr, st.view80_trials, st.n_view);
+  os << b;
+  std::snprintf(b, sizeof b,
+                "| fused tag observations: all / observe / approach / terminal rise | %ld / %ld / "
+                "%ld / %ld | - |\n",
+                st.tags_fused, st.tags_fused_observe, st.tags_fused_approach,
+                st.tags_fused_terminal);
   os << b;
   return os.str();
 }

@@ -30,6 +30,8 @@ core::DockingStackConfig stack_config(const Scenario& s, const TrialOptions& opt
   const auto& z = s.world.zipline;
   const auto& g = s.world.gate;
   c.use_paper_leader = opt.estimator == Estimator::kPaper;
+  c.yaw.enabled = opt.yaw_policy;
+  c.fuse_vision = opt.fuse_vision;
   // What the vehicle knows about the platform (measured on the real one): the antenna on the
   // trolley above the pivot, the tag 0.2 m above the bar.
   c.leader.r_antenna_P_m = Vector3d(0.0, 0.0, -(z.hang_length_m + z.antenna_height_m));

@@ -30,7 +30,7 @@ constexpr const char* kManifest = "shard.txt";
 // A record must carry every field of TrialResult, or a merged campaign silently loses it. Adding
 // a field to TrialResult changes its size: add it to for_each_field() below, then update this.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(TrialResult) == 536,
+static_assert(sizeof(TrialResult) == 576,
               "TrialResult changed: add the new field to for_each_field() in shard.cpp");
 #endif
 
@@ -91,6 +91,16 @@ void for_each_field(R& r, F&& f) {
   f("leader_fixes", r.leader_fixes);
   f("leader_fix_rejects", r.leader_fix_rejects);
   f("tag_rejects", r.tag_rejects);
+  f("view_observe_captures", r.view_observe.captures);
+  f("view_observe_in_view", r.view_observe.in_view);
+  f("view_observe_fused", r.view_observe.fused);
+  f("view_approach_captures", r.view_approach.captures);
+  f("view_approach_in_view", r.view_approach.in_view);
+  f("view_approach_fused", r.view_approach.fused);
+  f("view_terminal_captures", r.view_terminal.captures);
+  f("view_terminal_in_view", r.view_terminal.in_view);
+  f("view_terminal_fused", r.view_terminal.fused);
+  f("tags_fused", r.tags_fused);
   f("track_err_m", r.track_err_m);
   f("track_verr_mps", r.track_verr_mps);
   f("pred_err_t", r.pred_err_t);
@@ -391,6 +401,10 @@ std::string campaign_fingerprint(const Campaign& c, const RunOptions& o) {
   h = fnv1a(h, to_string(o.trial.camera));
   h = fnv1a(h, to_string(o.trial.estimator));
   h = fnv1a(h, o.write_logs ? "logs" : "nologs");
+  // The ablations (only when not the default, so earlier fingerprints stay): merge runs with the
+  // defaults and refuses such shards by their fingerprint instead of mixing them.
+  if (!o.trial.yaw_policy) h = fnv1a(h, "yaw_policy_off");
+  if (!o.trial.fuse_vision) h = fnv1a(h, "vision_off");
   for (const auto& t : c.trials) {
     h = fnv1a(h, t.name);
     h = fnv1a(h, std::to_string(t.seed));

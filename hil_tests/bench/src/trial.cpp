@@ -2,6 +2,7 @@
 #include "airdock/bench/trial.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -109,6 +110,33 @@ void apply_verdict(const JudgeReport& j, TrialResult& r) {
   r.gate_closed_empty = j.closed_empty;
 }
 
+// The geometric camera's acceptance, matched to the real detector's measured decode curve (the
+// shortest edge of the projected tag, px; see its use).
+constexpr double kGeometricMinShortestEdgePx = 10.0;
+double shortest_edge_px(const std::array<Eigen::Vector2d, 4>& c) {
+  double s = 1e300;
+  for (std::size_t i = 0; i < 4; ++i) s = std::min(s, (c[(i + 1) % 4] - c[i]).norm());
+  return s;
+}
+
+// The tag-in-view statistics' phase of a mission phase (nullptr: not counted).
+TrialResult::PhaseView* phase_view(TrialResult& r, MissionPhase phase, bool terminal_rise) {
+  if (phase == MissionPhase::kObserve) return &r.view_observe;
+  if (phase == MissionPhase::kApproach) return terminal_rise ? &r.view_terminal : &r.view_approach;
+  return nullptr;
+}
+
+// One detected tag offered to the stack: detections, rejects, fused (per phase).
+void count_tag(TrialResult& r, MissionPhase phase, bool terminal_rise, core::FusionStatus fs) {
+  ++r.tags_detected;
+  if (!core::is_fused(fs)) {
+    ++r.tag_rejects;
+    return;
+  }
+  ++r.tags_fused;
+  if (TrialResult::PhaseView* v = phase_view(r, phase, terminal_rise)) ++v->fused;
+}
+
 }  // namespace
 
 namespace {
@@ -137,6 +165,10 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
   if (s.config_error == ConfigErrorMode::kRealistic) {
     draw_config_error(fc, root.stream(kStreamConfigError));
   }
+  // The yaw policy's field of view: from the calibration file the flight code has.
+  const perception::HorizontalFov fov = perception::horizontal_fov(fc.calib);
+  fc.stack.yaw.camera_half_fov_rad = fov.half_fov_rad;
+  fc.stack.yaw.camera_axis_yaw_B_rad = fov.axis_yaw_B_rad;
   FaultInjector faults(s);
 
   world::World w(s.world, s.seed);
@@ -217,7 +249,7 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
            "est_pz,bar_x,bar_y,bar_z,bar_vx,bar_vy,bar_vz,bar_est_x,bar_est_y,bar_est_z,aim_x,"
            "aim_y,aim_z,gate_x,gate_y,gate_z,gauge_n,gate_state,across_m,along_m,vertical_m,"
            "floor_contact,captured,wind_x,wind_y,wind_z,thrust_norm,roll_rad,pitch_rad,yaw_rad,"
-           "dist_m\n";
+           "dist_m,ref_yaw_rad,tag_in_view\n";
   }
   micros_t next_log = 0, next_ctrl = 0;
   core::StackOutput out{};
@@ -225,6 +257,7 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
   const micros_t handover = from_seconds(s.mission.handover_s);
   bool crashed = false;
   std::string crash_cause;
+  bool tag_in_view = false;  // at the last capture time (truth)
 
   while (w.now_us() < t_end || judge.wants_time(t_end)) {
     const micros_t now = w.now_us();
@@ -293,8 +326,21 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
       stack.on_imu(m);
     }
     // Camera: capture now (truth poses), deliver after the latency.
-    if (auto tc = cam_clock.capture_due(t);
-        tc && s.noise.camera_enabled && !faults.camera_blackout(*tc)) {
+    const auto tc = cam_clock.capture_due(t);
+    TrialResult::PhaseView* view_phase = phase_view(r, phase, out.terminal_rise);
+    if (tc) {
+      // Whether the tag is in the camera's view (truth), camera on or not.
+      const perception::RigidPose cam_W_C = perception::camera_pose_in_world(
+          perception::RigidPose{F.q_W_B.toRotationMatrix(), F.p_ned}, world_calib);
+      tag_in_view =
+          cam.project_corners(cam_W_C, perception::RigidPose{L.R_W_Tag, L.marker_ned}, *tc, 0.0)
+              .in_view;
+      if (view_phase != nullptr) {
+        ++view_phase->captures;
+        if (tag_in_view) ++view_phase->in_view;
+      }
+    }
+    if (tc && s.noise.camera_enabled && !faults.camera_blackout(*tc)) {
       PendingFrame pf;
       pf.t_capture_us = *tc;
       pf.t_arrival_us = cam_clock.arrival_us(*tc);
@@ -328,27 +374,35 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
           cam.render_into(img, pf.camera_W_C, pf.tag_W_T, pf.t_capture_us);
         }
         perception::ImageView view{img.data, img.cols, img.rows, static_cast<int>(img.step)};
+        // The range policy's search region: where the flight code expects the tag now (its
+        // leader estimate; sigma with 5 cm for the frame's latency and the lever arm).
+        if (out.diag.have_tag_prediction) {
+          const double var = out.diag.bar_now.cov_p_m2.diagonal().maxCoeff();
+          detector->set_prediction(t, out.diag.tag_pred_m, std::sqrt(std::max(0.0, var)) + 0.05);
+        }
         auto res = detector->detect(view, t_stamp, veh);
         if (res && !res->detections.empty()) {
           const auto& d = res->detections.front();
           const Vector3d sig = core::tag_sigma_from_cov(d.cov_W);
-          if (!core::is_fused(stack.on_leader_tag(t_stamp, d.p_W_tag, sig, t))) {
-            ++r.tag_rejects;
-          }
-          ++r.tags_detected;
+          count_tag(r, phase, out.terminal_rise, stack.on_leader_tag(t_stamp, d.p_W_tag, sig, t));
         }
       } else {
         const auto obs =
             rolling_shutter_corners(cam, pf.camera_W_C, pf.cam_twist, pf.tag_W_T, pf.tag_twist,
                                     pf.t_capture_us, s.noise.camera_sigma_px, s.camera.readout_s);
         if (!obs.in_view) continue;
+        // What the real detector decodes (with its range policy) at 640x480 / 90 deg: nothing
+        // below a 10 px shortest edge, ~80 % at 10-12 px, all from 12 px on (measured on rendered
+        // frames, nominal and realistic: perception_range_test, docs/perception.md "Range"). The
+        // corners alone do not say more: accepted from 10 px (before: the longest edge >= 10 px,
+        // which admitted tags to ~9.6 m frontal and 50 deg views the detector never decodes).
+        if (shortest_edge_px(obs.corners_px) < kGeometricMinShortestEdgePx) continue;
         // dock_onboard's TagGlue placement (perception::tag_fix), with the detector's bounds.
         const auto fix = perception::tag_fix(obs.corners_px, onboard_calib, veh, tfp);
         if (!fix) continue;  // too small: the detector would not find it either
         const Vector3d p_tag = fix->p_W_tag;
         const Vector3d sig = core::tag_sigma_from_cov(fix->cov_W);
-        if (!core::is_fused(stack.on_leader_tag(t_stamp, p_tag, sig, t))) ++r.tag_rejects;
-        ++r.tags_detected;
+        count_tag(r, phase, out.terminal_rise, stack.on_leader_tag(t_stamp, p_tag, sig, t));
       }
     }
 
@@ -455,7 +509,7 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
           buf, sizeof buf,
           "%.3f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
           "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%d,"
-          "%.4f,%.4f,%.4f,%d,%d,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+          "%.4f,%.4f,%.4f,%d,%d,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d\n",
           to_seconds(t), core::to_string(phase), F.p_ned.x(), F.p_ned.y(), F.p_ned.z(), F.v_ned.x(),
           F.v_ned.y(), F.v_ned.z(), d.ref.p_m.x(), d.ref.p_m.y(), d.ref.p_m.z(), d.ref.v_mps.x(),
           d.ref.v_mps.y(), d.ref.v_mps.z(), d.p_hat_m.x(), d.p_hat_m.y(), d.p_hat_m.z(),
@@ -466,7 +520,7 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
           T.contact.across_m, T.contact.along_m, T.contact.vertical_m,
           T.contact.floor_contact ? 1 : 0, T.contact.captured ? 1 : 0, T.wind_ned.x(),
           T.wind_ned.y(), T.wind_ned.z(), sp.thrust_norm, e.x(), e.y(), e.z(),
-          (T.gate_point_ned - L.bar_ned).norm());
+          (T.gate_point_ned - L.bar_ned).norm(), d.ref.yaw_rad, tag_in_view ? 1 : 0);
       log << buf;
     }
 
@@ -536,7 +590,9 @@ std::string summary_header() {
          "frames,tags_detected,tag_rejects,own_fixes,own_fix_rejects,leader_fixes,"
          "leader_fix_rejects,can_lost,can_corrupted,can_rejected,verdict,unsafe_cause,"
          "unsafe_t_s,verdict_detail,first_attempt,touchdown_max_mps,ground_s,hang_s,released,"
-         "leg_strike,arm_strike,gate_closed_empty\n";
+         "leg_strike,arm_strike,gate_closed_empty,tag_view_observe,tag_view_approach,"
+         "tag_view_terminal,tags_fused,tags_fused_observe,tags_fused_approach,"
+         "tags_fused_terminal\n";
 }
 
 std::string summary_row(const TrialResult& r) {
@@ -562,6 +618,11 @@ std::string summary_row(const TrialResult& r) {
                 r.verdict_detail.c_str(), r.first_attempt ? 1 : 0, r.touchdown_max_mps, r.ground_s,
                 r.hang_s, r.released ? 1 : 0, r.leg_strike ? 1 : 0, r.arm_strike ? 1 : 0,
                 r.gate_closed_empty ? 1 : 0);
+  row += buf;
+  row.pop_back();  // the tag-in-view columns follow (issue 15)
+  std::snprintf(buf, sizeof buf, ",%.3f,%.3f,%.3f,%u,%u,%u,%u\n", r.view_observe.fraction(),
+                r.view_approach.fraction(), r.view_terminal.fraction(), r.tags_fused,
+                r.view_observe.fused, r.view_approach.fused, r.view_terminal.fused);
   row += buf;
   return row;
 }

@@ -18,7 +18,8 @@ namespace {
 // The calibration file against the camera section: it parses, it is for the V4L2 camera's image
 // size (a frame stream's size comes from its datagrams, checked against the calibration as they
 // arrive), and its extrinsics are measured (not the identity dock_calibrate intrinsics writes).
-std::optional<std::string> check_calibration(const OnboardConfig& c) {
+// A good file also gives the flight core's yaw policy its field of view (stack.yaw).
+std::optional<std::string> check_calibration(OnboardConfig& c) {
   std::ifstream in(c.camera_calibration);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -37,6 +38,9 @@ std::optional<std::string> check_calibration(const OnboardConfig& c) {
            ": the camera-to-body extrinsics are the identity (camera at the body origin, "
            "axes aligned: what dock_calibrate intrinsics writes); measure them with "
            "dock_calibrate extrinsics, or set camera.allow_identity_extrinsics: true";
+  const perception::HorizontalFov fov = perception::horizontal_fov(*k);
+  c.stack.yaw.camera_half_fov_rad = fov.half_fov_rad;
+  c.stack.yaw.camera_axis_yaw_B_rad = fov.axis_yaw_B_rad;
   return std::nullopt;
 }
 

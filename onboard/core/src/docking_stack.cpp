@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace airdock::core {
 
@@ -50,7 +51,8 @@ DockingStack::DockingStack(const DockingStackConfig& cfg)
       ekf_(cfg.ekf),
       planner_(cfg.planner),
       hover_(cfg.attitude.hover_thrust),
-      wind_(cfg.wind) {
+      wind_(cfg.wind),
+      yaw_policy_(cfg.yaw) {
   leader_.set_platform_yaw(cfg.bar_yaw_rad);
   planner_.set_bar_yaw(cfg.bar_yaw_rad);
   diag_.hover_thrust = cfg.attitude.hover_thrust;
@@ -106,6 +108,7 @@ FusionStatus DockingStack::on_leader_tag(airdock::micros_t t_capture_us, const V
   // initialises the filter and corrupts its GNSS-vision bias for the whole mission.
   if (!ekf_.initialised() || t_capture_us < ekf_ready_us_) return FusionStatus::kRejectBadInput;
   if (p_tag_m.allFinite()) tag_last_us_ = std::max(tag_last_us_, t_capture_us);
+  if (!cfg_.fuse_vision) return FusionStatus::kRejectBadInput;  // sighting only (ablation)
   if (cfg_.use_paper_leader) {
     const Vec3 p_bar = cfg_.paper_lever_arms
                            ? Vec3(p_tag_m - rot_z(cfg_.bar_yaw_rad) * cfg_.leader.r_marker_P_m)
@@ -350,11 +353,20 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
     if (planner_.has_plan() && planner_.current().valid(now_us) &&
         (prev_phase_ == MissionPhase::kApproach || prev_phase_ == MissionPhase::kGoAround ||
          prev_phase_ == MissionPhase::kCaptured || prev_phase_ == MissionPhase::kMissed)) {
-      return planner_.current().sample(now_us);
+      RefState r = planner_.current().sample(now_us);
+      if (yaw_active_) {
+        r.yaw_rad = yaw_policy_.yaw_rad();
+        r.yaw_rate_rps = yaw_policy_.yaw_rate_rps();
+      }
+      return r;
     }
     if (have_hold_) {
       RefState h = hold_plan_.sample(now_us);
       h.p_m += shift_.offset();  // the reference actually followed (re-acquisition shift)
+      if (yaw_active_) {         // ... and the heading the yaw policy gave it
+        h.yaw_rad = yaw_policy_.yaw_rad();
+        h.yaw_rate_rps = yaw_policy_.yaw_rate_rps();
+      }
       return h;
     }
     return hold_ref();
@@ -438,6 +450,48 @@ StackOutput DockingStack::step(airdock::micros_t now_us) {
         ref.a_mps2 = plan.sample(now_us + cfg_.ff_lead_us).a_mps2;
       }
     }
+  }
+
+  // Heading (YawPolicy): the tag kept in view while observing and approaching, the bar heading
+  // for the rise.
+  {
+    diag_.have_tag_prediction = false;
+    if (ekf_.initialised()) {
+      if (const auto bp = lead.predict(now_us); bp && bp->p_m.allFinite()) {
+        diag_.have_tag_prediction = true;
+        diag_.tag_pred_m = bp->p_m + rot_z(cfg_.bar_yaw_rad) * cfg_.leader.r_marker_P_m;
+      }
+    }
+    const MissionPhase ph = mission_.phase;
+    const bool phase_ok = ph == MissionPhase::kPreflight || ph == MissionPhase::kArmGate ||
+                          ph == MissionPhase::kObserve || ph == MissionPhase::kApproach;
+    const bool active = cfg_.yaw.enabled && ekf_.initialised() && phase_ok &&
+                        (mode == ControlMode::kHold || mode == ControlMode::kTrack);
+    if (active) {
+      if (!yaw_active_) yaw_policy_.reset(diag_.ref.yaw_rad, diag_.ref.yaw_rate_rps);
+      YawPolicyInput yi;
+      yi.dt_s = step_dt > 0.0 ? step_dt : 0.01;
+      yi.p_camera_m = ekf_.p_m();
+      yi.have_tag = diag_.have_tag_prediction;
+      yi.p_tag_m = diag_.tag_pred_m;
+      const bool approach_plan = mode == ControlMode::kTrack && plan_ok && !plan.escape;
+      if (approach_plan) {
+        // The heading the plan's terminal attitude was built for, aligned at the rise's start.
+        yi.bar_yaw_rad = plan.yaw_ref_rad;
+        yi.time_to_align_s = airdock::to_seconds(plan.tf_us - now_us) - std::max(0.0, plan.rise_s);
+      } else {
+        // Of the bar's two headings the one nearest to the heading flown (as the planner picks).
+        const double b = cfg_.bar_yaw_rad + cfg_.planner.gate.gate_yaw_offset_rad;
+        double d = wrap_pi(b - yaw_policy_.yaw_rad());
+        if (std::abs(d) > std::numbers::pi / 2.0) d = wrap_pi(d + std::numbers::pi);
+        yi.bar_yaw_rad = yaw_policy_.yaw_rad() + d;
+      }
+      diag_.yaw = yaw_policy_.step(yi);
+      ref.yaw_rad = diag_.yaw.yaw_rad;
+      ref.yaw_rate_rps = diag_.yaw.yaw_rate_rps;
+    }
+    yaw_active_ = active;
+    diag_.yaw_policy_active = active;
   }
 
   const double th = hover_.hover_thrust();

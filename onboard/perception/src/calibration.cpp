@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "airdock/perception/calibration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -235,6 +236,21 @@ RigidPose camera_pose_in_world(const RigidPose& vehicle_W_F, const CameraCalibra
   cam.R = vehicle_W_F.R * c.R_F_C;
   cam.p = vehicle_W_F.p + vehicle_W_F.R * c.t_F_C;
   return cam;
+}
+
+}  // namespace airdock::perception
+
+namespace airdock::perception {
+
+HorizontalFov horizontal_fov(const CameraCalibration& c) {
+  HorizontalFov f;
+  const Eigen::Vector2d left = undistort_to_normalized(c, Eigen::Vector2d(-0.5, c.cy_px));
+  const Eigen::Vector2d right =
+      undistort_to_normalized(c, Eigen::Vector2d(c.width_px - 0.5, c.cy_px));
+  f.half_fov_rad = std::min(std::atan(std::abs(left.x())), std::atan(std::abs(right.x())));
+  const Eigen::Vector3d z_F = c.R_F_C.col(2);
+  f.axis_yaw_B_rad = std::atan2(z_F.y(), z_F.x());
+  return f;
 }
 
 }  // namespace airdock::perception

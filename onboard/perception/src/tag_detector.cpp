@@ -7,6 +7,8 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "tag_family_internal.hpp"
 
@@ -150,10 +152,22 @@ struct TagDetector::Impl {
     if (fam != nullptr) fns.destroy(fam);
   }
 
+  // The flight code's prediction of the tag (set_prediction).
+  bool have_prediction = false;
+  micros_t prediction_t_us = 0;
+  Eigen::Vector3d prediction_p_W = Eigen::Vector3d::Zero();
+  double prediction_sigma_m = 0.0;
+  cv::Mat upsampled;  // the enlarged ROI (reused: no allocation per frame once sized)
+
   struct Roi {
     int x = 0, y = 0, w = 0, h = 0;
     double decimate = 1.0;
+    int upsample = 1;  // the ROI is enlarged this many times before apriltag (then decimate 1)
   };
+  // The ROI around a pixel for a tag expected side_px wide with half-size half_px (clipped to the
+  // image; false when too small), decimated or upsampled by the range policy.
+  bool roi_around(const Eigen::Vector2d& c, double side_px, double half_px, int width, int height,
+                  Roi& roi) const;
 
   // Runs apriltag on a sub-rectangle of the image (a view, no copy) and appends accepted
   // detections. Returns the number accepted.
@@ -216,8 +230,10 @@ Expected<std::unique_ptr<TagDetector>, DetectorConfigError> TagDetector::create(
   if (config.max_hamming < 0 || config.max_hamming > 3 || !(config.min_side_px >= 0.0) ||
       !(config.roi_margin >= 0.0) || config.roi_pad_px < 0 || !(config.roi_target_side_px > 8.0) ||
       !(config.corner_sigma_px > 0.0) || !(config.ambiguity_ratio > 1.0) ||
-      !config.bar_offset_T.allFinite() || !(config.down_T.norm() > 0.5) ||
-      config.track_timeout_us < 0 || config.prior_timeout_us < 0) {
+      !(config.upsample_below_side_px >= 0.0) || !(config.upsample_target_side_px > 8.0) ||
+      config.max_upsample < 1 || config.max_upsample > 4 || config.prediction_timeout_us < 0 ||
+      !(config.prediction_max_half_px >= 24.0) || !config.bar_offset_T.allFinite() ||
+      !(config.down_T.norm() > 0.5) || config.track_timeout_us < 0 || config.prior_timeout_us < 0) {
     return unexpected(DetectorConfigError::kBadParameter);
   }
   auto impl = std::make_unique<Impl>();
@@ -252,6 +268,31 @@ void TagDetector::reset() {
   impl_->have_track = false;
   impl_->normals.clear();
 }
+
+void TagDetector::set_prediction(micros_t t_us, const Eigen::Vector3d& p_W_tag, double sigma_m) {
+  Impl& s = *impl_;
+  s.have_prediction = p_W_tag.allFinite() && std::isfinite(sigma_m) && sigma_m > 0.0;
+  s.prediction_t_us = t_us;
+  s.prediction_p_W = p_W_tag;
+  s.prediction_sigma_m = sigma_m;
+}
+
+bool TagDetector::Impl::roi_around(const Eigen::Vector2d& c, double side_px, double half_px,
+                                   int width, int height, Roi& roi) const {
+  const int x0 = std::max(0, static_cast<int>(std::floor(c.x() - half_px)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(c.y() - half_px)));
+  const int x1 = std::min(width, static_cast<int>(std::ceil(c.x() + half_px)) + 1);
+  const int y1 = std::min(height, static_cast<int>(std::ceil(c.y() + half_px)) + 1);
+  if (x1 - x0 < 24 || y1 - y0 < 24) return false;
+  roi = Roi{x0, y0, x1 - x0, y1 - y0, 1.0, 1};
+  if (cfg.upsample_below_side_px > 0.0 && side_px < cfg.upsample_below_side_px) {
+    roi.upsample = std::clamp(static_cast<int>(std::ceil(cfg.upsample_target_side_px / side_px)), 2,
+                              std::max(2, cfg.max_upsample));
+  } else {
+    roi.decimate = std::clamp(std::floor(side_px / cfg.roi_target_side_px), 1.0, 4.0);
+  }
+  return true;
+}
 bool TagDetector::tracking() const {
   return impl_->have_track;
 }
@@ -273,10 +314,13 @@ TagDetection TagDetector::Impl::make_detection(const apriltag_detection_t& det, 
   d.t_capture_us = t_us;
   // apriltag's corners are +0.5 px from OpenCV's convention (measured-baselines.md section 3,
   // AprilRobotics/apriltag#121); the ROI offset takes them back to full-image pixels.
+  // In an ROI enlarged k times (cv::resize maps pixel centres: u_k + 0.5 = k (u + 0.5)), the
+  // apriltag coordinate a is the OpenCV coordinate a / k - 0.5 of the ROI.
+  const double k = static_cast<double>(roi.upsample);
   for (std::size_t i = 0; i < 4; ++i) {
-    d.corners_px[i] = Eigen::Vector2d(det.p[i][0] - 0.5 + roi.x, det.p[i][1] - 0.5 + roi.y);
+    d.corners_px[i] = Eigen::Vector2d(det.p[i][0] / k - 0.5 + roi.x, det.p[i][1] / k - 0.5 + roi.y);
   }
-  d.centre_px = Eigen::Vector2d(det.c[0] - 0.5 + roi.x, det.c[1] - 0.5 + roi.y);
+  d.centre_px = Eigen::Vector2d(det.c[0] / k - 0.5 + roi.x, det.c[1] / k - 0.5 + roi.y);
   double side = 1e9;
   for (std::size_t i = 0; i < 4; ++i) {
     side = std::min(side, (d.corners_px[(i + 1) % 4] - d.corners_px[i]).norm());
@@ -329,11 +373,22 @@ TagDetection TagDetector::Impl::make_detection(const apriltag_detection_t& det, 
 
 int TagDetector::Impl::search(const ImageView& img, const Roi& roi, micros_t t_us,
                               const RigidPose& cam_W_C, FrameResult& out) {
-  image_u8_t view{roi.w, roi.h, img.stride_bytes,
-                  const_cast<std::uint8_t*>(
-                      img.data + static_cast<std::ptrdiff_t>(roi.y) * img.stride_bytes + roi.x)};
+  std::uint8_t* roi_data = const_cast<std::uint8_t*>(
+      img.data + static_cast<std::ptrdiff_t>(roi.y) * img.stride_bytes + roi.x);
   td->quad_decimate = static_cast<float>(roi.decimate);
+  if (roi.upsample > 1) {
+    // Far tag: enlarge the ROI (bilinear) so that its cells have the ~3 px apriltag needs.
+    const cv::Mat src(roi.h, roi.w, CV_8UC1, roi_data, static_cast<std::size_t>(img.stride_bytes));
+    cv::resize(src, upsampled, cv::Size(roi.w * roi.upsample, roi.h * roi.upsample), 0.0, 0.0,
+               cv::INTER_CUBIC);
+    td->quad_decimate = 1.0F;
+  }
+  image_u8_t view = roi.upsample > 1
+                        ? image_u8_t{upsampled.cols, upsampled.rows,
+                                     static_cast<int32_t>(upsampled.step), upsampled.data}
+                        : image_u8_t{roi.w, roi.h, img.stride_bytes, roi_data};
   zarray_t* dets = apriltag_detector_detect(td, &view);
+  out.upsample = roi.upsample;
   out.roi_x = roi.x;
   out.roi_y = roi.y;
   out.roi_w = roi.w;
@@ -408,15 +463,30 @@ Expected<FrameResult, DetectError> TagDetector::detect(const ImageView& image,
     if (p_C.z() > 0.05 && c.allFinite()) {
       const double side = s.track_side_px * s.track_range_m / p_C.norm();
       const double half = (0.5 + s.cfg.roi_margin) * side + s.cfg.roi_pad_px;
-      const int x0 = std::max(0, static_cast<int>(std::floor(c.x() - half)));
-      const int y0 = std::max(0, static_cast<int>(std::floor(c.y() - half)));
-      const int x1 = std::min(image.width, static_cast<int>(std::ceil(c.x() + half)) + 1);
-      const int y1 = std::min(image.height, static_cast<int>(std::ceil(c.y() + half)) + 1);
-      if (x1 - x0 >= 24 && y1 - y0 >= 24) {
-        const double dec = std::clamp(std::floor(side / s.cfg.roi_target_side_px), 1.0, 4.0);
-        const Impl::Roi roi{x0, y0, x1 - x0, y1 - y0, dec};
+      Impl::Roi roi;
+      if (s.roi_around(c, side, half, image.width, image.height, roi)) {
         searched_roi = true;
         out.mode = SearchMode::kRoi;
+        found = s.search(image, roi, t_capture_us, cam, out);
+      }
+    }
+  } else if (s.have_prediction && t_capture_us >= s.prediction_t_us - s.cfg.prediction_timeout_us &&
+             t_capture_us - s.prediction_t_us <= s.cfg.prediction_timeout_us) {
+    // No track: where the flight code expects the tag (its size from the range and the tag's
+    // edge; the ROI grown by 3 sigma of the predicted position at that range).
+    const Eigen::Vector3d p_C = cam.R.transpose() * (s.prediction_p_W - cam.p);
+    const Eigen::Vector2d c = project(s.calib, p_C);
+    if (p_C.z() > 0.3 && c.allFinite()) {
+      const double f = 0.5 * (s.calib.fx_px + s.calib.fy_px);
+      const double side = f * s.cfg.tag_size_m / p_C.norm();
+      const double half = std::min(s.cfg.prediction_max_half_px,
+                                   (0.5 + s.cfg.roi_margin) * side + s.cfg.roi_pad_px +
+                                       3.0 * f * s.prediction_sigma_m / p_C.z());
+      Impl::Roi roi;
+      if (s.roi_around(c, side, half, image.width, image.height, roi)) {
+        searched_roi = true;
+        out.mode = SearchMode::kRoi;
+        out.predicted = true;
         found = s.search(image, roi, t_capture_us, cam, out);
       }
     }

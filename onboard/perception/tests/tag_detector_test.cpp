@@ -172,6 +172,54 @@ TEST(TagDetector, TracksInRoiAndFallsBackToFullFrame) {
   EXPECT_EQ(r5->mode, ap::SearchMode::kFullFrame);
 }
 
+// Range policy (issue 15): a far tag (13 px) is missed by the full-frame search at decimation 2;
+// with a prediction 0.1 m off, the ROI around it is upsampled and the tag found, its corners
+// mapped back to the frame's pixels (a wrong scale or half-pixel offset would show here).
+TEST(TagDetector, FarTagFoundAtThePredictionByUpsampling) {
+  std::array<Eigen::Vector2d, 4> truth;
+  const cv::Mat img = draw(0, 0.8, -0.5, 14.0, truth);
+  auto det = ap::TagDetector::create({}, camera());
+  ASSERT_TRUE(det.has_value());
+  auto blind = (*det)->detect(view(img), 0, {});
+  ASSERT_TRUE(blind.has_value());
+  EXPECT_EQ(blind->mode, ap::SearchMode::kFullFrame);
+  EXPECT_TRUE(blind->detections.empty());
+  (*det)->set_prediction(0, Eigen::Vector3d(0.9, -0.45, 14.1), 0.1);
+  auto res = (*det)->detect(view(img), 10'000, {});
+  ASSERT_TRUE(res.has_value());
+  EXPECT_TRUE(res->predicted);
+  EXPECT_GE(res->upsample, 2);
+  EXPECT_EQ(res->mode, ap::SearchMode::kRoi);
+  ASSERT_EQ(res->detections.size(), 1U);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    worst = std::max(worst, (res->detections[0].corners_px[k] - truth[k]).norm());
+  }
+  std::printf("far tag (13 px): corner error max %.3f px, upsampled x%d\n", worst, res->upsample);
+  EXPECT_LT(worst, 0.35);
+  EXPECT_LT((res->detections[0].pose.chosen.t_C_T - Eigen::Vector3d(0.8, -0.5, 14.0)).norm(), 0.3);
+}
+
+TEST(TagDetector, StaleOrInvalidPredictionIsNotSearched) {
+  std::array<Eigen::Vector2d, 4> truth;
+  const cv::Mat img = draw(0, 0.8, -0.5, 14.0, truth);
+  auto det = ap::TagDetector::create({}, camera());
+  ASSERT_TRUE(det.has_value());
+  (*det)->set_prediction(0, Eigen::Vector3d(0.8, -0.5, 14.0), 0.1);
+  auto old = (*det)->detect(view(img), 600'000, {});  // older than prediction_timeout_us
+  EXPECT_FALSE(old->predicted);
+  EXPECT_EQ(old->mode, ap::SearchMode::kFullFrame);
+  (*det)->set_prediction(0, Eigen::Vector3d(0.8, -0.5, 14.0), 0.0);  // sigma 0: cleared
+  auto none = (*det)->detect(view(img), 10'000, {});
+  EXPECT_FALSE(none->predicted);
+  (*det)->set_prediction(0, Eigen::Vector3d(std::nan(""), 0.0, 14.0), 0.1);
+  none = (*det)->detect(view(img), 10'000, {});
+  EXPECT_FALSE(none->predicted);
+  ap::DetectorConfig bad;
+  bad.max_upsample = 9;
+  EXPECT_FALSE(ap::TagDetector::create(bad, camera()).has_value());
+}
+
 TEST(TagFamily, Bitmaps) {
   const auto b = ap::tag_bitmap("tag36h11", 0);
   ASSERT_TRUE(b.has_value());

@@ -48,6 +48,14 @@ struct CampaignStats {
   double track_p50_m = 0.0, track_v_p50_mps = 0.0;
   double track_p95_m = 0.0, track_v_p95_mps = 0.0;
   double gate_latency_median_s = 0.0;
+  // The tag in view (TrialResult::view_*): pooled over the trials' capture times per phase (-1:
+  // no such phase), over observe + approach together, and the trials with >= 80 % of their
+  // observe + approach captures in view (of n_view trials that observed or approached); the
+  // fused tag observations, all and per phase; |across-bar error| at contact, median.
+  double view_observe = -1.0, view_approach = -1.0, view_terminal = -1.0, view_obs_appr = -1.0;
+  int view80_trials = 0, n_view = 0;
+  long tags_fused = 0, tags_fused_observe = 0, tags_fused_approach = 0, tags_fused_terminal = 0;
+  double across_abs_median_m = 0.0;
   double sim_s = 0.0, wall_s = 0.0;  // total simulated time and summed trial wall time
   double cpu_s = 0.0;                // summed trial thread CPU time
 };

@@ -29,6 +29,11 @@ const char* to_string(Estimator e);
 struct TrialOptions {
   CameraMode camera = CameraMode::kGeometric;
   Estimator estimator = Estimator::kOurs;
+  // Ablations (issue 15): the yaw policy keeping the tag in view (off: the plans' own headings)
+  // and the fusion of tag observations into the leader estimate (off: GNSS only; the tags still
+  // count as sightings).
+  bool yaw_policy = true;
+  bool fuse_vision = true;
   bool log = false;                 // keep the signal log (TrialResult::log_csv)
   micros_t log_period_us = 20'000;  // 50 Hz
 };
@@ -87,6 +92,17 @@ struct TrialResult {
   // Measurements offered to the stack and how many it rejected (its own verdicts).
   std::uint32_t own_fixes = 0, own_fix_rejects = 0, leader_fixes = 0, leader_fix_rejects = 0,
                 tag_rejects = 0;
+  // The tag in the camera's view (world truth: all four corners inside the image, its face
+  // towards the camera) at the camera's capture times, per phase: observe, approach before the
+  // terminal rise, terminal rise (StackOutput::terminal_rise); every attempt. The counts of
+  // capture times, of those in view, and of the tag observations the stack fused (FusionStatus
+  // fused) in each phase; tags_fused counts all of them.
+  struct PhaseView {
+    std::uint32_t captures = 0, in_view = 0, fused = 0;
+    double fraction() const { return captures > 0 ? double(in_view) / double(captures) : -1.0; }
+  };
+  PhaseView view_observe{}, view_approach{}, view_terminal{};
+  std::uint32_t tags_fused = 0;
   // Samples of the approach for the campaign histograms.
   std::vector<float> track_err_m, track_verr_mps;
   // Prediction error over time during the approach: (t - tf, |aim - bar(tf)|) filled at the end.

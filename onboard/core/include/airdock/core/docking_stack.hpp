@@ -29,6 +29,7 @@
 #include "airdock/core/mission.hpp"
 #include "airdock/core/planner.hpp"
 #include "airdock/core/wind_prior.hpp"
+#include "airdock/core/yaw_policy.hpp"
 
 namespace airdock::core {
 
@@ -54,6 +55,16 @@ struct DockingStackConfig {
   LqrConfig lqr{};
   AttitudeConfig attitude{};
   MissionConfig mission{};
+  // Heading while observing and approaching (preflight, arm gate, observe, approach; holding or
+  // tracking): the tag kept in the camera's view, bar-aligned for the terminal rise (YawPolicy;
+  // its field of view from the camera calibration). Off: the plans' own headings (the hold's
+  // fixed heading, the approach's turn to the bar heading over planner.yaw_time_s).
+  YawPolicyConfig yaw{};
+  // Tag observations fused into the leader estimate. false: the camera's tags still count as
+  // sightings (the mission's preflight check, the camera's freshness) but the estimate runs on
+  // the leader's GNSS alone (the camera ablation of issue 15; on_leader_tag returns
+  // kRejectBadInput).
+  bool fuse_vision = true;
   double bar_yaw_rad = 0.0;  // heading of the bar axis (platform frame x)
   airdock::micros_t replan_period_us = 100'000;
   airdock::micros_t search_period_us = 200'000;
@@ -185,6 +196,13 @@ struct StackDiagnostics {
   double hover_thrust = 0.5;
   Vec3 gate_point_m = Vec3::Zero();  // p_hat + R_W_B r_gate
   LqrOutput lqr{};
+  // Heading: whether the yaw policy set the reference's heading this step, and its command.
+  bool yaw_policy_active = false;
+  YawCommand yaw{};
+  // The tag's predicted world position now (the leader estimate + the marker lever arm): where
+  // the camera should find it (the detector's search region when it has no track).
+  bool have_tag_prediction = false;
+  Vec3 tag_pred_m = Vec3::Zero();
 };
 
 struct StackOutput {
@@ -298,6 +316,8 @@ class DockingStack {
   bool controlling_ = false;  // the last step sent a setpoint
   std::uint32_t imu_count_ = 0;
   Plan hold_plan_{};
+  YawPolicy yaw_policy_;
+  bool yaw_active_ = false;  // the policy set the last step's heading
   MissionPhase prev_phase_ = MissionPhase::kPreflight;
   StackDiagnostics diag_{};
 };

@@ -71,6 +71,17 @@ Eigen::Vector2d distort_normalized(const CameraCalibration& c, const Eigen::Vect
 // Inverse of distort_normalized by fixed-point iteration (as cv::undistortPoints), for a pixel.
 Eigen::Vector2d undistort_to_normalized(const CameraCalibration& c, const Eigen::Vector2d& px);
 
+// The camera's horizontal field of view as a heading window of the vehicle (what the flight
+// core's yaw policy needs, core::YawPolicyConfig): half_fov_rad = the smaller of the angles from
+// the optical axis to the left and right image edges on the principal row (undistorted: a
+// barrel lens sees wider than fx alone says); axis_yaw_B_rad = azimuth of the optical axis in
+// the body frame F (atan2 of R_F_C's z column's y, x: 0 = the nose, + = to the right).
+struct HorizontalFov {
+  double half_fov_rad = 0.0;
+  double axis_yaw_B_rad = 0.0;
+};
+HorizontalFov horizontal_fov(const CameraCalibration& c);
+
 // Camera pose in the world from the vehicle (body F) pose and the extrinsics:
 // R_W_C = R_W_F R_F_C, p_W_C = p_W_F + R_W_F t_F_C.
 RigidPose camera_pose_in_world(const RigidPose& vehicle_W_F, const CameraCalibration& c);

@@ -9,6 +9,13 @@
 // tag's predicted position (last world position re-projected with the new vehicle pose), at a
 // decimation that keeps the tag about `roi_target_side_px` wide; a decimated full frame is searched
 // only when the tag is lost (or the ROI search failed in the same frame, if full_frame_fallback).
+// Range policy (issue 15: the tag decoded out to 8 m at 640x480 / 90 deg, where it is 12 px
+// wide): without a track, a prediction of the tag's world position (set_prediction: the flight
+// code's leader estimate + the marker's lever arm) is searched first, in an ROI around its
+// projection grown by the prediction's uncertainty; and any ROI in which the tag is expected
+// smaller than upsample_below_side_px is upsampled (bilinear, x2..x max_upsample, to about
+// upsample_target_side_px) before apriltag runs at decimation 1 on it: apriltag's quad fit and
+// its 36h11 decode need ~3 px per cell, the far tag has 1.5 (docs/perception.md, "Range").
 // Rejections (counted per frame): unaccepted ID, hamming > max_hamming, decision margin below the
 // bound, tag side below min_side_px, pose failure.
 // Threads: apriltag's worker pool has exactly `threads` threads (1 in the bench: deterministic).
@@ -62,6 +69,14 @@ struct DetectorConfig {
   double roi_target_side_px = 28.0;     // ROI decimation aims at this tag side (1 <= decimate <= 4)
   micros_t track_timeout_us = 500'000;  // no detection for this long: lost (full frame)
   bool full_frame_fallback = true;      // ROI miss: search the full frame in the same call
+  // Range policy (above). Upsample an ROI whose tag is expected below this side (px; 0: never).
+  double upsample_below_side_px = 24.0;
+  double upsample_target_side_px = 48.0;
+  int max_upsample = 4;
+  // A prediction (set_prediction) is used for this long after its time; its ROI is at most this
+  // half size (px) and grows with 3 sigma of the predicted position.
+  micros_t prediction_timeout_us = 500'000;
+  double prediction_max_half_px = 120.0;
   micros_t prior_timeout_us = 1'000'000;  // previous normal usable as a prior for this long
   double corner_sigma_px = 0.2;           // corner noise for the covariance
   double ambiguity_ratio = 4.0;           // reprojection ratio that decides by itself
@@ -98,11 +113,15 @@ struct TagDetection {
 };
 
 enum class SearchMode { kFullFrame, kRoi, kRoiThenFullFrame };
+// kRoi also covers the predicted-position ROI; FrameResult::predicted says which, upsample by how
+// much the last searched ROI was enlarged (1: not).
 
 struct FrameResult {
   std::vector<TagDetection> detections;  // accepted ones only, by id
   SearchMode mode = SearchMode::kFullFrame;
   int roi_x = 0, roi_y = 0, roi_w = 0, roi_h = 0;  // last searched ROI (full frame: the image)
+  bool predicted = false;                          // an ROI came from set_prediction (no track)
+  int upsample = 1;
   int rejected_id = 0;
   int rejected_hamming = 0;
   int rejected_margin = 0;
@@ -121,6 +140,10 @@ class TagDetector {
   // One frame: image captured at t_capture_us, vehicle (body F) pose in the world at that time.
   Expected<FrameResult, DetectError> detect(const ImageView& image, micros_t t_capture_us,
                                             const RigidPose& vehicle_W_F);
+  // Where the tag is expected (world NED, m) at t_us, with the 1-sigma of that position (m):
+  // searched first while there is no track (range policy above). Non-finite values or
+  // sigma <= 0 clear the prediction.
+  void set_prediction(micros_t t_us, const Eigen::Vector3d& p_W_tag, double sigma_m);
   // Forget the track (next frame is a full-frame search).
   void reset();
   [[nodiscard]] bool tracking() const;
