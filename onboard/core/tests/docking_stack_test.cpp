@@ -62,6 +62,7 @@ struct World {
     bool terminal;
     airdock::micros_t tf_us;  // current approach plan's tf (0: none / escape)
     double post_rise_s;
+    double tag_bearing_rad;  // the true tag from the plant's nose (the camera's axis)
   };
   std::vector<StepRecord> steps;
 
@@ -170,8 +171,10 @@ struct World {
           after_outage_max_u = std::max(after_outage_max_u, out.diag.lqr.u_mps2.head<2>().norm());
         }
         const bool approach_plan = out.diag.have_plan && !out.diag.plan.escape;
+        const Vec3 to_tag = b + Vec3(0, 0, -0.2) - plant.p;
         steps.push_back({t, out.phase, out.terminal_rise, approach_plan ? out.diag.plan.tf_us : 0,
-                         approach_plan ? out.diag.plan.post_rise_s : 0.0});
+                         approach_plan ? out.diag.plan.post_rise_s : 0.0,
+                         wrap_pi(std::atan2(to_tag.y(), to_tag.x()) - plant.yaw)});
         send = out.send_setpoint;
         if (send) sp = out.setpoint;
         limits_ok = limits_ok && (!send || (sp.thrust_norm >= cfg.attitude.thrust_min - 1e-12 &&
@@ -222,6 +225,38 @@ TEST(DockingStack, WholeMissionDocksOnTheZipline) {
   EXPECT_TRUE(w.disarm);
   EXPECT_TRUE(w.limits_ok);
   EXPECT_EQ(st->mission().attempt, 1);
+}
+
+// The yaw policy (issue 15) in the whole mission: the bar passes the follower, which keeps the
+// tag inside the 90-degree view (true bearing within 45 deg of the nose) while observing and
+// approaching before the rise; with the policy off it loses it; both dock (the gate aligned).
+TEST(DockingStack, YawPolicyKeepsTheTagInViewAndStillDocks) {
+  auto in_view_fraction = [](const World& w) {
+    int n = 0, in = 0;
+    for (const auto& r : w.steps) {
+      if (r.phase != MissionPhase::kObserve && !(r.phase == MissionPhase::kApproach && !r.terminal))
+        continue;
+      ++n;
+      if (std::abs(r.tag_bearing_rad) <= std::numbers::pi / 4.0) ++in;
+    }
+    return n > 0 ? static_cast<double>(in) / n : -1.0;
+  };
+  World on;
+  auto st = DockingStack::create(on.cfg);
+  ASSERT_TRUE(st);
+  on.run(*st, 60'000'000);
+  World off;
+  off.cfg.yaw.enabled = false;
+  auto st_off = DockingStack::create(off.cfg);
+  ASSERT_TRUE(st_off);
+  off.run(*st_off, 60'000'000);
+  const double f_on = in_view_fraction(on), f_off = in_view_fraction(off);
+  std::printf("tag in view (observe + approach): policy %.3f, fixed heading %.3f\n", f_on, f_off);
+  EXPECT_GE(f_on, 0.9);  // 0.93: the first second turns from 72 deg off at the rate limit
+  EXPECT_LT(f_off, 0.6);
+  EXPECT_EQ(st->mission().phase, MissionPhase::kDocked);
+  EXPECT_EQ(st_off->mission().phase, MissionPhase::kDocked);
+  EXPECT_LT(std::abs(on.capture_err.x()), 0.047);
 }
 
 TEST(DockingStack, LateFiveCentimetreUpdateDoesNotAbort) {
