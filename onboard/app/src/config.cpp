@@ -99,6 +99,10 @@ constexpr ConfigKey kKeys[] = {
            "normalised thrust that hovers the vehicle (measured: PX4 MPC_THR_HOVER, ArduPilot "
            "MOT_THST_HOVER); between limits.thrust_min and thrust_max"),
     number("limits", "tilt_max_deg", "deg", 34.0, 5.0, 60.0, "largest tilt commanded"),
+    number("limits", "yaw_rate_max_deg_s", "deg/s", 45.0, 5.0, 200.0,
+           "largest yaw rate of the heading that keeps the tag in view (PX4 MPC_YAWRAUTO_MAX)"),
+    number("limits", "yaw_acc_max_deg_s2", "deg/s^2", 90.0, 10.0, 720.0,
+           "largest yaw acceleration of that heading"),
     number("limits", "thrust_min", "", 0.08, 0.0, 0.5, "least normalised thrust commanded"),
     number("limits", "thrust_max", "", 0.95, 0.3, 1.0,
            "largest normalised thrust commanded (above thrust_min)"),
@@ -408,6 +412,8 @@ OnboardConfig parse(const YAML::Node& root) {
 
   Section l(root, "limits");
   c.stack.attitude.tilt_max_rad = l.num("tilt_max_deg") * kDeg;
+  c.stack.yaw.max_yaw_rate_rps = l.num("yaw_rate_max_deg_s") * kDeg;
+  c.stack.yaw.max_yaw_acc_rps2 = l.num("yaw_acc_max_deg_s2") * kDeg;
   c.stack.attitude.thrust_min = l.num("thrust_min");
   c.stack.attitude.thrust_max = l.num("thrust_max");
   if (c.stack.attitude.thrust_min >= c.stack.attitude.thrust_max)

@@ -47,8 +47,8 @@ struct YawPolicyConfig {
   double fov_margin_rad = 0.2617993877991494;  // 15 deg
   double max_offset_rad = 1.31;                // 75 deg from the bar heading at most
   // Vehicle limits: PX4 MPC_YAWRAUTO_MAX default 45 deg/s; acceleration assumed 90 deg/s^2.
-  double max_yaw_rate_rps = 0.785;
-  double max_yaw_acc_rps2 = 1.57;
+  double max_yaw_rate_rps = 0.7853981633974483;  // dock_onboard: limits.yaw_rate_max_deg_s
+  double max_yaw_acc_rps2 = 1.5707963267948966;  // limits.yaw_acc_max_deg_s2
   double track_tau_s = 0.4;
   // Aligned with the bar this long before the rise (settling of the yaw loop, ~3 time constants
   // of PX4's 0.36 s) on top of the turn itself.
