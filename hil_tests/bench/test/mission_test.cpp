@@ -85,7 +85,8 @@ TEST(BenchMission, SameSeedByteIdenticalCsvWithOneOrTwoJobs) {
 // The commit gate with the paper's fixed windows (issue 14): m08 with the leader's receiver on RTK
 // float for the whole mission. Before the gate, such approaches committed at the window's end and
 // ended in prop strikes (10 of 20 over leader speeds, horizons and winds; docs/results.md); now the
-// observation goes on while the leader's uncertainty does not fit and the mission refuses, hovering.
+// observation goes on while the leader's uncertainty does not fit and the mission refuses,
+// hovering.
 TrialResult float_trial(const std::string& fault) {
   auto s = parse_scenario_text(R"(
 name: commit-float
