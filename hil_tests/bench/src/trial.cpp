@@ -662,33 +662,56 @@ std::string summary_header() {
          "tags_fused_observe,tags_fused_approach,tags_fused_terminal\n";
 }
 
+// One CSV field (RFC 4180): quoted when it holds a comma, a quote or a line break (a judge's
+// detail such as "captured, not docked", a scenario's name), its quotes doubled.
+std::string csv_field(const std::string& v) {
+  if (v.find_first_of(",\"\r\n") == std::string::npos) return v;
+  std::string q(1, '"');
+  for (const char c : v) {
+    if (c == '"') q.push_back('"');
+    q.push_back(c);
+  }
+  q.push_back('"');
+  return q;
+}
+
 std::string summary_row(const TrialResult& r) {
   char buf[1024];
+  // The strings are written apart from the numbers, so no length of theirs truncates a row.
+  std::string row = csv_field(r.name);
+  std::snprintf(buf, sizeof buf, ",%llu,%s,", static_cast<unsigned long long>(r.seed),
+                to_string(r.outcome));
+  row += buf;
+  row += csv_field(r.cause);
+  row += ',';
+  row += csv_field(r.final_phase);
   std::snprintf(buf, sizeof buf,
-                "%s,%llu,%s,%s,%s,%d,%d,%d,%.3f,%.2f,%.2f,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%.4f,%.4f,"
+                ",%d,%d,%d,%.3f,%.2f,%.2f,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%.4f,%.4f,"
                 "%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.2f,%u,%u,%u,%u,%u,%u,%u,%u,%u,"
                 "%u\n",
-                r.name.c_str(), static_cast<unsigned long long>(r.seed), to_string(r.outcome),
-                r.cause.c_str(), r.final_phase.c_str(), r.attempts, r.docked ? 1 : 0,
-                r.captured ? 1 : 0, r.leader_speed_mps, r.observation_s, r.mission_s,
-                r.predicted_error_m, r.predicted_error_initial_m, r.final_error_m,
-                r.follower_mean_speed_mps, r.follower_max_speed_mps, r.contact ? 1 : 0,
-                r.err_across_m, r.err_along_m, r.err_vertical_m, r.gate_latency_s,
-                r.gate_reported_latency_s, r.track_p50_m, r.track_p80_m, r.track_p95_m,
-                r.track_v_p50_mps, r.track_v_p80_mps, r.track_v_p95_mps, r.hover_clearance_m,
-                r.sim_s, r.frames, r.tags_detected, r.tag_rejects, r.own_fixes, r.own_fix_rejects,
-                r.leader_fixes, r.leader_fix_rejects, r.can_lost, r.can_corrupted, r.can_rejected);
-  std::string row(buf);
+                r.attempts, r.docked ? 1 : 0, r.captured ? 1 : 0, r.leader_speed_mps,
+                r.observation_s, r.mission_s, r.predicted_error_m, r.predicted_error_initial_m,
+                r.final_error_m, r.follower_mean_speed_mps, r.follower_max_speed_mps,
+                r.contact ? 1 : 0, r.err_across_m, r.err_along_m, r.err_vertical_m,
+                r.gate_latency_s, r.gate_reported_latency_s, r.track_p50_m, r.track_p80_m,
+                r.track_p95_m, r.track_v_p50_mps, r.track_v_p80_mps, r.track_v_p95_mps,
+                r.hover_clearance_m, r.sim_s, r.frames, r.tags_detected, r.tag_rejects, r.own_fixes,
+                r.own_fix_rejects, r.leader_fixes, r.leader_fix_rejects, r.can_lost,
+                r.can_corrupted, r.can_rejected);
+  row += buf;
   row.pop_back();  // the judge's columns follow (added after the original ones)
-  std::snprintf(buf, sizeof buf, ",%s,%s,%.3f,%s,%d,%.3f,%.3f,%.3f,%d,%d,%d,%d,%.3f\n",
-                to_string(r.verdict), to_string(r.unsafe_cause), r.unsafe_t_s,
-                r.verdict_detail.c_str(), r.first_attempt ? 1 : 0, r.touchdown_max_mps, r.ground_s,
-                r.hang_s, r.released ? 1 : 0, r.leg_strike ? 1 : 0, r.arm_strike ? 1 : 0,
-                r.gate_closed_empty ? 1 : 0, r.fault_start_s);
+  std::snprintf(buf, sizeof buf, ",%s,%s,%.3f,", to_string(r.verdict), to_string(r.unsafe_cause),
+                r.unsafe_t_s);
+  row += buf;
+  row += csv_field(r.verdict_detail);
+  std::snprintf(buf, sizeof buf, ",%d,%.3f,%.3f,%.3f,%d,%d,%d,%d,%.3f\n", r.first_attempt ? 1 : 0,
+                r.touchdown_max_mps, r.ground_s, r.hang_s, r.released ? 1 : 0, r.leg_strike ? 1 : 0,
+                r.arm_strike ? 1 : 0, r.gate_closed_empty ? 1 : 0, r.fault_start_s);
   row += buf;
   row.pop_back();  // the commit gate's columns follow
-  std::snprintf(buf, sizeof buf, ",%s,%.4f,%.4f\n", r.refusal.c_str(), r.commit_sigma_across_m,
-                r.commit_own_sigma_m);
+  row += ',';
+  row += csv_field(r.refusal);
+  std::snprintf(buf, sizeof buf, ",%.4f,%.4f\n", r.commit_sigma_across_m, r.commit_own_sigma_m);
   row += buf;
   row.pop_back();  // the tag-in-view columns follow (issue 15)
   std::snprintf(buf, sizeof buf, ",%.3f,%.3f,%.3f,%u,%u,%u,%u\n", r.view_observe.fraction(),

@@ -3,8 +3,63 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
+#include "airdock/bench/trial.hpp"
+
 namespace airdock::bench {
 namespace {
+
+// RFC 4180 fields of one CSV line (quoted fields with doubled quotes), as Python's csv reads them.
+std::vector<std::string> csv_split(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        out.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        out.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back();
+    } else if (c != '\n') {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+TEST(Report, SummaryRowQuotesFieldsWithCommasAndKeepsTheHeadersColumns) {
+  TrialResult r;
+  r.name = "wind 4,5 \"gusty\"";
+  r.cause = "abort:load_not_on_bar";
+  r.verdict_detail = "captured, not docked";  // the judge's words (judge.cpp)
+  r.refusal = "none";
+  const auto header = csv_split(summary_header());
+  const auto row = csv_split(summary_row(r));
+  ASSERT_EQ(row.size(), header.size());
+  auto col = [&](const std::string& name) {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return row[i];
+    }
+    ADD_FAILURE() << "no column " << name;
+    return std::string();
+  };
+  EXPECT_EQ(col("name"), r.name);
+  EXPECT_EQ(col("verdict_detail"), r.verdict_detail);
+  EXPECT_EQ(col("cause"), r.cause);
+  EXPECT_EQ(col("refusal"), "none");
+  EXPECT_EQ(csv_field("plain"), "plain");
+  EXPECT_EQ(csv_field("a\"b"), "\"a\"\"b\"");
+}
 
 TEST(Report, WilsonIntervalKnownValues) {
   double lo = 0, hi = 0;

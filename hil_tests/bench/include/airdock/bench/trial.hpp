@@ -122,5 +122,7 @@ TrialResult run_trial(const Scenario& s, const TrialOptions& opt);
 // One CSV row of the campaign summary (and its header).
 std::string summary_header();
 std::string summary_row(const TrialResult& r);
+// One CSV field as summary_row writes it (RFC 4180: quoted when it holds , " or a line break).
+std::string csv_field(const std::string& v);
 
 }  // namespace airdock::bench
