@@ -12,8 +12,8 @@
 //              [--camera rendered|geometric] [--start-via-mavlink] [--gate can:IFACE]
 //              [--origin LAT LON H] [--write-config FILE [--config-only]]   (also: --serve)
 //              [--companion-restarts N [--restart-gap-s S]]
-// SET: paper | montecarlo | envelope | stress | tests, or a campaign / scenario file.
-// serve: the SIL server (serve.hpp, docs/sil.md): the scenario's simulated vehicle behind
+// SET: a campaign of scenarios/ by name (paper, montecarlo, envelope, field, faults, ...), or a
+// file. serve: the SIL server (serve.hpp, docs/sil.md): the scenario's simulated vehicle behind
 // MAVLink/UBX/tag/CAN sockets for dock_onboard; its exit status is serve()'s.
 // The last line printed is the verdict: "docked N/M ..., unsafe U, first attempt F/M, ...". Exit
 // status 0 when the run completed (whatever the verdict), 1 when a --min-docked / --max-unsafe
@@ -250,7 +250,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 0;
   auto* camp = app.add_subcommand("campaign", "run a campaign set");
   camp->add_option("SET", set,
-                   "paper | montecarlo | envelope | field | faults | stress | tests | line | FILE")
+                   "paper | montecarlo | envelope | field | faults | faults_kinds | stress | tests "
+                   "| line | waves | float_leader | float_own (scenarios/SET.yaml) | FILE")
       ->required();
   // Digits only: "-3" is not a count, and CLI11 would wrap "-1" into a 64-bit seed.
   auto digits = [](bool zero_ok) {

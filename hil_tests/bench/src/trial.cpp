@@ -272,7 +272,7 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
            "est_pz,bar_x,bar_y,bar_z,bar_vx,bar_vy,bar_vz,bar_est_x,bar_est_y,bar_est_z,aim_x,"
            "aim_y,aim_z,gate_x,gate_y,gate_z,gauge_n,gate_state,across_m,along_m,vertical_m,"
            "floor_contact,captured,wind_x,wind_y,wind_z,thrust_norm,roll_rad,pitch_rad,yaw_rad,"
-           "dist_m,ref_yaw_rad,tag_in_view\n";
+           "dist_m,ref_yaw_rad,tag_in_view,bar_force_n\n";
   }
   micros_t next_log = 0, next_ctrl = 0;
   core::StackOutput out{};
@@ -571,7 +571,7 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
           buf, sizeof buf,
           "%.3f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
           "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%d,"
-          "%.4f,%.4f,%.4f,%d,%d,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d\n",
+          "%.4f,%.4f,%.4f,%d,%d,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.3f\n",
           to_seconds(t), core::to_string(phase), F.p_ned.x(), F.p_ned.y(), F.p_ned.z(), F.v_ned.x(),
           F.v_ned.y(), F.v_ned.z(), d.ref.p_m.x(), d.ref.p_m.y(), d.ref.p_m.z(), d.ref.v_mps.x(),
           d.ref.v_mps.y(), d.ref.v_mps.z(), d.p_hat_m.x(), d.p_hat_m.y(), d.p_hat_m.z(),
@@ -582,7 +582,8 @@ TrialResult run_trial(const Scenario& scenario, const TrialOptions& opt) {
           T.contact.across_m, T.contact.along_m, T.contact.vertical_m,
           T.contact.floor_contact ? 1 : 0, T.contact.captured ? 1 : 0, T.wind_ned.x(),
           T.wind_ned.y(), T.wind_ned.z(), sp.thrust_norm, e.x(), e.y(), e.z(),
-          (T.gate_point_ned - L.bar_ned).norm(), d.ref.yaw_rad, tag_in_view ? 1 : 0);
+          (T.gate_point_ned - L.bar_ned).norm(), d.ref.yaw_rad, tag_in_view ? 1 : 0,
+          T.contact.force_on_follower_ned.norm());
       log << buf;
     }
 

@@ -94,7 +94,11 @@ constexpr FailsafeAction L = FailsafeAction::kLand;
 // Rows in FailsafeTrigger order, columns in MissionPhase order:
 //   preflight, arm_gate, observe, approach, captured, ramp_down, docked, missed, go_around, abort.
 // Why each cell is what it is: docs/failsafe.md. In short: the own estimate's faults (fix lost,
-// IMU stale, EKF diverged) hand over (nothing of ours to hold on); the leader's and the gate's
+// IMU stale, EKF diverged) hand over (nothing of ours to hold on) away from the bar, and let a
+// capture go on: the hang check and the ramp-down fly a level attitude with a thrust share and
+// judge the bar by the gauge's hanging load (the sink test, the one user of the estimate there,
+// is overruled by the gauge and at worst ends in the attached hover), while an attached hover
+// on its own thrust is dragged by the bar (2-5 N on it in the bench); the leader's and the gate's
 // faults hold on the own estimate away from the bar, go around from an approach, and let an
 // escape in progress finish (the next phase judges again); attached, nothing pulls on the bar
 // (the slip or a gate problem: attached hover; the own fix is not needed on the bar); an RTK
@@ -106,8 +110,8 @@ constexpr std::array<std::array<FailsafeAction, kPhases>, kTriggers> kTable{{
     /* pilot_takeover        */ {C, O, O, O, O, O, C, O, O, O},
     /* own_fix_lost          */ {R, O, O, O, C, C, C, O, O, O},
     /* own_fix_float         */ {R, C, C, G, C, C, C, C, C, C},
-    /* imu_stale             */ {R, O, O, O, A, A, C, O, O, O},
-    /* own_estimate_diverged */ {R, O, O, O, A, A, C, O, O, O},
+    /* imu_stale             */ {R, O, O, O, C, C, C, O, O, O},
+    /* own_estimate_diverged */ {R, O, O, O, C, C, C, O, O, O},
     /* leader_lost           */ {C, C, H, G, C, C, C, C, C, C},
     /* leader_diverged       */ {C, C, H, H, C, C, C, C, C, C},
     /* leader_gnss_lost      */ {R, C, C, C, C, C, C, C, C, C},

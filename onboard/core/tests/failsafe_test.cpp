@@ -130,14 +130,14 @@ TEST(Failsafe, ImuStale) {
   FailsafeSignals s = healthy();
   s.imu_last_us = INT64_MIN;  // never heard: not monitored (the EKF has no estimate: no output)
   EXPECT_TRUE(failsafe_triggers(s, kCfg).none());
-  expect_row(FailsafeTrigger::kImuStale, "ROOOAACOOO");
+  expect_row(FailsafeTrigger::kImuStale, "ROOOCCCOOO");
 }
 
 TEST(Failsafe, OwnEstimateDiverged) {
   FailsafeSignals s = healthy();
   s.own_estimate_diverged = true;  // the step the EKF re-initialised
   expect_only(s, FailsafeTrigger::kOwnEstimateDiverged);
-  expect_row(FailsafeTrigger::kOwnEstimateDiverged, "ROOOAACOOO");
+  expect_row(FailsafeTrigger::kOwnEstimateDiverged, "ROOOCCCOOO");
 }
 
 TEST(Failsafe, LeaderLost) {

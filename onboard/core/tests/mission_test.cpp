@@ -138,6 +138,42 @@ TEST(Mission, NominalDocking) {
   EXPECT_EQ(sim.s.cause, AbortCause::kNone);
 }
 
+// The own estimate lost with the bar in the closed gate (IMU stream stale, EKF re-initialised):
+// the capture goes on - hang check, ramp-down, disarm - on the gauge's hanging load, as with the
+// own fix lost; an attached hover would be dragged by the bar (docs/failsafe.md).
+TEST(Mission, OwnEstimateLostWhileCapturedStillDocksOnTheGauge) {
+  struct Case {
+    const char* name;
+    void (*fault)(MissionInputs&);
+  };
+  const Case cases[] = {
+      {"imu stale", [](MissionInputs& in) { in.imu_last_us = in.now_us - 300'000; }},
+      {"own estimate diverged", [](MissionInputs& in) { in.own_estimate_diverged = true; }},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    Sim sim;
+    to_approach(sim);
+    const airdock::micros_t tf = sim.t + 7'000'000;
+    sim.t = tf;
+    MissionInputs in = approach_inputs(sim.t, tf);
+    in.gate_events = kGateEvContact | kGateEvClosed;
+    in.gate_state = GateState::kClosed;
+    ASSERT_EQ(sim.step(in), MissionPhase::kCaptured);
+    for (int k = 1; k <= 60 && sim.s.phase != MissionPhase::kDocked; ++k) {
+      sim.t += 50'000;
+      in = closed_inputs(sim.t, tf, 3 + k, k);
+      in.load_on_bar = true;
+      c.fault(in);
+      sim.step(in);
+      ASSERT_NE(sim.s.phase, MissionPhase::kAbort) << to_string(sim.s.cause);
+      EXPECT_NE(sim.last.control, ControlMode::kAttachedHover);
+    }
+    EXPECT_EQ(sim.s.phase, MissionPhase::kDocked);
+    EXPECT_EQ(sim.last.control, ControlMode::kDisarm);
+  }
+}
+
 // Disarm needs the latch, the sink test and (when the gate reports it) the gauge's hanging
 // load; a reported "no load" once the ramp is down is a slip: attached hover, never disarm.
 TEST(Mission, DisarmNeedsTheHangingLoadAndTheLatch) {
