@@ -82,13 +82,14 @@ EOC
   [ "$st" = 0 ] || echo "AIRDOCK_VM dock_onboard camera errors: exit $erc / $erc2 (want 3 / 3)"
   case_result VmCamera.DockOnboardV4l2Errors $st
   # The camera unplugged 1 s after dock_onboard reports it running (its "realtime" line; loading
-  # OpenCV's libraries under TCG takes seconds), in a 6 s run (/dev/video2's Disconnect):
+  # OpenCV's libraries under TCG takes seconds), in a 10 s run (/dev/video2's Disconnect):
   # dock_onboard carries on to its end (exit 0), counts the failed grabs and backs off (10 a
-  # second, not a spinning thread).
+  # second, not a spinning thread). The run's clock starts before that line: under ASan in the
+  # TCG guest the start took about 5 s, and a 6 s run ended before the unplug.
   sed 's#/dev/video0#/dev/video2#' onboard.yaml >unplug.yaml
   fake_autopilot 24540 24580 30 >fake2.txt 2>&1 &
   fake=$!
-  dock_onboard unplug.yaml --duration-s 6 >unplug.txt 2>&1 &
+  dock_onboard unplug.yaml --duration-s 10 >unplug.txt 2>&1 &
   onb=$!
   for _ in $(seq 100); do grep -q realtime unplug.txt && break; sleep 0.1; done
   sleep 1
@@ -106,9 +107,9 @@ EOC
   [ "$prc" = 0 ] || { echo "AIRDOCK_VM could not press vivid's Disconnect"; cat press.txt; st=1; }
   [ "$urc" = 0 ] || { echo "AIRDOCK_VM dock_onboard exit $urc after the unplug (want 0)"; st=1; }
   [ -n "$uframes" ] && [ "$uframes" -gt 0 ] || { echo "AIRDOCK_VM no frames before the unplug"; st=1; }
-  # at most ~5 s unplugged at 100 ms a retry: about 50; a spinning thread would count millions.
-  [ -n "$fails" ] && [ "$fails" -ge 1 ] && [ "$fails" -le 100 ] ||
-    { echo "AIRDOCK_VM grab failures '${fails}' (want 1..100)"; st=1; }
+  # at most ~9 s unplugged at 100 ms a retry: about 90; a spinning thread would count millions.
+  [ -n "$fails" ] && [ "$fails" -ge 1 ] && [ "$fails" -le 150 ] ||
+    { echo "AIRDOCK_VM grab failures '${fails}' (want 1..150)"; st=1; }
   # ... and the operator was told while it happened, not only in the end report.
   grep -q '^\[[0-9.]*\] camera: [0-9]* grabs failed so far (device /dev/video2)' unplug.txt ||
     { echo "AIRDOCK_VM no in-flight warning of the failing camera"; st=1; }

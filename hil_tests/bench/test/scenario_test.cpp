@@ -2,6 +2,7 @@
 #include "airdock/bench/scenario.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -178,9 +179,11 @@ TEST(BadInput, MinAboveMaxInEveryRangePair) {
   }
 }
 
-// A campaign file in a temporary directory.
+// A campaign file in a temporary directory of this process (ctest runs each case as its own
+// process, in parallel: a shared file let one case read the other's campaign).
 std::string campaign_error(const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "airdock_bad_campaign";
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("airdock_bad_campaign_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto f = dir / "c.yaml";
   std::ofstream(f) << text;
