@@ -689,7 +689,7 @@ std::string summary_row(const TrialResult& r) {
   std::snprintf(buf, sizeof buf,
                 ",%d,%d,%d,%.3f,%.2f,%.2f,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%.4f,%.4f,"
                 "%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.2f,%u,%u,%u,%u,%u,%u,%u,%u,%u,"
-                "%u\n",
+                "%u",
                 r.attempts, r.docked ? 1 : 0, r.captured ? 1 : 0, r.leader_speed_mps,
                 r.observation_s, r.mission_s, r.predicted_error_m, r.predicted_error_initial_m,
                 r.final_error_m, r.follower_mean_speed_mps, r.follower_max_speed_mps,
@@ -700,21 +700,21 @@ std::string summary_row(const TrialResult& r) {
                 r.own_fix_rejects, r.leader_fixes, r.leader_fix_rejects, r.can_lost,
                 r.can_corrupted, r.can_rejected);
   row += buf;
-  row.pop_back();  // the judge's columns follow (added after the original ones)
+  // The judge's columns (added after the original ones).
   std::snprintf(buf, sizeof buf, ",%s,%s,%.3f,", to_string(r.verdict), to_string(r.unsafe_cause),
                 r.unsafe_t_s);
   row += buf;
   row += csv_field(r.verdict_detail);
-  std::snprintf(buf, sizeof buf, ",%d,%.3f,%.3f,%.3f,%d,%d,%d,%d,%.3f\n", r.first_attempt ? 1 : 0,
+  std::snprintf(buf, sizeof buf, ",%d,%.3f,%.3f,%.3f,%d,%d,%d,%d,%.3f", r.first_attempt ? 1 : 0,
                 r.touchdown_max_mps, r.ground_s, r.hang_s, r.released ? 1 : 0, r.leg_strike ? 1 : 0,
                 r.arm_strike ? 1 : 0, r.gate_closed_empty ? 1 : 0, r.fault_start_s);
   row += buf;
-  row.pop_back();  // the commit gate's columns follow
+  // The commit gate's columns.
   row += ',';
   row += csv_field(r.refusal);
-  std::snprintf(buf, sizeof buf, ",%.4f,%.4f\n", r.commit_sigma_across_m, r.commit_own_sigma_m);
+  std::snprintf(buf, sizeof buf, ",%.4f,%.4f", r.commit_sigma_across_m, r.commit_own_sigma_m);
   row += buf;
-  row.pop_back();  // the tag-in-view columns follow (issue 15)
+  // The tag-in-view columns (issue 15).
   std::snprintf(buf, sizeof buf, ",%.3f,%.3f,%.3f,%u,%u,%u,%u\n", r.view_observe.fraction(),
                 r.view_approach.fraction(), r.view_terminal.fraction(), r.tags_fused,
                 r.view_observe.fused, r.view_approach.fused, r.view_terminal.fused);
